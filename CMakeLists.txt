@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(softvk VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "A software GPU: a Vulkan-like driver layer that rasterizes on the CPU")
+
+option(SOFTVK_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(SOFTVK_BUILD_EXAMPLES "Build the examples" ON)
+option(SOFTVK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+set(SOFTVK_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan) or thread (TSan)")
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(SoftvkOptions)
+include(GNUInstallDirs)
+
+find_package(Threads REQUIRED)
+find_package(Vulkan REQUIRED COMPONENTS)   # only Vulkan::Headers is used by the core
+
+add_subdirectory(pipeline)
+add_subdirectory(icd)
+add_subdirectory(shaders)
+
+if(SOFTVK_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
+
+if(SOFTVK_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(SoftvkInstall)

@@ -1,0 +1,27 @@
+# Target-scoped build settings shared by every softvk target.
+# softvk_configure_target(<target>) applies warnings, floating-point policy
+# and sanitizers; nothing here touches CMAKE_CXX_FLAGS.
+
+add_library(softvk_build_options INTERFACE)
+target_compile_features(softvk_build_options INTERFACE cxx_std_20)
+# Floating-point contraction is off everywhere: where fusing is intended the
+# code calls std::fma, so results do not depend on the compiler or the CPU.
+target_compile_options(softvk_build_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion
+  -ffp-contract=off
+  $<$<BOOL:${SOFTVK_WARNINGS_AS_ERRORS}>:-Werror>)
+
+if(SOFTVK_SANITIZE STREQUAL "address")
+  target_compile_options(softvk_build_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(softvk_build_options INTERFACE -fsanitize=address,undefined)
+elseif(SOFTVK_SANITIZE STREQUAL "thread")
+  target_compile_options(softvk_build_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(softvk_build_options INTERFACE -fsanitize=thread)
+elseif(NOT SOFTVK_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "SOFTVK_SANITIZE must be empty, 'address' or 'thread', not '${SOFTVK_SANITIZE}'")
+endif()
+
+function(softvk_configure_target target)
+  target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:softvk_build_options>)
+endfunction()

@@ -1,0 +1,17 @@
+# softvk_icd: the driver objects (device, resources, command buffers, queue).
+# Exported as softvk::softvk, the library applications link.
+add_library(softvk_icd
+  src/command_buffer.cpp
+  src/descriptors.cpp
+  src/device.cpp
+  src/execute.cpp
+  src/pipeline.cpp
+  src/queue.cpp
+  src/resources.cpp)
+add_library(softvk::softvk ALIAS softvk_icd)
+target_include_directories(softvk_icd PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(softvk_icd PUBLIC softvk_pipeline)
+set_target_properties(softvk_icd PROPERTIES OUTPUT_NAME softvk EXPORT_NAME softvk)
+softvk_configure_target(softvk_icd)

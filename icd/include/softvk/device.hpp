@@ -1,0 +1,119 @@
+// The softvk device: creates and destroys every object, owns the queue.
+//
+// Threading follows Vulkan's rules: object creation and destruction may be
+// called from any thread; a command buffer (and its pool) is recorded by one
+// thread at a time; submissions execute in order on the device's queue thread
+// while the application goes on. A Device must outlive the use of its
+// handles; CommandBuffer and Queue objects that outlive it return
+// ErrorDeviceLost.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "softvk/command_buffer.hpp"
+#include "softvk/handle.hpp"
+#include "softvk/pipeline/program.hpp"
+#include "softvk/result.hpp"
+#include "softvk/types.hpp"
+
+namespace softvk {
+
+namespace detail {
+struct DeviceCore;
+}
+
+class Queue {
+ public:
+  Queue() = default;
+  // Submits command buffers for execution in order; `fence` (optional) is
+  // signaled when all of them have completed.
+  [[nodiscard]] Result submit(std::span<const CommandBuffer> commandBuffers, Fence fence = {});
+  [[nodiscard]] Result submit(const CommandBuffer& commandBuffer, Fence fence = {}) {
+    return submit(std::span<const CommandBuffer>(&commandBuffer, 1), fence);
+  }
+  // Blocks until every submission so far has completed.
+  [[nodiscard]] Result waitIdle();
+
+ private:
+  friend class Device;
+  explicit Queue(std::shared_ptr<detail::DeviceCore> core) : core_(std::move(core)) {}
+  std::shared_ptr<detail::DeviceCore> core_;
+};
+
+class Device {
+ public:
+  // Creates a device; returns null only when threads cannot be started.
+  static std::unique_ptr<Device> create(const DeviceCreateInfo& info = {});
+  ~Device();
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+  const DeviceProperties& properties() const;
+  const DeviceLimits& limits() const { return properties().limits; }
+  uint32_t workerCount() const;
+  bool isFormatSupported(VkFormat format, VkFormatFeatureFlags features) const;
+  Queue getQueue() const;
+
+  // The most recent validation error on this thread (ValidationId::None if
+  // the last failing call failed for another reason or none failed).
+  ValidationError lastError() const;
+
+  // Device memory in use by buffers and images, in bytes.
+  uint64_t memoryInUse() const;
+
+  [[nodiscard]] Result createBuffer(const BufferCreateInfo& info, Buffer* buffer);
+  [[nodiscard]] Result destroyBuffer(Buffer buffer);
+  // Buffers are host-visible and coherent; the pointer stays valid until unmapBuffer or destroy.
+  [[nodiscard]] Result mapBuffer(Buffer buffer, void** data);
+  [[nodiscard]] Result unmapBuffer(Buffer buffer);
+
+  [[nodiscard]] Result createImage(const ImageCreateInfo& info, Image* image);
+  [[nodiscard]] Result destroyImage(Image image);
+  [[nodiscard]] Result createImageView(const ImageViewCreateInfo& info, ImageView* view);
+  [[nodiscard]] Result destroyImageView(ImageView view);
+  [[nodiscard]] Result createSampler(const SamplerCreateInfo& info, Sampler* sampler);
+  [[nodiscard]] Result destroySampler(Sampler sampler);
+
+  [[nodiscard]] Result createDescriptorSetLayout(const DescriptorSetLayoutCreateInfo& info, DescriptorSetLayout* layout);
+  [[nodiscard]] Result destroyDescriptorSetLayout(DescriptorSetLayout layout);
+  [[nodiscard]] Result allocateDescriptorSet(DescriptorSetLayout layout, DescriptorSet* set);
+  [[nodiscard]] Result freeDescriptorSet(DescriptorSet set);
+  [[nodiscard]] Result updateDescriptorSets(std::span<const WriteDescriptorSet> writes);
+  [[nodiscard]] Result createPipelineLayout(const PipelineLayoutCreateInfo& info, PipelineLayout* layout);
+  [[nodiscard]] Result destroyPipelineLayout(PipelineLayout layout);
+
+  // Creates a graphics pipeline whose stages are the functors `vs` and `fs`
+  // (see softvk/pipeline/shader.hpp for what they must provide).
+  template <VertexShader VS, FragmentShaderFor<VS> FS>
+    requires VaryingsTemplate<VS::template Varyings>
+  [[nodiscard]] Result createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, VS vs, FS fs, Pipeline* pipeline) {
+    return createGraphicsPipeline(info, makeShaderProgram(std::move(vs), std::move(fs)), pipeline);
+  }
+  [[nodiscard]] Result createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, ShaderProgram program,
+                                              Pipeline* pipeline);
+  [[nodiscard]] Result destroyPipeline(Pipeline pipeline);
+
+  [[nodiscard]] Result createCommandPool(CommandPool* pool);
+  // Destroys the pool and frees its command buffers (none may be pending).
+  [[nodiscard]] Result destroyCommandPool(CommandPool pool);
+  [[nodiscard]] Result allocateCommandBuffer(CommandPool pool, CommandBuffer* commandBuffer);
+  [[nodiscard]] Result freeCommandBuffer(CommandBuffer& commandBuffer);
+
+  [[nodiscard]] Result createFence(bool signaled, Fence* fence);
+  [[nodiscard]] Result destroyFence(Fence fence);
+  [[nodiscard]] Result resetFence(Fence fence);
+  // Success when signaled, NotReady when not yet.
+  [[nodiscard]] Result getFenceStatus(Fence fence) const;
+  // Waits for the fence; Timeout when `timeoutNs` passes first.
+  [[nodiscard]] Result waitForFence(Fence fence, uint64_t timeoutNs = UINT64_MAX);
+  [[nodiscard]] Result waitIdle();
+
+ private:
+  explicit Device(std::shared_ptr<detail::DeviceCore> core);
+  std::shared_ptr<detail::DeviceCore> core_;
+};
+
+}  // namespace softvk

@@ -1,0 +1,207 @@
+// The device's shared state: object tables, memory accounting, validation
+// reporting and the queue. Device, Queue and CommandBuffer all point at one
+// DeviceCore; when the Device goes, the core is marked lost and every later
+// call through a surviving Queue or CommandBuffer returns ErrorDeviceLost.
+#pragma once
+
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "commands.hpp"
+#include "object_table.hpp"
+#include "softvk/command_buffer.hpp"
+#include "softvk/pipeline/draw.hpp"
+#include "softvk/pipeline/format.hpp"
+#include "softvk/pipeline/sampler.hpp"
+#include "softvk/result.hpp"
+#include "softvk/types.hpp"
+
+namespace softvk::detail {
+
+// Storage aligned for any texel or uniform block.
+struct AlignedStorage {
+  struct Free { void operator()(std::byte* p) const { ::operator delete[](p, std::align_val_t{64}); } };
+  std::unique_ptr<std::byte[], Free> bytes;
+  size_t size = 0;
+  bool allocate(size_t n);
+};
+
+struct BufferObject {
+  BufferCreateInfo info;
+  AlignedStorage storage;
+  uint32_t pendingUses = 0;
+  bool mapped = false;
+};
+
+struct ImageObject {
+  ImageCreateInfo info;
+  const FormatInfo* format = nullptr;
+  AlignedStorage storage;
+  std::vector<size_t> levelOffset;  // per mip level: offset of layer 0
+  std::vector<size_t> layerSize;    // per mip level: bytes per layer
+  std::vector<VkImageLayout> layouts;  // per (level, layer), as the submitted work leaves it
+  uint32_t pendingUses = 0;
+
+  uint32_t width(uint32_t level) const { return std::max(1u, info.extent.width >> level); }
+  uint32_t height(uint32_t level) const { return std::max(1u, info.extent.height >> level); }
+  size_t rowPitch(uint32_t level) const { return size_t{width(level)} * format->texelBytes; }
+  std::byte* texels(uint32_t level, uint32_t layer) const {
+    return storage.bytes.get() + levelOffset[level] + layer * layerSize[level];
+  }
+  VkImageLayout& layout(uint32_t level, uint32_t layer) { return layouts[size_t{level} * info.arrayLayers + layer]; }
+};
+
+struct ImageViewObject {
+  ImageViewCreateInfo info;  // normalized: format and aspect filled in, counts resolved
+  TextureView texture;       // what a sampler reads
+  uint32_t pendingUses = 0;
+};
+
+struct SamplerObject {
+  SamplerState state;
+  uint32_t pendingUses = 0;
+};
+
+struct DescriptorSetLayoutObject {
+  std::array<bool, kMaxBindingsPerSet> present{};
+  std::array<VkDescriptorType, kMaxBindingsPerSet> type{};
+};
+
+struct DescriptorSlot {
+  VkDescriptorType type = VK_DESCRIPTOR_TYPE_MAX_ENUM;  // MAX_ENUM: never written
+  DescriptorBufferInfo buffer;
+  DescriptorImageInfo image;
+};
+
+struct DescriptorSetObject {
+  DescriptorSetLayout layout;
+  std::shared_ptr<const DescriptorSetLayoutObject> layoutInfo;  // kept alive with the set
+  std::array<DescriptorSlot, kMaxBindingsPerSet> slots{};
+  uint32_t pendingUses = 0;
+};
+
+struct PipelineLayoutObject {
+  std::vector<DescriptorSetLayout> setLayouts;
+  std::vector<std::shared_ptr<const DescriptorSetLayoutObject>> setInfo;
+  uint32_t pushConstantSize = 0;
+  uint32_t pendingUses = 0;
+};
+
+struct PipelineObject {
+  GraphicsState state;
+  ShaderProgram program;
+  PipelineRenderingInfo rendering;
+  PipelineLayout layout;
+  std::shared_ptr<const PipelineLayoutObject> layoutInfo;
+  uint32_t pendingUses = 0;
+};
+
+// What recording has established so far, for record-time validation.
+struct RecordState {
+  bool rendering = false;
+  uint32_t colorCount = 0;
+  std::array<VkFormat, kMaxColorAttachments> colorFormats{};
+  VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+  VkFormat stencilFormat = VK_FORMAT_UNDEFINED;
+  Pipeline pipeline;
+  uint32_t dynamicSet = 0;  // DynamicStateBit mask
+  uint32_t vertexBuffersBound = 0;
+  bool indexBufferBound = false;
+  std::array<DescriptorSet, kMaxDescriptorSets> sets{};
+  std::array<DescriptorSetLayout, kMaxDescriptorSets> setLayouts{};
+};
+
+struct CommandPoolObject {
+  std::vector<CommandBufferHandle> buffers;
+};
+
+struct CommandBufferObject {
+  CommandPool pool;
+  CommandBufferState state = CommandBufferState::Initial;
+  bool oneTimeSubmit = false;
+  std::vector<Command> commands;
+  ValidationError firstError;
+  RecordState record;
+};
+
+struct FenceObject {
+  bool signaled = false;
+  uint32_t pendingSubmissions = 0;
+};
+
+// Everything one submission keeps alive while it is pending.
+struct References {
+  std::vector<Buffer> buffers;
+  std::vector<Image> images;
+  std::vector<ImageView> views;
+  std::vector<Sampler> samplers;
+  std::vector<DescriptorSet> sets;
+  std::vector<Pipeline> pipelines;
+};
+
+struct Submission {
+  std::vector<CommandBufferHandle> commandBuffers;
+  Fence fence;
+  References refs;
+};
+
+struct DeviceCore {
+  explicit DeviceCore(const DeviceCreateInfo& info);
+  ~DeviceCore();
+
+  // Records a validation error for this thread and the debug callback.
+  Result fail(ValidationId id, std::string_view entryPoint, const std::string& details,
+              Result result = Result::ErrorValidation);
+  Result lost(std::string_view entryPoint);
+
+  bool reserveMemory(uint64_t bytes);  // under mutex
+  void releaseMemory(uint64_t bytes);  // under mutex
+
+  // Validates and queues a submission (called by Queue::submit).
+  Result submit(std::span<const CommandBuffer> cbs, Fence fence);
+  Result waitIdle();
+  void queueLoop();
+  void execute(const Submission& s);
+  void retire(Submission& s);
+
+  DeviceCreateInfo createInfo;
+  DeviceProperties properties;
+  bool deviceLost = false;
+
+  mutable std::mutex mutex;  // guards everything below except the renderer
+  std::condition_variable queueWake;
+  std::condition_variable queueDone;  // a submission retired
+  uint64_t memoryInUse = 0;
+
+  ObjectTable<BufferTag, BufferObject> buffers;
+  ObjectTable<ImageTag, ImageObject> images;
+  ObjectTable<ImageViewTag, ImageViewObject> imageViews;
+  ObjectTable<SamplerTag, SamplerObject> samplers;
+  ObjectTable<DescriptorSetLayoutTag, std::shared_ptr<const DescriptorSetLayoutObject>> setLayouts;
+  ObjectTable<DescriptorSetTag, DescriptorSetObject> descriptorSets;
+  ObjectTable<PipelineLayoutTag, std::shared_ptr<const PipelineLayoutObject>> pipelineLayouts;
+  ObjectTable<PipelineTag, PipelineObject> pipelines;
+  ObjectTable<CommandPoolTag, CommandPoolObject> commandPools;
+  ObjectTable<CommandBufferTag, CommandBufferObject> commandBuffers;
+  ObjectTable<FenceTag, FenceObject> fences;
+
+  std::deque<Submission> queue;  // waiting or executing (front)
+  bool stopping = false;
+  uint64_t submitted = 0, retired = 0;
+
+  Renderer renderer;  // used by the queue thread only
+  std::thread queueThread;
+};
+
+// Helpers shared by the object files.
+std::string describeFormat(VkFormat f);
+uint32_t mipLevelsFor(VkExtent2D e);
+
+}  // namespace softvk::detail

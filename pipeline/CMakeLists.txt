@@ -1,0 +1,22 @@
+# softvk_pipeline: the fixed-function stages and the shader interface.
+add_library(softvk_pipeline
+  src/blend.cpp
+  src/clipper.cpp
+  src/depth_stencil.cpp
+  src/draw.cpp
+  src/format.cpp
+  src/output_merger.cpp
+  src/primitive_assembly.cpp
+  src/rasterizer.cpp
+  src/sampler.cpp
+  src/setup.cpp
+  src/threads.cpp
+  src/vertex_fetch.cpp)
+add_library(softvk::pipeline ALIAS softvk_pipeline)
+target_include_directories(softvk_pipeline PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_features(softvk_pipeline PUBLIC cxx_std_20)
+target_link_libraries(softvk_pipeline PUBLIC Vulkan::Headers Threads::Threads)
+set_target_properties(softvk_pipeline PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME pipeline)
+softvk_configure_target(softvk_pipeline)

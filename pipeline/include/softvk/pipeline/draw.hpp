@@ -1,0 +1,104 @@
+// The draw executor: runs one draw call through every stage.
+//
+// Front end, in parallel over chunks of work: vertex fetch and the vertex
+// stage (each vertex shaded once per instance), viewport transform,
+// primitive assembly, clipping, setup; each chunk bins its primitives into
+// 64x64-pixel tiles. Back end, in parallel over tiles: each tile visits the
+// chunks in order and their primitives in order, so every pixel sees
+// primitives in API order and the image does not depend on the number of
+// workers. A tile is written by one worker only; no lock guards the
+// framebuffer.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "softvk/pipeline/depth_stencil.hpp"
+#include "softvk/pipeline/output_merger.hpp"
+#include "softvk/pipeline/program.hpp"
+#include "softvk/pipeline/state.hpp"
+#include "softvk/pipeline/threads.hpp"
+#include "softvk/pipeline/vertex_fetch.hpp"
+
+namespace softvk {
+
+inline constexpr int32_t kTileSize = 64;
+
+// Which pieces of state come from the command buffer instead of the pipeline.
+enum DynamicStateBit : uint32_t {
+  kDynamicViewport = 1u << 0,
+  kDynamicScissor = 1u << 1,
+  kDynamicDepthBias = 1u << 2,
+  kDynamicBlendConstants = 1u << 3,
+  kDynamicLineWidth = 1u << 4,
+  kDynamicStencilReference = 1u << 5,
+  kDynamicStencilCompareMask = 1u << 6,
+  kDynamicStencilWriteMask = 1u << 7,
+};
+
+struct GraphicsState {
+  VertexInputState vertexInput;
+  InputAssemblyState inputAssembly;
+  RasterizationState rasterization;
+  DepthStencilState depthStencil;
+  ColorBlendState colorBlend;
+  uint32_t dynamicMask = 0;
+  DynamicValues staticValues;  // values of the state that is not dynamic
+};
+
+struct Framebuffer {
+  uint32_t width = 0, height = 0;
+  uint32_t colorCount = 0;
+  std::array<ColorTarget, kMaxColorAttachments> color{};
+  DepthStencilTarget depthStencil;
+};
+
+struct DrawCall {
+  const ShaderProgram* program = nullptr;
+  const GraphicsState* state = nullptr;
+  DynamicValues dynamic;  // the effective values (static ones already merged in)
+  const ShaderResources* resources = nullptr;
+  VertexBuffersView vertexBuffers;
+  bool indexed = false;
+  BufferView indexBuffer;
+  VkIndexType indexType = VK_INDEX_TYPE_UINT32;
+  uint32_t count = 0;  // vertices or indices
+  uint32_t instanceCount = 1;
+  uint32_t first = 0;  // first vertex or first index
+  int32_t vertexOffset = 0;
+  uint32_t firstInstance = 0;
+};
+
+// Statistics of the last draw (for tests and benchmarks).
+struct DrawStats {
+  uint64_t verticesShaded = 0;
+  uint64_t primitivesAssembled = 0;
+  uint64_t primitivesSetUp = 0;
+  uint64_t quadsShaded = 0;
+};
+
+class Renderer {
+ public:
+  explicit Renderer(uint32_t workerCount);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  void draw(const DrawCall& call, const Framebuffer& fb);
+  // Fills `rect` of every colour target / the depth-stencil target (clears).
+  void clearColor(const Framebuffer& fb, uint32_t attachment, const VkClearColorValue& value, const VkRect2D& rect);
+  void clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspects, const VkClearDepthStencilValue& value,
+                         const VkRect2D& rect);
+
+  uint32_t workerCount() const { return pool_.workerCount(); }
+  const DrawStats& lastStats() const { return stats_; }
+
+ private:
+  struct Scratch;
+  WorkerPool pool_;
+  std::unique_ptr<Scratch> scratch_;  // reused between draws: no allocation in steady state
+  DrawStats stats_;
+};
+
+}  // namespace softvk

@@ -1,0 +1,297 @@
+// Number-type-generic math for shaders and fixed-function stages.
+//
+// Shaders are written once over a number type T and run on:
+//   - float            one invocation (unit tests, the vertex stage),
+//   - double           the accuracy reference,
+//   - Lanes<float, 4>  one 2x2 quad of fragments (lane order TL, TR, BL, BR),
+//                      which is what the rasterizer feeds the fragment stage.
+// Branches on per-lane values are written with select(mask, a, b), exactly as
+// GPU code is: a comparison of T yields Mask<T> (bool for scalars).
+// Vectors act as column vectors; Mat4 is column-major like GLSL.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+namespace softvk {
+
+// ---------------------------------------------------------------- lanes ----
+
+template <int N>
+struct LaneMask {
+  std::array<bool, N> m{};
+  constexpr bool operator[](int i) const { return m[i]; }
+  friend constexpr LaneMask operator&&(LaneMask a, LaneMask b) { for (int i = 0; i < N; ++i) a.m[i] = a.m[i] && b.m[i]; return a; }
+  friend constexpr LaneMask operator||(LaneMask a, LaneMask b) { for (int i = 0; i < N; ++i) a.m[i] = a.m[i] || b.m[i]; return a; }
+  friend constexpr LaneMask operator!(LaneMask a) { for (int i = 0; i < N; ++i) a.m[i] = !a.m[i]; return a; }
+};
+
+// N values of E processed together; every operation is lane-wise.
+template <class E, int N>
+struct Lanes {
+  static_assert(std::is_floating_point_v<E>);
+  static constexpr int kWidth = N;
+  using Element = E;
+  std::array<E, N> v{};
+
+  constexpr Lanes() = default;
+  constexpr Lanes(E s) { v.fill(s); }  // NOLINT: implicit broadcast, like GLSL scalars
+  constexpr E& operator[](int i) { return v[i]; }
+  constexpr E operator[](int i) const { return v[i]; }
+
+#define SOFTVK_LANE_OP(op)                                                              \
+  friend constexpr Lanes operator op(Lanes a, const Lanes& b) {                          \
+    for (int i = 0; i < N; ++i) a.v[i] = a.v[i] op b.v[i];                               \
+    return a;                                                                           \
+  }                                                                                     \
+  constexpr Lanes& operator op##=(const Lanes& b) { return *this = *this op b; }
+  SOFTVK_LANE_OP(+)
+  SOFTVK_LANE_OP(-)
+  SOFTVK_LANE_OP(*)
+  SOFTVK_LANE_OP(/)
+#undef SOFTVK_LANE_OP
+  friend constexpr Lanes operator-(Lanes a) { for (auto& x : a.v) x = -x; return a; }
+
+#define SOFTVK_LANE_CMP(op)                                                             \
+  friend constexpr LaneMask<N> operator op(const Lanes& a, const Lanes& b) {             \
+    LaneMask<N> r;                                                                      \
+    for (int i = 0; i < N; ++i) r.m[i] = a.v[i] op b.v[i];                              \
+    return r;                                                                           \
+  }
+  SOFTVK_LANE_CMP(<)
+  SOFTVK_LANE_CMP(<=)
+  SOFTVK_LANE_CMP(>)
+  SOFTVK_LANE_CMP(>=)
+  SOFTVK_LANE_CMP(==)
+  SOFTVK_LANE_CMP(!=)
+#undef SOFTVK_LANE_CMP
+};
+
+using Quad = Lanes<float, 4>;        // one 2x2 quad
+using QuadD = Lanes<double, 4>;      // the same in double (reference path)
+
+template <class T> struct is_lanes : std::false_type {};
+template <class E, int N> struct is_lanes<Lanes<E, N>> : std::true_type {};
+template <class T> inline constexpr bool is_lanes_v = is_lanes<T>::value;
+
+// The mask type a comparison of T produces.
+template <class T> struct mask_of { using type = bool; };
+template <class E, int N> struct mask_of<Lanes<E, N>> { using type = LaneMask<N>; };
+template <class T> using Mask = typename mask_of<T>::type;
+
+// The scalar element of T (float for Quad, T itself for scalars).
+template <class T> struct element_of { using type = T; };
+template <class E, int N> struct element_of<Lanes<E, N>> { using type = E; };
+template <class T> using Element = typename element_of<T>::type;
+
+// ------------------------------------------------------- scalar functions ---
+// One overload set for float, double and lanes, so shaders call them unqualified
+// inside namespace softvk (or qualified from outside).
+
+template <class T> requires std::is_floating_point_v<T>
+constexpr T select(bool m, T a, T b) { return m ? a : b; }
+template <class E, int N>
+constexpr Lanes<E, N> select(const LaneMask<N>& m, const Lanes<E, N>& a, const Lanes<E, N>& b) {
+  Lanes<E, N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = m.m[i] ? a.v[i] : b.v[i];
+  return r;
+}
+
+namespace detail {
+template <class E, int N, class F>
+constexpr Lanes<E, N> map(const Lanes<E, N>& a, F f) {
+  Lanes<E, N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = f(a.v[i]);
+  return r;
+}
+template <class E, int N, class F>
+constexpr Lanes<E, N> map2(const Lanes<E, N>& a, const Lanes<E, N>& b, F f) {
+  Lanes<E, N> r;
+  for (int i = 0; i < N; ++i) r.v[i] = f(a.v[i], b.v[i]);
+  return r;
+}
+}  // namespace detail
+
+// GLSL semantics: min/max return the non-NaN operand where one exists
+// (fmin/fmax), which is what keeps NaN out of clamped results.
+inline float min(float a, float b) { return std::fmin(a, b); }
+inline float max(float a, float b) { return std::fmax(a, b); }
+inline double min(double a, double b) { return std::fmin(a, b); }
+inline double max(double a, double b) { return std::fmax(a, b); }
+inline float sqrt(float a) { return std::sqrt(a); }
+inline double sqrt(double a) { return std::sqrt(a); }
+inline float abs(float a) { return std::fabs(a); }
+inline double abs(double a) { return std::fabs(a); }
+inline float floor(float a) { return std::floor(a); }
+inline double floor(double a) { return std::floor(a); }
+inline float pow(float a, float b) { return std::pow(a, b); }
+inline double pow(double a, double b) { return std::pow(a, b); }
+inline float exp2(float a) { return std::exp2(a); }
+inline double exp2(double a) { return std::exp2(a); }
+inline float log2(float a) { return std::log2(a); }
+inline double log2(double a) { return std::log2(a); }
+inline float atan2(float y, float x) { return std::atan2(y, x); }
+inline double atan2(double y, double x) { return std::atan2(y, x); }
+inline float asin(float a) { return std::asin(a); }
+inline double asin(double a) { return std::asin(a); }
+
+#define SOFTVK_LANE_FN1(name)                                                       \
+  template <class E, int N>                                                        \
+  Lanes<E, N> name(const Lanes<E, N>& a) { return detail::map(a, [](E x) { return softvk::name(x); }); }
+#define SOFTVK_LANE_FN2(name)                                                       \
+  template <class E, int N>                                                        \
+  Lanes<E, N> name(const Lanes<E, N>& a, const Lanes<E, N>& b) {                    \
+    return detail::map2(a, b, [](E x, E y) { return softvk::name(x, y); });         \
+  }
+SOFTVK_LANE_FN2(min)
+SOFTVK_LANE_FN2(max)
+SOFTVK_LANE_FN1(sqrt)
+SOFTVK_LANE_FN1(abs)
+SOFTVK_LANE_FN1(floor)
+SOFTVK_LANE_FN2(pow)
+SOFTVK_LANE_FN1(exp2)
+SOFTVK_LANE_FN1(log2)
+SOFTVK_LANE_FN2(atan2)
+SOFTVK_LANE_FN1(asin)
+#undef SOFTVK_LANE_FN1
+#undef SOFTVK_LANE_FN2
+
+template <class T> T clamp(T x, T lo, T hi) { return min(max(x, lo), hi); }
+template <class T> T saturate(T x) { return clamp(x, T(0), T(1)); }
+template <class T> T mix(T a, T b, T t) { return a + (b - a) * t; }
+
+// True when x is finite in every lane.
+inline bool all_finite(float x) { return std::isfinite(x); }
+inline bool all_finite(double x) { return std::isfinite(x); }
+template <class E, int N> bool all_finite(const Lanes<E, N>& a) {
+  for (E x : a.v) if (!std::isfinite(x)) return false;
+  return true;
+}
+
+// Quad derivatives (lane order TL, TR, BL, BR), as GLSL dFdx/dFdy with coarse
+// derivatives: right minus left on the top row, bottom minus top on the left column.
+// On a scalar there is no neighbour, so the derivative is 0.
+template <class T> T dFdx(const T&) requires std::is_floating_point_v<T> { return T(0); }
+template <class T> T dFdy(const T&) requires std::is_floating_point_v<T> { return T(0); }
+template <class E> Lanes<E, 4> dFdx(const Lanes<E, 4>& a) { return Lanes<E, 4>(a.v[1] - a.v[0]); }
+template <class E> Lanes<E, 4> dFdy(const Lanes<E, 4>& a) { return Lanes<E, 4>(a.v[2] - a.v[0]); }
+
+// -------------------------------------------------------------- vectors ---
+
+template <class T>
+struct Vec2 {
+  T x{}, y{};
+  constexpr Vec2() = default;
+  constexpr Vec2(T x_, T y_) : x(x_), y(y_) {}
+  template <class U> constexpr explicit Vec2(const Vec2<U>& o) : x(T(o.x)), y(T(o.y)) {}
+  friend constexpr Vec2 operator+(const Vec2& a, const Vec2& b) { return {a.x + b.x, a.y + b.y}; }
+  friend constexpr Vec2 operator-(const Vec2& a, const Vec2& b) { return {a.x - b.x, a.y - b.y}; }
+  friend constexpr Vec2 operator*(const Vec2& a, const Vec2& b) { return {a.x * b.x, a.y * b.y}; }
+  friend constexpr Vec2 operator*(const Vec2& a, const T& s) { return {a.x * s, a.y * s}; }
+  friend constexpr Vec2 operator*(const T& s, const Vec2& a) { return {s * a.x, s * a.y}; }
+};
+
+template <class T>
+struct Vec3 {
+  T x{}, y{}, z{};
+  constexpr Vec3() = default;
+  constexpr Vec3(T x_, T y_, T z_) : x(x_), y(y_), z(z_) {}
+  constexpr explicit Vec3(T s) : x(s), y(s), z(s) {}
+  template <class U> constexpr explicit Vec3(const Vec3<U>& o) : x(T(o.x)), y(T(o.y)), z(T(o.z)) {}
+  friend constexpr Vec3 operator+(const Vec3& a, const Vec3& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+  friend constexpr Vec3 operator-(const Vec3& a, const Vec3& b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+  friend constexpr Vec3 operator-(const Vec3& a) { return {-a.x, -a.y, -a.z}; }
+  friend constexpr Vec3 operator*(const Vec3& a, const Vec3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+  friend constexpr Vec3 operator*(const Vec3& a, const T& s) { return {a.x * s, a.y * s, a.z * s}; }
+  friend constexpr Vec3 operator*(const T& s, const Vec3& a) { return {s * a.x, s * a.y, s * a.z}; }
+  friend constexpr Vec3 operator/(const Vec3& a, const T& s) { return {a.x / s, a.y / s, a.z / s}; }
+  constexpr Vec3& operator+=(const Vec3& b) { return *this = *this + b; }
+};
+
+template <class T>
+struct Vec4 {
+  T x{}, y{}, z{}, w{};
+  constexpr Vec4() = default;
+  constexpr Vec4(T x_, T y_, T z_, T w_) : x(x_), y(y_), z(z_), w(w_) {}
+  constexpr Vec4(const Vec3<T>& v, T w_) : x(v.x), y(v.y), z(v.z), w(w_) {}
+  template <class U> constexpr explicit Vec4(const Vec4<U>& o) : x(T(o.x)), y(T(o.y)), z(T(o.z)), w(T(o.w)) {}
+  constexpr Vec3<T> xyz() const { return {x, y, z}; }
+  constexpr T& operator[](int i) { return i == 0 ? x : i == 1 ? y : i == 2 ? z : w; }
+  constexpr const T& operator[](int i) const { return i == 0 ? x : i == 1 ? y : i == 2 ? z : w; }
+  friend constexpr Vec4 operator+(const Vec4& a, const Vec4& b) { return {a.x + b.x, a.y + b.y, a.z + b.z, a.w + b.w}; }
+  friend constexpr Vec4 operator-(const Vec4& a, const Vec4& b) { return {a.x - b.x, a.y - b.y, a.z - b.z, a.w - b.w}; }
+  friend constexpr Vec4 operator*(const Vec4& a, const Vec4& b) { return {a.x * b.x, a.y * b.y, a.z * b.z, a.w * b.w}; }
+  friend constexpr Vec4 operator*(const Vec4& a, const T& s) { return {a.x * s, a.y * s, a.z * s, a.w * s}; }
+  friend constexpr Vec4 operator*(const T& s, const Vec4& a) { return {s * a.x, s * a.y, s * a.z, s * a.w}; }
+};
+
+template <class T> constexpr T dot(const Vec2<T>& a, const Vec2<T>& b) { return a.x * b.x + a.y * b.y; }
+template <class T> constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+template <class T> constexpr T dot(const Vec4<T>& a, const Vec4<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }
+template <class T> constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+template <class T> T length(const Vec3<T>& a) { return sqrt(dot(a, a)); }
+// GLSL normalize. A zero-length input gives NaN, as in GLSL; callers that can
+// meet zero vectors use normalize_or (SHADING.md fixes the fallbacks).
+template <class T> Vec3<T> normalize(const Vec3<T>& a) { return a * (T(1) / length(a)); }
+template <class T> Vec3<T> normalize_or(const Vec3<T>& a, const Vec3<T>& fallback) {
+  T len2 = dot(a, a);
+  auto ok = len2 > T(0);
+  T inv = T(1) / sqrt(select(ok, len2, T(1)));
+  return {select(ok, a.x * inv, fallback.x), select(ok, a.y * inv, fallback.y), select(ok, a.z * inv, fallback.z)};
+}
+template <class T> Vec3<T> reflect(const Vec3<T>& i, const Vec3<T>& n) { return i - n * (T(2) * dot(n, i)); }
+template <class T> Vec3<T> select(const Mask<T>& m, const Vec3<T>& a, const Vec3<T>& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z)};
+}
+template <class T> Vec4<T> select(const Mask<T>& m, const Vec4<T>& a, const Vec4<T>& b) {
+  return {select(m, a.x, b.x), select(m, a.y, b.y), select(m, a.z, b.z), select(m, a.w, b.w)};
+}
+template <class T> Vec3<T> max(const Vec3<T>& a, const Vec3<T>& b) { return {max(a.x, b.x), max(a.y, b.y), max(a.z, b.z)}; }
+template <class T> Vec3<T> min(const Vec3<T>& a, const Vec3<T>& b) { return {min(a.x, b.x), min(a.y, b.y), min(a.z, b.z)}; }
+template <class T> Vec3<T> saturate(const Vec3<T>& a) { return {saturate(a.x), saturate(a.y), saturate(a.z)}; }
+template <class T> Vec4<T> saturate(const Vec4<T>& a) { return {saturate(a.x), saturate(a.y), saturate(a.z), saturate(a.w)}; }
+
+// ------------------------------------------------------------- matrices ---
+
+// Column-major 4x4 matrix: m[c][r] is column c, row r (GLSL mat4 layout).
+template <class T>
+struct Mat4 {
+  std::array<Vec4<T>, 4> col{};
+  static constexpr Mat4 identity() {
+    Mat4 m;
+    m.col[0] = {T(1), T(0), T(0), T(0)};
+    m.col[1] = {T(0), T(1), T(0), T(0)};
+    m.col[2] = {T(0), T(0), T(1), T(0)};
+    m.col[3] = {T(0), T(0), T(0), T(1)};
+    return m;
+  }
+  template <class U> constexpr explicit Mat4(const Mat4<U>& o) {
+    for (int c = 0; c < 4; ++c) col[c] = Vec4<T>(o.col[c]);
+  }
+  constexpr Mat4() = default;
+  // Row r, column c.
+  constexpr T at(int r, int c) const { return col[c][r]; }
+  constexpr void set(int r, int c, T v) { col[c][r] = v; }
+};
+
+// M·v with the products summed in column order (x, y, z, w), unfused.
+template <class T, class U>
+Vec4<U> operator*(const Mat4<T>& m, const Vec4<U>& v) {
+  Vec4<U> r;
+  for (int i = 0; i < 4; ++i) {
+    r[i] = U(m.col[0][i]) * v.x + U(m.col[1][i]) * v.y + U(m.col[2][i]) * v.z + U(m.col[3][i]) * v.w;
+  }
+  return r;
+}
+template <class T>
+Mat4<T> operator*(const Mat4<T>& a, const Mat4<T>& b) {
+  Mat4<T> r;
+  for (int c = 0; c < 4; ++c) r.col[c] = a * b.col[c];
+  return r;
+}
+
+}  // namespace softvk

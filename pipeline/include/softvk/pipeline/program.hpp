@@ -1,0 +1,134 @@
+// Shader programs: a vertex/fragment functor pair compiled into the two
+// entry points the draw executor calls. This is where the functors' call
+// operators are instantiated and inlined (on float for vertices, on Quad for
+// fragments); everything around them is ordinary compiled code.
+//
+// Per quad the fragment entry point interpolates z, 1/w and the varyings
+// (a = fma(dady, py, fma(dadx, px, A0)); smooth values multiplied by
+// 1/(interpolated 1/w), LAVAPIPE-RULES.md §3.6), runs the depth/stencil test
+// before the shader unless the shader may discard, runs the shader on the
+// whole quad (helper lanes included), and hands covered lanes to the output
+// merger.
+#pragma once
+
+#include <array>
+#include <cstring>
+#include <memory>
+
+#include "softvk/pipeline/depth_stencil.hpp"
+#include "softvk/pipeline/output_merger.hpp"
+#include "softvk/pipeline/rasterizer.hpp"
+#include "softvk/pipeline/setup.hpp"
+#include "softvk/pipeline/shader.hpp"
+#include "softvk/pipeline/vertex_record.hpp"
+
+namespace softvk {
+
+struct FragmentJob {
+  const PrimitiveSetup* primitive = nullptr;
+  const Plane* planes = nullptr;
+  const QuadCoverage* quads = nullptr;
+  uint32_t quadCount = 0;
+  const ShaderResources* resources = nullptr;
+  const DepthStencilOps* depthStencil = nullptr;
+  const OutputMergerOps* output = nullptr;
+};
+
+struct ShaderProgram {
+  uint32_t varyingCount = 0;
+  std::array<Interpolation, kMaxVaryingFloats> interpolation{};
+  bool mayDiscard = false;
+  // Runs the vertex stage on one vertex and writes its record (clip position,
+  // point size, varyings; see vertex_record.hpp).
+  void (*vertex)(const void* vs, const VertexInput<float>& in, const ShaderResources& res, float* record) = nullptr;
+  void (*fragment)(const void* fs, const FragmentJob& job) = nullptr;
+  std::shared_ptr<const void> vertexShader;
+  std::shared_ptr<const void> fragmentShader;
+};
+
+namespace detail {
+
+template <class VS>
+void runVertex(const void* vsp, const VertexInput<float>& in, const ShaderResources& res, float* rec) {
+  using V = typename VS::template Varyings<float>;
+  const auto out = (*static_cast<const VS*>(vsp))(in, res);
+  rec[0] = out.position.x;
+  rec[1] = out.position.y;
+  rec[2] = out.position.z;
+  rec[3] = out.position.w;
+  rec[kPointSize] = out.pointSize;
+  if constexpr (floatCount<V>() > 0) std::memcpy(rec + kVaryingBase, &out.varyings, floatCount<V>() * sizeof(float));
+}
+
+template <class VS, class FS>
+void shadeFragments(const void* fsp, const FragmentJob& job) {
+  using VQ = typename VS::template Varyings<Quad>;
+  constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
+  constexpr bool kMayDiscard = fragmentMayDiscard<FS>();
+  static constexpr auto kInterp = interpolationOf<typename VS::template Varyings<float>>();
+  const FS& fs = *static_cast<const FS*>(fsp);
+  const PrimitiveSetup& p = *job.primitive;
+  for (uint32_t qi = 0; qi < job.quadCount; ++qi) {
+    const QuadCoverage& q = job.quads[qi];
+    Quad px, py;
+    for (int l = 0; l < 4; ++l) {
+      px[l] = static_cast<float>(q.x + (l & 1));
+      py[l] = static_cast<float>(q.y + (l >> 1));
+    }
+    float z[4];
+    for (int l = 0; l < 4; ++l) z[l] = evalPlane(p.z, px[l], py[l]) + p.depthOffset;
+    uint32_t mask = q.mask;
+    if constexpr (!kMayDiscard) {
+      mask = depthStencilQuad(*job.depthStencil, q.x, q.y, mask, z, p.frontFacing);
+      if (mask == 0) continue;
+    }
+    Quad w;
+    for (int l = 0; l < 4; ++l) w[l] = evalPlane(p.w, px[l], py[l]);
+    Quad invW;
+    for (int l = 0; l < 4; ++l) invW[l] = 1.0f / w[l];
+    VQ v{};
+    if constexpr (kN > 0) {
+      std::array<Quad, kN> values;
+      for (uint32_t k = 0; k < kN; ++k) {
+        for (int l = 0; l < 4; ++l) {
+          const float a = evalPlane(job.planes[k], px[l], py[l]);
+          values[k][l] = kInterp[k] == Interpolation::Smooth ? a * invW[l] : a;
+        }
+      }
+      static_assert(sizeof(VQ) == sizeof(values));
+      std::memcpy(static_cast<void*>(&v), values.data(), sizeof(VQ));
+    }
+    const Vec4<Quad> fragCoord{px + Quad(0.5f), py + Quad(0.5f), Quad{{z[0], z[1], z[2], z[3]}}, w};
+    FragmentContext<Quad> ctx(*job.resources, fragCoord, p.frontFacing);
+    std::array<Vec4<Quad>, kMaxColorAttachments> colors;
+    colors[0] = fs(v, ctx);
+    for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = ctx.extraOutput(i);
+    if constexpr (kMayDiscard) {
+      for (int l = 0; l < 4; ++l) {
+        if (ctx.discarded()[l]) mask &= ~(1u << l);
+      }
+      mask = depthStencilQuad(*job.depthStencil, q.x, q.y, mask, z, p.frontFacing);
+      if (mask == 0) continue;
+    }
+    writeQuad(*job.output, q.x, q.y, mask, colors.data());
+  }
+}
+
+}  // namespace detail
+
+template <VertexShader VS, FragmentShaderFor<VS> FS>
+  requires VaryingsTemplate<VS::template Varyings>
+ShaderProgram makeShaderProgram(VS vs, FS fs) {
+  using V = typename VS::template Varyings<float>;
+  ShaderProgram p;
+  p.varyingCount = detail::floatCount<V>();
+  p.interpolation = interpolationOf<V>();
+  p.mayDiscard = fragmentMayDiscard<FS>();
+  p.vertex = &detail::runVertex<VS>;
+  p.fragment = &detail::shadeFragments<VS, FS>;
+  p.vertexShader = std::make_shared<const VS>(std::move(vs));
+  p.fragmentShader = std::make_shared<const FS>(std::move(fs));
+  return p;
+}
+
+}  // namespace softvk

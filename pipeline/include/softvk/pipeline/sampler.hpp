@@ -1,0 +1,79 @@
+// Texture sampling with Vulkan's semantics ("Texel Filtering",
+// "Texel Coordinate Systems", "Wrapping Operation", "Level-of-Detail
+// Operation"): NEAREST/LINEAR filters, NEAREST/LINEAR mipmap modes, the four
+// core address modes, border colours, LOD bias and clamps, depth compare.
+//
+// Coordinates are normalized (s, t) with the origin at the top-left texel
+// corner. The implicit LOD is computed from a 2x2 quad's derivatives, one
+// LOD per quad (top-left-based differences, as lavapipe does), with the exact
+// λ = log2(ρmax), ρ = the length of the scaled derivative vector.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include <vulkan/vulkan_core.h>
+
+#include "softvk/pipeline/math.hpp"
+#include "softvk/pipeline/state.hpp"
+
+namespace softvk {
+
+struct TextureLevel {
+  const std::byte* data = nullptr;  // layer 0 of this level
+  uint32_t width = 0, height = 0;
+  size_t rowPitch = 0;              // bytes
+  size_t layerPitch = 0;            // bytes between array layers
+};
+
+// What an image view plus its image give the sampler.
+struct TextureView {
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  uint32_t levelCount = 0;  // levels visible through the view, starting at its base
+  uint32_t layerCount = 0;
+  std::array<TextureLevel, kMaxMipLevels> levels{};
+  bool depth = false;       // a depth aspect view (values from loadDepth)
+};
+
+struct SamplerState {
+  VkFilter magFilter = VK_FILTER_NEAREST;
+  VkFilter minFilter = VK_FILTER_NEAREST;
+  VkSamplerMipmapMode mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  VkSamplerAddressMode addressModeU = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  VkSamplerAddressMode addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  float mipLodBias = 0.0f;
+  float minLod = 0.0f;
+  float maxLod = VK_LOD_CLAMP_NONE;
+  bool compareEnable = false;
+  VkCompareOp compareOp = VK_COMPARE_OP_NEVER;
+  VkBorderColor borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+};
+
+// Sample at an explicit LOD λ (before sampler bias and clamps are applied).
+Vec4<float> sampleLod(const TextureView& view, const SamplerState& sampler, float s, float t, float layer, float lambda);
+// Depth-compare sample: the filtered result of (dref op texel) ? 1 : 0.
+float sampleCompareLod(const TextureView& view, const SamplerState& sampler, float s, float t, float dref, float lambda);
+// λ for one quad from its coordinates (lane order TL, TR, BL, BR).
+float quadLod(const TextureView& view, const Quad& s, const Quad& t);
+
+// Typed entry points the fragment context forwards to.
+inline Vec4<float> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<float>& uv, float bias = 0.0f) {
+  return sampleLod(v, smp, uv.x, uv.y, 0.0f, bias);  // no neighbours: λ = bias
+}
+inline Vec4<double> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<double>& uv, double bias = 0.0) {
+  return Vec4<double>(sampleLod(v, smp, static_cast<float>(uv.x), static_cast<float>(uv.y), 0.0f, static_cast<float>(bias)));
+}
+template <class E>
+Vec4<Lanes<E, 4>> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<Lanes<E, 4>>& uv, E bias = E(0)) {
+  Quad s, t;
+  for (int i = 0; i < 4; ++i) { s[i] = static_cast<float>(uv.x[i]); t[i] = static_cast<float>(uv.y[i]); }
+  const float lambda = quadLod(v, s, t) + static_cast<float>(bias);
+  Vec4<Lanes<E, 4>> r;
+  for (int i = 0; i < 4; ++i) {
+    const Vec4<float> c = sampleLod(v, smp, s[i], t[i], 0.0f, lambda);
+    r.x[i] = c.x; r.y[i] = c.y; r.z[i] = c.z; r.w[i] = c.w;
+  }
+  return r;
+}
+
+}  // namespace softvk

@@ -1,0 +1,105 @@
+// Primitive setup: from window-space vertex records to what the rasterizer
+// and the interpolator need ("Basic Polygon Rasterization", "Depth Bias",
+// "Basic Line Segment Rasterization", "Basic Point Rasterization").
+//
+// Positions are snapped to 1/256 pixel as RNE((x_f - 0.5)·256), so pixel
+// centres sit at integer multiples of 256. Coverage is E_i > 0 for every edge
+// function E_i = c_i + dcdy_i·(256·py) - dcdx_i·(256·px), evaluated in int64,
+// where c_i already carries the top-left bias (left and top edges inclusive).
+// Zero-area triangles are dropped. Attribute planes a(px,py) =
+// A0 + dadx·px + dady·py are set up in float from the unsnapped positions,
+// in lavapipe's operation order (LAVAPIPE-RULES.md §3.5).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+#include <vulkan/vulkan_core.h>
+
+#include "softvk/pipeline/shader.hpp"
+#include "softvk/pipeline/state.hpp"
+
+namespace softvk {
+
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
+
+struct EdgeFunction {
+  int64_t c = 0;
+  int64_t dcdx = 0;
+  int64_t dcdy = 0;
+};
+
+// A plane a(px, py) = a0 + dadx·px + dady·py over pixel indices.
+struct Plane {
+  float dadx = 0, dady = 0, a0 = 0;
+};
+
+// Pixel rectangle [x0, x1) × [y0, y1).
+struct PixelRect {
+  int32_t x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+  bool empty() const { return x0 >= x1 || y0 >= y1; }
+  PixelRect intersect(const PixelRect& o) const {
+    return {std::max(x0, o.x0), std::max(y0, o.y0), std::min(x1, o.x1), std::min(y1, o.y1)};
+  }
+};
+
+struct PrimitiveSetup {
+  std::array<EdgeFunction, 4> edges{};
+  uint32_t edgeCount = 0;
+  PixelRect bounds;           // pixels that may be covered (already within the draw rect)
+  Plane z;                    // window depth
+  float depthOffset = 0.0f;   // depth bias, added after interpolation
+  Plane w;                    // 1/w_clip
+  uint32_t planeOffset = 0;   // first of this primitive's varying planes in the draw's plane array
+  bool frontFacing = true;
+};
+
+struct SetupContext {
+  uint32_t varyingCount = 0;
+  const std::array<Interpolation, kMaxVaryingFloats>* interpolation = nullptr;
+  VkCullModeFlags cullMode = VK_CULL_MODE_NONE;
+  VkFrontFace frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  bool depthBiasEnable = false;
+  float depthBiasConstant = 0, depthBiasSlope = 0, depthBiasClamp = 0;
+  VkFormat depthFormat = VK_FORMAT_UNDEFINED;
+  float lineWidth = 1.0f;
+  LineMode lineMode = LineMode::Rectangular;
+  PixelRect drawRect;  // framebuffer ∩ scissor ∩ viewport rectangle
+};
+
+// The pixel rectangle lavapipe allows for viewport 0 (LAVAPIPE-RULES.md §3.3).
+PixelRect viewportRect(const VkViewport& vp);
+
+// Snap one window coordinate: RNE((x_f - 0.5)·256).
+int32_t snapCoordinate(float windowCoord);
+
+// Each returns false when the primitive produces no fragments; on success
+// `planes` receives varyingCount planes.
+bool setupTriangle(const float* v0, const float* v1, const float* v2, const SetupContext& ctx, PrimitiveSetup& out,
+                   Plane* planes);
+bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, PrimitiveSetup& out, Plane* planes);
+bool setupPoint(const float* v, const SetupContext& ctx, PrimitiveSetup& out, Plane* planes);
+
+// The depth-bias offset of triangle (v0, v1, v2) (used directly by polygon
+// mode LINE/POINT, which offsets the vertices, then saturates, as lavapipe).
+float polygonDepthOffset(const float* v0, const float* v1, const float* v2, const SetupContext& ctx);
+// Twice the signed area of the snapped triangle (> 0: counter-clockwise in
+// the triangle convention), or 0 if degenerate or not representable.
+int64_t snappedArea(const float* v0, const float* v1, const float* v2);
+
+// Coverage of one pixel (for references and tests).
+inline bool covers(const PrimitiveSetup& p, int32_t px, int32_t py) {
+  const int64_t X = static_cast<int64_t>(px) << kSubpixelBits;
+  const int64_t Y = static_cast<int64_t>(py) << kSubpixelBits;
+  for (uint32_t i = 0; i < p.edgeCount; ++i) {
+    if (p.edges[i].c + p.edges[i].dcdy * Y - p.edges[i].dcdx * X <= 0) return false;
+  }
+  return true;
+}
+
+inline float evalPlane(const Plane& p, float px, float py) {
+  return std::fma(p.dady, py, std::fma(p.dadx, px, p.a0));
+}
+
+}  // namespace softvk

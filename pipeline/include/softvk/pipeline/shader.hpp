@@ -1,0 +1,230 @@
+// The shader interface: what a vertex or fragment stage functor receives and
+// returns, and the concepts that check a functor at pipeline creation.
+//
+// A vertex stage is a type with
+//   template <class T> using Varyings = S<T>;          // plain struct of T
+//   template <class T> VertexOutput<T, Varyings<T>>
+//       operator()(const VertexInput<T>&, const ShaderResources&) const;
+// A fragment stage is a type with
+//   template <class T> Vec4<T> operator()(const Varyings<T>&, FragmentContext<T>&) const;
+// and optionally `static constexpr bool kMayDiscard = true` when it calls
+// ctx.discard() (the pipeline then tests depth after shading, not before).
+//
+// Varyings are structs whose members are all T (or Vec2/3/4<T>). Each float
+// is interpolated "smooth" (perspective-correct) unless the struct declares
+//   static constexpr std::array<Interpolation, N> interpolation = {...};
+// with one entry per float. The fragment stage runs on Quad (one 2x2 quad,
+// lanes TL, TR, BL, BR) in the rasterizer, on float in unit tests and on
+// double in the accuracy reference.
+#pragma once
+
+#include <array>
+#include <concepts>
+#include <cstddef>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+#include "softvk/pipeline/math.hpp"
+#include "softvk/pipeline/sampler.hpp"
+#include "softvk/pipeline/state.hpp"
+
+namespace softvk {
+
+enum class Interpolation : uint8_t { Smooth, NoPerspective, Flat };
+
+// ------------------------------------------------------------ resources ---
+
+struct UniformBinding {
+  const std::byte* data = nullptr;
+  size_t size = 0;
+};
+struct SampledImageBinding {
+  const TextureView* view = nullptr;
+  const SamplerState* sampler = nullptr;
+};
+struct DescriptorBinding {
+  enum class Kind : uint8_t { Empty, UniformBuffer, CombinedImageSampler } kind = Kind::Empty;
+  UniformBinding uniform;
+  SampledImageBinding image;
+};
+
+// The descriptor sets and push constants bound for a draw, resolved to
+// memory. Reads outside what is bound return zeros (robust access).
+class ShaderResources {
+ public:
+  std::array<std::array<DescriptorBinding, kMaxBindingsPerSet>, kMaxDescriptorSets> sets{};
+  std::array<std::byte, kMaxPushConstantBytes> pushConstantData{};
+
+  // The uniform buffer at (set, binding) viewed as U, or zeros if the binding
+  // is not a uniform buffer or its range is smaller than U.
+  template <class U>
+  const U& uniform(uint32_t set, uint32_t binding) const {
+    static_assert(std::is_trivially_copyable_v<U> && alignof(U) <= 16);
+    const DescriptorBinding* b = find(set, binding);
+    if (b == nullptr || b->kind != DescriptorBinding::Kind::UniformBuffer || b->uniform.size < sizeof(U) ||
+        reinterpret_cast<uintptr_t>(b->uniform.data) % alignof(U) != 0) {
+      return zeros<U>();
+    }
+    return *reinterpret_cast<const U*>(b->uniform.data);
+  }
+  template <class P>
+  P pushConstants() const {
+    static_assert(std::is_trivially_copyable_v<P> && sizeof(P) <= kMaxPushConstantBytes);
+    P p;
+    std::memcpy(&p, pushConstantData.data(), sizeof(P));
+    return p;
+  }
+  // Sample the combined image sampler at (set, binding); unbound gives zeros.
+  template <class T>
+  Vec4<T> texture(uint32_t set, uint32_t binding, const Vec2<T>& uv, Element<T> lodBias = 0) const {
+    const DescriptorBinding* b = find(set, binding);
+    if (b == nullptr || b->kind != DescriptorBinding::Kind::CombinedImageSampler) return {};
+    return sampleTexture(*b->image.view, *b->image.sampler, uv, lodBias);
+  }
+  // Depth-compare lookup (shadow maps): 1 where dref passes the compare op.
+  template <class T>
+  T textureCompare(uint32_t set, uint32_t binding, const Vec2<T>& uv, const T& dref) const {
+    const DescriptorBinding* b = find(set, binding);
+    if (b == nullptr || b->kind != DescriptorBinding::Kind::CombinedImageSampler) return T(1);
+    if constexpr (is_lanes_v<T>) {
+      T r;
+      for (int i = 0; i < T::kWidth; ++i) {
+        r[i] = sampleCompareLod(*b->image.view, *b->image.sampler, float(uv.x[i]), float(uv.y[i]), float(dref[i]), 0.0f);
+      }
+      return r;
+    } else {
+      return T(sampleCompareLod(*b->image.view, *b->image.sampler, float(uv.x), float(uv.y), float(dref), 0.0f));
+    }
+  }
+
+ private:
+  const DescriptorBinding* find(uint32_t set, uint32_t binding) const {
+    if (set >= kMaxDescriptorSets || binding >= kMaxBindingsPerSet) return nullptr;
+    return &sets[set][binding];
+  }
+  template <class U> static const U& zeros() {
+    alignas(16) static const std::array<std::byte, sizeof(U)> storage{};
+    return *reinterpret_cast<const U*>(storage.data());
+  }
+};
+
+// ---------------------------------------------------------- vertex stage ---
+
+inline constexpr uint32_t kMaxAttributeLocations = kMaxVertexAttributes;
+
+template <class T>
+struct VertexInput {
+  std::array<Vec4<float>, kMaxAttributeLocations> attributes{};  // by location; unbound: (0,0,0,1)
+  uint32_t vertexIndex = 0;    // gl_VertexIndex (includes vertexOffset / firstVertex)
+  uint32_t instanceIndex = 0;  // gl_InstanceIndex (includes firstInstance)
+
+  Vec4<T> attribute(uint32_t location) const {
+    return location < kMaxAttributeLocations ? Vec4<T>(attributes[location]) : Vec4<T>(T(0), T(0), T(0), T(1));
+  }
+};
+
+template <class T, class V>
+struct VertexOutput {
+  Vec4<T> position{};  // clip space
+  V varyings{};
+  T pointSize = T(1);
+};
+
+// ---------------------------------------------------------- fragment stage --
+
+template <class T>
+class FragmentContext {
+ public:
+  FragmentContext(const ShaderResources& r, const Vec4<T>& fragCoord, bool frontFacing)
+      : resources_(&r), fragCoord_(fragCoord), frontFacing_(frontFacing) {}
+
+  const ShaderResources& resources() const { return *resources_; }
+  // gl_FragCoord: pixel centre (x+0.5, y+0.5), window depth z, and 1/w_clip.
+  const Vec4<T>& fragCoord() const { return fragCoord_; }
+  bool frontFacing() const { return frontFacing_; }
+
+  // Discard the fragments where `where` holds (scalars: a bool).
+  void discard(const Mask<T>& where) {
+    if constexpr (is_lanes_v<T>) discarded_ = discarded_ || where;
+    else discarded_ = discarded_ || where;
+  }
+  const Mask<T>& discarded() const { return discarded_; }
+
+  // Outputs to colour attachments 1..7 (attachment 0 is the return value).
+  void output(uint32_t attachment, const Vec4<T>& color) {
+    if (attachment > 0 && attachment < kMaxColorAttachments) {
+      extra_[attachment] = color;
+      written_ |= 1u << attachment;
+    }
+  }
+  const Vec4<T>& extraOutput(uint32_t attachment) const { return extra_[attachment]; }
+  uint32_t extraWritten() const { return written_; }
+
+  template <class U> const U& uniform(uint32_t set, uint32_t binding) const { return resources_->uniform<U>(set, binding); }
+  template <class P> P pushConstants() const { return resources_->pushConstants<P>(); }
+  Vec4<T> texture(uint32_t set, uint32_t binding, const Vec2<T>& uv, Element<T> bias = 0) const {
+    return resources_->texture(set, binding, uv, bias);
+  }
+  T textureCompare(uint32_t set, uint32_t binding, const Vec2<T>& uv, const T& dref) const {
+    return resources_->textureCompare(set, binding, uv, dref);
+  }
+
+ private:
+  const ShaderResources* resources_;
+  Vec4<T> fragCoord_;
+  bool frontFacing_;
+  Mask<T> discarded_{};
+  std::array<Vec4<T>, kMaxColorAttachments> extra_{};
+  uint32_t written_ = 0;
+};
+
+// --------------------------------------------------------------- concepts ---
+
+namespace detail {
+template <class V> constexpr uint32_t floatCount() {
+  if constexpr (std::is_empty_v<V>) return 0;
+  else return static_cast<uint32_t>(sizeof(V) / sizeof(float));
+}
+template <class V> concept HasInterpolation = requires { V::interpolation; };
+}  // namespace detail
+
+// A varyings template: a plain struct of T whose layout is N values of T for
+// every number type (so the pipeline can move it as an array).
+template <template <class> class V>
+concept VaryingsTemplate =
+    std::is_trivially_copyable_v<V<float>> && std::is_standard_layout_v<V<float>> &&
+    (std::is_empty_v<V<float>> ||
+     (sizeof(V<float>) % sizeof(float) == 0 && sizeof(V<double>) == detail::floatCount<V<float>>() * sizeof(double) &&
+      sizeof(V<Quad>) == detail::floatCount<V<float>>() * sizeof(Quad))) &&
+    detail::floatCount<V<float>>() <= kMaxVaryingFloats;
+
+template <class VS>
+concept VertexShader = requires { typename VS::template Varyings<float>; } &&
+    requires(const VS& vs, const VertexInput<float>& in, const ShaderResources& r) {
+      { vs(in, r) } -> std::same_as<VertexOutput<float, typename VS::template Varyings<float>>>;
+    };
+
+template <class FS, class VS>
+concept FragmentShaderFor = VertexShader<VS> &&
+    requires(const FS& fs, const typename VS::template Varyings<Quad>& v, FragmentContext<Quad>& ctx) {
+      { fs(v, ctx) } -> std::same_as<Vec4<Quad>>;
+    };
+
+template <class FS> constexpr bool fragmentMayDiscard() {
+  if constexpr (requires { FS::kMayDiscard; }) return FS::kMayDiscard;
+  else return false;
+}
+
+// The interpolation of each varying float of V.
+template <class V>
+constexpr std::array<Interpolation, kMaxVaryingFloats> interpolationOf() {
+  std::array<Interpolation, kMaxVaryingFloats> r{};
+  if constexpr (detail::HasInterpolation<V>) {
+    static_assert(V::interpolation.size() == detail::floatCount<V>(), "one Interpolation entry per varying float");
+    for (size_t i = 0; i < V::interpolation.size(); ++i) r[i] = V::interpolation[i];
+  }
+  return r;
+}
+
+}  // namespace softvk

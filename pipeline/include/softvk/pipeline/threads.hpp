@@ -1,0 +1,55 @@
+// Worker threads for the draw executor.
+//
+// A WorkerPool owns exactly `workers` threads; 0 means everything runs
+// synchronously on the calling thread. parallelFor hands out indices
+// dynamically, so which thread runs which index varies, but every index
+// writes only its own output, which is what keeps images bit-identical for
+// any worker count.
+//
+// Why not oneTBB: a tbb::task_arena cannot run more threads than the
+// process-wide limit (hardware threads) without a global tbb::global_control,
+// so "7 workers" on this 2-core machine would silently be 2, and libtbb is not
+// built with ThreadSanitizer, whose clean runs the threaded tests require.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+namespace softvk {
+
+class WorkerPool {
+ public:
+  explicit WorkerPool(uint32_t workers);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  uint32_t workerCount() const { return static_cast<uint32_t>(threads_.size()); }
+
+  // Calls fn(i) for every i in [0, count); returns when all calls are done.
+  template <class F>
+  void parallelFor(uint32_t count, F&& fn) {
+    run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn);
+  }
+
+ private:
+  void run(uint32_t count, void (*fn)(void*, uint32_t), void* ctx);
+  void workerLoop();
+
+  std::vector<std::thread> threads_;
+  std::mutex runMutex_;  // one parallelFor at a time
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  uint64_t generation_ = 0;
+  bool stop_ = false;
+  void (*fn_)(void*, uint32_t) = nullptr;
+  void* ctx_ = nullptr;
+  uint32_t count_ = 0;
+  uint32_t next_ = 0;     // next index to hand out (under mutex_)
+  uint32_t busy_ = 0;     // workers still inside the current job
+};
+
+}  // namespace softvk

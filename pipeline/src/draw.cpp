@@ -1,0 +1,400 @@
+// The draw executor (see draw.hpp for the overall flow).
+#include "softvk/pipeline/draw.hpp"
+
+#include <algorithm>
+#include <cstring>
+
+#include "softvk/pipeline/clipper.hpp"
+#include "softvk/pipeline/format.hpp"
+#include "softvk/pipeline/primitive_assembly.hpp"
+#include "softvk/pipeline/rasterizer.hpp"
+#include "softvk/pipeline/setup.hpp"
+
+namespace softvk {
+namespace {
+
+constexpr uint32_t kVertexChunk = 1024;     // vertices per vertex-stage task
+constexpr uint32_t kMinPrimitiveChunk = 256;
+constexpr size_t kFlushPrimitives = 1u << 18;  // set-up primitives buffered before the back end runs
+
+// One front-end task's output: set-up primitives, their planes, and bins.
+struct Chunk {
+  std::vector<PrimitiveSetup> setups;
+  std::vector<Plane> planes;
+  std::vector<std::vector<uint32_t>> bins;  // per tile: indices into setups
+  void reset(size_t tileCount) {
+    setups.clear();
+    planes.clear();
+    if (bins.size() < tileCount) bins.resize(tileCount);
+    for (auto& b : bins) b.clear();
+  }
+};
+
+// Per-draw constants shared by the front-end tasks.
+struct FrontEnd {
+  const DrawCall* call = nullptr;
+  ClipContext clip;
+  SetupContext setup;
+  uint32_t stride = 0;
+  uint32_t tilesX = 0, tilesY = 0;
+  VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
+  uint32_t primitiveVertices = 3;
+};
+
+uint32_t restartValue(VkIndexType type) { return type == VK_INDEX_TYPE_UINT16 ? 0xffffu : 0xffffffffu; }
+
+bool isTriangleTopology(VkPrimitiveTopology t) {
+  return t == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST || t == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP ||
+         t == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN;
+}
+
+void binPrimitive(const FrontEnd& fe, Chunk& chunk, const PrimitiveSetup& s) {
+  const uint32_t index = static_cast<uint32_t>(chunk.setups.size() - 1);
+  const int32_t tx0 = s.bounds.x0 / kTileSize, tx1 = (s.bounds.x1 - 1) / kTileSize;
+  const int32_t ty0 = s.bounds.y0 / kTileSize, ty1 = (s.bounds.y1 - 1) / kTileSize;
+  for (int32_t ty = ty0; ty <= ty1; ++ty) {
+    for (int32_t tx = tx0; tx <= tx1; ++tx) {
+      chunk.bins[static_cast<size_t>(ty) * fe.tilesX + static_cast<size_t>(tx)].push_back(index);
+    }
+  }
+}
+
+// Adds one set-up primitive to the chunk (planes first, so setup can fill them).
+template <class SetupFn>
+void emit(const FrontEnd& fe, Chunk& chunk, SetupFn setupFn) {
+  const uint32_t n = fe.clip.varyingCount;
+  const size_t planeOffset = chunk.planes.size();
+  chunk.planes.resize(planeOffset + n);
+  PrimitiveSetup s;
+  if (!setupFn(s, chunk.planes.data() + planeOffset)) {
+    chunk.planes.resize(planeOffset);
+    return;
+  }
+  s.planeOffset = static_cast<uint32_t>(planeOffset);
+  chunk.setups.push_back(s);
+  binPrimitive(fe, chunk, s);
+}
+
+// Polygon mode LINE/POINT for one (possibly clipped) polygon of records.
+void emitUnfilled(const FrontEnd& fe, Chunk& chunk, float* poly, uint32_t count) {
+  const uint32_t stride = fe.stride;
+  if (count < 3) return;
+  const int64_t area = snappedArea(poly, poly + stride, poly + 2 * stride);
+  if (area == 0) return;
+  const bool front = (area > 0) == (fe.setup.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
+  if ((fe.setup.cullMode & VK_CULL_MODE_FRONT_BIT) && front) return;
+  if ((fe.setup.cullMode & VK_CULL_MODE_BACK_BIT) && !front) return;
+  if (fe.setup.depthBiasEnable) {
+    const float offset = polygonDepthOffset(poly, poly + stride, poly + 2 * stride, fe.setup);
+    for (uint32_t i = 0; i < count; ++i) poly[i * stride + kWinZ] = std::clamp(poly[i * stride + kWinZ] + offset, 0.0f, 1.0f);
+  }
+  for (uint32_t i = 0; i < count; ++i) {
+    const float* a = poly + i * stride;
+    if (fe.polygonMode == VK_POLYGON_MODE_POINT) {
+      float point[vertexStride(kMaxVaryingFloats)];
+      std::memcpy(point, a, stride * sizeof(float));
+      point[kPointSize] = 1.0f;
+      emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupPoint(point, fe.setup, s, planes); });
+    } else {
+      const float* b = poly + ((i + 1) % count) * stride;
+      emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupLine(a, b, fe.setup, s, planes); });
+    }
+  }
+}
+
+void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const float* v1, const float* v2) {
+  const uint32_t stride = fe.stride;
+  const uint32_t c0 = clipCode(v0, fe.clip), c1 = clipCode(v1, fe.clip), c2 = clipCode(v2, fe.clip);
+  if (c0 & c1 & c2) return;  // entirely outside one plane
+  float poly[(kMaxClipVertices)*vertexStride(kMaxVaryingFloats)];
+  uint32_t count = 3;
+  if ((c0 | c1 | c2) == 0) {
+    if (fe.polygonMode == VK_POLYGON_MODE_FILL) {
+      emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupTriangle(v0, v1, v2, fe.setup, s, planes); });
+      return;
+    }
+    std::memcpy(poly, v0, stride * sizeof(float));
+    std::memcpy(poly + stride, v1, stride * sizeof(float));
+    std::memcpy(poly + 2 * stride, v2, stride * sizeof(float));
+    for (uint32_t j = 0; j < fe.clip.varyingCount; ++j) {  // flat values from the provoking vertex
+      if ((*fe.clip.interpolation)[j] == Interpolation::Flat) {
+        poly[stride + kVaryingBase + j] = poly[2 * stride + kVaryingBase + j] = v0[kVaryingBase + j];
+      }
+    }
+  } else {
+    count = clipTriangle(v0, v1, v2, fe.clip, poly);
+    if (count < 3) return;
+    if (fe.polygonMode == VK_POLYGON_MODE_FILL) {
+      for (uint32_t i = 2; i < count; ++i) {  // fan from the provoking vertex
+        const float* a = poly;
+        const float* b = poly + (i - 1) * stride;
+        const float* c = poly + i * stride;
+        emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupTriangle(a, b, c, fe.setup, s, planes); });
+      }
+      return;
+    }
+  }
+  emitUnfilled(fe, chunk, poly, count);
+}
+
+void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, const uint32_t* vertexSlots) {
+  const uint32_t stride = fe.stride;
+  const float* v0 = records + static_cast<size_t>(vertexSlots[0]) * stride;
+  if (fe.primitiveVertices == 1) {
+    if (clipCode(v0, fe.clip) != 0) return;  // points outside the view volume are discarded
+    emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupPoint(v0, fe.setup, s, planes); });
+    return;
+  }
+  const float* v1 = records + static_cast<size_t>(vertexSlots[1]) * stride;
+  if (fe.primitiveVertices == 2) {
+    const uint32_t c0 = clipCode(v0, fe.clip), c1 = clipCode(v1, fe.clip);
+    if (c0 & c1) return;
+    if ((c0 | c1) == 0) {
+      emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupLine(v0, v1, fe.setup, s, planes); });
+      return;
+    }
+    float line[2 * vertexStride(kMaxVaryingFloats)];
+    if (!clipLine(v0, v1, fe.clip, line)) return;
+    emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupLine(line, line + stride, fe.setup, s, planes); });
+    return;
+  }
+  const float* v2 = records + static_cast<size_t>(vertexSlots[2]) * stride;
+  processTriangle(fe, chunk, v0, v1, v2);
+}
+
+}  // namespace
+
+struct Renderer::Scratch {
+  std::vector<uint32_t> slotStream;      // per element: vertex slot, or kRestart
+  std::vector<uint32_t> slotVertex;      // per slot: the vertex index it shades
+  std::vector<float> records;            // per slot: the vertex record
+  std::vector<uint32_t> primitives;      // assembled primitives (slots)
+  std::vector<Chunk> chunks;
+  size_t chunksUsed = 0;
+  size_t bufferedPrimitives = 0;
+};
+
+Renderer::Renderer(uint32_t workerCount) : pool_(workerCount), scratch_(std::make_unique<Scratch>()) {}
+Renderer::~Renderer() = default;
+
+namespace {
+
+// Back end: every tile visits the buffered chunks in order.
+void runBackEnd(WorkerPool& pool, const FrontEnd& fe, std::vector<Chunk>& chunks, size_t chunkCount,
+                const Framebuffer& fb, const DepthStencilOps& ds, const OutputMergerOps& om, DrawStats& stats) {
+  const DrawCall& call = *fe.call;
+  const uint32_t tileCount = fe.tilesX * fe.tilesY;
+  std::vector<uint64_t> quadCounts(tileCount, 0);
+  pool.parallelFor(tileCount, [&](uint32_t tile) {
+    thread_local std::vector<QuadCoverage> quads;
+    const int32_t tx = static_cast<int32_t>(tile % fe.tilesX), ty = static_cast<int32_t>(tile / fe.tilesX);
+    const PixelRect rect{tx * kTileSize, ty * kTileSize, std::min<int32_t>((tx + 1) * kTileSize, static_cast<int32_t>(fb.width)),
+                         std::min<int32_t>((ty + 1) * kTileSize, static_cast<int32_t>(fb.height))};
+    for (size_t c = 0; c < chunkCount; ++c) {
+      const Chunk& chunk = chunks[c];
+      for (uint32_t index : chunk.bins[tile]) {
+        const PrimitiveSetup& s = chunk.setups[index];
+        quads.clear();
+        rasterizePrimitive(s, rect, quads);
+        if (quads.empty()) continue;
+        FragmentJob job;
+        job.primitive = &s;
+        job.planes = chunk.planes.data() + s.planeOffset;
+        job.quads = quads.data();
+        job.quadCount = static_cast<uint32_t>(quads.size());
+        job.resources = call.resources;
+        job.depthStencil = &ds;
+        job.output = &om;
+        call.program->fragment(call.program->fragmentShader.get(), job);
+        quadCounts[tile] += quads.size();
+      }
+    }
+  });
+  for (uint64_t q : quadCounts) stats.quadsShaded += q;
+}
+
+}  // namespace
+
+void Renderer::draw(const DrawCall& call, const Framebuffer& fb) {
+  stats_ = {};
+  Scratch& sc = *scratch_;
+  const GraphicsState& st = *call.state;
+  const ShaderProgram& prog = *call.program;
+  if (fb.width == 0 || fb.height == 0 || call.count == 0 || call.instanceCount == 0) return;
+
+  FrontEnd fe;
+  fe.call = &call;
+  fe.stride = vertexStride(prog.varyingCount);
+  fe.tilesX = (fb.width + kTileSize - 1) / kTileSize;
+  fe.tilesY = (fb.height + kTileSize - 1) / kTileSize;
+  fe.polygonMode = st.rasterization.polygonMode;
+  const VkPrimitiveTopology topology = st.inputAssembly.topology;
+  fe.primitiveVertices = verticesPerPrimitive(topology);
+  if (!isTriangleTopology(topology)) fe.polygonMode = VK_POLYGON_MODE_FILL;
+
+  fe.clip.varyingCount = prog.varyingCount;
+  fe.clip.interpolation = &prog.interpolation;
+  fe.clip.depthClip = !st.rasterization.depthClampEnable;
+  fe.clip.guardBand = fb.colorCount == 1 && fb.depthStencil.data == nullptr &&
+                      fb.color[0].format == VK_FORMAT_B8G8R8A8_UNORM;
+  fe.clip.viewport = ViewportTransform::from(call.dynamic.viewport);
+
+  SetupContext& sx = fe.setup;
+  sx.varyingCount = prog.varyingCount;
+  sx.interpolation = &prog.interpolation;
+  sx.cullMode = st.rasterization.cullMode;
+  sx.frontFace = st.rasterization.frontFace;
+  sx.depthBiasEnable = st.rasterization.depthBiasEnable;
+  sx.depthBiasConstant = call.dynamic.depthBiasConstantFactor;
+  sx.depthBiasSlope = call.dynamic.depthBiasSlopeFactor;
+  sx.depthBiasClamp = call.dynamic.depthBiasClamp;
+  sx.depthFormat = fb.depthStencil.data != nullptr ? fb.depthStencil.format : VK_FORMAT_D24_UNORM_S8_UINT;
+  sx.lineWidth = call.dynamic.lineWidth;
+  sx.lineMode = st.rasterization.lineMode;
+  const PixelRect fbRect{0, 0, static_cast<int32_t>(fb.width), static_cast<int32_t>(fb.height)};
+  const VkRect2D& sc2 = call.dynamic.scissor;
+  const PixelRect scissor{sc2.offset.x, sc2.offset.y,
+                          static_cast<int32_t>(std::min<int64_t>(int64_t{sc2.offset.x} + sc2.extent.width, INT32_MAX)),
+                          static_cast<int32_t>(std::min<int64_t>(int64_t{sc2.offset.y} + sc2.extent.height, INT32_MAX))};
+  sx.drawRect = fbRect.intersect(scissor).intersect(viewportRect(call.dynamic.viewport));
+
+  DepthStencilOps ds;
+  ds.state = &st.depthStencil;
+  ds.dynamic = &call.dynamic;
+  ds.target = fb.depthStencil;
+  ds.depthClamp = st.rasterization.depthClampEnable;
+  ds.viewportMinDepth = call.dynamic.viewport.minDepth;
+  ds.viewportMaxDepth = call.dynamic.viewport.maxDepth;
+  OutputMergerOps om;
+  om.blend = &st.colorBlend;
+  om.dynamic = &call.dynamic;
+  om.dynamicBlendConstants = (st.dynamicMask & kDynamicBlendConstants) != 0;
+  om.colorCount = std::min(fb.colorCount, st.colorBlend.attachmentCount);
+  om.color = fb.color;
+
+  // Element stream -> vertex slots. Indexed draws shade the referenced index
+  // range once when it is compact, else one slot per element.
+  sc.slotStream.resize(call.count);
+  sc.slotVertex.clear();
+  const bool restart = call.indexed && st.inputAssembly.primitiveRestartEnable;
+  if (!call.indexed) {
+    sc.slotVertex.resize(call.count);
+    for (uint32_t i = 0; i < call.count; ++i) {
+      sc.slotStream[i] = i;
+      sc.slotVertex[i] = call.first + i;
+    }
+  } else {
+    const uint32_t restartIndex = restartValue(call.indexType);
+    uint32_t lo = UINT32_MAX, hi = 0;
+    for (uint32_t i = 0; i < call.count; ++i) {
+      const uint32_t index = fetchIndex(call.indexBuffer, call.indexType, uint64_t{call.first} + i);
+      if (restart && index == restartIndex) {
+        sc.slotStream[i] = kRestart;
+        continue;
+      }
+      const uint32_t vertex = index + static_cast<uint32_t>(call.vertexOffset);  // wraps like Vulkan's uint32
+      sc.slotStream[i] = vertex;
+      lo = std::min(lo, vertex);
+      hi = std::max(hi, vertex);
+    }
+    if (lo > hi) return;  // only restarts
+    const uint64_t range = uint64_t{hi} - lo + 1;
+    if (range <= uint64_t{call.count} * 2 + 1024) {
+      sc.slotVertex.resize(range);
+      for (uint64_t v = 0; v < range; ++v) sc.slotVertex[v] = static_cast<uint32_t>(lo + v);
+      for (uint32_t& s : sc.slotStream) {
+        if (s != kRestart) s -= lo;
+      }
+    } else {
+      for (uint32_t i = 0; i < call.count; ++i) {
+        if (sc.slotStream[i] == kRestart) continue;
+        sc.slotVertex.push_back(sc.slotStream[i]);
+        sc.slotStream[i] = static_cast<uint32_t>(sc.slotVertex.size() - 1);
+      }
+    }
+  }
+  sc.primitives.clear();
+  assemblePrimitives(topology, sc.slotStream, sc.primitives);
+  const uint32_t primitiveCount = static_cast<uint32_t>(sc.primitives.size() / fe.primitiveVertices);
+  const uint32_t slotCount = static_cast<uint32_t>(sc.slotVertex.size());
+  sc.records.resize(static_cast<size_t>(slotCount) * fe.stride);
+
+  const uint32_t workers = std::max(1u, pool_.workerCount());
+  const uint32_t primitiveChunk = std::max(kMinPrimitiveChunk, (primitiveCount + 4 * workers - 1) / (4 * workers));
+  const uint32_t chunksPerInstance = (primitiveCount + primitiveChunk - 1) / primitiveChunk;
+  const size_t tileCount = size_t{fe.tilesX} * fe.tilesY;
+  sc.chunksUsed = 0;
+  sc.bufferedPrimitives = 0;
+
+  for (uint32_t instance = 0; instance < call.instanceCount; ++instance) {
+    const uint32_t instanceIndex = call.firstInstance + instance;
+    // Vertex stage.
+    pool_.parallelFor((slotCount + kVertexChunk - 1) / kVertexChunk, [&](uint32_t task) {
+      VertexInput<float> in;
+      const uint32_t end = std::min(slotCount, (task + 1) * kVertexChunk);
+      for (uint32_t s = task * kVertexChunk; s < end; ++s) {
+        float* rec = sc.records.data() + static_cast<size_t>(s) * fe.stride;
+        fetchVertex(st.vertexInput, call.vertexBuffers, sc.slotVertex[s], instanceIndex, in);
+        prog.vertex(prog.vertexShader.get(), in, *call.resources, rec);
+        fe.clip.viewport.applyFused(rec);
+      }
+    });
+    stats_.verticesShaded += slotCount;
+    if (st.rasterization.rasterizerDiscardEnable || primitiveCount == 0) continue;
+    stats_.primitivesAssembled += primitiveCount;
+
+    // Primitive processing into chunks.
+    if (sc.chunks.size() < sc.chunksUsed + chunksPerInstance) sc.chunks.resize(sc.chunksUsed + chunksPerInstance);
+    const size_t base = sc.chunksUsed;
+    pool_.parallelFor(chunksPerInstance, [&](uint32_t task) {
+      Chunk& chunk = sc.chunks[base + task];
+      chunk.reset(tileCount);
+      const uint32_t end = std::min(primitiveCount, (task + 1) * primitiveChunk);
+      for (uint32_t p = task * primitiveChunk; p < end; ++p) {
+        processPrimitive(fe, chunk, sc.records.data(), sc.primitives.data() + static_cast<size_t>(p) * fe.primitiveVertices);
+      }
+    });
+    sc.chunksUsed += chunksPerInstance;
+    for (size_t c = base; c < sc.chunksUsed; ++c) sc.bufferedPrimitives += sc.chunks[c].setups.size();
+    if (sc.bufferedPrimitives >= kFlushPrimitives || instance + 1 == call.instanceCount) {
+      runBackEnd(pool_, fe, sc.chunks, sc.chunksUsed, fb, ds, om, stats_);
+      stats_.primitivesSetUp += sc.bufferedPrimitives;
+      sc.chunksUsed = 0;
+      sc.bufferedPrimitives = 0;
+    }
+  }
+  if (sc.chunksUsed > 0) {  // rasterizer discard or trailing empty instances
+    sc.chunksUsed = 0;
+    sc.bufferedPrimitives = 0;
+  }
+}
+
+void Renderer::clearColor(const Framebuffer& fb, uint32_t attachment, const VkClearColorValue& value,
+                          const VkRect2D& rect) {
+  const ColorTarget& t = fb.color[attachment];
+  if (t.data == nullptr) return;
+  std::array<std::byte, 16> texel{};
+  storeColor(t.format, texel.data(), {value.float32[0], value.float32[1], value.float32[2], value.float32[3]});
+  pool_.parallelFor(rect.extent.height, [&](uint32_t row) {
+    std::byte* p = t.data + static_cast<size_t>(rect.offset.y + static_cast<int32_t>(row)) * t.rowPitch +
+                   static_cast<size_t>(rect.offset.x) * t.texelBytes;
+    for (uint32_t x = 0; x < rect.extent.width; ++x, p += t.texelBytes) std::memcpy(p, texel.data(), t.texelBytes);
+  });
+}
+
+void Renderer::clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspects, const VkClearDepthStencilValue& value,
+                                 const VkRect2D& rect) {
+  const DepthStencilTarget& t = fb.depthStencil;
+  if (t.data == nullptr) return;
+  const FormatInfo& info = formatInfo(t.format);
+  pool_.parallelFor(rect.extent.height, [&](uint32_t row) {
+    std::byte* p = t.data + static_cast<size_t>(rect.offset.y + static_cast<int32_t>(row)) * t.rowPitch +
+                   static_cast<size_t>(rect.offset.x) * t.texelBytes;
+    for (uint32_t x = 0; x < rect.extent.width; ++x, p += t.texelBytes) {
+      if ((aspects & VK_IMAGE_ASPECT_DEPTH_BIT) && info.hasDepth) storeDepth(t.format, p, std::clamp(value.depth, 0.0f, 1.0f));
+      if ((aspects & VK_IMAGE_ASPECT_STENCIL_BIT) && info.hasStencil) storeStencil(t.format, p, static_cast<uint8_t>(value.stencil));
+    }
+  });
+}
+
+}  // namespace softvk

@@ -1,0 +1,249 @@
+#include "softvk/pipeline/setup.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <utility>
+
+#include "softvk/pipeline/format.hpp"
+#include "softvk/pipeline/vertex_record.hpp"
+
+namespace softvk {
+namespace {
+
+// util_iround: round half away from zero (lines and points use it).
+int32_t roundHalfAway(float f) { return f >= 0.0f ? static_cast<int32_t>(f + 0.5f) : static_cast<int32_t>(f - 0.5f); }
+
+// Window coordinates beyond this (in pixels) cannot come out of the clipper
+// for a valid viewport; anything larger is rejected rather than overflowing.
+constexpr float kMaxWindowCoord = 4194304.0f;  // 2^22
+
+bool usableWindowPosition(const float* v) {
+  return std::isfinite(v[kWinX]) && std::isfinite(v[kWinY]) && std::isfinite(v[kWinZ]) && std::isfinite(v[kWinOOW]) &&
+         std::fabs(v[kWinX]) < kMaxWindowCoord && std::fabs(v[kWinY]) < kMaxWindowCoord;
+}
+
+// Edge functions of a convex polygon with positive (ccw) orientation, with the
+// top-left bias folded into c.
+void buildEdges(const int32_t* X, const int32_t* Y, uint32_t n, PrimitiveSetup& out) {
+  out.edgeCount = n;
+  for (uint32_t i = 0; i < n; ++i) {
+    const uint32_t j = (i + 1) % n;
+    EdgeFunction& e = out.edges[i];
+    e.dcdx = static_cast<int64_t>(Y[i]) - Y[j];
+    e.dcdy = static_cast<int64_t>(X[i]) - X[j];
+    e.c = e.dcdx * X[i] - e.dcdy * Y[i];
+    if (e.dcdx < 0 || (e.dcdx == 0 && e.dcdy > 0)) e.c += 1;  // left or top edge: inclusive
+  }
+}
+
+// Pixels whose centres lie in the snapped box [minX, maxX] × [minY, maxY].
+bool setBounds(const int32_t* X, const int32_t* Y, uint32_t n, const SetupContext& ctx, PrimitiveSetup& out) {
+  const int32_t minX = *std::min_element(X, X + n), maxX = *std::max_element(X, X + n);
+  const int32_t minY = *std::min_element(Y, Y + n), maxY = *std::max_element(Y, Y + n);
+  const PixelRect box{(minX + kSubpixelOne - 1) >> kSubpixelBits, (minY + kSubpixelOne - 1) >> kSubpixelBits,
+                      (maxX >> kSubpixelBits) + 1, (maxY >> kSubpixelBits) + 1};
+  out.bounds = box.intersect(ctx.drawRect);
+  return !out.bounds.empty();
+}
+
+float perspectiveInput(const float* v, uint32_t j, Interpolation mode) {
+  const float a = v[kVaryingBase + j];
+  return mode == Interpolation::Smooth ? a * v[kWinOOW] : a;
+}
+
+// The depth-bias offset of a filled triangle (lavapipe's lp_do_offset_tri).
+float triangleDepthOffset(const float* v0, const float* v1, const float* v2, float ooa, const SetupContext& ctx) {
+  const float dx01 = v0[kWinX] - v1[kWinX], dy01 = v0[kWinY] - v1[kWinY], dz01 = v0[kWinZ] - v1[kWinZ];
+  const float dx20 = v2[kWinX] - v0[kWinX], dy20 = v2[kWinY] - v0[kWinY], dz20 = v2[kWinZ] - v0[kWinZ];
+  const float dzdx = std::fabs((dz20 * dy01 - dy20 * dz01) * ooa);
+  const float dzdy = std::fabs((dx20 * dz01 - dz20 * dx01) * ooa);
+  const float m = (dzdx > dzdy || std::isnan(dzdx) || std::isnan(dzdy)) ? dzdx : dzdy;
+  const float mult = m * ctx.depthBiasSlope;
+  float offset;
+  if (ctx.depthFormat == VK_FORMAT_D32_SFLOAT) {
+    const float zmax = std::max({std::fabs(v0[kWinZ]), std::fabs(v1[kWinZ]), std::fabs(v2[kWinZ])});
+    const int32_t bits = static_cast<int32_t>(std::bit_cast<uint32_t>(zmax) & 0x7f800000u) - (23 << 23);
+    offset = std::bit_cast<float>(static_cast<uint32_t>(std::max(0, bits))) * ctx.depthBiasConstant + mult;
+  } else {
+    const int depthBits = ctx.depthFormat == VK_FORMAT_D16_UNORM ? 16 : 24;
+    const double mrd = 1.0 / static_cast<double>((1u << depthBits) - 1u);
+    offset = static_cast<float>(static_cast<double>(ctx.depthBiasConstant) * mrd * 2.0) + mult;
+  }
+  if (ctx.depthBiasClamp > 0.0f) offset = std::min(ctx.depthBiasClamp, offset);
+  else if (ctx.depthBiasClamp < 0.0f) offset = std::max(ctx.depthBiasClamp, offset);
+  return offset;
+}
+
+// Planes constant over the primitive, taking the vertex's values.
+void constantPlanes(const float* v, const SetupContext& ctx, PrimitiveSetup& out, Plane* planes) {
+  out.z = {0.0f, 0.0f, v[kWinZ]};
+  out.w = {0.0f, 0.0f, v[kWinOOW]};
+  for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
+    planes[j] = {0.0f, 0.0f, perspectiveInput(v, j, (*ctx.interpolation)[j])};
+  }
+}
+
+}  // namespace
+
+float polygonDepthOffset(const float* v0, const float* v1, const float* v2, const SetupContext& ctx) {
+  const float dx01 = v0[kWinX] - v1[kWinX], dy01 = v0[kWinY] - v1[kWinY];
+  const float dx20 = v2[kWinX] - v0[kWinX], dy20 = v2[kWinY] - v0[kWinY];
+  float ooa = 1.0f / (dx01 * dy20 - dy01 * dx20);
+  if (!std::isfinite(ooa)) ooa = 0.0f;
+  return triangleDepthOffset(v0, v1, v2, ooa, ctx);
+}
+
+int64_t snappedArea(const float* v0, const float* v1, const float* v2) {
+  if (!usableWindowPosition(v0) || !usableWindowPosition(v1) || !usableWindowPosition(v2)) return 0;
+  const int64_t X0 = snapCoordinate(v0[kWinX]), X1 = snapCoordinate(v1[kWinX]), X2 = snapCoordinate(v2[kWinX]);
+  const int64_t Y0 = snapCoordinate(v0[kWinY]), Y1 = snapCoordinate(v1[kWinY]), Y2 = snapCoordinate(v2[kWinY]);
+  return (X0 - X1) * (Y2 - Y0) - (X2 - X0) * (Y0 - Y1);
+}
+
+PixelRect viewportRect(const VkViewport& vp) {
+  // lavapipe: x0 = (int)(vx + 0.499f), x1 = (int)(2·scale.x + vx - 0.501f) inclusive.
+  const float sx = 0.5f * vp.width, sy = 0.5f * vp.height;
+  const float loY = std::min(vp.y, vp.y + vp.height);
+  const float spanY = std::fabs(2.0f * sy);
+  return {static_cast<int32_t>(vp.x + 0.499f), static_cast<int32_t>(loY + 0.499f),
+          static_cast<int32_t>(2.0f * sx + vp.x - 0.501f) + 1, static_cast<int32_t>(spanY + loY - 0.501f) + 1};
+}
+
+int32_t snapCoordinate(float windowCoord) {
+  return static_cast<int32_t>(std::lrintf((windowCoord - 0.5f) * static_cast<float>(kSubpixelOne)));
+}
+
+bool setupTriangle(const float* v0, const float* v1, const float* v2, const SetupContext& ctx, PrimitiveSetup& out,
+                   Plane* planes) {
+  if (!usableWindowPosition(v0) || !usableWindowPosition(v1) || !usableWindowPosition(v2)) return false;
+  const float* v[3] = {v0, v1, v2};
+  int32_t X[3], Y[3];
+  for (int i = 0; i < 3; ++i) {
+    X[i] = snapCoordinate(v[i][kWinX]);
+    Y[i] = snapCoordinate(v[i][kWinY]);
+  }
+  const int64_t area = (static_cast<int64_t>(X[0]) - X[1]) * (static_cast<int64_t>(Y[2]) - Y[0]) -
+                       (static_cast<int64_t>(X[2]) - X[0]) * (static_cast<int64_t>(Y[0]) - Y[1]);
+  if (area == 0) return false;
+  out.frontFacing = (area > 0) == (ctx.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
+  if ((ctx.cullMode & VK_CULL_MODE_FRONT_BIT) && out.frontFacing) return false;
+  if ((ctx.cullMode & VK_CULL_MODE_BACK_BIT) && !out.frontFacing) return false;
+  if (area < 0) {  // make it ccw, keeping the provoking vertex first
+    std::swap(v[1], v[2]);
+    std::swap(X[1], X[2]);
+    std::swap(Y[1], Y[2]);
+  }
+  buildEdges(X, Y, 3, out);
+  if (!setBounds(X, Y, 3, ctx, out)) return false;
+
+  // Attribute planes from the unsnapped positions (lavapipe's init_args/calc_coef).
+  const float x0c = v[0][kWinX] - 0.5f, y0c = v[0][kWinY] - 0.5f;
+  const float dx01 = v[0][kWinX] - v[1][kWinX], dy01 = v[0][kWinY] - v[1][kWinY];
+  const float dx20 = v[2][kWinX] - v[0][kWinX], dy20 = v[2][kWinY] - v[0][kWinY];
+  float ooa = 1.0f / (dx01 * dy20 - dy01 * dx20);
+  if (!std::isfinite(ooa)) ooa = 0.0f;  // sub-float-precision area: constant planes
+  const float dx20o = dx20 * ooa, dy20o = dy20 * ooa, dx01o = dx01 * ooa, dy01o = dy01 * ooa;
+  auto coef = [&](float a0, float a1, float a2) {
+    const float da01 = a0 - a1, da20 = a2 - a0;
+    Plane p;
+    p.dadx = da01 * dy20o - da20 * dy01o;
+    p.dady = da20 * dx01o - da01 * dx20o;
+    p.a0 = a0 - (p.dadx * x0c + p.dady * y0c);
+    return p;
+  };
+  out.z = coef(v[0][kWinZ], v[1][kWinZ], v[2][kWinZ]);
+  out.w = coef(v[0][kWinOOW], v[1][kWinOOW], v[2][kWinOOW]);
+  for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
+    const Interpolation mode = (*ctx.interpolation)[j];
+    if (mode == Interpolation::Flat) {
+      planes[j] = {0.0f, 0.0f, v[0][kVaryingBase + j]};
+    } else {
+      planes[j] = coef(perspectiveInput(v[0], j, mode), perspectiveInput(v[1], j, mode), perspectiveInput(v[2], j, mode));
+    }
+  }
+  out.depthOffset = ctx.depthBiasEnable ? triangleDepthOffset(v[0], v[1], v[2], ooa, ctx) : 0.0f;
+  return true;
+}
+
+bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, PrimitiveSetup& out, Plane* planes) {
+  if (!usableWindowPosition(v0) || !usableWindowPosition(v1)) return false;
+  const float dx = v1[kWinX] - v0[kWinX], dy = v1[kWinY] - v0[kWinY];
+  const float len2 = dx * dx + dy * dy;
+  if (!(len2 > 0.0f) || !std::isfinite(len2)) return false;
+  int32_t X[4], Y[4];
+  const int32_t x0 = roundHalfAway((v0[kWinX] - 0.5f) * kSubpixelOne), y0 = roundHalfAway((v0[kWinY] - 0.5f) * kSubpixelOne);
+  const int32_t x1 = roundHalfAway((v1[kWinX] - 0.5f) * kSubpixelOne), y1 = roundHalfAway((v1[kWinY] - 0.5f) * kSubpixelOne);
+  if (ctx.lineMode == LineMode::Rectangular) {
+    // A rectangle of the line's width centred on the segment.
+    const float scale = (ctx.lineWidth * 0.5f) / std::sqrt(len2);
+    const int32_t tx = roundHalfAway(-dy * scale * kSubpixelOne), ty = roundHalfAway(dx * scale * kSubpixelOne);
+    const int32_t px[4] = {x0 - tx, x1 - tx, x1 + tx, x0 + tx}, py[4] = {y0 - ty, y1 - ty, y1 + ty, y0 + ty};
+    std::copy(px, px + 4, X);
+    std::copy(py, py + 4, Y);
+  } else {
+    // Bresenham-style: a parallelogram of round(width) pixels along the minor axis.
+    const int32_t w = std::max(1, roundHalfAway(ctx.lineWidth));
+    const int32_t half = w * kSubpixelOne / 2;
+    if (std::fabs(dx) >= std::fabs(dy)) {
+      const int32_t px[4] = {x0, x1, x1, x0}, py[4] = {y0 - half, y1 - half, y1 + w * kSubpixelOne - half, y0 + w * kSubpixelOne - half};
+      std::copy(px, px + 4, X);
+      std::copy(py, py + 4, Y);
+    } else {
+      const int32_t px[4] = {x0 - half, x1 - half, x1 + w * kSubpixelOne - half, x0 + w * kSubpixelOne - half}, py[4] = {y0, y1, y1, y0};
+      std::copy(px, px + 4, X);
+      std::copy(py, py + 4, Y);
+    }
+  }
+  // Orient ccw (positive area in the triangle convention).
+  int64_t area2 = 0;
+  for (int i = 0; i < 4; ++i) {
+    const int j = (i + 1) % 4;
+    area2 += static_cast<int64_t>(X[i]) * Y[j] - static_cast<int64_t>(X[j]) * Y[i];
+  }
+  if (area2 == 0) return false;
+  if (area2 > 0) {  // shoelace > 0 is clockwise with y down: reverse
+    std::reverse(X, X + 4);
+    std::reverse(Y, Y + 4);
+  }
+  buildEdges(X, Y, 4, out);
+  if (!setBounds(X, Y, 4, ctx, out)) return false;
+  out.frontFacing = true;
+  out.depthOffset = 0.0f;
+  // Attributes vary along the segment: t = ((p - p0)·d)/|d|² at pixel centres.
+  const float kx = dx / len2, ky = dy / len2;
+  const float t00 = (0.5f - v0[kWinX]) * kx + (0.5f - v0[kWinY]) * ky;
+  auto along = [&](float a0, float a1) {
+    const float da = a1 - a0;
+    return Plane{da * kx, da * ky, a0 + da * t00};
+  };
+  out.z = along(v0[kWinZ], v1[kWinZ]);
+  out.w = along(v0[kWinOOW], v1[kWinOOW]);
+  for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
+    const Interpolation mode = (*ctx.interpolation)[j];
+    planes[j] = mode == Interpolation::Flat ? Plane{0.0f, 0.0f, v0[kVaryingBase + j]}
+                                            : along(perspectiveInput(v0, j, mode), perspectiveInput(v1, j, mode));
+  }
+  return true;
+}
+
+bool setupPoint(const float* v, const SetupContext& ctx, PrimitiveSetup& out, Plane* planes) {
+  if (!usableWindowPosition(v)) return false;
+  float size = v[kPointSize];
+  if (!std::isfinite(size)) size = 1.0f;
+  size = std::clamp(size, 0.0f, 255.0f);
+  const int32_t fixedWidth = std::max(kSubpixelOne, roundHalfAway(size * kSubpixelOne));
+  const int32_t x0 = roundHalfAway((v[kWinX] - 0.5f) * kSubpixelOne) - fixedWidth / 2;
+  const int32_t y0 = roundHalfAway((v[kWinY] - 0.5f) * kSubpixelOne) - fixedWidth / 2;
+  // The square [x0, x0+w) × [y0, y0+w): left and top inclusive.
+  const int32_t X[4] = {x0, x0, x0 + fixedWidth, x0 + fixedWidth};
+  const int32_t Y[4] = {y0, y0 + fixedWidth, y0 + fixedWidth, y0};
+  buildEdges(X, Y, 4, out);
+  if (!setBounds(X, Y, 4, ctx, out)) return false;
+  out.frontFacing = true;
+  out.depthOffset = 0.0f;
+  constantPlanes(v, ctx, out, planes);
+  return true;
+}
+
+}  // namespace softvk

@@ -1,0 +1,58 @@
+#include "softvk/pipeline/vertex_fetch.hpp"
+
+#include <array>
+#include <cstring>
+
+#include "softvk/pipeline/format.hpp"
+
+namespace softvk {
+
+uint32_t vertexFormatSize(VkFormat format) {
+  switch (format) {
+    case VK_FORMAT_R32_SFLOAT:
+    case VK_FORMAT_R32_UINT:
+    case VK_FORMAT_R8G8B8A8_UNORM: return 4;
+    case VK_FORMAT_R32G32_SFLOAT: return 8;
+    case VK_FORMAT_R32G32B32_SFLOAT: return 12;
+    case VK_FORMAT_R32G32B32A32_SFLOAT: return 16;
+    default: return 0;
+  }
+}
+
+void fetchVertex(const VertexInputState& state, const VertexBuffersView& buffers, uint32_t vertexIndex,
+                 uint32_t instanceIndex, VertexInput<float>& out) {
+  out.vertexIndex = vertexIndex;
+  out.instanceIndex = instanceIndex;
+  for (auto& a : out.attributes) a = {0.0f, 0.0f, 0.0f, 1.0f};
+  for (uint32_t i = 0; i < state.attributeCount; ++i) {
+    const VkVertexInputAttributeDescription& attr = state.attributes[i];
+    const VkVertexInputBindingDescription* binding = nullptr;
+    for (uint32_t b = 0; b < state.bindingCount; ++b) {
+      if (state.bindings[b].binding == attr.binding) binding = &state.bindings[b];
+    }
+    if (binding == nullptr || attr.location >= kMaxAttributeLocations || attr.binding >= kMaxVertexBindings) continue;
+    const BufferView& buf = buffers.bindings[attr.binding];
+    const uint64_t element = binding->inputRate == VK_VERTEX_INPUT_RATE_INSTANCE ? instanceIndex : vertexIndex;
+    const uint64_t offset = element * binding->stride + attr.offset;
+    const uint32_t size = vertexFormatSize(attr.format);
+    std::array<std::byte, 16> texel{};
+    if (buf.data != nullptr && offset + size <= buf.size) std::memcpy(texel.data(), buf.data + offset, size);
+    out.attributes[attr.location] = loadAttribute(attr.format, texel.data());
+  }
+}
+
+uint32_t fetchIndex(const BufferView& ib, VkIndexType type, uint64_t element) {
+  const uint64_t size = type == VK_INDEX_TYPE_UINT16 ? 2 : 4;
+  const uint64_t offset = element * size;
+  if (ib.data == nullptr || offset + size > ib.size) return 0;
+  if (size == 2) {
+    uint16_t v;
+    std::memcpy(&v, ib.data + offset, 2);
+    return v;
+  }
+  uint32_t v;
+  std::memcpy(&v, ib.data + offset, 4);
+  return v;
+}
+
+}  // namespace softvk
