@@ -17,6 +17,7 @@ find_package(Vulkan REQUIRED COMPONENTS)   # only Vulkan::Headers is used by the
 add_subdirectory(pipeline)
 add_subdirectory(icd)
 add_subdirectory(shaders)
+add_subdirectory(scene)
 
 if(SOFTVK_BUILD_EXAMPLES)
   add_subdirectory(examples)

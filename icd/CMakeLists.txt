@@ -7,6 +7,7 @@ add_library(softvk_icd
   src/execute.cpp
   src/pipeline.cpp
   src/queue.cpp
+  src/readback.cpp
   src/resources.cpp)
 add_library(softvk::softvk ALIAS softvk_icd)
 target_include_directories(softvk_icd PUBLIC

@@ -1,1 +1,16 @@
-# placeholder
+# GoogleTest suites, mirroring the source folders.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# softvk_add_test(NAME SOURCES ... [LIBS ...]): one executable, its tests discovered by ctest.
+function(softvk_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(${name} PRIVATE softvk_icd softvk_shaders softvk_scene GTest::gtest_main ${ARG_LIBS})
+  softvk_configure_target(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+softvk_add_test(icd_tests SOURCES
+  icd/render_test.cpp)

@@ -98,7 +98,9 @@ void shadeFragments(const void* fsp, const FragmentJob& job) {
       static_assert(sizeof(VQ) == sizeof(values));
       std::memcpy(static_cast<void*>(&v), values.data(), sizeof(VQ));
     }
-    const Vec4<Quad> fragCoord{px + Quad(0.5f), py + Quad(0.5f), Quad{{z[0], z[1], z[2], z[3]}}, w};
+    Quad zq;
+    for (int l = 0; l < 4; ++l) zq[l] = z[l];
+    const Vec4<Quad> fragCoord{px + Quad(0.5f), py + Quad(0.5f), zq, w};
     FragmentContext<Quad> ctx(*job.resources, fragCoord, p.frontFacing);
     std::array<Vec4<Quad>, kMaxColorAttachments> colors;
     colors[0] = fs(v, ctx);

@@ -1,0 +1,77 @@
+#include "softvk/scene/image_file.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include <stb_image_write.h>
+
+#include "softvk/pipeline/format.hpp"
+
+namespace softvk::scene {
+namespace {
+void setError(std::string* error, const std::string& text) {
+  if (error != nullptr) *error = text;
+}
+}  // namespace
+
+bool writePng(const std::string& path, uint32_t width, uint32_t height, std::span<const uint8_t> rgba, std::string* error) {
+  if (width == 0 || height == 0 || rgba.size() != size_t{width} * height * 4) {
+    setError(error, "writePng: " + std::to_string(rgba.size()) + " bytes do not make a " + std::to_string(width) + "x" +
+                        std::to_string(height) + " RGBA image");
+    return false;
+  }
+  const int ok = stbi_write_png(path.c_str(), static_cast<int>(width), static_cast<int>(height), 4, rgba.data(),
+                                static_cast<int>(width * 4));
+  if (ok == 0) setError(error, "writePng: cannot write '" + path + "': " + std::strerror(errno));
+  return ok != 0;
+}
+
+bool writePfm(const std::string& path, uint32_t width, uint32_t height, std::span<const float> values, std::string* error) {
+  if (width == 0 || height == 0 || values.size() != size_t{width} * height) {
+    setError(error, "writePfm: value count does not match the size");
+    return false;
+  }
+  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
+  if (!f) {
+    setError(error, "writePfm: cannot open '" + path + "': " + std::strerror(errno));
+    return false;
+  }
+  std::fprintf(f.get(), "Pf\n%u %u\n-1.0\n", width, height);  // negative scale: little-endian
+  for (uint32_t row = height; row-- > 0;) {
+    if (std::fwrite(values.data() + size_t{row} * width, sizeof(float), width, f.get()) != width) {
+      setError(error, "writePfm: write failed for '" + path + "'");
+      return false;
+    }
+  }
+  return true;
+}
+
+std::vector<uint8_t> toRgba8(VkFormat format, std::span<const std::byte> texels, uint32_t width, uint32_t height) {
+  const FormatInfo& info = formatInfo(format);
+  std::vector<uint8_t> out(size_t{width} * height * 4);
+  const size_t n = size_t{width} * height;
+  if (info.texelBytes == 0 || texels.size() < n * info.texelBytes) return out;
+  for (size_t i = 0; i < n; ++i) {
+    const std::byte* t = texels.data() + i * info.texelBytes;
+    if (format == VK_FORMAT_R8G8B8A8_UNORM || format == VK_FORMAT_R8G8B8A8_SRGB) {
+      std::memcpy(&out[i * 4], t, 4);
+      continue;
+    }
+    if (format == VK_FORMAT_B8G8R8A8_UNORM || format == VK_FORMAT_B8G8R8A8_SRGB) {
+      const auto* b = reinterpret_cast<const uint8_t*>(t);
+      out[i * 4 + 0] = b[2];
+      out[i * 4 + 1] = b[1];
+      out[i * 4 + 2] = b[0];
+      out[i * 4 + 3] = b[3];
+      continue;
+    }
+    Vec4<float> c = info.hasDepth ? Vec4<float>{loadDepth(format, t), loadDepth(format, t), loadDepth(format, t), 1.0f}
+                                  : loadColor(format, t);
+    for (int k = 0; k < 4; ++k) out[i * 4 + static_cast<size_t>(k)] = static_cast<uint8_t>(floatToUnorm(c[k], 8));
+  }
+  return out;
+}
+
+}  // namespace softvk::scene
