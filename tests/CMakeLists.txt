@@ -12,5 +12,14 @@ function(softvk_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
 endfunction()
 
+softvk_add_test(pipeline_tests SOURCES
+  pipeline/blend_test.cpp
+  pipeline/clipper_test.cpp
+  pipeline/depth_stencil_test.cpp
+  pipeline/format_test.cpp
+  pipeline/primitive_assembly_test.cpp
+  pipeline/rasterizer_test.cpp
+  pipeline/sampler_test.cpp)
+
 softvk_add_test(icd_tests SOURCES
   icd/render_test.cpp)

@@ -1,0 +1,95 @@
+// Depth compares, stencil ops and the quad test's order of operations.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "softvk/pipeline/depth_stencil.hpp"
+#include "softvk/pipeline/format.hpp"
+
+namespace softvk {
+namespace {
+
+TEST(DepthStencil, EveryCompareOp) {
+  struct Case {
+    VkCompareOp op;
+    bool less, equal, greater;
+  };
+  const Case cases[] = {{VK_COMPARE_OP_NEVER, false, false, false},        {VK_COMPARE_OP_LESS, true, false, false},
+                        {VK_COMPARE_OP_EQUAL, false, true, false},         {VK_COMPARE_OP_LESS_OR_EQUAL, true, true, false},
+                        {VK_COMPARE_OP_GREATER, false, false, true},       {VK_COMPARE_OP_NOT_EQUAL, true, false, true},
+                        {VK_COMPARE_OP_GREATER_OR_EQUAL, false, true, true}, {VK_COMPARE_OP_ALWAYS, true, true, true}};
+  for (const Case& c : cases) {
+    EXPECT_EQ(compare(c.op, 0.25f, 0.5f), c.less) << c.op;
+    EXPECT_EQ(compare(c.op, 0.5f, 0.5f), c.equal) << c.op;
+    EXPECT_EQ(compare(c.op, 0.75f, 0.5f), c.greater) << c.op;
+  }
+  EXPECT_FALSE(compare(VK_COMPARE_OP_LESS, std::nanf(""), 1.0f));
+}
+
+TEST(DepthStencil, EveryStencilOp) {
+  for (int s = 0; s < 256; ++s) {
+    const auto v = static_cast<uint8_t>(s);
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_KEEP, v, 7), v);
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_ZERO, v, 7), 0);
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_REPLACE, v, 7), 7);
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_INCREMENT_AND_CLAMP, v, 7), std::min(255, s + 1));
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_DECREMENT_AND_CLAMP, v, 7), std::max(0, s - 1));
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_INVERT, v, 7), static_cast<uint8_t>(~v));
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_INCREMENT_AND_WRAP, v, 7), static_cast<uint8_t>(s + 1));
+    EXPECT_EQ(applyStencilOp(VK_STENCIL_OP_DECREMENT_AND_WRAP, v, 7), static_cast<uint8_t>(s - 1));
+  }
+  EXPECT_TRUE(compareStencil(VK_COMPARE_OP_EQUAL, 0x13, 0x33, 0x0f));  // masked compare
+  EXPECT_FALSE(compareStencil(VK_COMPARE_OP_EQUAL, 0x13, 0x33, 0xff));
+}
+
+struct Surface {
+  std::vector<std::byte> texels = std::vector<std::byte>(2 * 2 * 4);
+  DepthStencilState state;
+  DynamicValues dyn;
+  DepthStencilOps ops() {
+    DepthStencilOps o;
+    o.state = &state;
+    o.dynamic = &dyn;
+    o.target = {texels.data(), 8, VK_FORMAT_D24_UNORM_S8_UINT, 4};
+    return o;
+  }
+};
+
+TEST(DepthStencil, QuadTestAppliesStencilThenDepthThenOps) {
+  Surface s;
+  for (int i = 0; i < 4; ++i) storeDepth(VK_FORMAT_D24_UNORM_S8_UINT, s.texels.data() + i * 4, 0.5f);
+  storeStencil(VK_FORMAT_D24_UNORM_S8_UINT, s.texels.data() + 12, 9);  // lane 3 fails the stencil test
+  s.state.depthTestEnable = s.state.depthWriteEnable = s.state.stencilTestEnable = true;
+  s.state.depthCompareOp = VK_COMPARE_OP_LESS;
+  s.state.front = {VK_STENCIL_OP_ZERO /*fail*/, VK_STENCIL_OP_INCREMENT_AND_CLAMP /*pass*/,
+                   VK_STENCIL_OP_REPLACE /*depth fail*/, VK_COMPARE_OP_EQUAL, 0xff, 0xff, 0};
+  s.dyn.stencilReference[0] = 0;
+  const float z[4] = {0.25f, 0.75f, 0.25f, 0.25f};  // lane 1 fails the depth test
+  const uint32_t pass = depthStencilQuad(s.ops(), 0, 0, 0xf, z, true);
+  EXPECT_EQ(pass, 0b0101u);
+  EXPECT_EQ(loadStencil(VK_FORMAT_D24_UNORM_S8_UINT, s.texels.data() + 0), 1);   // pass -> increment
+  EXPECT_EQ(loadStencil(VK_FORMAT_D24_UNORM_S8_UINT, s.texels.data() + 4), 0);   // depth fail -> replace(0)
+  EXPECT_EQ(loadStencil(VK_FORMAT_D24_UNORM_S8_UINT, s.texels.data() + 12), 0);  // stencil fail -> zero
+  EXPECT_FLOAT_EQ(loadDepth(VK_FORMAT_D24_UNORM_S8_UINT, s.texels.data() + 0), quantizeDepth(VK_FORMAT_D24_UNORM_S8_UINT, 0.25f));
+  EXPECT_FLOAT_EQ(loadDepth(VK_FORMAT_D24_UNORM_S8_UINT, s.texels.data() + 4), quantizeDepth(VK_FORMAT_D24_UNORM_S8_UINT, 0.5f));
+  // Uncovered lanes are neither tested nor written.
+  EXPECT_EQ(depthStencilQuad(s.ops(), 0, 0, 0, z, true), 0u);
+}
+
+TEST(DepthStencil, FragmentDepthIsClamped) {
+  DepthStencilState st;
+  DynamicValues dyn;
+  DepthStencilOps o;
+  o.state = &st;
+  o.dynamic = &dyn;
+  EXPECT_EQ(fragmentDepth(o, -0.5f), 0.0f);
+  EXPECT_EQ(fragmentDepth(o, 1.5f), 1.0f);
+  o.depthClamp = true;
+  o.viewportMinDepth = 0.25f;
+  o.viewportMaxDepth = 0.75f;
+  EXPECT_EQ(fragmentDepth(o, 0.1f), 0.25f);
+  EXPECT_EQ(fragmentDepth(o, 0.9f), 0.75f);
+}
+
+}  // namespace
+}  // namespace softvk

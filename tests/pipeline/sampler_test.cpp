@@ -1,0 +1,122 @@
+// Texture sampling: address modes, filters, mip selection, compare.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "softvk/pipeline/format.hpp"
+#include "softvk/pipeline/sampler.hpp"
+
+namespace softvk {
+namespace {
+
+// A 4x4 R32G32B32A32 texture whose red channel is the texel index x + 4y,
+// with a 2x2 and a 1x1 mip level of constant value 100 and 200.
+struct Texture {
+  std::vector<float> l0, l1, l2;
+  TextureView view;
+  Texture() {
+    for (int i = 0; i < 16; ++i) l0.insert(l0.end(), {float(i), 0, 0, 1});
+    for (int i = 0; i < 4; ++i) l1.insert(l1.end(), {100, 0, 0, 1});
+    l2 = {200, 0, 0, 1};
+    view.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    view.levelCount = 3;
+    view.layerCount = 1;
+    view.levels[0] = {reinterpret_cast<const std::byte*>(l0.data()), 4, 4, 64, 256};
+    view.levels[1] = {reinterpret_cast<const std::byte*>(l1.data()), 2, 2, 32, 64};
+    view.levels[2] = {reinterpret_cast<const std::byte*>(l2.data()), 1, 1, 16, 16};
+  }
+};
+
+float red(const Texture& t, const SamplerState& s, float u, float v, float lod = -10.0f) {
+  return sampleLod(t.view, s, u, v, 0.0f, lod).x;
+}
+
+TEST(Sampler, NearestWithEveryAddressMode) {
+  Texture t;
+  SamplerState s;
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f), 0.0f);
+  EXPECT_EQ(red(t, s, 0.9f, 0.6f), 3.0f + 8.0f);
+  s.addressModeU = s.addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  EXPECT_EQ(red(t, s, 1.1f, 0.1f), 0.0f);    // wraps to x = 0
+  EXPECT_EQ(red(t, s, -0.1f, 0.1f), 3.0f);   // x = -1 -> 3
+  s.addressModeU = VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+  EXPECT_EQ(red(t, s, -0.1f, 0.1f), 0.0f);   // x = -1 mirrors to 0
+  EXPECT_EQ(red(t, s, 1.1f, 0.1f), 3.0f);    // x = 4 mirrors to 3
+  EXPECT_EQ(red(t, s, 1.6f, 0.1f), 1.0f);    // x = 6 mirrors to 1
+  s.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  EXPECT_EQ(red(t, s, 7.0f, 0.1f), 3.0f);
+  EXPECT_EQ(red(t, s, -7.0f, 0.1f), 0.0f);
+  s.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+  s.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+  EXPECT_EQ(red(t, s, 1.1f, 0.1f), 1.0f);
+  EXPECT_EQ(sampleLod(t.view, s, -0.2f, 0.1f, 0, -10).w, 1.0f);
+}
+
+TEST(Sampler, LinearFilterWeightsTexelCentres) {
+  Texture t;
+  SamplerState s;
+  s.magFilter = s.minFilter = VK_FILTER_LINEAR;
+  s.addressModeU = s.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  // Exactly at texel (1,1)'s centre: that texel.
+  EXPECT_FLOAT_EQ(red(t, s, 1.5f / 4, 1.5f / 4), 5.0f);
+  // Halfway between (1,1) and (2,1): the mean.
+  EXPECT_FLOAT_EQ(red(t, s, 2.0f / 4, 1.5f / 4), 5.5f);
+  // A quarter of the way from (1,1) towards (1,2) and (2,1).
+  EXPECT_FLOAT_EQ(red(t, s, 1.75f / 4, 1.75f / 4), 5.0f + 0.25f + 1.0f);
+}
+
+TEST(Sampler, MipSelection) {
+  Texture t;
+  SamplerState s;
+  s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 0.0f), 0.0f);
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 0.49f), 0.0f);
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 0.51f), 100.0f);
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 1.6f), 200.0f);
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 9.0f), 200.0f);  // clamped to the last level
+  s.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  EXPECT_FLOAT_EQ(red(t, s, 0.1f, 0.1f, 1.25f), 100.0f * 0.75f + 200.0f * 0.25f);
+  s.maxLod = 1.0f;
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 5.0f), 100.0f);
+  s.minLod = s.maxLod = 0.0f;
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 5.0f), 0.0f);
+  s.minLod = 0.0f;
+  s.maxLod = VK_LOD_CLAMP_NONE;
+  s.mipLodBias = 1.0f;
+  EXPECT_EQ(red(t, s, 0.1f, 0.1f, 0.0f), 100.0f);
+}
+
+TEST(Sampler, QuadLodFromDerivatives) {
+  Texture t;
+  // One texel per pixel on a 4-texel-wide texture: ρ = 1, λ = 0.
+  Quad s{}, v{};
+  s[0] = 0.0f, s[1] = 0.25f, s[2] = 0.0f, s[3] = 0.25f;
+  v[0] = 0.0f, v[1] = 0.0f, v[2] = 0.25f, v[3] = 0.25f;
+  EXPECT_FLOAT_EQ(quadLod(t.view, s, v), 0.0f);
+  // Two texels per pixel in x: λ = 1.
+  s[1] = s[3] = 0.5f;
+  EXPECT_FLOAT_EQ(quadLod(t.view, s, v), 1.0f);
+  // Constant coordinates: magnification (-inf), then sampling picks level 0.
+  Quad c(0.3f);
+  EXPECT_LT(quadLod(t.view, c, c), -100.0f);
+}
+
+TEST(Sampler, DepthCompare) {
+  std::vector<float> depth = {0.25f, 0.75f, 0.25f, 0.75f};
+  TextureView view;
+  view.format = VK_FORMAT_D32_SFLOAT;
+  view.depth = true;
+  view.levelCount = view.layerCount = 1;
+  view.levels[0] = {reinterpret_cast<const std::byte*>(depth.data()), 2, 2, 8, 16};
+  SamplerState s;
+  s.compareEnable = true;
+  s.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+  s.addressModeU = s.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  EXPECT_EQ(sampleCompareLod(view, s, 0.25f, 0.25f, 0.5f, 0), 0.0f);  // 0.5 <= 0.25 fails
+  EXPECT_EQ(sampleCompareLod(view, s, 0.75f, 0.25f, 0.5f, 0), 1.0f);
+  s.magFilter = s.minFilter = VK_FILTER_LINEAR;  // 2x2 PCF: half the texels pass
+  EXPECT_FLOAT_EQ(sampleCompareLod(view, s, 0.5f, 0.5f, 0.5f, 0), 0.5f);
+}
+
+}  // namespace
+}  // namespace softvk
