@@ -1,10 +1,12 @@
 // End-to-end rendering through the public API: coverage, interpolation,
-// depth, blending, formats, topologies, clipping, MRT and determinism.
+// depth, blending, formats, stencil, topologies, clipping, MRT, resources,
+// robustness and determinism.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
+#include "reference/blend_reference.hpp"
 #include "softvk/shaders/basic.hpp"
 #include "support/harness.hpp"
 
@@ -20,24 +22,40 @@ uint32_t countCovered(const std::vector<uint8_t>& rgba, uint8_t threshold = 1) {
   return n;
 }
 
+const uint8_t* pixel(const std::vector<uint8_t>& rgba, uint32_t w, uint32_t x, uint32_t y) {
+  return &rgba[(size_t{y} * w + x) * 4];
+}
+
+// Draws `v` as `topology` with the basic colour shaders into `t`.
+void drawColored(Harness& h, Harness::Target& t, const std::vector<ColorVertex>& v,
+                 GraphicsPipelineCreateInfo info, const Harness::Clear& clear = {}) {
+  info = withColorVertexInput(info);
+  Buffer vb = h.buffer(v);
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bindPipeline");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "bindVertexBuffers");
+    h.check(cb.draw(static_cast<uint32_t>(v.size())), "draw");
+  }, clear);
+}
+
+VkPipelineColorBlendAttachmentState additive() {
+  VkPipelineColorBlendAttachmentState a{};
+  a.blendEnable = VK_TRUE;
+  a.srcColorBlendFactor = a.dstColorBlendFactor = a.srcAlphaBlendFactor = a.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+  a.colorBlendOp = a.alphaBlendOp = VK_BLEND_OP_ADD;
+  a.colorWriteMask = 0xf;
+  return a;
+}
+
 TEST(Render, TriangleCoversTheExpectedPixels) {
   Harness h;
   auto t = h.target(64, 64);
-  // Right triangle with legs of 32 px at pixel-grid corners: covered centres
-  // are (i+0.5, j+0.5) with i + j < 31 strictly inside, plus top-left ties.
-  std::vector<ColorVertex> v = {pixelVertex(8, 8, 64, 64), pixelVertex(8, 40, 64, 64), pixelVertex(40, 8, 64, 64)};
-  Buffer vb = h.buffer(v);
-  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(withColorVertexInput(h.pipelineInfo(t)));
-  h.render(t, [&](CommandBuffer& cb) {
-    h.check(cb.bindPipeline(p), "bind");
-    VkDeviceSize off = 0;
-    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "bindVertexBuffers");
-    h.check(cb.draw(3), "draw");
-  });
+  drawColored(h, t, {pixelVertex(8, 8, 64, 64), pixelVertex(8, 40, 64, 64), pixelVertex(40, 8, 64, 64)}, h.pipelineInfo(t));
   const auto px = h.readRgba8(t);
-  // Independent count: centres (x, y) with x >= 8, y >= 8 (left/top edges
-  // inclusive) and (x - 8) + (y - 8) < 32 (the hypotenuse is a right/bottom
-  // edge: exclusive).
+  // Centres with x >= 8, y >= 8 (left/top edges inclusive) and (x-8)+(y-8) < 32
+  // (the hypotenuse is a right/bottom edge: exclusive).
   uint32_t expected = 0;
   for (int y = 0; y < 64; ++y) {
     for (int x = 0; x < 64; ++x) {
@@ -46,8 +64,684 @@ TEST(Render, TriangleCoversTheExpectedPixels) {
     }
   }
   EXPECT_EQ(countCovered(px), expected);
-  EXPECT_EQ(px[(10 * 64 + 10) * 4 + 0], 255);  // white inside
-  EXPECT_EQ(px[(60 * 64 + 60) * 4 + 3], 0);    // clear outside
+  EXPECT_EQ(pixel(px, 64, 10, 10)[0], 255);
+  EXPECT_EQ(pixel(px, 64, 60, 60)[3], 0);
+}
+
+TEST(Render, FanThroughTheWholePipelineHitsEachPixelOnce) {
+  // Additive blending of 1/255 per fragment counts how often each pixel is hit.
+  Harness h;
+  auto t = h.target(64, 64);
+  std::vector<ColorVertex> v;
+  const float step = 1.0f / 255.0f;
+  constexpr int kN = 37;
+  for (int i = 0; i < kN; ++i) {
+    const double a0 = 2 * M_PI * i / kN, a1 = 2 * M_PI * (i + 1) / kN;
+    v.push_back(pixelVertex(31.5f, 30.5f, 64, 64, 0.5f, {step, step, step, step}));
+    v.push_back(pixelVertex(31.5f + 25 * float(std::cos(a0)), 30.5f + 25 * float(std::sin(a0)), 64, 64, 0.5f, {step, step, step, step}));
+    v.push_back(pixelVertex(31.5f + 25 * float(std::cos(a1)), 30.5f + 25 * float(std::sin(a1)), 64, 64, 0.5f, {step, step, step, step}));
+  }
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.colorBlendAttachments = {additive()};
+  drawColored(h, t, v, info);
+  const auto px = h.readRgba8(t);
+  uint32_t once = 0;
+  for (size_t i = 0; i < px.size(); i += 4) {
+    EXPECT_LE(px[i], 1) << "pixel " << i / 4 << " hit " << int(px[i]) << " times";
+    once += px[i] == 1 ? 1 : 0;
+  }
+  EXPECT_GT(once, 1800u);  // ≈ π·25² minus the polygon's chord losses
+}
+
+// Varyings with one float of each interpolation.
+template <class T>
+struct MixedVaryings {
+  T smooth, linear, flat;
+  static constexpr std::array<Interpolation, 3> interpolation = {Interpolation::Smooth, Interpolation::NoPerspective,
+                                                                 Interpolation::Flat};
+};
+struct MixedVS {
+  template <class T> using Varyings = MixedVaryings<T>;
+  template <class T>
+  VertexOutput<T, MixedVaryings<T>> operator()(const VertexInput<T>& in, const ShaderResources&) const {
+    VertexOutput<T, MixedVaryings<T>> o;
+    o.position = in.attribute(0);
+    const T a = in.attribute(1).x;
+    o.varyings = {a, a, a};
+    return o;
+  }
+};
+struct MixedFS {
+  template <class T>
+  Vec4<T> operator()(const MixedVaryings<T>& v, FragmentContext<T>& ctx) const {
+    return {v.smooth, v.linear, v.flat, ctx.fragCoord().w};
+  }
+};
+
+TEST(Render, InterpolationMatchesTheSpecFormulas) {
+  Harness h;
+  auto t = h.target(64, 64, {VK_FORMAT_R32G32B32A32_SFLOAT});
+  // A triangle with different w per vertex and attribute values 0, 1, 2.
+  const float w[3] = {1.0f, 2.5f, 4.0f};
+  const float px[3] = {4.0f, 60.0f, 10.0f}, py[3] = {6.0f, 20.0f, 58.0f};
+  std::vector<ColorVertex> v;
+  for (int i = 0; i < 3; ++i) {
+    ColorVertex c = pixelVertex(px[i], py[i], 64, 64, 0.5f, {float(i), 0, 0, 1}, w[i]);
+    v.push_back(c);
+  }
+  Buffer vb = h.buffer(v);
+  Pipeline p = h.pipeline<MixedVS, MixedFS>(withColorVertexInput(h.pipelineInfo(t)));
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(3), "draw");
+  });
+  const auto raw = h.readColor(t);
+  const float* f = reinterpret_cast<const float*>(raw.data());
+  int checked = 0;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const float* c = f + (y * 64 + x) * 4;
+      if (c[3] == 0.0f) continue;  // not covered
+      // Screen-space barycentrics at the pixel centre, in double.
+      const double X = x + 0.5, Y = y + 0.5;
+      auto area = [](double ax, double ay, double bx, double by, double cx, double cy) {
+        return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax);
+      };
+      const double A = area(px[0], py[0], px[1], py[1], px[2], py[2]);
+      const double b0 = area(X, Y, px[1], py[1], px[2], py[2]) / A;
+      const double b1 = area(px[0], py[0], X, Y, px[2], py[2]) / A;
+      const double b2 = 1 - b0 - b1;
+      const double linear = b1 * 1 + b2 * 2;
+      const double persp = (b1 * 1 / w[1] + b2 * 2 / w[2]) / (b0 / w[0] + b1 / w[1] + b2 / w[2]);
+      const double invW = b0 / w[0] + b1 / w[1] + b2 / w[2];
+      EXPECT_NEAR(c[0], persp, 2e-5) << x << "," << y;
+      EXPECT_NEAR(c[1], linear, 2e-5) << x << "," << y;
+      EXPECT_EQ(c[2], 0.0f);  // flat: the provoking (first) vertex
+      EXPECT_NEAR(c[3], invW, 1e-6);
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 1000);
+}
+
+struct DepthCase {
+  VkFormat format;
+  VkCompareOp op;
+};
+
+class DepthCompareTest : public ::testing::TestWithParam<DepthCase> {};
+
+TEST_P(DepthCompareTest, QuadAgainstClearedDepth) {
+  // Depth cleared to 0.5; three quads at z = 0.25, 0.5 and 0.75 in separate
+  // columns; which columns pass tells the compare op, and the depth buffer
+  // holds the fragment depth exactly where depth writes happened.
+  const auto [format, op] = GetParam();
+  Harness h;
+  auto t = h.target(48, 16, {VK_FORMAT_R8G8B8A8_UNORM}, format);
+  std::vector<ColorVertex> v;
+  const float zs[3] = {0.25f, 0.5f, 0.75f};
+  for (int q = 0; q < 3; ++q) {
+    const float x0 = 16.0f * float(q), x1 = x0 + 16.0f;
+    const std::array<float, 4> c{1, 1, 1, 1};
+    for (auto [x, y] : {std::pair{x0, 0.0f}, {x0, 16.0f}, {x1, 0.0f}, {x1, 0.0f}, {x0, 16.0f}, {x1, 16.0f}}) {
+      v.push_back(pixelVertex(x, y, 48, 16, zs[q], c));
+    }
+  }
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.depthStencil.depthTestEnable = true;
+  info.depthStencil.depthWriteEnable = true;
+  info.depthStencil.depthCompareOp = op;
+  Harness::Clear clear;
+  clear.depth = 0.5f;
+  drawColored(h, t, v, info, clear);
+  const auto px = h.readRgba8(t);
+  const auto depth = h.readDepth(t);
+  for (int q = 0; q < 3; ++q) {
+    const float z = quantizeDepth(format, zs[q]), stored = quantizeDepth(format, 0.5f);
+    const bool pass = compare(op, z, stored);
+    const uint32_t x = 16u * uint32_t(q) + 8u;
+    EXPECT_EQ(pixel(px, 48, x, 8)[0], pass ? 255 : 0) << "column " << q;
+    EXPECT_FLOAT_EQ(depth[8 * 48 + x], pass ? z : stored) << "column " << q;
+  }
+}
+
+std::vector<DepthCase> depthCases() {
+  std::vector<DepthCase> cases;
+  for (VkFormat f : {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D16_UNORM, VK_FORMAT_D24_UNORM_S8_UINT}) {
+    for (int op = VK_COMPARE_OP_NEVER; op <= VK_COMPARE_OP_ALWAYS; ++op) cases.push_back({f, VkCompareOp(op)});
+  }
+  return cases;
+}
+INSTANTIATE_TEST_SUITE_P(AllFormatsAndOps, DepthCompareTest, ::testing::ValuesIn(depthCases()));
+
+TEST(Render, BlendingThroughThePipelineMatchesTheDoubleReference) {
+  // A full-screen quad of one colour over a background of another, for a set
+  // of factor/op combinations; UNORM8 results within rounding of the exact value.
+  const VkBlendFactor factors[] = {VK_BLEND_FACTOR_SRC_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_FACTOR_DST_COLOR,
+                                   VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA, VK_BLEND_FACTOR_CONSTANT_COLOR,
+                                   VK_BLEND_FACTOR_SRC_ALPHA_SATURATE, VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_ZERO};
+  const VkBlendOp ops[] = {VK_BLEND_OP_ADD, VK_BLEND_OP_SUBTRACT, VK_BLEND_OP_REVERSE_SUBTRACT, VK_BLEND_OP_MIN, VK_BLEND_OP_MAX};
+  const std::array<float, 4> src{0.8f, 0.35f, 0.1f, 0.6f}, dst{0.2f, 0.5f, 0.9f, 0.3f}, k{0.25f, 0.5f, 0.75f, 0.4f};
+  Harness h;
+  auto t = h.target(4, 4);
+  int combos = 0;
+  for (VkBlendFactor sf : factors) {
+    for (VkBlendFactor df : factors) {
+      for (VkBlendOp op : ops) {
+        GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+        VkPipelineColorBlendAttachmentState a{};
+        a.blendEnable = VK_TRUE;
+        a.srcColorBlendFactor = a.srcAlphaBlendFactor = sf;
+        a.dstColorBlendFactor = a.dstAlphaBlendFactor = df;
+        a.colorBlendOp = a.alphaBlendOp = op;
+        a.colorWriteMask = 0xf;
+        info.colorBlendAttachments = {a};
+        info.blendConstants = k;
+        std::vector<ColorVertex> v;
+        for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 4.0f}, {4.0f, 0.0f}, {4.0f, 0.0f}, {0.0f, 4.0f}, {4.0f, 4.0f}}) {
+          v.push_back(pixelVertex(x, y, 4, 4, 0.5f, src));
+        }
+        Harness::Clear clear;
+        clear.color = dst;
+        drawColored(h, t, v, info, clear);
+        const auto px = h.readRgba8(t);
+        // The destination as stored (quantized), the source as the shader wrote it.
+        reference::Color d;
+        for (int c = 0; c < 4; ++c) d[c] = std::nearbyint(dst[c] * 255.0) / 255.0;
+        const reference::Color want = reference::blend(sf, df, op, sf, df, op, {src[0], src[1], src[2], src[3]}, d,
+                                                       {k[0], k[1], k[2], k[3]});
+        for (int c = 0; c < 4; ++c) {
+          const double exact = std::clamp(want[c], 0.0, 1.0) * 255.0;
+          EXPECT_LE(std::fabs(pixel(px, 4, 1, 1)[c] - exact), 0.5 + 1e-3)
+              << "factors " << sf << "/" << df << " op " << op << " channel " << c;
+        }
+        ++combos;
+      }
+    }
+  }
+  EXPECT_EQ(combos, 8 * 8 * 5);
+}
+
+TEST(Render, EveryColorFormatStoresTheShaderOutput) {
+  for (VkFormat f : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_B8G8R8A8_UNORM, VK_FORMAT_B8G8R8A8_SRGB,
+                     VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32_SFLOAT}) {
+    Harness h;
+    auto t = h.target(8, 8, {f});
+    const std::array<float, 4> color{0.2f, 0.4f, 0.6f, 0.8f};
+    std::vector<ColorVertex> v;
+    for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 0.0f}, {8.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 8.0f}}) {
+      v.push_back(pixelVertex(x, y, 8, 8, 0.5f, color));
+    }
+    drawColored(h, t, v, h.pipelineInfo(t));
+    const auto raw = h.readColor(t);
+    Vec4<float> expected{0.2f, 0.4f, 0.6f, 0.8f};
+    std::array<std::byte, 16> texel{};
+    storeColor(f, texel.data(), expected);
+    EXPECT_EQ(std::memcmp(raw.data() + (3 * 8 + 3) * formatInfo(f).texelBytes, texel.data(), formatInfo(f).texelBytes), 0)
+        << formatName(f);
+  }
+}
+
+TEST(Render, StencilMasksASecondDraw) {
+  Harness h;
+  auto t = h.target(16, 16, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D24_UNORM_S8_UINT);
+  auto quad = [](float x0, float y0, float x1, float y1, std::array<float, 4> c) {
+    std::vector<ColorVertex> v;
+    for (auto [x, y] : {std::pair{x0, y0}, {x0, y1}, {x1, y0}, {x1, y0}, {x0, y1}, {x1, y1}}) v.push_back(pixelVertex(x, y, 16, 16, 0.5f, c));
+    return v;
+  };
+  // Pass 1 writes stencil 7 in the left half (colour writes masked off); pass 2
+  // draws red everywhere where stencil == 7.
+  GraphicsPipelineCreateInfo mark = withColorVertexInput(h.pipelineInfo(t));
+  mark.depthStencil.stencilTestEnable = true;
+  mark.depthStencil.front = mark.depthStencil.back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP,
+                                                      VK_COMPARE_OP_ALWAYS, 0xff, 0xff, 7};
+  VkPipelineColorBlendAttachmentState noColor{};
+  mark.colorBlendAttachments = {noColor};
+  GraphicsPipelineCreateInfo test = withColorVertexInput(h.pipelineInfo(t));
+  test.depthStencil.stencilTestEnable = true;
+  test.depthStencil.front = test.depthStencil.back = {VK_STENCIL_OP_KEEP, VK_STENCIL_OP_INCREMENT_AND_CLAMP,
+                                                      VK_STENCIL_OP_KEEP, VK_COMPARE_OP_EQUAL, 0xff, 0xff, 0};
+  test.dynamicStates.push_back(VK_DYNAMIC_STATE_STENCIL_REFERENCE);
+  Pipeline pm = h.pipeline<ClipSpaceColorVS<>, ColorFS>(mark), pt = h.pipeline<ClipSpaceColorVS<>, ColorFS>(test);
+  Buffer left = h.buffer(quad(0, 0, 8, 16, {0, 1, 0, 1})), all = h.buffer(quad(0, 0, 16, 16, {1, 0, 0, 1}));
+  h.render(t, [&](CommandBuffer& cb) {
+    VkDeviceSize off = 0;
+    h.check(cb.bindPipeline(pm), "bind");
+    h.check(cb.bindVertexBuffers(0, {&left, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(6), "draw");
+    h.check(cb.bindPipeline(pt), "bind");
+    h.check(cb.setStencilReference(VK_STENCIL_FACE_FRONT_AND_BACK, 7), "stencil ref");
+    h.check(cb.bindVertexBuffers(0, {&all, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(6), "draw");
+  });
+  const auto px = h.readRgba8(t);
+  const auto stencil = h.readStencil(t);
+  for (uint32_t y = 0; y < 16; ++y) {
+    for (uint32_t x = 0; x < 16; ++x) {
+      EXPECT_EQ(pixel(px, 16, x, y)[0], x < 8 ? 255 : 0) << x << "," << y;
+      EXPECT_EQ(pixel(px, 16, x, y)[1], 0);
+      EXPECT_EQ(stencil[y * 16 + x], x < 8 ? 8 : 0);  // replaced with 7, then incremented
+    }
+  }
+}
+
+struct OffsetVS {
+  template <class T> using Varyings = shaders::ColorVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources&) const {
+    VertexOutput<T, Varyings<T>> o;
+    const Vec4<T> p = in.attribute(0), off = in.attribute(2);
+    o.position = {p.x + off.x, p.y + off.y, p.z, p.w};
+    o.varyings.color = in.attribute(1);
+    return o;
+  }
+};
+
+struct SizedPointVS {
+  template <class T> using Varyings = shaders::ColorVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources&) const {
+    VertexOutput<T, Varyings<T>> o;
+    o.position = in.attribute(0);
+    o.varyings.color = in.attribute(1);
+    o.pointSize = T(4);
+    return o;
+  }
+};
+
+TEST(Render, IndexedStripsFansRestartAndInstancing) {
+  Harness h;
+  auto t = h.target(32, 32);
+  // Per-vertex positions; per-instance offsets in binding 1 (location 2).
+  struct Offset {
+    float dx, dy;
+  };
+  std::vector<ColorVertex> v = {pixelVertex(0, 0, 32, 32), pixelVertex(0, 8, 32, 32), pixelVertex(8, 0, 32, 32),
+                                pixelVertex(8, 8, 32, 32)};
+  const std::vector<Offset> offsets = {{0.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}};  // clip units: 16 px
+  GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
+  info.vertexBindings.push_back({1, sizeof(Offset), VK_VERTEX_INPUT_RATE_INSTANCE});
+  info.vertexAttributes.push_back({2, 1, VK_FORMAT_R32G32_SFLOAT, 0});
+  info.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP;
+  info.inputAssembly.primitiveRestartEnable = true;
+  Pipeline strip = h.pipeline<OffsetVS, ColorFS>(info);
+  // Indices: a 2-triangle strip quad, a restart, then one lone triangle
+  // (vertices 0,1,2 after vertexOffset = 0) that overlaps the first.
+  const std::vector<uint16_t> indices = {0, 1, 2, 3, 0xffff, 0, 1, 2};
+  Buffer vb = h.buffer(v), ob = h.buffer(offsets), ib = h.buffer(indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(strip), "bind");
+    const Buffer bufs[2] = {vb, ob};
+    const VkDeviceSize offs[2] = {0, 0};
+    h.check(cb.bindVertexBuffers(0, bufs, offs), "vb");
+    h.check(cb.bindIndexBuffer(ib, 0, VK_INDEX_TYPE_UINT16), "ib");
+    h.check(cb.drawIndexed(8, 3), "drawIndexed");
+  });
+  const auto px = h.readRgba8(t);
+  // Three 8x8 quads: at (0,0), (16,0) and (0,16).
+  for (uint32_t y = 0; y < 32; ++y) {
+    for (uint32_t x = 0; x < 32; ++x) {
+      const bool in = (x < 8 && y < 8) || (x >= 16 && x < 24 && y < 8) || (x < 8 && y >= 16 && y < 24);
+      EXPECT_EQ(pixel(px, 32, x, y)[3], in ? 255 : 0) << x << "," << y;
+    }
+  }
+}
+
+TEST(Render, FansAndUint32IndicesWithVertexOffset) {
+  Harness h;
+  auto t = h.target(16, 16);
+  std::vector<ColorVertex> v(4, pixelVertex(0, 0, 16, 16, 0.5f, {0, 0, 0, 0}));  // padding before the real vertices
+  for (auto [x, y] : {std::pair{8.0f, 8.0f}, {0.0f, 0.0f}, {0.0f, 16.0f}, {16.0f, 16.0f}, {16.0f, 0.0f}, {0.0f, 0.0f}}) {
+    v.push_back(pixelVertex(x, y, 16, 16));
+  }
+  GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
+  info.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN;
+  info.colorBlendAttachments = {additive()};
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+  const std::vector<uint32_t> indices = {0, 1, 2, 3, 4, 5};
+  Buffer vb = h.buffer(v), ib = h.buffer(indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.bindIndexBuffer(ib, 0, VK_INDEX_TYPE_UINT32), "ib");
+    h.check(cb.drawIndexed(6, 1, 0, 4), "drawIndexed");
+  });
+  const auto px = h.readRgba8(t);
+  for (size_t i = 0; i < px.size(); i += 4) EXPECT_EQ(px[i + 3], 255) << "pixel " << i / 4;  // covered exactly once
+}
+
+TEST(Render, ClippingNearPlaneAndHugeCoordinates) {
+  Harness h;
+  auto t = h.target(64, 64, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D32_SFLOAT);
+  // A triangle far larger than the viewport (1e6 in clip space) covers every
+  // pixel exactly once; a second one with a vertex behind the eye (w < 0)
+  // covers only pixels in front.
+  const float one = 1.0f / 255.0f;
+  std::vector<ColorVertex> huge = {{-1e6f, -1e6f, 0.5f, 1, one, one, one, one},
+                                   {-1e6f, 3e6f, 0.5f, 1, one, one, one, one},
+                                   {3e6f, -1e6f, 0.5f, 1, one, one, one, one}};
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.colorBlendAttachments = {additive()};
+  drawColored(h, t, huge, info);
+  auto px = h.readRgba8(t);
+  for (size_t i = 0; i < px.size(); i += 4) EXPECT_EQ(px[i], 1) << "pixel " << i / 4;
+
+  // Behind the eye: vertices (x, y, z, w) with the third at w = -1.
+  std::vector<ColorVertex> behind = {{-0.5f, -0.5f, 0.5f, 1, 1, 1, 1, 1},
+                                     {0.5f, -0.5f, 0.5f, 1, 1, 1, 1, 1},
+                                     {0.2f, 1.5f, -1.0f, -0.5f, 1, 1, 1, 1}};
+  drawColored(h, t, behind, h.pipelineInfo(t));
+  px = h.readRgba8(t);
+  // Reference in double: clip against z >= 0 (the near plane), project, and
+  // test pixel centres that are not within 1/64 px of an edge.
+  std::vector<std::array<double, 4>> poly = {{-0.5, -0.5, 0.5, 1}, {0.5, -0.5, 0.5, 1}, {0.2, 1.5, -1.0, -0.5}};
+  std::vector<std::array<double, 4>> clipped;
+  for (size_t i = 0; i < poly.size(); ++i) {
+    const auto& a = poly[i];
+    const auto& b = poly[(i + 1) % poly.size()];
+    if (a[2] >= 0) clipped.push_back(a);
+    if ((a[2] >= 0) != (b[2] >= 0)) {
+      const double s = a[2] / (a[2] - b[2]);
+      std::array<double, 4> c;
+      for (int k = 0; k < 4; ++k) c[k] = a[k] + s * (b[k] - a[k]);
+      clipped.push_back(c);
+    }
+  }
+  std::vector<std::pair<double, double>> screen;
+  for (const auto& c : clipped) screen.push_back({(c[0] / c[3] + 1) * 32, (c[1] / c[3] + 1) * 32});
+  int checked = 0, inside = 0;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      const double X = x + 0.5, Y = y + 0.5;
+      int positive = 0, negative = 0;
+      double minDist = 1e9;
+      for (size_t i = 0; i < screen.size(); ++i) {
+        const auto [ax, ay] = screen[i];
+        const auto [bx, by] = screen[(i + 1) % screen.size()];
+        const double cr = (bx - ax) * (Y - ay) - (by - ay) * (X - ax);
+        const double len = std::hypot(bx - ax, by - ay);
+        minDist = std::min(minDist, std::fabs(cr) / len);
+        positive += cr > 0 ? 1 : 0;
+        negative += cr < 0 ? 1 : 0;
+      }
+      const bool in = positive == int(screen.size()) || negative == int(screen.size());
+      if (minDist < 1.0 / 64) continue;
+      EXPECT_EQ(pixel(px, 64, uint32_t(x), uint32_t(y))[0] == 255, in) << x << "," << y;
+      ++checked;
+      inside += in ? 1 : 0;
+    }
+  }
+  EXPECT_GT(inside, 300);
+  EXPECT_GT(checked, 4000);
+}
+
+TEST(Render, DepthClampKeepsGeometryBeyondTheFarPlane) {
+  Harness h;
+  auto t = h.target(8, 8, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D32_SFLOAT);
+  std::vector<ColorVertex> v;
+  for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 0.0f}}) v.push_back(pixelVertex(x, y, 8, 8, 1.5f));
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  drawColored(h, t, v, info);
+  EXPECT_EQ(countCovered(h.readRgba8(t)), 0u);  // clipped by the far plane
+  info.rasterization.depthClampEnable = true;
+  info.depthStencil.depthTestEnable = info.depthStencil.depthWriteEnable = true;
+  info.depthStencil.depthCompareOp = VK_COMPARE_OP_ALWAYS;
+  drawColored(h, t, v, info);
+  EXPECT_GT(countCovered(h.readRgba8(t)), 20u);
+  EXPECT_EQ(h.readDepth(t)[0], 1.0f);  // clamped to the viewport's maxDepth
+}
+
+TEST(Render, ScissorIsHalfOpen) {
+  Harness h;
+  auto t = h.target(16, 16);
+  std::vector<ColorVertex> v;
+  for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 16.0f}, {16.0f, 0.0f}, {16.0f, 0.0f}, {0.0f, 16.0f}, {16.0f, 16.0f}}) {
+    v.push_back(pixelVertex(x, y, 16, 16));
+  }
+  Buffer vb = h.buffer(v);
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(withColorVertexInput(h.pipelineInfo(t)));
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    h.check(cb.setScissor({{3, 5}, {4, 2}}), "scissor");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(6), "draw");
+  });
+  const auto px = h.readRgba8(t);
+  for (uint32_t y = 0; y < 16; ++y) {
+    for (uint32_t x = 0; x < 16; ++x) EXPECT_EQ(pixel(px, 16, x, y)[3], (x >= 3 && x < 7 && y >= 5 && y < 7) ? 255 : 0);
+  }
+}
+
+TEST(Render, LinesAndPointsThroughTheApi) {
+  Harness h;
+  auto t = h.target(16, 16);
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+  info.rasterization.lineWidth = 3.0f;
+  drawColored(h, t, {pixelVertex(2, 8.25f, 16, 16), pixelVertex(14, 8.25f, 16, 16)}, info);
+  auto px = h.readRgba8(t);
+  for (uint32_t y = 0; y < 16; ++y) {
+    for (uint32_t x = 0; x < 16; ++x) EXPECT_EQ(pixel(px, 16, x, y)[3], (x >= 2 && x <= 13 && y >= 7 && y <= 9) ? 255 : 0);
+  }
+  info.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+  Buffer vb = h.buffer(std::vector<ColorVertex>{pixelVertex(4, 4, 16, 16), pixelVertex(12, 12, 16, 16)});
+  Pipeline p = h.pipeline<SizedPointVS, ColorFS>(withColorVertexInput(info));
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(2), "draw");
+  });
+  px = h.readRgba8(t);
+  EXPECT_EQ(countCovered(px), 32u);  // two 4x4 squares
+  EXPECT_EQ(pixel(px, 16, 2, 2)[3], 255);
+  EXPECT_EQ(pixel(px, 16, 5, 5)[3], 255);
+  EXPECT_EQ(pixel(px, 16, 6, 6)[3], 0);
+}
+
+TEST(Render, PolygonModeLineDrawsTriangleEdges) {
+  Harness h;
+  auto t = h.target(32, 32);
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.rasterization.polygonMode = VK_POLYGON_MODE_LINE;
+  drawColored(h, t, {pixelVertex(4, 4, 32, 32), pixelVertex(4, 28, 32, 32), pixelVertex(28, 4, 32, 32)}, info);
+  const auto px = h.readRgba8(t);
+  EXPECT_EQ(pixel(px, 32, 10, 10)[3], 0);     // interior empty
+  EXPECT_EQ(pixel(px, 32, 3, 12)[3], 255);    // the 1-px line along x = 4.0 covers column 3 (left edge inclusive)
+  EXPECT_EQ(pixel(px, 32, 4, 12)[3], 0);
+  EXPECT_EQ(pixel(px, 32, 12, 3)[3], 255);    // on the top edge
+  EXPECT_GT(countCovered(px), 60u);
+  EXPECT_LT(countCovered(px), 130u);
+}
+
+// Multiple render targets and discard.
+struct MrtFS {
+  static constexpr bool kMayDiscard = true;
+  template <class T>
+  Vec4<T> operator()(const shaders::ColorVaryings<T>& v, FragmentContext<T>& ctx) const {
+    ctx.output(1, {T(1) - v.color.x, T(1) - v.color.y, T(1) - v.color.z, T(1)});
+    ctx.discard(ctx.fragCoord().x < T(4));
+    return v.color;
+  }
+};
+
+TEST(Render, MultipleRenderTargetsAndDiscard) {
+  Harness h;
+  auto t = h.target(8, 8, {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R32G32B32A32_SFLOAT});
+  std::vector<ColorVertex> v;
+  for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 0.0f}, {8.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 8.0f}}) {
+    v.push_back(pixelVertex(x, y, 8, 8, 0.5f, {0.25f, 0.5f, 1.0f, 1.0f}));
+  }
+  Buffer vb = h.buffer(v);
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, MrtFS>(withColorVertexInput(h.pipelineInfo(t)));
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(6), "draw");
+  });
+  const auto a = h.readRgba8(t, 0);
+  const auto braw = h.readColor(t, 1);
+  const float* b = reinterpret_cast<const float*>(braw.data());
+  for (uint32_t y = 0; y < 8; ++y) {
+    for (uint32_t x = 0; x < 8; ++x) {
+      const bool kept = x >= 4;
+      EXPECT_EQ(pixel(a, 8, x, y)[2], kept ? 255 : 0);
+      EXPECT_EQ(b[(y * 8 + x) * 4 + 0], kept ? 0.75f : 0.0f);
+      EXPECT_EQ(b[(y * 8 + x) * 4 + 2], 0.0f);
+    }
+  }
+}
+
+// Uniform buffers and push constants reach both stages.
+struct Tint {
+  float scale;
+  float pad[3];
+  Vec4<float> color;
+};
+struct UniformVS {
+  template <class T> using Varyings = shaders::ColorVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& r) const {
+    VertexOutput<T, Varyings<T>> o;
+    const Tint& tint = r.uniform<Tint>(0, 0);
+    const Vec4<T> p = in.attribute(0);
+    o.position = {p.x * T(tint.scale), p.y * T(tint.scale), p.z, p.w};
+    o.varyings.color = Vec4<T>(tint.color);
+    return o;
+  }
+};
+struct PushFS {
+  template <class T>
+  Vec4<T> operator()(const shaders::ColorVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const auto k = ctx.template pushConstants<std::array<float, 4>>();
+    return {v.color.x * T(k[0]), v.color.y * T(k[1]), v.color.z * T(k[2]), v.color.w * T(k[3])};
+  }
+};
+
+TEST(Render, UniformBuffersAndPushConstants) {
+  Harness h;
+  Device& d = h.device();
+  auto t = h.target(16, 16);
+  DescriptorSetLayout sl;
+  h.check(d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}}, &sl), "set layout");
+  PipelineLayout pl;
+  h.check(d.createPipelineLayout({{sl}, 16}, &pl), "pipeline layout");
+  DescriptorSet set;
+  h.check(d.allocateDescriptorSet(sl, &set), "allocate set");
+  const Tint tint{0.5f, {}, {1.0f, 0.5f, 0.25f, 1.0f}};
+  Buffer ub = h.buffer(std::vector<Tint>{tint}, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
+  WriteDescriptorSet w;
+  w.dstSet = set;
+  w.bufferInfo = {ub, 0, VK_WHOLE_SIZE};
+  h.check(d.updateDescriptorSets({&w, 1}), "update");
+  GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
+  info.layout = pl;
+  Pipeline p = h.pipeline<UniformVS, PushFS>(info);
+  std::vector<ColorVertex> v;
+  for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 16.0f}, {16.0f, 0.0f}, {16.0f, 0.0f}, {0.0f, 16.0f}, {16.0f, 16.0f}}) {
+    v.push_back(pixelVertex(x, y, 16, 16));
+  }
+  Buffer vb = h.buffer(v);
+  const std::array<float, 4> push{1.0f, 1.0f, 2.0f, 1.0f};
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    h.check(cb.bindDescriptorSets(pl, 0, {&set, 1}), "sets");
+    h.check(cb.pushConstants(pl, 0, std::as_bytes(std::span(push))), "push");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(6), "draw");
+  });
+  const auto px = h.readRgba8(t);
+  EXPECT_EQ(countCovered(px), 64u);  // scaled to the centre 8x8
+  const uint8_t* c = pixel(px, 16, 8, 8);
+  EXPECT_EQ(c[0], 255);
+  EXPECT_EQ(c[1], 128);
+  EXPECT_EQ(c[2], 128);  // 0.25 · 2
+}
+
+TEST(Render, OutOfRangeFetchesReadZeros) {
+  // Positions are R32G32 (so a zero read fills to (0, 0, 0, 1): the centre)
+  // and colours R32G32B32A32 (a zero read is (0, 0, 0, 0)). Two vertices
+  // exist; the third of the draw, and index 1000000, read zeros.
+  Harness h;
+  auto t = h.target(16, 16, {VK_FORMAT_R32G32B32A32_SFLOAT});
+  const std::vector<float> positions = {-1, -1, -1, 1};
+  const std::vector<float> colors = {1, 1, 1, 1, 1, 1, 1, 1};
+  Buffer pb = h.buffer(positions), cb2 = h.buffer(colors);
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.vertexBindings = {{0, 8, VK_VERTEX_INPUT_RATE_VERTEX}, {1, 16, VK_VERTEX_INPUT_RATE_VERTEX}};
+  info.vertexAttributes = {{0, 0, VK_FORMAT_R32G32_SFLOAT, 0}, {1, 1, VK_FORMAT_R32G32B32A32_SFLOAT, 0}};
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+  const std::vector<uint32_t> indices = {0, 1, 1000000};
+  Buffer ib = h.buffer(indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT);
+  auto coveredPixels = [&](bool indexed) {
+    h.render(t, [&](CommandBuffer& cb) {
+      h.check(cb.bindPipeline(p), "bind");
+      const Buffer bufs[2] = {pb, cb2};
+      const VkDeviceSize offs[2] = {0, 0};
+      h.check(cb.bindVertexBuffers(0, bufs, offs), "vb");
+      if (indexed) {
+        h.check(cb.bindIndexBuffer(ib, 0, VK_INDEX_TYPE_UINT32), "ib");
+        h.check(cb.drawIndexed(6), "drawIndexed past the index buffer's end");  // indices 3..5 read 0: degenerate
+      } else {
+        h.check(cb.draw(3), "draw");
+      }
+    });
+    const auto raw = h.readColor(t);
+    const float* f = reinterpret_cast<const float*>(raw.data());
+    int covered = 0;
+    for (int i = 0; i < 256; ++i) {
+      for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isfinite(f[i * 4 + c]));
+      covered += f[i * 4] > 0 ? 1 : 0;
+    }
+    return covered;
+  };
+  // The triangle (0,0)-(0,16)-(8,8) in pixels: both diagonals are right
+  // edges (exclusive), so column x holds rows x+1 .. 14-x: 14+12+...+2 = 56.
+  EXPECT_EQ(coveredPixels(false), 56);
+  EXPECT_EQ(coveredPixels(true), 56);
+}
+
+// A scene of many overlapping random triangles with depth and alpha blending.
+std::vector<uint8_t> renderRandomScene(uint32_t workers) {
+  Harness h(workers);
+  auto t = h.target(200, 150, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D32_SFLOAT);
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> pos(-1.3f, 1.3f), col(0.0f, 1.0f), z(0.0f, 1.0f);
+  std::vector<ColorVertex> v;
+  for (int i = 0; i < 3000; ++i) {
+    const float cx = pos(rng), cy = pos(rng), zz = z(rng);
+    const std::array<float, 4> c{col(rng), col(rng), col(rng), 0.5f};
+    for (int k = 0; k < 3; ++k) {
+      v.push_back({cx + pos(rng) * 0.2f, cy + pos(rng) * 0.2f, zz, 1.0f, c[0], c[1], c[2], c[3]});
+    }
+  }
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.depthStencil.depthTestEnable = info.depthStencil.depthWriteEnable = true;
+  info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+  VkPipelineColorBlendAttachmentState a{};
+  a.blendEnable = VK_TRUE;
+  a.srcColorBlendFactor = a.srcAlphaBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+  a.dstColorBlendFactor = a.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  a.colorWriteMask = 0xf;
+  info.colorBlendAttachments = {a};
+  drawColored(h, t, v, info);
+  return h.readRgba8(t);
+}
+
+TEST(Render, ImagesAreBitIdenticalForAnyWorkerCount) {
+  const auto reference = renderRandomScene(0);
+  EXPECT_GT(countCovered(reference), 20000u);
+  for (uint32_t workers : {1u, 2u, 7u}) {
+    const auto image = renderRandomScene(workers);
+    EXPECT_TRUE(image == reference) << workers << " workers differ from the synchronous render";
+  }
 }
 
 }  // namespace
