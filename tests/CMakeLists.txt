@@ -22,4 +22,6 @@ softvk_add_test(pipeline_tests SOURCES
   pipeline/sampler_test.cpp)
 
 softvk_add_test(icd_tests SOURCES
-  icd/render_test.cpp)
+  icd/command_buffer_test.cpp
+  icd/render_test.cpp
+  icd/resources_test.cpp)
