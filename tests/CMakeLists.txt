@@ -25,3 +25,20 @@ softvk_add_test(icd_tests SOURCES
   icd/command_buffer_test.cpp
   icd/render_test.cpp
   icd/resources_test.cpp)
+
+# The examples run and write their PNGs.
+foreach(example triangle render_to_texture)
+  add_test(NAME example_${example}
+           COMMAND example_${example} ${CMAKE_CURRENT_BINARY_DIR}/example_${example}.png)
+  set_tests_properties(example_${example} PROPERTIES PASS_REGULAR_EXPRESSION "wrote")
+endforeach()
+
+# find_package(softvk) from a separate project against the installed tree.
+# Sanitizer builds are skipped: their libraries need the sanitizer runtime in
+# every consumer, which the plain consumer project does not link.
+if(SOFTVK_SANITIZE STREQUAL "")
+  add_test(NAME install_consumer
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+  set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
+endif()
