@@ -21,6 +21,9 @@ softvk_add_test(pipeline_tests SOURCES
   pipeline/rasterizer_test.cpp
   pipeline/sampler_test.cpp)
 
+softvk_add_test(shaders_tests SOURCES
+  shaders/basic_test.cpp)
+
 softvk_add_test(icd_tests SOURCES
   icd/command_buffer_test.cpp
   icd/render_test.cpp

@@ -24,6 +24,26 @@ VkImageAspectFlags aspectsOf(const FormatInfo& f) {
   return a == 0 ? VkImageAspectFlags{VK_IMAGE_ASPECT_COLOR_BIT} : a;
 }
 
+// Reserves `bytes` of the device budget and allocates zeroed storage for them.
+Result allocateDeviceMemory(DeviceCore& core, uint64_t bytes, detail::AlignedStorage& storage, std::string_view fn) {
+  {
+    std::lock_guard lock(core.mutex);
+    if (!core.reserveMemory(bytes)) {
+      return core.fail(ValidationId::OutOfDeviceMemory, fn,
+                       std::to_string(bytes) + " bytes requested, " + std::to_string(core.memoryInUse) + " of " +
+                           std::to_string(core.createInfo.memoryBudget) + " in use",
+                       Result::ErrorOutOfDeviceMemory);
+    }
+  }
+  if (!storage.allocate(bytes)) {
+    std::lock_guard lock(core.mutex);
+    core.releaseMemory(bytes);
+    return core.fail(ValidationId::OutOfDeviceMemory, fn, "host allocation failed", Result::ErrorOutOfHostMemory);
+  }
+  std::memset(storage.bytes.get(), 0, bytes);
+  return Result::Success;
+}
+
 bool validFilter(VkFilter f) { return f == VK_FILTER_NEAREST || f == VK_FILTER_LINEAR; }
 bool validAddress(VkSamplerAddressMode m) { return m >= VK_SAMPLER_ADDRESS_MODE_REPEAT && m <= VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER; }
 
@@ -44,21 +64,7 @@ Result Device::createBuffer(const BufferCreateInfo& info, Buffer* buffer) {
   }
   auto obj = std::make_unique<detail::BufferObject>();
   obj->info = info;
-  {
-    std::lock_guard lock(core_->mutex);
-    if (!core_->reserveMemory(info.size)) {
-      return core_->fail(ValidationId::OutOfDeviceMemory, fn,
-                         std::to_string(info.size) + " bytes requested, " + std::to_string(core_->memoryInUse) +
-                             " of " + std::to_string(core_->createInfo.memoryBudget) + " in use",
-                         Result::ErrorOutOfDeviceMemory);
-    }
-  }
-  if (!obj->storage.allocate(info.size)) {
-    std::lock_guard lock(core_->mutex);
-    core_->releaseMemory(info.size);
-    return core_->fail(ValidationId::OutOfDeviceMemory, fn, "host allocation failed", Result::ErrorOutOfHostMemory);
-  }
-  std::memset(obj->storage.bytes.get(), 0, info.size);
+  if (Result r = allocateDeviceMemory(*core_, info.size, obj->storage, fn); r != Result::Success) return r;
   std::lock_guard lock(core_->mutex);
   *buffer = core_->buffers.add(std::move(obj));
   return Result::Success;
@@ -135,21 +141,7 @@ Result Device::createImage(const ImageCreateInfo& info, Image* image) {
     total += layer * info.arrayLayers;
   }
   obj->layouts.assign(size_t{info.mipLevels} * info.arrayLayers, VK_IMAGE_LAYOUT_UNDEFINED);
-  {
-    std::lock_guard lock(core_->mutex);
-    if (!core_->reserveMemory(total)) {
-      return core_->fail(ValidationId::OutOfDeviceMemory, fn,
-                         std::to_string(total) + " bytes requested, " + std::to_string(core_->memoryInUse) + " of " +
-                             std::to_string(core_->createInfo.memoryBudget) + " in use",
-                         Result::ErrorOutOfDeviceMemory);
-    }
-  }
-  if (!obj->storage.allocate(total)) {
-    std::lock_guard lock(core_->mutex);
-    core_->releaseMemory(total);
-    return core_->fail(ValidationId::OutOfDeviceMemory, fn, "host allocation failed", Result::ErrorOutOfHostMemory);
-  }
-  std::memset(obj->storage.bytes.get(), 0, total);
+  if (Result r = allocateDeviceMemory(*core_, total, obj->storage, fn); r != Result::Success) return r;
   std::lock_guard lock(core_->mutex);
   *image = core_->images.add(std::move(obj));
   return Result::Success;

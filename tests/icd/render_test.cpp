@@ -214,7 +214,10 @@ std::vector<DepthCase> depthCases() {
   }
   return cases;
 }
-INSTANTIATE_TEST_SUITE_P(AllFormatsAndOps, DepthCompareTest, ::testing::ValuesIn(depthCases()));
+INSTANTIATE_TEST_SUITE_P(AllFormatsAndOps, DepthCompareTest, ::testing::ValuesIn(depthCases()),
+                         [](const ::testing::TestParamInfo<DepthCase>& p) {
+                           return std::string(formatName(p.param.format)) + "_op" + std::to_string(p.param.op);
+                         });
 
 TEST(Render, BlendingThroughThePipelineMatchesTheDoubleReference) {
   // A full-screen quad of one colour over a background of another, for a set
@@ -706,6 +709,150 @@ TEST(Render, OutOfRangeFetchesReadZeros) {
   // edges (exclusive), so column x holds rows x+1 .. 14-x: 14+12+...+2 = 56.
   EXPECT_EQ(coveredPixels(false), 56);
   EXPECT_EQ(coveredPixels(true), 56);
+}
+
+TEST(Render, DepthBiasConstantSlopeAndClamp) {
+  auto quad = [](float z) {
+    std::vector<ColorVertex> v;
+    for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 0.0f}, {8.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 8.0f}}) {
+      v.push_back(pixelVertex(x, y, 8, 8, z));
+    }
+    return v;
+  };
+  for (VkFormat f : {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D16_UNORM}) {
+    Harness h;
+    auto t = h.target(8, 8, {VK_FORMAT_R8G8B8A8_UNORM}, f);
+    GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+    info.depthStencil.depthTestEnable = info.depthStencil.depthWriteEnable = true;
+    info.depthStencil.depthCompareOp = VK_COMPARE_OP_ALWAYS;
+    info.rasterization.depthBiasEnable = true;
+    info.rasterization.depthBiasConstantFactor = 3.0f;
+    drawColored(h, t, quad(0.5f), info);
+    // r = 2^(e - 23) for float depth (e = -1 for 0.5), 2/(2^16 - 1) for D16.
+    const float r = f == VK_FORMAT_D32_SFLOAT ? std::ldexp(1.0f, -24) : float(2.0 / 65535.0);
+    EXPECT_EQ(h.readDepth(t)[27], quantizeDepth(f, 0.5f + 3.0f * r)) << formatName(f);
+    info.rasterization.depthBiasClamp = 1.0f * r;  // clamps the offset to one r
+    drawColored(h, t, quad(0.5f), info);
+    EXPECT_EQ(h.readDepth(t)[27], quantizeDepth(f, 0.5f + r)) << formatName(f);
+    info.rasterization.depthBiasClamp = 0.0f;
+    info.rasterization.depthBiasConstantFactor = -2.0f;
+    drawColored(h, t, quad(0.5f), info);
+    EXPECT_EQ(h.readDepth(t)[27], quantizeDepth(f, 0.5f - 2.0f * r)) << formatName(f);
+  }
+  // Slope: a quad whose depth rises 1/64 per pixel in x; slope factor 2 adds 2/64.
+  Harness h;
+  auto t = h.target(8, 8, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D32_SFLOAT);
+  std::vector<ColorVertex> v;
+  for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 0.0f}, {8.0f, 0.0f}, {0.0f, 8.0f}, {8.0f, 8.0f}}) {
+    v.push_back(pixelVertex(x, y, 8, 8, 0.25f + x / 64.0f));
+  }
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.depthStencil.depthTestEnable = info.depthStencil.depthWriteEnable = true;
+  info.depthStencil.depthCompareOp = VK_COMPARE_OP_ALWAYS;
+  info.rasterization.depthBiasEnable = true;
+  info.rasterization.depthBiasSlopeFactor = 2.0f;
+  info.dynamicStates.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+  Buffer vb = h.buffer(v);
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(withColorVertexInput(info));
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    h.check(cb.setDepthBias(0.0f, 0.0f, 2.0f), "setDepthBias");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(6), "draw");
+  });
+  EXPECT_NEAR(h.readDepth(t)[3 * 8 + 3], 0.25f + 3.5f / 64.0f + 2.0f / 64.0f, 1e-6f);
+}
+
+TEST(Render, ColorWriteMaskKeepsMaskedChannels) {
+  Harness h;
+  auto t = h.target(4, 4);
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  VkPipelineColorBlendAttachmentState a{};
+  a.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_A_BIT;
+  info.colorBlendAttachments = {a};
+  std::vector<ColorVertex> v;
+  for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 4.0f}, {4.0f, 0.0f}, {4.0f, 0.0f}, {0.0f, 4.0f}, {4.0f, 4.0f}}) {
+    v.push_back(pixelVertex(x, y, 4, 4, 0.5f, {1.0f, 1.0f, 1.0f, 1.0f}));
+  }
+  Harness::Clear clear;
+  clear.color = {0.0f, 0.2f, 0.4f, 0.0f};
+  drawColored(h, t, v, info, clear);
+  const auto px = h.readRgba8(t);
+  EXPECT_EQ(pixel(px, 4, 1, 1)[0], 255);
+  EXPECT_EQ(pixel(px, 4, 1, 1)[1], 51);
+  EXPECT_EQ(pixel(px, 4, 1, 1)[2], 102);
+  EXPECT_EQ(pixel(px, 4, 1, 1)[3], 255);
+}
+
+TEST(Render, TextureLodComesFromQuadDerivatives) {
+  // A 16x16 texture: level 0 red, level 1 green, level 2 blue. Drawn on 8x8
+  // pixels (two texels per pixel) the LOD is 1: green; on 4x4 it is 2: blue;
+  // on 16x16 it is 0: red.
+  Harness h;
+  Device& d = h.device();
+  Image tex;
+  h.check(d.createImage({VK_FORMAT_R8G8B8A8_UNORM, {16, 16}, 3, 1, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT}, &tex),
+          "createImage");
+  const uint8_t colors[3][4] = {{255, 0, 0, 255}, {0, 255, 0, 255}, {0, 0, 255, 255}};
+  for (uint32_t level = 0; level < 3; ++level) {
+    const uint32_t n = 16u >> level;
+    std::vector<std::byte> texels(size_t{n} * n * 4);
+    for (size_t i = 0; i < texels.size(); ++i) texels[i] = std::byte(colors[level][i % 4]);
+    h.check(writeImage(d, tex, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, level, 0, {n, n}, texels),
+            "writeImage");
+  }
+  ImageView view;
+  h.check(d.createImageView({tex, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_UNDEFINED, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 3, 0, 1}}, &view), "view");
+  Sampler smp;
+  SamplerCreateInfo si;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  h.check(d.createSampler(si, &smp), "sampler");
+  DescriptorSetLayout sl;
+  h.check(d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &sl), "set layout");
+  PipelineLayout pl;
+  h.check(d.createPipelineLayout({{sl}}, &pl), "layout");
+  DescriptorSet set;
+  h.check(d.allocateDescriptorSet(sl, &set), "set");
+  WriteDescriptorSet w;
+  w.dstSet = set;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w.imageInfo = {smp, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  h.check(d.updateDescriptorSets({&w, 1}), "update");
+  auto t = h.target(32, 32);
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  struct UvVertex {
+    float x, y, z, w, u, v;
+  };
+  info.vertexBindings = {{0, sizeof(UvVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  info.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32_SFLOAT, 16}};
+  info.layout = pl;
+  Pipeline p = h.pipeline<shaders::ClipSpaceUvVS, shaders::TextureFS>(info);
+  auto square = [](float x0, float size) {
+    std::vector<UvVertex> v;
+    for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}}) {
+      const ColorVertex c = pixelVertex(x0 + x * size, y * size, 32, 32);
+      v.push_back({c.x, c.y, c.z, c.w, x, y});
+    }
+    return v;
+  };
+  std::vector<UvVertex> all;
+  for (auto [x0, size] : {std::pair{0.0f, 16.0f}, {16.0f, 8.0f}, {24.0f, 4.0f}}) {
+    const auto s = square(x0, size);
+    all.insert(all.end(), s.begin(), s.end());
+  }
+  Buffer vb = h.buffer(all);
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bind");
+    h.check(cb.bindDescriptorSets(pl, 0, {&set, 1}), "sets");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(static_cast<uint32_t>(all.size())), "draw");
+  });
+  const auto px = h.readRgba8(t);
+  EXPECT_EQ(pixel(px, 32, 5, 5)[0], 255);   // 16x16: level 0
+  EXPECT_EQ(pixel(px, 32, 19, 3)[1], 255);  // 8x8: level 1
+  EXPECT_EQ(pixel(px, 32, 25, 1)[2], 255);  // 4x4: level 2
 }
 
 // A scene of many overlapping random triangles with depth and alpha blending.

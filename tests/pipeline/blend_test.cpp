@@ -50,7 +50,8 @@ TEST_P(BlendTest, EveryFactorPairMatchesTheDoubleReference) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllOps, BlendTest, ::testing::ValuesIn(kOps));
+INSTANTIATE_TEST_SUITE_P(AllOps, BlendTest, ::testing::ValuesIn(kOps),
+                         [](const ::testing::TestParamInfo<VkBlendOp>& p) { return "op" + std::to_string(p.param); });
 
 TEST(Blend, UnormInputsAreClampedFloatInputsAreNot) {
   VkPipelineColorBlendAttachmentState st{};
