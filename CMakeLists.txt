@@ -5,6 +5,8 @@ project(softvk VERSION 0.1.0 LANGUAGES CXX
 option(SOFTVK_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SOFTVK_BUILD_EXAMPLES "Build the examples" ON)
 option(SOFTVK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+set(SOFTVK_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
+    "Real-world test data (meshes, malformed files, textures); the tests need it")
 set(SOFTVK_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan) or thread (TSan)")
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

@@ -3,7 +3,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 
 add_library(softvk_scene
-  src/image_file.cpp)
+  src/image_file.cpp
+  src/mesh.cpp
+  src/ply.cpp)
 add_library(softvk::scene ALIAS softvk_scene)
 target_include_directories(softvk_scene PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

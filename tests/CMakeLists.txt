@@ -21,6 +21,10 @@ softvk_add_test(pipeline_tests SOURCES
   pipeline/rasterizer_test.cpp
   pipeline/sampler_test.cpp)
 
+softvk_add_test(scene_tests SOURCES
+  scene/ply_test.cpp)
+target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}")
+
 softvk_add_test(shaders_tests SOURCES
   shaders/basic_test.cpp)
 
