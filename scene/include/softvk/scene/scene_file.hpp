@@ -1,0 +1,21 @@
+// Scene files (JSON, docs/scene-format.md) to Scene. Unknown fields, wrong
+// types and out-of-range values are errors naming the field's path, e.g.
+// "objects[2].material.shininess: expected a number >= 0, got \"high\"".
+#pragma once
+
+#include <string>
+
+#include "softvk/scene/scene.hpp"
+
+namespace softvk::scene {
+
+struct SceneFileResult {
+  bool ok = false;
+  std::string error;
+  Scene scene;
+};
+
+SceneFileResult parseSceneJson(const std::string& text, const std::string& name, const std::string& baseDir);
+SceneFileResult loadSceneFile(const std::string& path);
+
+}  // namespace softvk::scene

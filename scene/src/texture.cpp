@@ -1,0 +1,93 @@
+#include "softvk/scene/texture.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+
+#include <stb_image.h>
+
+#include "softvk/pipeline/format.hpp"
+
+namespace softvk::scene {
+
+bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error) {
+  int w = 0, h = 0, n = 0;
+  if (stbi_info(path.c_str(), &w, &h, &n) == 0) {
+    error = path + ": cannot read as an image: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
+    return false;
+  }
+  if (w <= 0 || h <= 0 || w > 16384 || h > 16384) {
+    error = path + ": " + std::to_string(w) + "x" + std::to_string(h) + " is outside 1..16384 texels per side";
+    return false;
+  }
+  out = {};
+  out.width = static_cast<uint32_t>(w);
+  out.height = static_cast<uint32_t>(h);
+  const size_t texels = size_t{out.width} * out.height;
+  if (stbi_is_hdr(path.c_str())) {
+    std::unique_ptr<float, void (*)(void*)> data(stbi_loadf(path.c_str(), &w, &h, &n, 4), stbi_image_free);
+    if (!data) {
+      error = path + ": HDR decode failed: " + stbi_failure_reason();
+      return false;
+    }
+    out.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    out.levels.emplace_back(texels * 16);
+    std::memcpy(out.levels[0].data(), data.get(), texels * 16);
+    return true;
+  }
+  std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &n, 4), stbi_image_free);
+  if (!data) {
+    error = path + ": decode failed: " + stbi_failure_reason();
+    return false;
+  }
+  out.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+  out.levels.emplace_back(texels * 4);
+  std::memcpy(out.levels[0].data(), data.get(), texels * 4);
+  return true;
+}
+
+TextureImage makeChecker(uint32_t size, uint32_t tiles, const Vec3<float>& a, const Vec3<float>& b, bool srgb) {
+  TextureImage t;
+  t.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+  t.width = t.height = std::max(1u, size * tiles);
+  t.levels.emplace_back(size_t{t.width} * t.height * 4);
+  auto* p = reinterpret_cast<uint8_t*>(t.levels[0].data());
+  for (uint32_t y = 0; y < t.height; ++y) {
+    for (uint32_t x = 0; x < t.width; ++x) {
+      const Vec3<float>& c = ((x / std::max(1u, size)) + (y / std::max(1u, size))) % 2 == 0 ? a : b;
+      uint8_t* q = p + (size_t{y} * t.width + x) * 4;
+      q[0] = static_cast<uint8_t>(floatToUnorm(c.x, 8));
+      q[1] = static_cast<uint8_t>(floatToUnorm(c.y, 8));
+      q[2] = static_cast<uint8_t>(floatToUnorm(c.z, 8));
+      q[3] = 255;
+    }
+  }
+  return t;
+}
+
+void generateMipmaps(TextureImage& t) {
+  if (t.levels.empty()) return;
+  t.levels.resize(1);
+  const uint32_t bytes = formatInfo(t.format).texelBytes;
+  uint32_t w = t.width, h = t.height;
+  while (w > 1 || h > 1) {
+    const uint32_t nw = std::max(1u, w / 2), nh = std::max(1u, h / 2);
+    const std::vector<std::byte>& src = t.levels.back();
+    std::vector<std::byte> dst(size_t{nw} * nh * bytes);
+    for (uint32_t y = 0; y < nh; ++y) {
+      for (uint32_t x = 0; x < nw; ++x) {
+        Vec4<float> sum{0, 0, 0, 0};
+        for (uint32_t k = 0; k < 4; ++k) {
+          const uint32_t sx = std::min(w - 1, 2 * x + (k & 1u)), sy = std::min(h - 1, 2 * y + (k >> 1));
+          sum = sum + loadColor(t.format, src.data() + (size_t{sy} * w + sx) * bytes);  // linear values
+        }
+        storeColor(t.format, dst.data() + (size_t{y} * nw + x) * bytes, sum * 0.25f);
+      }
+    }
+    t.levels.push_back(std::move(dst));
+    w = nw;
+    h = nh;
+  }
+}
+
+}  // namespace softvk::scene

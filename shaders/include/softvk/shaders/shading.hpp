@@ -1,0 +1,259 @@
+// The shading modes of SHADING.md §3 as vertex/fragment functor pairs:
+// unlit (constant and wireframe), flat, Gouraud, Phong, cel, and the shadow
+// depth pass. Each follows SHADING.md's formulas exactly; the GLSL twins in
+// shaders/glsl/ do the same arithmetic.
+#pragma once
+
+#include "softvk/shaders/basic.hpp"
+#include "softvk/shaders/lighting.hpp"
+
+namespace softvk::shaders {
+
+// ----------------------------------------------------------- varyings --
+
+template <class T>
+struct SurfaceVaryings {  // world position, world normal, vertex colour, texture coordinates
+  Vec3<T> position, normal;
+  Vec4<T> color;
+  Vec2<T> uv;
+};
+
+template <class T>
+struct FlatVaryings {  // lit once per triangle at the provoking vertex
+  Vec4<T> color;
+  Vec2<T> uv;
+  static constexpr std::array<Interpolation, 6> interpolation = {Interpolation::Flat, Interpolation::Flat, Interpolation::Flat,
+                                                                 Interpolation::Flat, Interpolation::Smooth, Interpolation::Smooth};
+};
+
+// Gouraud keeps the unshadowed part and each light's direct term apart, so
+// shadows can be applied per fragment (SHADING.md §3).
+template <class T>
+struct GouraudVaryings {
+  Vec3<T> base;      // Le + Ca∘La + the terms of lights without shadows
+  Vec3<T> specular;  // specular of lights without shadows
+  std::array<Vec3<T>, kMaxLights> direct;  // per shadowing light: diffuse + specular
+  Vec3<T> position;
+  Vec2<T> uv;
+  T alpha;
+};
+
+template <class T>
+Vec3<T> worldNormal(const ObjectUniforms& o, const Vec3<T>& n) {
+  return normalize_or(transformNormal(o.normalMatrix, n), Vec3<T>(T(0), T(0), T(1)));
+}
+
+// ------------------------------------------------------------- vertex --
+
+// Transforms to world and clip space and passes the surface attributes on.
+struct SurfaceVS {
+  template <class T> using Varyings = SurfaceVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
+    const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
+    const ObjectUniforms& o = res.uniform<ObjectUniforms>(kObjectSet, 0);
+    const Vec4<T> world = transformPoint(o.model, in.attribute(kPositionLocation).xyz());
+    VertexOutput<T, Varyings<T>> out;
+    out.position = f.viewProj * world;
+    out.varyings.position = world.xyz();
+    out.varyings.normal = worldNormal(o, in.attribute(kNormalLocation).xyz());
+    out.varyings.color = in.attribute(kColorLocation);
+    const Vec4<T> uv = in.attribute(kUvLocation);
+    out.varyings.uv = {uv.x, uv.y};
+    return out;
+  }
+};
+
+// Flat: lighting at the world centroid with the world face normal.
+struct FlatVS {
+  bool shadows = false;
+  template <class T> using Varyings = FlatVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
+    const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
+    const ObjectUniforms& o = res.uniform<ObjectUniforms>(kObjectSet, 0);
+    const Vec3<T> p0 = transformPoint(o.model, in.attribute(kCorner0Location).xyz()).xyz();
+    const Vec3<T> p1 = transformPoint(o.model, in.attribute(kCorner1Location).xyz()).xyz();
+    const Vec3<T> p2 = transformPoint(o.model, in.attribute(kCorner2Location).xyz()).xyz();
+    const Vec3<T> c = (p0 + p1 + p2) * (T(1) / T(3));
+    const Vec3<T> n = normalize_or(cross(p1 - p0, p2 - p0), Vec3<T>(T(0), T(0), T(1)));
+    const SurfaceColors<T> s = surfaceColors(o, in.attribute(kColorLocation));
+    const LitColor<T> lit = litColor(res, f, c, n, s, shadows);
+    VertexOutput<T, Varyings<T>> out;
+    out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
+    out.varyings.color = clampColor(lit.base + lit.specular, s.alpha);
+    const Vec4<T> uv = in.attribute(kUvLocation);
+    out.varyings.uv = {uv.x, uv.y};
+    return out;
+  }
+};
+
+// Constant: unlit, one colour per face (material diffuse, times the
+// provoking vertex's colour, which carries the face colour when the mesh has one).
+struct ConstantVS {
+  template <class T> using Varyings = FlatVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
+    const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
+    const ObjectUniforms& o = res.uniform<ObjectUniforms>(kObjectSet, 0);
+    const SurfaceColors<T> s = surfaceColors(o, in.attribute(kColorLocation));
+    VertexOutput<T, Varyings<T>> out;
+    out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
+    out.varyings.color = clampColor(s.diffuse, s.alpha);
+    const Vec4<T> uv = in.attribute(kUvLocation);
+    out.varyings.uv = {uv.x, uv.y};
+    return out;
+  }
+};
+
+// Gouraud: lighting per vertex; shadowing lights kept separate.
+struct GouraudVS {
+  template <class T> using Varyings = GouraudVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
+    const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
+    const ObjectUniforms& o = res.uniform<ObjectUniforms>(kObjectSet, 0);
+    const Vec4<T> world = transformPoint(o.model, in.attribute(kPositionLocation).xyz());
+    const Vec3<T> P = world.xyz();
+    const Vec3<T> N = worldNormal(o, in.attribute(kNormalLocation).xyz());
+    const SurfaceColors<T> s = surfaceColors(o, in.attribute(kColorLocation));
+    const Vec3<T> V = normalize_or(toVec3<T>(f.eye.xyz()) - P, N);
+    VertexOutput<T, Varyings<T>> out;
+    Varyings<T>& v = out.varyings;
+    v.base = s.emission + s.ambient * rgb<T>(f.ambient);
+    v.specular = Vec3<T>(T(0));
+    v.direct.fill(Vec3<T>(T(0)));
+    const auto count = static_cast<uint32_t>(f.params.x);
+    for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
+      const LightTerm<T> t = lightTerm(f.lights[i], P, N, V, s);
+      if (f.lights[i].attenuation.w != 0.0f) {
+        v.direct[i] = t.diffuse + t.specular;
+      } else {
+        v.base += t.diffuse;
+        v.specular += t.specular;
+      }
+    }
+    out.position = f.viewProj * world;
+    v.position = P;
+    const Vec4<T> uv = in.attribute(kUvLocation);
+    v.uv = {uv.x, uv.y};
+    v.alpha = s.alpha;
+    return out;
+  }
+};
+
+// Depth-only pass from a light (shadow maps).
+struct ShadowVS {
+  template <class T> using Varyings = ColorVaryings<T>;
+  template <class T>
+  VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
+    const auto lightViewProj = res.pushConstants<Mat4<float>>();
+    const ObjectUniforms& o = res.uniform<ObjectUniforms>(kObjectSet, 0);
+    VertexOutput<T, Varyings<T>> out;
+    out.position = lightViewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
+    return out;
+  }
+};
+
+// ----------------------------------------------------------- fragment --
+
+// The unit normal for shading: the interpolated one, or (if it vanished) the
+// face normal from the quad's position derivatives, facing the eye.
+template <class T>
+Vec3<T> shadingNormal(const SurfaceVaryings<T>& v, const FrameUniforms& f) {
+  const Vec3<T> face0 = normalize_or(cross(Vec3<T>{dFdx(v.position.x), dFdx(v.position.y), dFdx(v.position.z)},
+                                           Vec3<T>{dFdy(v.position.x), dFdy(v.position.y), dFdy(v.position.z)}),
+                                     Vec3<T>(T(0), T(0), T(1)));
+  const Vec3<T> toEye = toVec3<T>(f.eye.xyz()) - v.position;
+  const Vec3<T> face = select(dot(face0, toEye) < T(0), -face0, face0);
+  return normalize_or(v.normal, face);
+}
+
+// Unlit: material diffuse (times vertex colour), or the texture (B = T).
+struct UnlitFS {
+  template <class T>
+  Vec4<T> operator()(const SurfaceVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
+    const SurfaceColors<T> s = surfaceColors(o, v.color);
+    const Vec4<T> c = applyTextures(ctx.resources(), o, s.diffuse, s.alpha, v.uv);
+    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+  }
+};
+
+struct FlatFS {
+  template <class T>
+  Vec4<T> operator()(const FlatVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
+    const Vec4<T> c = applyTextures(ctx.resources(), o, Vec3<T>{v.color.x, v.color.y, v.color.z}, v.color.w, v.uv);
+    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+  }
+};
+
+struct GouraudFS {
+  bool shadows = false;
+  template <class T>
+  Vec4<T> operator()(const GouraudVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
+    const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
+    Vec3<T> sum = v.base + v.specular;
+    const auto count = static_cast<uint32_t>(f.params.x);
+    for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
+      if (f.lights[i].attenuation.w == 0.0f) continue;
+      const T vis = shadows ? shadowVisibility(ctx.resources(), f, i, v.position) : T(1);
+      sum += v.direct[i] * vis;
+    }
+    const Vec3<T> clamped = saturate(sum);  // per vertex lighting is clamped (SHADING.md §3)
+    const Vec4<T> c = applyTextures(ctx.resources(), o, clamped, v.alpha, v.uv);
+    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+  }
+};
+
+struct PhongFS {
+  bool shadows = false;
+  template <class T>
+  Vec4<T> operator()(const SurfaceVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
+    const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
+    const SurfaceColors<T> s = surfaceColors(o, v.color);
+    const LitColor<T> lit = litColor(ctx.resources(), f, v.position, shadingNormal(v, f), s, shadows);
+    const Vec4<T> b = applyTextures(ctx.resources(), o, lit.base, s.alpha, v.uv);
+    return clampColor(Vec3<T>{b.x, b.y, b.z} + lit.specular, b.w);
+  }
+};
+
+// Cel (SHADING.md §3): two diffuse bands, a binary highlight, dark edges.
+struct CelFS {
+  bool shadows = false;
+  template <class T>
+  Vec4<T> operator()(const SurfaceVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
+    const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
+    const SurfaceColors<T> s = surfaceColors(o, v.color);
+    const Vec3<T> N = shadingNormal(v, f);
+    const Vec3<T> V = normalize_or(toVec3<T>(f.eye.xyz()) - v.position, N);
+    Vec3<T> sum(T(0));
+    const auto count = static_cast<uint32_t>(f.params.x);
+    for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
+      const LightData& light = f.lights[i];
+      const Vec3<T> L = normalize_or(toVec3<T>(light.position.xyz()) - v.position, N);
+      const T dif = max(dot(N, L), T(0));
+      const T difBand = select(dif < T(0.5), T(0.3f), T(0.7f));
+      const Vec3<T> R = N * (T(2) * dot(N, L)) - L;
+      const T rv = dot(R, V);
+      const T spec = select(dif <= T(0) || rv <= T(0), T(0), pow(max(rv, T(0)), s.shininess));
+      const T specBand = select(spec < T(0.7f), T(0), T(1));
+      const T vis = shadows ? shadowVisibility(ctx.resources(), f, i, v.position) : T(1);
+      sum += rgb<T>(light.color) * (s.diffuse * difBand + s.specular * specBand) * vis;
+    }
+    const T edge = select(max(dot(V, N), T(0)) < T(0.3f), T(0), T(1));
+    return clampColor(sum * edge, s.alpha);
+  }
+};
+
+// Depth pass: no colour attachment; the value is ignored.
+struct ShadowFS {
+  template <class T>
+  Vec4<T> operator()(const ColorVaryings<T>&, FragmentContext<T>&) const { return {}; }
+};
+
+}  // namespace softvk::shaders
