@@ -22,11 +22,13 @@ softvk_add_test(pipeline_tests SOURCES
   pipeline/sampler_test.cpp)
 
 softvk_add_test(scene_tests SOURCES
-  scene/ply_test.cpp)
+  scene/ply_test.cpp
+  scene/render_test.cpp)
 target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}")
 
 softvk_add_test(shaders_tests SOURCES
-  shaders/basic_test.cpp)
+  shaders/basic_test.cpp
+  shaders/shading_test.cpp)
 
 softvk_add_test(icd_tests SOURCES
   icd/command_buffer_test.cpp

@@ -118,7 +118,7 @@ Scene demoScene() {
   checker.procedural = "checker";
   checker.colorA = {0.85f, 0.85f, 0.8f};
   checker.colorB = {0.25f, 0.3f, 0.35f};
-  checker.checkerSize = 16;
+  checker.checkerSize = 32;
   checker.checkerTiles = 8;
   checker.mode = 2;
   floor.material.stages = {checker};

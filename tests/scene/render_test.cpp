@@ -1,0 +1,352 @@
+// The scene renderer: every mode on the bunny, textures against known
+// patterns, shadows against geometry, scene files, and every shared mesh.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <numbers>
+
+#include "reference/coverage_reference.hpp"
+#include "softvk/scene/ply.hpp"
+#include "softvk/scene/scene.hpp"
+#include "softvk/scene/scene_file.hpp"
+
+namespace softvk::scene {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kData = SOFTVK_SHARED_DATA;
+const std::string kBunny = (kData / "meshes/stanford_bunny/bun_zipper.ply").string();
+
+RenderOutput render(const Scene& s, RenderOptions o = {}) {
+  RenderOutput out = renderScene(s, o);
+  EXPECT_TRUE(out.ok) << out.error;
+  return out;
+}
+
+const float* texel(const RenderOutput& o, uint32_t x, uint32_t y) {
+  return reinterpret_cast<const float*>(o.color.data()) + (size_t{y} * o.width + x) * 4;
+}
+
+// Pixel centres covered by the bunny, computed here: the same camera and
+// unit fit, vertices projected in double, coverage by the reference rule.
+uint32_t referenceCoverage(const Scene& s) {
+  PlyResult ply = loadPly(kBunny);
+  unitFit(ply.mesh);
+  const Camera& c = s.camera;
+  const double w = s.image.width, h = s.image.height;
+  const Mat4<double> vp(perspective(c.fovyDegrees * std::numbers::pi_v<float> / 180.0f, float(w / h), c.nearPlane, c.farPlane) *
+                        lookAt(c.eye, c.target, c.up));
+  std::vector<std::array<float, 2>> win(ply.mesh.vertexCount());
+  for (size_t i = 0; i < win.size(); ++i) {
+    const Vec4<double> q = vp * Vec4<double>(Vec3<double>(ply.mesh.positions[i]), 1.0);
+    win[i] = {float((q.x / q.w + 1) * w / 2), float((q.y / q.w + 1) * h / 2)};
+  }
+  std::vector<uint8_t> covered(size_t(w * h), 0);
+  const auto& idx = ply.mesh.indices;
+  for (size_t t = 0; t < idx.size(); t += 3) {
+    const auto tri = reference::snapTriangle({win[idx[t]][0], win[idx[t + 1]][0], win[idx[t + 2]][0]},
+                                             {win[idx[t]][1], win[idx[t + 1]][1], win[idx[t + 2]][1]});
+    // Back faces are culled. Counter-clockwise as seen in the image (y down)
+    // is a negative cross product (x1-x0)(y2-y0) - (y1-y0)(x2-x0).
+    const int64_t cross = (tri.x[1] - tri.x[0]) * (tri.y[2] - tri.y[0]) - (tri.y[1] - tri.y[0]) * (tri.x[2] - tri.x[0]);
+    if (cross >= 0) continue;
+    const int64_t x0 = std::max<int64_t>(0, std::min({tri.x[0], tri.x[1], tri.x[2]}) / 256 - 1);
+    const int64_t x1 = std::min<int64_t>(int64_t(w) - 1, std::max({tri.x[0], tri.x[1], tri.x[2]}) / 256 + 1);
+    const int64_t y0 = std::max<int64_t>(0, std::min({tri.y[0], tri.y[1], tri.y[2]}) / 256 - 1);
+    const int64_t y1 = std::min<int64_t>(int64_t(h) - 1, std::max({tri.y[0], tri.y[1], tri.y[2]}) / 256 + 1);
+    for (int64_t y = y0; y <= y1; ++y) {
+      for (int64_t x = x0; x <= x1; ++x) {
+        if (reference::covered(tri, x, y)) covered[size_t(y * int64_t(w) + x)] = 1;
+      }
+    }
+  }
+  uint32_t n = 0;
+  for (uint8_t v : covered) n += v;
+  return n;
+}
+
+TEST(SceneRender, BunnyInEveryModeWithPlausibleStatistics) {
+  Scene s = meshScene(kBunny, ShadingMode::Phong);
+  s.image = {160, 160, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 0}};
+  const uint32_t expected = referenceCoverage(s);
+  EXPECT_GT(expected, 5000u);
+  for (ShadingMode m : {ShadingMode::Constant, ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong, ShadingMode::Cel,
+                        ShadingMode::Wireframe, ShadingMode::HiddenLine}) {
+    RenderOptions o;
+    o.modeOverride = m;
+    const RenderOutput out = render(s, o);
+    ASSERT_TRUE(out.ok);
+    uint32_t covered = 0;
+    double sum = 0;
+    for (uint32_t y = 0; y < out.height; ++y) {
+      for (uint32_t x = 0; x < out.width; ++x) {
+        const float* c = texel(out, x, y);
+        for (int k = 0; k < 4; ++k) ASSERT_TRUE(std::isfinite(c[k])) << shadingModeName(m);
+        if (c[3] > 0) {
+          ++covered;
+          sum += (c[0] + c[1] + c[2]) / 3.0;
+        }
+      }
+    }
+    const double mean = covered ? sum / covered : 0;
+    if (m == ShadingMode::Wireframe || m == ShadingMode::HiddenLine) {
+      EXPECT_GT(covered, expected / 4) << shadingModeName(m);
+      EXPECT_LE(covered, expected + expected / 10) << shadingModeName(m);
+      continue;
+    }
+    // Filled modes cover what the reference says, to within the pixels that
+    // float-versus-double projection moves across an edge.
+    EXPECT_NEAR(double(covered), double(expected), expected * 0.005) << shadingModeName(m);
+    EXPECT_GT(mean, 0.15) << shadingModeName(m);
+    EXPECT_LT(mean, 0.95) << shadingModeName(m);
+  }
+}
+
+// A 2x2 plane facing the camera that exactly fills a square image.
+Scene checkerScene(VkFilter filter, bool mipmaps) {
+  Scene s;
+  s.image = {256, 256, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 0}};
+  s.camera.eye = {0, 0, static_cast<float>(1.0 / std::tan(std::numbers::pi / 8))};
+  s.camera.target = {0, 0, 0};
+  s.camera.fovyDegrees = 45.0f;
+  Object o;
+  o.mesh.generator = "plane";
+  o.mesh.size = 2.0f;
+  o.transform.rotateDegrees = {90.0f, 0.0f, 0.0f};  // +y normal to +z
+  o.mode = ShadingMode::Constant;
+  o.material.diffuse = {1, 1, 1};
+  TextureStage t;
+  t.procedural = "checker";
+  t.colorA = {1, 1, 1};
+  t.colorB = {0, 0, 0};
+  t.checkerSize = 32;
+  t.checkerTiles = 8;
+  t.mode = 1;
+  t.magFilter = t.minFilter = filter;
+  t.mipmaps = mipmaps;
+  o.material.stages = {t};
+  s.objects = {o};
+  return s;
+}
+
+TEST(SceneRender, CheckerboardHeadOnMapsTexelsToPixels) {
+  const RenderOutput out = render(checkerScene(VK_FILTER_NEAREST, false));
+  ASSERT_TRUE(out.ok);
+  // 256 texels on 256 pixels: squares of 32 pixels alternate exactly.
+  int wrong = 0;
+  for (uint32_t y = 0; y < 256; ++y) {
+    for (uint32_t x = 0; x < 256; ++x) {
+      const float* c = texel(out, x, y);
+      const bool whiteHere = ((x / 32) + (y / 32)) % 2 == 0;
+      const bool whiteTopLeft = texel(out, 0, 0)[0] > 0.5f;
+      if ((c[0] > 0.5f) != (whiteHere == whiteTopLeft) || !(c[0] == 0.0f || c[0] == 1.0f)) ++wrong;
+    }
+  }
+  EXPECT_EQ(wrong, 0);
+  EXPECT_NE(texel(out, 16, 16)[0], texel(out, 48, 16)[0]);
+}
+
+TEST(SceneRender, GrazingCheckerboardFadesToTheAverageWithMipmaps) {
+  Scene s = checkerScene(VK_FILTER_LINEAR, true);
+  s.image = {256, 192, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 0}};
+  s.objects[0].mesh.size = 40.0f;
+  s.objects[0].transform.rotateDegrees = {0, 0, 0};  // the floor, seen from just above
+  s.objects[0].material.stages[0].checkerTiles = 64;
+  s.objects[0].material.stages[0].checkerSize = 8;
+  s.camera.eye = {0, 0.6f, 6};
+  s.camera.target = {0, 0.3f, -10};
+  const RenderOutput out = render(s);
+  ASSERT_TRUE(out.ok);
+  // Near rows: full contrast. Rows near the horizon: the linear average of
+  // black and white (0.5) with little variation.
+  auto rowStats = [&](uint32_t y) {
+    double mn = 1, mx = 0, sum = 0;
+    int n = 0;
+    for (uint32_t x = 64; x < 192; ++x) {
+      const float* c = texel(out, x, y);
+      if (c[3] == 0) continue;
+      mn = std::min(mn, double(c[0]));
+      mx = std::max(mx, double(c[0]));
+      sum += c[0];
+      ++n;
+    }
+    return std::array<double, 3>{mn, mx, n ? sum / n : -1};
+  };
+  int horizon = -1;
+  for (uint32_t y = 0; y < 192 && horizon < 0; ++y) {
+    if (texel(out, 128, y)[3] > 0) horizon = int(y);
+  }
+  ASSERT_GT(horizon, 0);
+  const auto near = rowStats(186);
+  EXPECT_LT(near[0], 0.05);
+  EXPECT_GT(near[1], 0.95);
+  const auto far = rowStats(uint32_t(horizon + 2));
+  EXPECT_NEAR(far[2], 0.5, 0.08);
+  EXPECT_LT(far[1] - far[0], 0.3);
+}
+
+TEST(SceneRender, SphereShadowFallsWhereGeometrySays) {
+  Scene s;
+  s.image = {200, 200, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 0}};
+  s.camera.eye = {0, 7, 3};
+  s.camera.target = {0, 0, 0};
+  s.ambient = {0, 0, 0};
+  Light l;
+  l.position = {6, 10, 0};
+  l.shadows = true;
+  l.shadowMapSize = 2048;
+  s.lights = {l};
+  Object floor;
+  floor.mesh.generator = "plane";
+  floor.mesh.size = 8;
+  floor.material.diffuse = {1, 1, 1};
+  floor.material.ambient = {0, 0, 0};
+  floor.castsShadows = false;
+  Object ball;
+  ball.mesh.generator = "sphere";
+  ball.mesh.radius = 0.5f;
+  ball.mesh.segments = 64;
+  ball.mesh.rings = 32;
+  ball.transform.translate = {0, 1, 0};
+  s.objects = {floor, ball};
+  const RenderOutput out = render(s);
+  ASSERT_TRUE(out.ok);
+  // For each pixel, the camera ray; where it meets the floor (and the floor is
+  // what the depth buffer shows), decide the shadow analytically: does the
+  // segment from the floor point to the light pass within r of the centre?
+  const Vec3<double> eye(s.camera.eye), centre{0, 1, 0}, light(l.position);
+  const Vec3<double> f = normalize(Vec3<double>(s.camera.target) - eye);
+  const Vec3<double> side = normalize(cross(f, Vec3<double>(0, 1, 0)));
+  const Vec3<double> up = cross(side, f);
+  const double t = std::tan(s.camera.fovyDegrees * std::numbers::pi / 360.0);
+  int agree = 0, disagree = 0, shadowed = 0, expectedShadowed = 0;
+  for (uint32_t y = 0; y < out.height; ++y) {
+    for (uint32_t x = 0; x < out.width; ++x) {
+      const double nx = (x + 0.5) / out.width * 2 - 1, ny = (y + 0.5) / out.height * 2 - 1;
+      const Vec3<double> dir = f + side * (nx * t) - up * (ny * t);
+      if (dir.y >= 0) continue;
+      const Vec3<double> p = eye + dir * (-eye.y / dir.y);
+      if (std::fabs(p.x) > 3.9 || std::fabs(p.z) > 3.9) continue;
+      // Skip pixels where the ball, not the floor, is in front.
+      const Vec3<double> oc = eye - centre;
+      const double b = dot(oc, normalize(dir)), c2 = dot(oc, oc) - 0.25;
+      if (b * b - c2 > -1e-3) continue;
+      const Vec3<double> seg = light - p;
+      const double along = std::clamp(dot(centre - p, seg) / dot(seg, seg), 0.0, 1.0);
+      const double dist = length(p + seg * along - centre);
+      if (std::fabs(dist - 0.5) < 0.04) continue;  // the penumbra of the map's resolution and bias
+      const bool inShadow = dist < 0.5;
+      const bool dark = texel(out, x, y)[0] < 0.02f;
+      (inShadow == dark ? agree : disagree) += 1;
+      expectedShadowed += inShadow ? 1 : 0;
+      shadowed += dark ? 1 : 0;
+    }
+  }
+  EXPECT_GT(expectedShadowed, 150);
+  EXPECT_LE(disagree, (agree + disagree) / 200) << "shadowed " << shadowed << " vs " << expectedShadowed;
+}
+
+TEST(SceneRender, TransparencyBlendsOverWhatIsBehind) {
+  Scene s;
+  s.image = {64, 64, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 1}};
+  s.camera.eye = {0, 0, 4};
+  Object back, front;
+  back.mesh.generator = "cube";
+  back.mode = ShadingMode::Constant;
+  back.material.diffuse = {1, 0, 0};
+  back.transform.translate = {0, 0, -1};
+  front = back;
+  front.material.diffuse = {0, 0, 1};
+  front.material.alpha = 0.25f;
+  front.transform.translate = {0, 0, 1};
+  s.objects = {front, back};  // the renderer draws opaque first, then transparent
+  const RenderOutput out = render(s);
+  ASSERT_TRUE(out.ok);
+  const float* c = texel(out, 32, 32);
+  EXPECT_NEAR(c[0], 0.75f, 1e-5f);  // (1 - α)·red
+  EXPECT_NEAR(c[2], 0.25f, 1e-5f);  // α·blue
+}
+
+TEST(SceneFile, ErrorsNameTheFieldPath) {
+  struct Case {
+    const char* json;
+    const char* message;
+  };
+  const Case cases[] = {
+      {R"({"objects": [{"mesh": {"generator": "sphere"}, "material": {"shinyness": 3}}]})", "objects[0].material.shinyness: unknown field"},
+      {R"({"camera": {"eye": [0, 1]}})", "camera.eye: expected an array of 3 numbers"},
+      {R"({"image": {"width": 0}})", "image.width: expected an integer in [1, 16384]"},
+      {R"({"lights": [{"color": [1, "red", 0]}]})", "lights[0].color[1]: expected a number"},
+      {R"({"objects": [{"mesh": {"generator": "teapot"}}]})", "objects[0].mesh.generator: unknown value \"teapot\""},
+      {R"({"objects": [{"name": "x"}]})", "objects[0]: missing field \"mesh\""},
+      {R"({"objects": [{"mesh": {"generator": "cube"}, "material": "gold"}]})", "objects[0].material: no material named \"gold\""},
+      {R"({"objects": [{"mesh": {"generator": "cube"}, "mode": "toon"}]})", "objects[0].mode: unknown mode"},
+      {R"({"camera": {"eye": [0, 0, 0], "target": [0, 0, 0]}})", "camera: eye and target must differ"},
+      {R"({"objects": [{"mesh": {"generator": "cube"}, "material": {"alpha": 1.5}}]})", "objects[0].material.alpha: expected a number in [0, 1]"},
+      {R"({"lights": [{}, {}, {}, {}, {}, {}, {}, {}, {}]})", "lights: expected an array of at most 8 lights"},
+      {R"({"objects": [{"mesh": {"generator": "cube"}, "material": {"textures": [{"file": "a.png", "procedural": "checker"}]}}]})",
+       "objects[0].material.textures[0]: give exactly one of"},
+      {R"([1, 2])", "(top level): expected an object"},
+      {R"({"objects": [)", "not valid JSON"},
+  };
+  for (const Case& c : cases) {
+    const SceneFileResult r = parseSceneJson(c.json, "test.json", ".");
+    EXPECT_FALSE(r.ok) << c.json;
+    EXPECT_NE(r.error.find(c.message), std::string::npos) << "got: " << r.error;
+    EXPECT_EQ(r.error.rfind("test.json: ", 0), 0u) << r.error;
+  }
+}
+
+TEST(SceneFile, AValidFileRenders) {
+  const char* json = R"({
+    "image": {"width": 64, "height": 48, "clear": [0, 0, 0, 1]},
+    "camera": {"eye": [0, 1, 4], "target": [0, 0, 0], "fovy": 40},
+    "ambient": [0.1, 0.1, 0.1],
+    "lights": [{"position": [2, 4, 3], "shadows": true, "bias": {"constant": 1.5}}],
+    "materials": {"red": {"diffuse": [0.9, 0.1, 0.1], "specular": [0.5, 0.5, 0.5], "shininess": 40}},
+    "objects": [
+      {"name": "ball", "mesh": {"generator": "sphere", "radius": 0.7}, "material": "red", "mode": "phong"},
+      {"mesh": {"generator": "plane", "size": 6}, "transform": {"translate": [0, -0.7, 0]}, "mode": "gouraud",
+       "material": {"textures": [{"procedural": "checker", "mode": "modulate", "filter": "nearest", "address": "clamp-to-edge"}]}}
+    ]})";
+  const SceneFileResult r = parseSceneJson(json, "ok.json", ".");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.scene.objects.size(), 2u);
+  EXPECT_EQ(r.scene.objects[0].material.diffuse.x, 0.9f);
+  const RenderOutput out = render(r.scene);
+  ASSERT_TRUE(out.ok);
+  EXPECT_EQ(out.width, 64u);
+}
+
+TEST(SceneRender, EverySharedMeshRendersWithoutError) {
+  int rendered = 0;
+  for (const auto& e : fs::recursive_directory_iterator(kData / "meshes")) {
+    if (!e.is_regular_file()) continue;
+    Scene s = meshScene(e.path().string(), ShadingMode::Phong);
+    s.image = {48, 48, VK_FORMAT_R8G8B8A8_UNORM, {0, 0, 0, 1}};
+    RenderOptions o;
+    o.workers = 0;
+    const RenderOutput out = renderScene(s, o);
+    EXPECT_TRUE(out.ok) << e.path() << ": " << out.error;
+    ++rendered;
+  }
+  EXPECT_GE(rendered, 100);
+}
+
+TEST(SceneRender, DemoSceneRendersAndIsDeterministic) {
+  Scene s = demoScene();
+  s.image.width = 256;
+  s.image.height = 192;
+  RenderOptions one, seven;
+  one.workers = 1;
+  seven.workers = 7;
+  const RenderOutput a = render(s, one), b = render(s, seven);
+  ASSERT_TRUE(a.ok && b.ok);
+  EXPECT_TRUE(a.color == b.color);
+  EXPECT_GT(a.triangles, 1000u);
+}
+
+}  // namespace
+}  // namespace softvk::scene

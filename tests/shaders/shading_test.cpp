@@ -1,0 +1,208 @@
+// The lit shaders called directly at chosen inputs, against SHADING.md's
+// formulas evaluated here in double.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+
+#include "softvk/shaders/shading.hpp"
+
+namespace softvk::shaders {
+namespace {
+
+using D3 = std::array<double, 3>;
+
+double dot3(const D3& a, const D3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+D3 sub(const D3& a, const D3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+D3 scale(const D3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+D3 norm(const D3& a) { return scale(a, 1.0 / std::sqrt(dot3(a, a))); }
+
+// SHADING.md §2 for one light, no shadows, clamped.
+D3 phongReference(const D3& P, const D3& N, const D3& eye, const D3& lpos, const D3& lcol, const D3& att, const D3& La,
+                  const D3& Le, const D3& Ca, const D3& Cd, const D3& Cs, double ns) {
+  const D3 V = norm(sub(eye, P));
+  const D3 Lv = sub(lpos, P);
+  const double d = std::sqrt(dot3(Lv, Lv));
+  const D3 L = norm(Lv);
+  const double a = 1.0 / (att[0] + att[1] * d + att[2] * d * d);
+  const double nl = dot3(N, L);
+  const D3 R = sub(scale(N, 2 * nl), L);
+  const double rv = dot3(R, V);
+  const double spec = rv > 0 ? std::pow(rv, ns) : 0.0;
+  D3 out;
+  for (int c = 0; c < 3; ++c) {
+    out[c] = Le[c] + Ca[c] * La[c] + a * lcol[c] * (Cd[c] * std::max(nl, 0.0) + Cs[c] * spec);
+    out[c] = std::clamp(out[c], 0.0, 1.0);
+  }
+  return out;
+}
+
+struct LightRig {
+  FrameUniforms frame{};
+  ObjectUniforms object{};
+  std::array<std::byte, sizeof(FrameUniforms)> frameBytes{};
+  std::array<std::byte, sizeof(ObjectUniforms)> objectBytes{};
+  ShaderResources res;
+
+  LightRig() {
+    frame.eye = {0, 0, 5, 1};
+    frame.ambient = {0.2f, 0.2f, 0.2f, 0};
+    frame.params = {1, 0, 0, 0};
+    frame.lights[0].position = {2, 3, 4, 1};
+    frame.lights[0].color = {1.0f, 0.9f, 0.8f, 0};
+    frame.lights[0].attenuation = {1.0f, 0.05f, 0.01f, 0};
+    object.model = Mat4<float>::identity();
+    object.normalMatrix = Mat4<float>::identity();
+    object.emission = {0.05f, 0.0f, 0.0f, 0};
+    object.ambient = {0.3f, 0.3f, 0.3f, 0};
+    object.diffuse = {0.7f, 0.5f, 0.3f, 1.0f};
+    object.specular = {0.5f, 0.5f, 0.5f, 20.0f};
+    object.params = {0, 0, 0, 0};
+    bind();
+  }
+  void bind() {
+    std::memcpy(frameBytes.data(), &frame, sizeof frame);
+    std::memcpy(objectBytes.data(), &object, sizeof object);
+    res.sets[kFrameSet][0] = {DescriptorBinding::Kind::UniformBuffer, {frameBytes.data(), sizeof frame}, {}};
+    res.sets[kObjectSet][0] = {DescriptorBinding::Kind::UniformBuffer, {objectBytes.data(), sizeof object}, {}};
+  }
+  D3 reference(const D3& P, const D3& N) const {
+    const auto& l = frame.lights[0];
+    return phongReference(P, N, {0, 0, 5}, {2, 3, 4}, {l.color.x, l.color.y, l.color.z},
+                          {l.attenuation.x, l.attenuation.y, l.attenuation.z}, {0.2, 0.2, 0.2}, {0.05, 0, 0},
+                          {0.3, 0.3, 0.3}, {0.7, 0.5, 0.3}, {0.5, 0.5, 0.5}, 20.0);
+  }
+};
+
+template <class T>
+Vec4<T> phongAt(const LightRig& s, const Vec3<T>& P, const Vec3<T>& N) {
+  SurfaceVaryings<T> v;
+  v.position = P;
+  v.normal = N;
+  v.color = {T(1), T(1), T(1), T(1)};
+  FragmentContext<T> ctx(s.res, {}, true);
+  return PhongFS{}(v, ctx);
+}
+
+TEST(Shading, PhongMatchesTheFormulaInDouble) {
+  LightRig s;
+  const std::vector<std::pair<D3, D3>> points = {
+      {{0, 0, 0}, {0, 0, 1}}, {{0.5, 0.2, 0.1}, {0.267, 0.535, 0.802}}, {{1, -1, 0}, {0.6, 0, 0.8}}, {{-2, 0.5, 1}, {-0.707, 0, 0.707}}};
+  for (const auto& [P, Nraw] : points) {
+    const D3 N = norm(Nraw);
+    const D3 want = s.reference(P, N);
+    const Vec4<double> got = phongAt<double>(s, {P[0], P[1], P[2]}, {N[0], N[1], N[2]});
+    const Vec4<float> gotF = phongAt<float>(s, Vec3<float>(Vec3<double>{P[0], P[1], P[2]}), Vec3<float>(Vec3<double>{N[0], N[1], N[2]}));
+    for (int c = 0; c < 3; ++c) {
+      EXPECT_NEAR(got[c], want[static_cast<size_t>(c)], 1e-6) << "channel " << c;  // double run: tiny differences only
+      EXPECT_NEAR(gotF[c], want[static_cast<size_t>(c)], 2e-5) << "channel " << c;
+    }
+    EXPECT_EQ(gotF.w, 1.0f);
+  }
+}
+
+TEST(Shading, EdgeCasesGiveNoNaN) {
+  LightRig s;
+  // Zero-length normal: falls back (no NaN); light exactly at the surface point;
+  // R·V <= 0 (no highlight); shininess 0 and huge; attenuation dividing by 0.
+  const Vec4<float> zeroNormal = phongAt<float>(s, {0.3f, 0.2f, 0.1f}, {0, 0, 0});
+  for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isfinite(zeroNormal[c]));
+  const Vec4<float> atLight = phongAt<float>(s, {2, 3, 4}, {0, 0, 1});
+  for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isfinite(atLight[c]));
+  // A normal facing away from the light: no diffuse, but the specular term
+  // is not gated by N·L (here R·V > 0), exactly as the reference computes.
+  const Vec4<float> away = phongAt<float>(s, {0, 0, 0}, {0, 0, -1});
+  const D3 awayWant = s.reference({0, 0, 0}, {0, 0, -1});
+  EXPECT_GT(awayWant[0], 0.05 + 0.3 * 0.2);
+  EXPECT_NEAR(away.x, awayWant[0], 2e-5);
+  for (float ns : {0.0f, 10000.0f}) {
+    s.object.specular.w = ns;
+    s.bind();
+    const Vec4<float> c = phongAt<float>(s, {0.1f, 0.1f, 0.0f}, {0, 0, 1});
+    for (int k = 0; k < 4; ++k) EXPECT_TRUE(std::isfinite(c[k])) << ns;
+  }
+  s.object.specular.w = 20.0f;
+  s.frame.lights[0].attenuation = {0, 0, 0, 0};
+  s.bind();
+  const Vec4<float> noAtt = phongAt<float>(s, {0, 0, 0}, {0, 0, 1});
+  EXPECT_NEAR(noAtt.x, 0.05f + 0.3f * 0.2f, 1e-6f);  // a non-positive denominator gives no light
+  // Huge attenuated light clamps instead of overflowing.
+  s.frame.lights[0].attenuation = {1e-30f, 0, 0, 0};
+  s.bind();
+  const Vec4<float> bright = phongAt<float>(s, {0, 0, 0}, {0, 0, 1});
+  EXPECT_EQ(bright.x, 1.0f);
+  EXPECT_TRUE(std::isfinite(bright.y));
+}
+
+TEST(Shading, CelBandsAndEdges) {
+  LightRig s;
+  s.object.specular = {0, 0, 0, 20};
+  s.frame.lights[0].position = {0, 0, 100, 1};  // a light along +z
+  s.bind();
+  auto cel = [&](const Vec3<float>& n, const Vec3<float>& p) {
+    SurfaceVaryings<float> v;
+    v.position = p;
+    v.normal = normalize(n);
+    v.color = {1, 1, 1, 1};
+    FragmentContext<float> ctx(s.res, {}, true);
+    return CelFS{}(v, ctx);
+  };
+  // N·L = 1: dif' = 0.7 → Cd·0.7·Ci.
+  EXPECT_NEAR(cel({0, 0, 1}, {0, 0, 0}).x, 0.7f * 0.7f * 1.0f, 1e-6f);
+  // N·L ≈ 0.45 (< 0.5): the 0.3 band; V·N ≈ 0.45 ≥ 0.3: no edge.
+  EXPECT_NEAR(cel({0.893f, 0, 0.45f}, {0, 0, 0}).x, 0.7f * 0.3f, 1e-5f);
+  // V·N < 0.3: an edge, black.
+  EXPECT_EQ(cel({1, 0, 0.2f}, {0, 0, 0}).x, 0.0f);
+}
+
+TEST(Shading, GouraudSplitsShadowingLights) {
+  // With no shadowing light, the fragment sum equals per-vertex Phong clamped.
+  LightRig s;
+  VertexInput<double> in;
+  in.attributes[kPositionLocation] = {0.5f, 0.2f, 0.1f, 1};
+  in.attributes[kNormalLocation] = {0.267f, 0.535f, 0.802f, 0};
+  in.attributes[kColorLocation] = {1, 1, 1, 1};
+  const auto out = GouraudVS{}(in, s.res);
+  FragmentContext<double> ctx(s.res, {}, true);
+  const Vec4<double> c = GouraudFS{}(out.varyings, ctx);
+  const Vec4<double> phong = phongAt<double>(s, {0.5, 0.2, 0.1}, normalize(Vec3<double>{0.267, 0.535, 0.802}) * 1.0);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(c[k], phong[k], 1e-6);
+  // A shadowing light's term travels separately.
+  s.frame.lights[0].attenuation.w = 1.0f;
+  s.bind();
+  const auto split = GouraudVS{}(in, s.res);
+  EXPECT_GT(split.varyings.direct[0].x, 0.0);
+  EXPECT_NEAR(split.varyings.base.x, 0.05 + 0.3 * 0.2, 1e-6);
+}
+
+TEST(Shading, FlatLightsTheCentroidWithTheFaceNormal) {
+  LightRig s;
+  VertexInput<double> in;
+  in.attributes[kPositionLocation] = {0, 0, 0, 1};
+  in.attributes[kCorner0Location] = {0, 0, 0, 1};
+  in.attributes[kCorner1Location] = {1, 0, 0, 1};
+  in.attributes[kCorner2Location] = {0, 1, 0, 1};
+  in.attributes[kColorLocation] = {1, 1, 1, 1};
+  const auto out = FlatVS{}(in, s.res);
+  const D3 want = s.reference({1.0 / 3, 1.0 / 3, 0}, {0, 0, 1});
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(out.varyings.color[c], want[static_cast<size_t>(c)], 1e-6);
+}
+
+TEST(Shading, VertexColoursModulateAmbientDiffuseAndAlpha) {
+  LightRig s;
+  s.object.params.x = 1.0f;
+  s.object.diffuse.w = 0.5f;
+  s.object.specular = {0, 0, 0, 20};
+  s.bind();
+  SurfaceVaryings<float> v;
+  v.position = {0, 0, 0};
+  v.normal = {0, 0, -1};  // only Le + Ca∘La
+  v.color = {0.5f, 1.0f, 1.0f, 0.5f};
+  FragmentContext<float> ctx(s.res, {}, true);
+  const Vec4<float> c = PhongFS{}(v, ctx);
+  EXPECT_NEAR(c.x, 0.05f + 0.3f * 0.5f * 0.2f, 1e-6f);
+  EXPECT_NEAR(c.w, 0.25f, 1e-6f);
+}
+
+}  // namespace
+}  // namespace softvk::shaders
