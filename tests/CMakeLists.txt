@@ -23,7 +23,8 @@ softvk_add_test(pipeline_tests SOURCES
 
 softvk_add_test(scene_tests SOURCES
   scene/ply_test.cpp
-  scene/render_test.cpp)
+  scene/render_test.cpp
+  scene/texture_test.cpp)
 target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}")
 
 softvk_add_test(shaders_tests SOURCES

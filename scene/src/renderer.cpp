@@ -46,34 +46,6 @@ std::string resolve(const Scene& s, const std::string& file) {
   return s.baseDir + "/" + file;
 }
 
-// Texture coordinates generated in object space (SHADING.md §6).
-void generateTexcoords(Mesh& m, TexGen gen, int axis) {
-  const Bounds b = m.bounds();
-  const Vec3<float> c = b.valid ? b.center() : Vec3<float>(0.0f);
-  const Vec3<float> ext = b.valid ? b.hi - b.lo : Vec3<float>(1.0f);
-  m.texcoords.resize(m.positions.size());
-  constexpr float kTwoPi = 2.0f * std::numbers::pi_v<float>;
-  for (size_t i = 0; i < m.positions.size(); ++i) {
-    const Vec3<float> p = m.positions[i] - c;
-    Vec2<float> uv{0, 0};
-    if (gen == TexGen::Planar) {
-      const float comps[3] = {p.x, p.y, p.z}, sizes[3] = {ext.x, ext.y, ext.z};
-      const int a = (axis + 1) % 3, bb = (axis + 2) % 3;
-      const int ua = axis == 1 ? 0 : a, va = axis == 1 ? 2 : bb;
-      uv = {sizes[ua] > 0 ? comps[ua] / sizes[ua] + 0.5f : 0.5f, sizes[va] > 0 ? comps[va] / sizes[va] + 0.5f : 0.5f};
-    } else {
-      const float len = length(p);
-      uv.x = 0.5f + std::atan2(p.z, p.x) / kTwoPi;
-      if (gen == TexGen::Spherical) {
-        uv.y = len > 0 ? 0.5f + std::asin(std::clamp(p.y / len, -1.0f, 1.0f)) / std::numbers::pi_v<float> : 0.5f;
-      } else {
-        uv.y = ext.y > 0 ? (m.positions[i].y - b.lo.y) / ext.y : 0.5f;
-      }
-    }
-    m.texcoords[i] = uv;
-  }
-}
-
 Mesh buildMesh(const Scene& s, const Object& o) {
   Mesh m;
   const MeshSource& src = o.mesh;

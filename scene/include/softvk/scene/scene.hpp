@@ -16,7 +16,6 @@
 namespace softvk::scene {
 
 enum class ShadingMode { Wireframe, HiddenLine, Constant, Flat, Gouraud, Phong, Cel };
-enum class TexGen { None, Planar, Spherical, Cylindrical };
 enum class BlendMode { Auto, Opaque, Alpha };  // Auto: alpha blending when alpha < 1
 
 const char* shadingModeName(ShadingMode m);
