@@ -6,7 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <regex>
+#include <sstream>
 
 #include "softvk/scene/ply.hpp"
 
@@ -42,17 +42,18 @@ HeaderCounts scanHeader(const fs::path& p) {
   in.read(text.data(), 4096);
   text.resize(static_cast<size_t>(in.gcount()));
   HeaderCounts c;
-  const std::regex element(R"(^[ \t]*element[ \t]+(\w+)[ \t]+(\d+))");
   size_t pos = 0;
   while (pos < text.size()) {
     size_t end = text.find_first_of("\r\n", pos);
     if (end == std::string::npos) end = text.size();
     const std::string line = text.substr(pos, end - pos);
     if (line.find("end_header") != std::string::npos) break;
-    std::smatch m;
-    if (std::regex_search(line, m, element)) {
-      if ((m[1] == "vertex" || m[1] == "point") && c.vertices < 0) c.vertices = std::stoll(m[2]);
-      if (m[1] == "face" || m[1] == "tristrips") c.faces = std::stoll(m[2]);
+    std::istringstream words(line);
+    std::string keyword, name, count;
+    if (words >> keyword >> name >> count && keyword == "element" && !count.empty() &&
+        std::all_of(count.begin(), count.end(), [](char ch) { return ch >= '0' && ch <= '9'; })) {
+      if ((name == "vertex" || name == "point") && c.vertices < 0) c.vertices = std::stoll(count);
+      if (name == "face" || name == "tristrips") c.faces = std::stoll(count);
     }
     pos = end + 1;
   }
