@@ -6,6 +6,7 @@ find_package(nlohmann_json REQUIRED)
 add_library(softvk_scene
   src/image_file.cpp
   src/mesh.cpp
+  src/plan.cpp
   src/ply.cpp
   src/renderer.cpp
   src/scene.cpp
@@ -15,6 +16,6 @@ add_library(softvk::scene ALIAS softvk_scene)
 target_include_directories(softvk_scene PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(softvk_scene PUBLIC softvk_icd PRIVATE softvk_shaders PkgConfig::STB nlohmann_json::nlohmann_json)
+target_link_libraries(softvk_scene PUBLIC softvk_icd softvk_shaders PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
 set_target_properties(softvk_scene PROPERTIES EXPORT_NAME scene)
 softvk_configure_target(softvk_scene)

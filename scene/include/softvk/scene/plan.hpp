@@ -1,0 +1,103 @@
+// Frame plans: everything needed to render a Scene, independent of the
+// driver that runs it. buildPlan() loads meshes and textures, computes the
+// matrices and uniform blocks, and lists the passes and draws, each draw with
+// its full pipeline state (a softvk GraphicsPipelineCreateInfo) and the
+// shader pair it uses. softvk's executor (renderScene) and the conformance
+// harness's lavapipe executor both run the same plan, so both drivers get the
+// same data and the same state, one to one.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "softvk/scene/scene.hpp"
+#include "softvk/scene/texture.hpp"
+#include "softvk/shaders/lighting.hpp"
+#include "softvk/types.hpp"
+
+namespace softvk::scene {
+
+// The shader pairs a plan can use; each has a functor pair in shaders/ and
+// GLSL twins in shaders/glsl/ with the same name.
+enum class ShaderPair : uint8_t { Unlit, Constant, Flat, Gouraud, Phong, Cel, Shadow };
+const char* shaderPairName(ShaderPair p);
+
+// Vertex layout of every plan mesh (binding 0) and of flat shading's
+// triangle corners (binding 1).
+struct PlanVertex {
+  float position[3];
+  float normal[3];
+  float color[4];
+  float uv[2];
+};
+struct PlanCorners {
+  float p[9];
+};
+
+struct PlanTexture {
+  TextureImage image;           // with its mip chain
+  SamplerCreateInfo sampler;
+};
+
+struct PlanObject {
+  std::string name;
+  std::vector<PlanVertex> vertices;
+  std::vector<PlanCorners> corners;  // flat and constant shading: one per vertex, de-indexed
+  std::vector<uint32_t> indices;     // empty when de-indexed
+  shaders::ObjectUniforms uniforms{};
+  std::array<int, 2> textures{-1, -1};  // indices into FramePlan::textures (-1: the white stand-in)
+  Vec3<float> worldCenter{0, 0, 0};
+};
+
+struct PlanPipeline {
+  GraphicsPipelineCreateInfo info;  // layout left null: the executor supplies its own
+  ShaderPair shaders = ShaderPair::Phong;
+  bool shadows = false;             // the shader pair's shadow lookups on
+};
+
+struct PlanDraw {
+  uint32_t object = 0;
+  uint32_t pipeline = 0;            // index into FramePlan::pipelines
+};
+
+struct PlanPass {
+  bool shadowPass = false;          // depth only, into shadowMaps[light]
+  uint32_t light = 0;
+  uint32_t width = 0, height = 0;
+  Vec4<float> clear{0, 0, 0, 1};
+  float biasConstant = 0, biasClamp = 0, biasSlope = 0;  // dynamic depth bias (shadow passes)
+  Mat4<float> pushConstants = Mat4<float>::identity();   // the light's view-projection (shadow passes)
+  std::vector<PlanDraw> draws;
+};
+
+struct FramePlan {
+  ImageSettings image;
+  bool pcf = false;
+  shaders::FrameUniforms frame{};
+  std::array<uint32_t, shaders::kMaxLights> shadowMapSize{};  // 0: no shadow map for that light
+  std::vector<PlanObject> objects;
+  std::vector<PlanTexture> textures;
+  std::vector<PlanPipeline> pipelines;
+  std::vector<PlanPass> passes;  // shadow passes first, then the main pass
+  uint64_t triangles = 0;
+};
+
+struct PlanResult {
+  bool ok = false;
+  std::string error;
+  FramePlan plan;
+};
+
+PlanResult buildPlan(const Scene& scene, const RenderOptions& options = {});
+
+// Descriptor layout every executor builds (see shaders/lighting.hpp): set 0 =
+// frame UBO + 8 shadow maps, set 1 = object UBO + 2 textures, and 64 bytes of
+// push constants.
+inline constexpr uint32_t kPlanPushConstantBytes = sizeof(Mat4<float>);
+
+// Runs a plan on softvk (what renderScene does after buildPlan).
+RenderOutput executePlan(const FramePlan& plan, uint32_t workers);
+
+}  // namespace softvk::scene

@@ -1,0 +1,365 @@
+// Frame plans (plan.hpp): a Scene turned into data, passes and pipeline
+// states that any executor can run.
+#include "softvk/scene/plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <numbers>
+#include <stdexcept>
+
+#include "softvk/scene/ply.hpp"
+
+namespace softvk::scene {
+namespace {
+
+class Failed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+std::string resolve(const Scene& s, const std::string& file) {
+  if (file.empty() || file[0] == '/' || s.baseDir.empty()) return file;
+  return s.baseDir + "/" + file;
+}
+
+Mesh buildMesh(const Scene& s, const Object& o) {
+  Mesh m;
+  const MeshSource& src = o.mesh;
+  if (!src.file.empty()) {
+    PlyResult r = loadPly(resolve(s, src.file));
+    if (!r.ok) throw Failed(r.error);
+    m = std::move(r.mesh);
+  } else if (src.generator == "sphere") {
+    m = makeSphere(src.radius, src.segments, src.rings);
+  } else if (src.generator == "torus") {
+    m = makeTorus(src.radius, src.minorRadius, src.segments, src.rings);
+  } else if (src.generator == "cube") {
+    m = makeCube(src.size);
+  } else if (src.generator == "plane") {
+    m = makePlane(src.size, src.size, std::max(1u, src.segments / 4));
+  } else if (src.generator == "cylinder") {
+    m = makeCylinder(src.radius, src.height, src.segments);
+  } else {
+    throw Failed("object '" + o.name + "': unknown mesh generator '" + src.generator + "'");
+  }
+  if (src.unitFit) unitFit(m);
+  if (m.normals.size() != m.positions.size()) computeNormals(m);
+  const bool textured = !o.material.stages.empty();
+  if ((textured && m.texcoords.empty()) || (o.material.texgen != TexGen::None && (o.material.texgenForce || m.texcoords.empty()))) {
+    generateTexcoords(m, o.material.texgen == TexGen::None ? TexGen::Planar : o.material.texgen, o.material.texgenAxis);
+  }
+  return m;
+}
+
+PlanTexture stageTexture(const Scene& s, const TextureStage& st) {
+  PlanTexture t;
+  if (!st.file.empty()) {
+    std::string error;
+    if (!loadTexture(resolve(s, st.file), st.srgb, t.image, error)) throw Failed(error);
+  } else if (st.procedural == "checker") {
+    t.image = makeChecker(st.checkerSize, st.checkerTiles, st.colorA, st.colorB, st.srgb);
+  } else {
+    throw Failed("texture stage: give a file or procedural \"checker\"");
+  }
+  if (st.mipmaps) generateMipmaps(t.image);
+  t.sampler.magFilter = st.magFilter;
+  t.sampler.minFilter = st.minFilter;
+  t.sampler.mipmapMode = st.mipmapMode;
+  t.sampler.addressModeU = st.addressU;
+  t.sampler.addressModeV = st.addressV;
+  return t;
+}
+
+// The pipeline state of a draw.
+struct PipelineKey {
+  ShadingMode mode;
+  int variant;  // 0 normal, 1 hidden-line depth pass, 2 shadow pass
+  bool cull, blend, depthTest, depthWrite, shadows;
+  auto operator<=>(const PipelineKey&) const = default;
+};
+
+PlanPipeline makePipeline(const PipelineKey& key, VkFormat colorFormat) {
+  PlanPipeline p;
+  GraphicsPipelineCreateInfo& info = p.info;
+  info.vertexBindings = {{0, sizeof(PlanVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  info.vertexAttributes = {{shaders::kPositionLocation, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                           {shaders::kNormalLocation, 0, VK_FORMAT_R32G32B32_SFLOAT, 12},
+                           {shaders::kColorLocation, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 24},
+                           {shaders::kUvLocation, 0, VK_FORMAT_R32G32_SFLOAT, 40}};
+  const bool flat = key.variant == 0 && (key.mode == ShadingMode::Flat || key.mode == ShadingMode::Constant);
+  if (flat) {
+    info.vertexBindings.push_back({1, sizeof(PlanCorners), VK_VERTEX_INPUT_RATE_VERTEX});
+    for (uint32_t k = 0; k < 3; ++k) {
+      info.vertexAttributes.push_back({shaders::kCorner0Location + k, 1, VK_FORMAT_R32G32B32_SFLOAT, 12 * k});
+    }
+  }
+  info.rasterization.cullMode = key.cull ? VK_CULL_MODE_BACK_BIT : VK_CULL_MODE_NONE;
+  info.depthStencil.depthTestEnable = key.depthTest;
+  info.depthStencil.depthWriteEnable = key.depthWrite;
+  info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+  info.rendering.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
+  VkPipelineColorBlendAttachmentState blend{};
+  blend.colorWriteMask = 0xf;
+  if (key.blend) {
+    blend.blendEnable = VK_TRUE;
+    blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+    blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+    blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+    blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  }
+  p.shadows = key.shadows;
+  if (key.variant == 2) {  // shadow pass: depth only, with the light's bias
+    info.rasterization.depthBiasEnable = true;
+    info.dynamicStates.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
+    p.shaders = ShaderPair::Shadow;
+    return p;
+  }
+  info.rendering.colorAttachmentFormats = {colorFormat};
+  if (key.variant == 1) {  // hidden-line: fill depth only, pushed back a little
+    blend.colorWriteMask = 0;
+    info.rasterization.depthBiasEnable = true;
+    info.rasterization.depthBiasConstantFactor = 4.0f;
+    info.rasterization.depthBiasSlopeFactor = 1.0f;
+  }
+  info.colorBlendAttachments = {blend};
+  switch (key.mode) {
+    case ShadingMode::Wireframe:
+    case ShadingMode::HiddenLine:
+      if (key.variant == 0) {
+        info.rasterization.polygonMode = VK_POLYGON_MODE_LINE;
+        if (key.mode == ShadingMode::HiddenLine) info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+      }
+      p.shaders = ShaderPair::Unlit;
+      break;
+    case ShadingMode::Constant: p.shaders = ShaderPair::Constant; break;
+    case ShadingMode::Flat: p.shaders = ShaderPair::Flat; break;
+    case ShadingMode::Gouraud: p.shaders = ShaderPair::Gouraud; break;
+    case ShadingMode::Phong: p.shaders = ShaderPair::Phong; break;
+    case ShadingMode::Cel: p.shaders = ShaderPair::Cel; break;
+  }
+  return p;
+}
+
+class Planner {
+ public:
+  Planner(const Scene& s, const RenderOptions& o) : scene_(s), opt_(o) {}
+
+  FramePlan build() {
+    if (scene_.lights.size() > shaders::kMaxLights) throw Failed("a scene has at most 8 lights");
+    plan_.image = scene_.image;
+    plan_.pcf = scene_.pcf;
+    for (const Object& o : scene_.objects) addObject(o);
+    computeFrame();
+    addPasses();
+    return std::move(plan_);
+  }
+
+ private:
+  void addObject(const Object& o) {
+    PlanObject g;
+    g.name = o.name;
+    const ShadingMode mode = opt_.modeOverride.value_or(o.mode);
+    modes_.push_back(mode);
+    Mesh m = buildMesh(scene_, o);
+    plan_.triangles += m.triangleCount();
+    const Mat4<float> model = o.transform.matrix();
+    const Bounds b = m.bounds();
+    if (b.valid) {
+      Bounds ob;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3<float> corner{(k & 1) ? b.hi.x : b.lo.x, (k & 2) ? b.hi.y : b.lo.y, (k & 4) ? b.hi.z : b.lo.z};
+        const Vec3<float> w = (model * Vec4<float>(corner, 1.0f)).xyz();
+        if (!ob.valid) ob = {w, w, true};
+        ob.lo = min(ob.lo, w);
+        ob.hi = max(ob.hi, w);
+      }
+      g.worldCenter = ob.center();
+      if (!world_.valid) world_ = ob;
+      world_.lo = min(world_.lo, ob.lo);
+      world_.hi = max(world_.hi, ob.hi);
+    }
+    auto vertex = [&](uint32_t i) {
+      PlanVertex v{};
+      std::memcpy(v.position, &m.positions[i], 12);
+      std::memcpy(v.normal, &m.normals[i], 12);
+      const Vec4<float> c = m.colors.empty() ? Vec4<float>{1, 1, 1, 1} : m.colors[i];
+      std::memcpy(v.color, &c, 16);
+      if (!m.texcoords.empty()) std::memcpy(v.uv, &m.texcoords[i], 8);
+      return v;
+    };
+    if (mode == ShadingMode::Flat || mode == ShadingMode::Constant) {
+      // De-indexed: each corner knows its triangle (and carries the face colour).
+      for (size_t t = 0; t < m.triangleCount(); ++t) {
+        PlanCorners c{};
+        for (int k = 0; k < 3; ++k) std::memcpy(c.p + 3 * k, &m.positions[m.indices[3 * t + k]], 12);
+        for (int k = 0; k < 3; ++k) {
+          PlanVertex v = vertex(m.indices[3 * t + k]);
+          if (!m.faceColors.empty()) std::memcpy(v.color, &m.faceColors[t], 16);
+          g.vertices.push_back(v);
+          g.corners.push_back(c);
+        }
+      }
+    } else {
+      for (uint32_t i = 0; i < m.vertexCount(); ++i) g.vertices.push_back(vertex(i));
+      g.indices = std::move(m.indices);
+    }
+    const Material& mat = o.material;
+    if (mat.stages.size() > 2) throw Failed("object '" + o.name + "': at most 2 texture stages");
+    shaders::ObjectUniforms& u = g.uniforms;
+    u.model = model;
+    u.normalMatrix = normalMatrix(model);
+    u.emission = {mat.emission, 0.0f};
+    u.ambient = {mat.ambient, 0.0f};
+    u.diffuse = {mat.diffuse, mat.alpha};
+    u.specular = {mat.specular, mat.shininess};
+    u.params = {mat.vertexColors ? 1.0f : 0.0f, 0.0f, 0.0f, 0.0f};
+    if (mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine) u.params.x = 0.0f;
+    for (size_t k = 0; k < mat.stages.size(); ++k) {
+      plan_.textures.push_back(stageTexture(scene_, mat.stages[k]));
+      g.textures[k] = static_cast<int>(plan_.textures.size() - 1);
+      (k == 0 ? u.params.y : u.params.z) = static_cast<float>(mat.stages[k].mode);
+    }
+    transparent_.push_back(o.blend == BlendMode::Alpha || (o.blend == BlendMode::Auto && mat.alpha < 1.0f));
+    plan_.objects.push_back(std::move(g));
+  }
+
+  void computeFrame() {
+    const Camera& c = scene_.camera;
+    const ImageSettings& im = scene_.image;
+    Vec3<float> eye = c.eye;
+    const Vec3<float> centre = world_.valid ? world_.center() : Vec3<float>(0.0f);
+    const float radius = world_.valid ? 0.5f * length(world_.hi - world_.lo) : 1.0f;
+    if (c.autoFit && world_.valid) {
+      const float dist = radius / std::sin(c.fovyDegrees * std::numbers::pi_v<float> / 360.0f);
+      eye = centre + normalize_or(c.eye - c.target, Vec3<float>(0, 0, 1)) * dist;
+    }
+    const Vec3<float> target = c.autoFit ? centre : c.target;
+    const Mat4<float> view = lookAt(eye, target, c.up);
+    const Mat4<float> proj = perspective(c.fovyDegrees * std::numbers::pi_v<float> / 180.0f,
+                                         static_cast<float>(im.width) / static_cast<float>(im.height), c.nearPlane, c.farPlane);
+    shaders::FrameUniforms& f = plan_.frame;
+    f.viewProj = proj * view;
+    f.eye = {eye, 1.0f};
+    f.ambient = {scene_.ambient, 0.0f};
+    f.params = {static_cast<float>(scene_.lights.size()), scene_.pcf ? 1.0f : 0.0f, 0.0f, 0.0f};
+    eye_ = eye;
+    for (size_t i = 0; i < scene_.lights.size(); ++i) {
+      const Light& l = scene_.lights[i];
+      shaders::LightData& ld = f.lights[i];
+      ld.position = {l.position, 1.0f};
+      ld.color = {l.color, 0.0f};
+      ld.attenuation = {l.attenuation, l.shadows ? 1.0f : 0.0f};
+      ld.shadowViewProj = Mat4<float>::identity();
+      if (!l.shadows) continue;
+      // SHADING.md §5: the light looks at the scene's bounding sphere.
+      const float delta = length(l.position - centre);
+      const float fovy = delta > radius ? 2.0f * std::asin(std::min(radius / delta, 1.0f)) : 120.0f * std::numbers::pi_v<float> / 180.0f;
+      const float nearPlane = std::max(delta - radius, 0.01f), farPlane = delta + radius;
+      const Vec3<float> dir = normalize_or(centre - l.position, Vec3<float>(0, -1, 0));
+      const Vec3<float> up = std::fabs(dir.y) > 0.99f ? Vec3<float>(1, 0, 0) : Vec3<float>(0, 1, 0);
+      ld.shadowViewProj = perspective(fovy, 1.0f, nearPlane, farPlane) * lookAt(l.position, centre, up);
+      plan_.shadowMapSize[i] = l.shadowMapSize;
+    }
+  }
+
+  uint32_t pipeline(const PipelineKey& key) {
+    if (auto it = pipelineIndex_.find(key); it != pipelineIndex_.end()) return it->second;
+    plan_.pipelines.push_back(makePipeline(key, scene_.image.format));
+    const auto index = static_cast<uint32_t>(plan_.pipelines.size() - 1);
+    pipelineIndex_[key] = index;
+    return index;
+  }
+
+  void addPasses() {
+    for (size_t i = 0; i < scene_.lights.size(); ++i) {
+      const Light& l = scene_.lights[i];
+      if (!l.shadows) continue;
+      PlanPass pass;
+      pass.shadowPass = true;
+      pass.light = static_cast<uint32_t>(i);
+      pass.width = pass.height = l.shadowMapSize;
+      pass.biasConstant = l.biasConstant;
+      pass.biasClamp = l.biasClamp;
+      pass.biasSlope = l.biasSlope;
+      pass.pushConstants = plan_.frame.lights[i].shadowViewProj;
+      for (uint32_t k = 0; k < scene_.objects.size(); ++k) {
+        const Object& o = scene_.objects[k];
+        if (!o.castsShadows || transparent_[k]) continue;
+        pass.draws.push_back({k, pipeline({modes_[k], 2, o.cull, false, true, true, false})});
+      }
+      plan_.passes.push_back(std::move(pass));
+    }
+    // Main pass: opaque objects, then transparent ones from back to front.
+    PlanPass main;
+    main.width = scene_.image.width;
+    main.height = scene_.image.height;
+    main.clear = scene_.image.clear;
+    const bool anyShadows = std::any_of(scene_.lights.begin(), scene_.lights.end(), [](const Light& l) { return l.shadows; });
+    std::vector<uint32_t> transparent;
+    for (uint32_t k = 0; k < scene_.objects.size(); ++k) {
+      if (transparent_[k]) transparent.push_back(k);
+      else addMainDraws(main, k, anyShadows, false);
+    }
+    std::stable_sort(transparent.begin(), transparent.end(), [&](uint32_t a, uint32_t b) {
+      return length(plan_.objects[a].worldCenter - eye_) > length(plan_.objects[b].worldCenter - eye_);
+    });
+    for (uint32_t k : transparent) addMainDraws(main, k, anyShadows, true);
+    plan_.passes.push_back(std::move(main));
+  }
+
+  void addMainDraws(PlanPass& pass, uint32_t k, bool shadows, bool transparent) {
+    const Object& o = scene_.objects[k];
+    const ShadingMode mode = modes_[k];
+    switch (mode) {
+      case ShadingMode::Wireframe:  // every edge, no hidden-surface removal
+        pass.draws.push_back({k, pipeline({mode, 0, false, transparent, false, false, false})});
+        return;
+      case ShadingMode::HiddenLine:  // the surfaces' depth first, then the visible edges
+        pass.draws.push_back({k, pipeline({mode, 1, o.cull, false, true, true, false})});
+        pass.draws.push_back({k, pipeline({mode, 0, o.cull, transparent, true, false, false})});
+        return;
+      default:
+        pass.draws.push_back({k, pipeline({mode, 0, o.cull, transparent, o.depthTest, o.depthWrite && !transparent,
+                                           shadows && mode != ShadingMode::Constant})});
+    }
+  }
+
+  const Scene& scene_;
+  RenderOptions opt_;
+  FramePlan plan_;
+  Bounds world_;
+  Vec3<float> eye_{0, 0, 0};
+  std::vector<ShadingMode> modes_;
+  std::vector<bool> transparent_;
+  std::map<PipelineKey, uint32_t> pipelineIndex_;
+};
+
+}  // namespace
+
+const char* shaderPairName(ShaderPair p) {
+  switch (p) {
+    case ShaderPair::Unlit: return "unlit";
+    case ShaderPair::Constant: return "constant";
+    case ShaderPair::Flat: return "flat";
+    case ShaderPair::Gouraud: return "gouraud";
+    case ShaderPair::Phong: return "phong";
+    case ShaderPair::Cel: return "cel";
+    case ShaderPair::Shadow: return "shadow";
+  }
+  return "?";
+}
+
+PlanResult buildPlan(const Scene& scene, const RenderOptions& options) {
+  PlanResult r;
+  try {
+    r.plan = Planner(scene, options).build();
+    r.ok = true;
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  }
+  return r;
+}
+
+}  // namespace softvk::scene
