@@ -20,6 +20,7 @@ add_subdirectory(pipeline)
 add_subdirectory(icd)
 add_subdirectory(shaders)
 add_subdirectory(scene)
+add_subdirectory(conformance)
 add_subdirectory(tools)
 
 if(SOFTVK_BUILD_EXAMPLES)

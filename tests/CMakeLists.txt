@@ -75,3 +75,12 @@ add_test(NAME cli_bad_mode COMMAND ${cli} render --mode toon -o ${CMAKE_CURRENT_
 set_tests_properties(cli_bad_mode PROPERTIES PASS_REGULAR_EXPRESSION "unknown mode 'toon'")
 add_test(NAME cli_malformed_ply COMMAND ${cli} render ${SOFTVK_SHARED_DATA}/malformed/pytinybvh/sneks.ply -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)
 set_tests_properties(cli_malformed_ply PROPERTIES PASS_REGULAR_EXPRESSION "Git LFS pointer")
+
+# Conformance against lavapipe (needs mesa-vulkan-drivers; fails saying so
+# when it is missing). Release builds only: lavapipe's LLVM JIT is not
+# instrumented, so its behaviour under ASan/TSan says nothing about softvk.
+if(SOFTVK_SANITIZE STREQUAL "")
+  softvk_add_test(conformance_tests SOURCES conformance/conformance_test.cpp LIBS softvk_conformance)
+  target_compile_definitions(conformance_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
+                             SOFTVK_CONFORMANCE_REPORT_DIR="${CMAKE_CURRENT_BINARY_DIR}/conformance-report")
+endif()

@@ -8,7 +8,14 @@
 
 #include <CLI/CLI.hpp>
 
+#include <chrono>
+#include <filesystem>
+
+#include "softvk/conformance/compare.hpp"
+#include "softvk/conformance/lavapipe.hpp"
+#include "softvk/conformance/report.hpp"
 #include "softvk/scene/image_file.hpp"
+#include "softvk/scene/plan.hpp"
 #include "softvk/scene/scene.hpp"
 #include "softvk/scene/scene_file.hpp"
 #include "softvk/softvk.hpp"
@@ -76,6 +83,103 @@ int render(const std::string& input, const std::string& output, const std::strin
   return 0;
 }
 
+// A scene from a command-line argument: "demo", a PLY file (with `mode`), or a scene file.
+bool sceneFromArgument(const std::string& arg, scene::Scene& s, std::string& error) {
+  if (arg == "demo") {
+    s = scene::demoScene();
+  } else if (endsWith(arg, ".ply") || endsWith(arg, ".PLY")) {
+    s = scene::meshScene(arg, scene::ShadingMode::Phong);
+  } else {
+    scene::SceneFileResult r = scene::loadSceneFile(arg);
+    if (!r.ok) {
+      error = r.error;
+      return false;
+    }
+    s = std::move(r.scene);
+  }
+  return true;
+}
+
+int compare(const std::vector<std::string>& inputs, const std::string& reportDir, const std::string& mode, uint32_t threads,
+            bool validation, double minWithin, double maxMismatch) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  fs::create_directories(reportDir, ec);
+  if (ec) {
+    std::fprintf(stderr, "softvk compare: cannot create %s: %s\n", reportDir.c_str(), ec.message().c_str());
+    return 1;
+  }
+  std::optional<scene::ShadingMode> modeOverride;
+  if (!mode.empty() && !(modeOverride = scene::parseShadingMode(mode))) {
+    std::fprintf(stderr, "softvk compare: unknown mode '%s'\n", mode.c_str());
+    return 2;
+  }
+  conformance::Tolerance tol;
+  tol.minWithinOneLsbShare = minWithin;
+  tol.maxCoverageMismatchShare = maxMismatch;
+  std::vector<conformance::SceneReport> reports;
+  bool allPassed = true;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    conformance::SceneReport r;
+    r.name = inputs[i] + (mode.empty() ? "" : " (" + mode + ")");
+    std::fprintf(stderr, "[%zu/%zu] %s ...\n", i + 1, inputs.size(), r.name.c_str());
+    scene::Scene s;
+    std::string error;
+    scene::RenderOptions options;
+    options.workers = threads;
+    options.modeOverride = modeOverride;
+    scene::PlanResult plan;
+    if (!sceneFromArgument(inputs[i], s, error)) {
+      r.error = error;
+    } else if (plan = scene::buildPlan(s, options); !plan.ok) {
+      r.error = plan.error;
+    }
+    if (r.error.empty()) {
+      const auto t0 = std::chrono::steady_clock::now();
+      const scene::RenderOutput ours = scene::executePlan(plan.plan, threads);
+      const auto t1 = std::chrono::steady_clock::now();
+      conformance::LavapipeOptions lo;
+      lo.validation = validation;
+      lo.threads = threads;
+      const conformance::LavapipeOutput theirs = conformance::renderOnLavapipe(plan.plan, lo);
+      const auto t2 = std::chrono::steady_clock::now();
+      r.softvkMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
+      r.lavapipeMs = std::chrono::duration<double, std::milli>(t2 - t1).count();
+      r.lavapipeDevice = theirs.deviceName + " / " + theirs.driverInfo;
+      r.validationErrors = theirs.validationErrors;
+      if (!ours.ok) r.error = "softvk: " + ours.error;
+      else if (!theirs.image.ok) r.error = theirs.image.error;
+      if (theirs.validationErrors) std::fprintf(stderr, "  first validation error: %s\n", theirs.firstValidationError.c_str());
+      if (r.error.empty()) {
+        r.comparison = conformance::compareRenders(ours, theirs.image);
+        const std::string stem = "scene" + std::to_string(i);
+        r.softvkPng = stem + "-softvk.png";
+        r.lavapipePng = stem + "-lavapipe.png";
+        r.heatmapPng = stem + "-difference.png";
+        std::string werr;
+        const bool written =
+            scene::writePng(reportDir + "/" + r.softvkPng, ours.width, ours.height, scene::toRgba8(ours.format, ours.color, ours.width, ours.height), &werr) &&
+            scene::writePng(reportDir + "/" + r.lavapipePng, ours.width, ours.height,
+                            scene::toRgba8(theirs.image.format, theirs.image.color, ours.width, ours.height), &werr) &&
+            scene::writePng(reportDir + "/" + r.heatmapPng, ours.width, ours.height, r.comparison.heatmap, &werr);
+        if (!written) r.error = werr;
+      }
+    }
+    conformance::judge(r, tol);
+    std::fprintf(stderr, "  %s: %s\n", r.passed ? "pass" : "FAIL", r.verdict.c_str());
+    allPassed = allPassed && r.passed;
+    reports.push_back(std::move(r));
+  }
+  std::string error;
+  if (!conformance::writeReport(reportDir, reports, error)) {
+    std::fprintf(stderr, "softvk compare: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("softvk compare: %zu scenes, %s; report in %s/report.html\n", reports.size(), allPassed ? "all within tolerance" : "SOME OUTSIDE TOLERANCE",
+              reportDir.c_str());
+  return allPassed ? 0 : 1;
+}
+
 int info() {
   auto device = Device::create({});
   if (!device) return 1;
@@ -132,7 +236,21 @@ int main(int argc, char** argv) {
   r->add_option("--mode", mode, "shading mode for every object: wireframe, hidden-line, constant, flat, gouraud, phong, cel");
   r->add_option("--threads", threads, "worker threads (0: synchronous)")->capture_default_str()->check(CLI::Range(0u, 64u));
   app.add_subcommand("info", "Print the device's properties and limits");
+  std::vector<std::string> compareInputs;
+  std::string reportDir = "conformance-report", compareMode;
+  bool validation = false;
+  double minWithin = 0.995, maxMismatch = 1e-3;
+  uint32_t compareThreads = 2;
+  CLI::App* c = app.add_subcommand("compare", "Render scenes on softvk and on lavapipe and compare them");
+  c->add_option("scenes", compareInputs, "scene files, PLY files, or 'demo'")->required();
+  c->add_option("--report", reportDir, "folder for report.html, report.json and the images")->capture_default_str();
+  c->add_option("--mode", compareMode, "shading mode for every object");
+  c->add_option("--threads", compareThreads, "worker threads for both drivers")->capture_default_str()->check(CLI::Range(0u, 64u));
+  c->add_flag("--validation", validation, "run lavapipe under the Khronos validation layer (errors fail the scene)");
+  c->add_option("--min-within-1lsb", minWithin, "tolerance: share of covered pixels within 1 LSB")->capture_default_str();
+  c->add_option("--max-coverage-mismatch", maxMismatch, "tolerance: coverage mismatches per covered pixel")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (r->parsed()) return render(input, output, depthOut, size, mode, threads);
+  if (c->parsed()) return compare(compareInputs, reportDir, compareMode, compareThreads, validation, minWithin, maxMismatch);
   return info();
 }

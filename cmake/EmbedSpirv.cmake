@@ -1,0 +1,16 @@
+# cmake -DOUTPUT=... -DINPUTS="a.spv;b.spv" -P EmbedSpirv.cmake
+# Writes a C++ file defining softvk::conformance::spirvModule(name).
+set(body "// Generated from shaders/glsl by cmake/EmbedSpirv.cmake. Do not edit.\n#include \"softvk/conformance/spirv.hpp\"\n\nnamespace softvk::conformance {\nnamespace {\n")
+set(table "")
+foreach(path IN LISTS INPUTS)
+  get_filename_component(file "${path}" NAME)
+  string(REPLACE "." "_" id "${file}")
+  file(READ "${path}" hex HEX)
+  string(REGEX REPLACE "([0-9a-f][0-9a-f])([0-9a-f][0-9a-f])([0-9a-f][0-9a-f])([0-9a-f][0-9a-f])" "0x\\4\\3\\2\\1u," words "${hex}")
+  string(APPEND body "const uint32_t k_${id}[] = {${words}};\n")
+  string(REPLACE ".spv" "" name "${file}")
+  string(APPEND table "      {\"${name}\", k_${id}, sizeof(k_${id}) / 4},\n")
+endforeach()
+string(APPEND body "struct Entry { const char* name; const uint32_t* words; size_t count; };\nconst Entry kModules[] = {\n${table}};\n}  // namespace\n\n")
+string(APPEND body "std::span<const uint32_t> spirvModule(std::string_view name) {\n  for (const Entry& e : kModules) {\n    if (name == e.name) return {e.words, e.count};\n  }\n  return {};\n}\n\n}  // namespace softvk::conformance\n")
+file(WRITE "${OUTPUT}" "${body}")

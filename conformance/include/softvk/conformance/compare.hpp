@@ -1,0 +1,39 @@
+// Comparing two renders of one scene (softvk and lavapipe): coverage,
+// colour and depth statistics, and a difference heatmap.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "softvk/scene/scene.hpp"
+
+namespace softvk::conformance {
+
+struct Comparison {
+  uint32_t width = 0, height = 0;
+  uint64_t pixels = 0;
+  uint64_t coveredBoth = 0;         // depth < 1 in both
+  uint64_t coverageMismatches = 0;  // covered by one and not the other
+  uint64_t identical = 0;           // all four 8-bit channels equal (over all pixels)
+  uint64_t overOneLsb = 0;          // some channel differs by more than 1 LSB
+  std::array<uint64_t, 256> histogram{};  // max channel difference per pixel, in 8-bit steps
+  double maxDifference = 0;         // in 8-bit steps
+  double meanDifference = 0;        // mean of the per-channel absolute differences (8-bit steps)
+  double psnr = 0;                  // dB over RGB (infinite when equal: reported as 999)
+  double maxDepthDifference = 0;    // where both cover
+  uint64_t depthUlpsOverOne = 0;    // pixels covered by both whose depths differ by more than 1 ULP
+  std::vector<uint8_t> heatmap;     // RGBA8: black equal, blue..red growing difference, magenta coverage mismatch
+
+  double identicalShare() const { return pixels ? double(identical) / double(pixels) : 1.0; }
+  double withinOneLsbShareOfCovered() const {
+    return coveredBoth ? 1.0 - double(overOneLsb) / double(coveredBoth) : 1.0;
+  }
+};
+
+// Both images must have the same size; colours are compared as 8-bit RGBA
+// (float formats are quantized first).
+Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b);
+
+}  // namespace softvk::conformance

@@ -1,0 +1,30 @@
+// The lavapipe driver: a Vulkan 1.3 application that runs a frame plan
+// through the real Vulkan loader on Mesa's lavapipe, with the GLSL twins of
+// the plan's shaders. Pipeline state is mapped one to one from the plan's
+// softvk create-infos. It selects lavapipe explicitly (its ICD manifest
+// through VK_DRIVER_FILES, then the CPU device whose driver is llvmpipe) and
+// fails with a message saying what to install when it is missing.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "softvk/scene/plan.hpp"
+
+namespace softvk::conformance {
+
+struct LavapipeOptions {
+  bool validation = false;  // run under VK_LAYER_KHRONOS_validation and count its errors
+  uint32_t threads = 2;     // LP_NUM_THREADS
+};
+
+struct LavapipeOutput {
+  scene::RenderOutput image;
+  std::string deviceName, driverName, driverInfo;
+  uint32_t validationErrors = 0;
+  std::string firstValidationError;
+};
+
+LavapipeOutput renderOnLavapipe(const scene::FramePlan& plan, const LavapipeOptions& options = {});
+
+}  // namespace softvk::conformance

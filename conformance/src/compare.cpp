@@ -1,0 +1,62 @@
+#include "softvk/conformance/compare.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdlib>
+
+#include "softvk/scene/image_file.hpp"
+
+namespace softvk::conformance {
+
+Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b) {
+  Comparison c;
+  if (a.width != b.width || a.height != b.height) return c;
+  c.width = a.width;
+  c.height = a.height;
+  c.pixels = uint64_t{a.width} * a.height;
+  const std::vector<uint8_t> pa = scene::toRgba8(a.format, a.color, a.width, a.height);
+  const std::vector<uint8_t> pb = scene::toRgba8(b.format, b.color, b.width, b.height);
+  c.heatmap.assign(c.pixels * 4, 0);
+  double sumAbs = 0, sumSq = 0;
+  for (uint64_t i = 0; i < c.pixels; ++i) {
+    const bool ca = i < a.depth.size() && a.depth[i] < 1.0f, cb = i < b.depth.size() && b.depth[i] < 1.0f;
+    uint8_t* h = &c.heatmap[i * 4];
+    h[3] = 255;
+    if (ca != cb) {
+      ++c.coverageMismatches;
+      h[0] = 255;
+      h[2] = 255;
+    }
+    if (ca && cb) {
+      ++c.coveredBoth;
+      const double dz = std::fabs(double(a.depth[i]) - double(b.depth[i]));
+      c.maxDepthDifference = std::max(c.maxDepthDifference, dz);
+      const auto ua = std::bit_cast<int32_t>(a.depth[i]), ub = std::bit_cast<int32_t>(b.depth[i]);
+      if (std::abs(int64_t{ua} - ub) > 1) ++c.depthUlpsOverOne;
+    }
+    int maxd = 0;
+    for (int k = 0; k < 4; ++k) {
+      const int d = std::abs(int(pa[i * 4 + k]) - int(pb[i * 4 + k]));
+      maxd = std::max(maxd, d);
+      sumAbs += d;
+      if (k < 3) sumSq += double(d) * d;
+    }
+    ++c.histogram[size_t(maxd)];
+    c.maxDifference = std::max(c.maxDifference, double(maxd));
+    if (maxd == 0) ++c.identical;
+    if (maxd > 1 && ca && cb) ++c.overOneLsb;
+    if (ca == cb && maxd > 0) {  // blue (1 LSB) to red (>= 16 LSB)
+      const double t = std::min(1.0, std::log2(double(maxd)) / 4.0);
+      h[0] = uint8_t(64 + 191 * t);
+      h[1] = uint8_t(64 * (1 - t));
+      h[2] = uint8_t(255 * (1 - t));
+    }
+  }
+  c.meanDifference = c.pixels ? sumAbs / (4.0 * double(c.pixels)) : 0;
+  const double mse = c.pixels ? sumSq / (3.0 * double(c.pixels)) : 0;
+  c.psnr = mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 999.0;
+  return c;
+}
+
+}  // namespace softvk::conformance

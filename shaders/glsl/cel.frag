@@ -1,0 +1,32 @@
+// Twin of shaders::CelFS.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+#include "surface_normal.glsl"
+layout(constant_id = 0) const bool SHADOWS = false;
+layout(location = 0) in vec3 inPosition;
+layout(location = 1) in vec3 inNormal;
+layout(location = 2) in vec4 inColor;
+layout(location = 3) in vec2 inUv;
+layout(location = 0) out vec4 outColor;
+void main() {
+  SurfaceColors s = surfaceColors(inColor);
+  vec3 N = shadingNormal(inPosition, inNormal);
+  vec3 V = normalizeOr(frame.eye.xyz - inPosition, N);
+  vec3 sum = vec3(0.0);
+  uint count = uint(frame.params.x);
+  for (uint i = 0u; i < count && i < kMaxLights; ++i) {
+    LightData light = frame.lights[i];
+    vec3 L = normalizeOr(light.position.xyz - inPosition, N);
+    float dif = max(dot(N, L), 0.0);
+    float difBand = dif < 0.5 ? 0.3 : 0.7;
+    vec3 R = N * (2.0 * dot(N, L)) - L;
+    float rv = dot(R, V);
+    float spec = (dif <= 0.0 || rv <= 0.0) ? 0.0 : pow(rv, s.shininess);
+    float specBand = spec < 0.7 ? 0.0 : 1.0;
+    float vis = SHADOWS ? shadowVisibility(i, inPosition) : 1.0;
+    sum += light.color.rgb * (s.diffuse * difBand + s.specular * specBand) * vis;
+  }
+  float edge = max(dot(V, N), 0.0) < 0.3 ? 0.0 : 1.0;
+  outColor = clampColor(sum * edge, s.alpha);
+}

@@ -1,0 +1,5 @@
+// Twin of shaders::ColorFS.
+#version 450
+layout(location = 0) in vec4 inColor;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = inColor; }

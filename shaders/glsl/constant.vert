@@ -1,0 +1,15 @@
+// Twin of shaders::ConstantVS.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+layout(location = 0) in vec3 inPosition;
+layout(location = 2) in vec4 inColor;
+layout(location = 3) in vec2 inUv;
+layout(location = 0) flat out vec4 outColor;
+layout(location = 1) out vec2 outUv;
+void main() {
+  SurfaceColors s = surfaceColors(inColor);
+  gl_Position = frame.viewProj * (object.model * vec4(inPosition, 1.0));
+  outColor = clampColor(s.diffuse, s.alpha);
+  outUv = inUv;
+}

@@ -1,0 +1,11 @@
+// Twin of shaders::FlatFS (constant and flat shading).
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+layout(location = 0) flat in vec4 inColor;
+layout(location = 1) in vec2 inUv;
+layout(location = 0) out vec4 outColor;
+void main() {
+  vec4 c = applyTextures(inColor.rgb, inColor.w, inUv);
+  outColor = clampColor(c.rgb, c.w);
+}

@@ -1,0 +1,18 @@
+// Twin of shaders::PhongFS.
+#version 450
+#extension GL_GOOGLE_include_directive : require
+#include "common.glsl"
+#include "surface_normal.glsl"
+layout(constant_id = 0) const bool SHADOWS = false;
+layout(location = 0) in vec3 inPosition;
+layout(location = 1) in vec3 inNormal;
+layout(location = 2) in vec4 inColor;
+layout(location = 3) in vec2 inUv;
+layout(location = 0) out vec4 outColor;
+void main() {
+  SurfaceColors s = surfaceColors(inColor);
+  vec3 base, spec;
+  litColor(inPosition, shadingNormal(inPosition, inNormal), s, SHADOWS, base, spec);
+  vec4 b = applyTextures(base, s.alpha, inUv);
+  outColor = clampColor(b.rgb + spec, b.w);
+}

@@ -1,0 +1,3 @@
+// Twin of shaders::ShadowFS: depth only.
+#version 450
+void main() {}
