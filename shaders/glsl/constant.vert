@@ -12,4 +12,5 @@ void main() {
   gl_Position = frame.viewProj * (object.model * vec4(inPosition, 1.0));
   outColor = clampColor(s.diffuse, s.alpha);
   outUv = inUv;
+  gl_PointSize = 1.0;  // ConstantVS's default point size
 }

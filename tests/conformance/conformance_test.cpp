@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <cstring>
+#include <functional>
 #include <random>
 
 #include "softvk/conformance/compare.hpp"
@@ -58,6 +60,75 @@ scene::FramePlan planOf(const scene::Scene& s, std::optional<scene::ShadingMode>
   scene::PlanResult p = scene::buildPlan(s, o);
   EXPECT_TRUE(p.ok) << p.error;
   return std::move(p.plan);
+}
+
+struct Primitive {
+  std::vector<Vec3<float>> vertices;  // world positions (clip space with the identity view-projection)
+  Vec4<float> color{1, 1, 1, 1};
+};
+
+// A plan drawing `draws` (each with its own pipeline state) in order with the
+// constant shader pair; `viewProj` maps the positions to clip space.
+struct DrawSpec {
+  std::vector<Primitive> primitives;
+  std::function<void(GraphicsPipelineCreateInfo&)> state;
+};
+scene::FramePlan customPlan(uint32_t size, const std::vector<DrawSpec>& draws, const Mat4<float>& viewProj = Mat4<float>::identity(),
+                            Vec4<float> clear = {0, 0, 0, 0}) {
+  scene::FramePlan plan;
+  plan.image = {size, size, VK_FORMAT_R8G8B8A8_UNORM, clear};
+  plan.frame.viewProj = viewProj;
+  scene::PlanPass pass;
+  pass.width = pass.height = size;
+  pass.clear = clear;
+  for (const DrawSpec& d : draws) {
+    scene::PlanObject o;
+    for (const Primitive& p : d.primitives) {
+      for (const Vec3<float>& v : p.vertices) {
+        scene::PlanVertex pv{};
+        pv.position[0] = v.x;
+        pv.position[1] = v.y;
+        pv.position[2] = v.z;
+        std::memcpy(pv.color, &p.color, 16);
+        o.vertices.push_back(pv);
+        o.corners.push_back({});
+      }
+    }
+    o.uniforms.model = o.uniforms.normalMatrix = Mat4<float>::identity();
+    o.uniforms.diffuse = {1, 1, 1, 1};
+    o.uniforms.params = {1, 0, 0, 0};
+    plan.objects.push_back(o);
+    scene::PlanPipeline pp;
+    GraphicsPipelineCreateInfo& info = pp.info;
+    info.vertexBindings = {{0, sizeof(scene::PlanVertex), VK_VERTEX_INPUT_RATE_VERTEX},
+                           {1, sizeof(scene::PlanCorners), VK_VERTEX_INPUT_RATE_VERTEX}};
+    info.vertexAttributes = {{shaders::kPositionLocation, 0, VK_FORMAT_R32G32B32_SFLOAT, 0},
+                             {shaders::kColorLocation, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 24},
+                             {shaders::kUvLocation, 0, VK_FORMAT_R32G32_SFLOAT, 40}};
+    info.rendering.colorAttachmentFormats = {VK_FORMAT_R8G8B8A8_UNORM};
+    info.rendering.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
+    info.depthStencil.depthTestEnable = true;
+    info.depthStencil.depthWriteEnable = true;
+    info.depthStencil.depthCompareOp = VK_COMPARE_OP_ALWAYS;
+    VkPipelineColorBlendAttachmentState b{};
+    b.colorWriteMask = 0xf;
+    info.colorBlendAttachments = {b};
+    if (d.state) d.state(info);
+    pp.shaders = scene::ShaderPair::Constant;
+    plan.pipelines.push_back(pp);
+    pass.draws.push_back({static_cast<uint32_t>(plan.objects.size() - 1), static_cast<uint32_t>(plan.pipelines.size() - 1)});
+    for (const Primitive& p : d.primitives) plan.triangles += p.vertices.size() / 3;
+  }
+  plan.passes.push_back(pass);
+  return plan;
+}
+
+VkPipelineColorBlendAttachmentState additiveBlend() {
+  VkPipelineColorBlendAttachmentState add{};
+  add.blendEnable = VK_TRUE;
+  add.srcColorBlendFactor = add.dstColorBlendFactor = add.srcAlphaBlendFactor = add.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+  add.colorWriteMask = 0xf;
+  return add;
 }
 
 // Clip-space triangles (identity matrices), each adding 1/255 to the colour:
@@ -257,6 +328,188 @@ INSTANTIATE_TEST_SUITE_P(FiltersAndAddressModes, TextureTest,
                            return std::string(p.param.filter == VK_FILTER_LINEAR ? "linear" : "nearest") + "_address" +
                                   std::to_string(p.param.address) + (p.param.mipmaps ? "_mips" : "");
                          });
+
+
+// Pixel x (or y) in [0, size) to clip space.
+float clipOf(float pixel, uint32_t size) { return pixel / float(size) * 2.0f - 1.0f; }
+
+Primitive rect(float x0, float y0, float x1, float y1, uint32_t size, float z, Vec4<float> color) {
+  const float a = clipOf(x0, size), b = clipOf(y0, size), c = clipOf(x1, size), d = clipOf(y1, size);
+  return {{{a, b, z}, {a, d, z}, {c, b, z}, {c, b, z}, {a, d, z}, {c, d, z}}, color};
+}
+
+TEST(Conformance, TopLeftAndSnappingProbes) {
+  // Rectangles with edges exactly on pixel centres and 1/512 or 3/512 beside
+  // them (snapping ties), and fans around pixel centres, counted additively.
+  const float step = 1.0f / 255.0f;
+  DrawSpec d;
+  d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+  const float offsets[] = {0.0f, 1.0f / 512, -1.0f / 512, 3.0f / 512, 1.0f / 4096};
+  for (int k = 0; k < 5; ++k) {
+    const float o = offsets[k];
+    d.primitives.push_back(rect(4.5f + o + 12.0f * float(k), 4.5f - o, 12.5f + 12.0f * float(k) + o, 10.5f + o, 64, 0.5f, {step, step, step, step}));
+  }
+  for (int f = 0; f < 3; ++f) {  // fans of 7, 12 and 31 triangles around centres
+    const int n = f == 0 ? 7 : f == 1 ? 12 : 31;
+    const float cx = 12.5f + 20.0f * float(f), cy = 40.5f;
+    for (int i = 0; i < n; ++i) {
+      const double a0 = 2 * M_PI * i / n, a1 = 2 * M_PI * (i + 1) / n;
+      d.primitives.push_back({{{clipOf(cx, 64), clipOf(cy, 64), 0.5f},
+                               {clipOf(cx + 8 * float(std::cos(a0)), 64), clipOf(cy + 8 * float(std::sin(a0)), 64), 0.5f},
+                               {clipOf(cx + 8 * float(std::cos(a1)), 64), clipOf(cy + 8 * float(std::sin(a1)), 64), 0.5f}},
+                              {step, step, step, step}});
+    }
+  }
+  const DriverPair r = runBoth(customPlan(64, {d}), "raster-probes");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+}
+
+TEST(Conformance, NearPlaneCrossingsWithVerticesBehindTheEye) {
+  // A perspective camera at the origin looking down -z; triangles with some
+  // vertices behind it (w < 0) and some on the eye plane.
+  const Mat4<float> vp = scene::perspective(1.2f, 1.0f, 0.1f, 50.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f), zf(-8.0f, 3.0f);
+  const float step = 1.0f / 255.0f;
+  DrawSpec d;
+  d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+  for (int i = 0; i < 60; ++i) {
+    Primitive p;
+    for (int k = 0; k < 3; ++k) p.vertices.push_back({u(rng), u(rng), zf(rng)});
+    p.color = {step, step, step, step};
+    d.primitives.push_back(p);
+  }
+  d.primitives.push_back({{{-1, -1, 0}, {1, -1, -2}, {0, 1, 2}}, {step, step, step, step}});  // a vertex on the eye plane (w = 0)
+  const DriverPair r = runBoth(customPlan(128, {d}, vp), "near-plane");
+  const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
+  // lavapipe's own clipper: about 1e-4 of covered pixels (LAVAPIPE-RULES.md §4.6).
+  EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
+  EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.999);
+}
+
+TEST(Conformance, EveryDepthCompareOp) {
+  for (int op = VK_COMPARE_OP_NEVER; op <= VK_COMPARE_OP_ALWAYS; ++op) {
+    DrawSpec base, test;
+    base.primitives = {rect(0, 0, 64, 64, 64, 0.5f, {1, 0, 0, 1})};
+    // A slope in depth across x, from 0.2 to 0.8, tested against 0.5.
+    test.primitives = {{{{-1, -1, 0.2f}, {-1, 1, 0.2f}, {1, -1, 0.8f}, {1, -1, 0.8f}, {-1, 1, 0.2f}, {1, 1, 0.8f}}, {0, 1, 0, 1}}};
+    test.state = [op](GraphicsPipelineCreateInfo& i) { i.depthStencil.depthCompareOp = VkCompareOp(op); };
+    const DriverPair r = runBoth(customPlan(64, {base, test}), "depth-op" + std::to_string(op));
+    EXPECT_EQ(r.c.coverageMismatches, 0u) << op;
+    EXPECT_EQ(r.c.maxDifference, 0.0) << op;
+    EXPECT_EQ(r.c.depthUlpsOverOne, 0u) << op;
+  }
+}
+
+TEST(Conformance, BlendFactorsAndOps) {
+  // Cells over a background: every factor as source (destination
+  // ONE_MINUS_SRC_ALPHA), every factor as destination (source SRC_ALPHA),
+  // and every op; lavapipe blends UNORM8 in 8-bit fixed point.
+  const VkBlendFactor factors[] = {
+      VK_BLEND_FACTOR_ZERO, VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_SRC_COLOR, VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR,
+      VK_BLEND_FACTOR_DST_COLOR, VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR, VK_BLEND_FACTOR_SRC_ALPHA,
+      VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_FACTOR_DST_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA,
+      VK_BLEND_FACTOR_CONSTANT_COLOR, VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR, VK_BLEND_FACTOR_CONSTANT_ALPHA,
+      VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA, VK_BLEND_FACTOR_SRC_ALPHA_SATURATE};
+  std::vector<DrawSpec> draws;
+  DrawSpec background;
+  background.primitives = {rect(0, 0, 64, 64, 64, 0.5f, {0.2f, 0.5f, 0.9f, 0.3f})};
+  draws.push_back(background);
+  int cell = 0;
+  auto add = [&](VkBlendFactor sf, VkBlendFactor df, VkBlendOp op) {
+    const float x = float(cell % 8) * 8, y = float(cell / 8) * 8;
+    ++cell;
+    DrawSpec d;
+    d.primitives = {rect(x + 1, y + 1, x + 7, y + 7, 64, 0.5f, {0.8f, 0.35f, 0.1f, 0.6f})};
+    d.state = [=](GraphicsPipelineCreateInfo& i) {
+      VkPipelineColorBlendAttachmentState b{};
+      b.blendEnable = VK_TRUE;
+      b.srcColorBlendFactor = b.srcAlphaBlendFactor = sf;
+      b.dstColorBlendFactor = b.dstAlphaBlendFactor = df;
+      b.colorBlendOp = b.alphaBlendOp = op;
+      b.colorWriteMask = 0xf;
+      i.colorBlendAttachments = {b};
+      i.blendConstants = {0.25f, 0.5f, 0.75f, 0.4f};
+    };
+    draws.push_back(d);
+  };
+  for (VkBlendFactor f : factors) add(f, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_OP_ADD);
+  for (VkBlendFactor f : factors) add(VK_BLEND_FACTOR_SRC_ALPHA, f, VK_BLEND_OP_ADD);
+  for (int op = VK_BLEND_OP_ADD; op <= VK_BLEND_OP_MAX; ++op) {
+    add(VK_BLEND_FACTOR_SRC_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VkBlendOp(op));
+  }
+  const DriverPair r = runBoth(customPlan(64, draws), "blend");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  // Accepted difference lavapipe-8bit-blend: a quantized source and one
+  // rounding per product compound to 2 LSB for some factor pairs.
+  EXPECT_LE(r.c.maxDifference, 2.0);
+  EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.95);
+}
+
+TEST(Conformance, LinesOfSeveralWidthsAndPoints) {
+  std::vector<DrawSpec> draws;
+  const float widths[] = {1.0f, 2.0f, 3.0f, 5.0f};
+  for (int k = 0; k < 4; ++k) {
+    DrawSpec d;
+    const float y = 8.25f + 14 * float(k);
+    d.primitives = {{{{clipOf(2.0f, 64), clipOf(y, 64), 0.5f}, {clipOf(61.3f, 64), clipOf(y + 4.6f, 64), 0.5f}}, {1, 1, 1, 1}},
+                    {{{clipOf(30.5f, 64), clipOf(y - 3, 64), 0.5f}, {clipOf(33.0f, 64), clipOf(y + 9, 64), 0.5f}}, {1, 0, 0, 1}}};
+    const float w = widths[k];
+    d.state = [w](GraphicsPipelineCreateInfo& i) {
+      i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+      i.rasterization.lineWidth = w;
+    };
+    draws.push_back(d);
+  }
+  DrawSpec points;
+  for (int k = 0; k < 20; ++k) points.primitives.push_back({{{clipOf(3.3f + 3 * float(k), 64), clipOf(60.7f, 64), 0.5f}}, {0, 1, 0, 1}});
+  points.state = [](GraphicsPipelineCreateInfo& i) { i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST; };
+  draws.push_back(points);
+  const DriverPair r = runBoth(customPlan(64, draws), "lines-points");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+}
+
+TEST(Conformance, ShadowsAndAlphaStack) {
+  scene::Scene s;
+  s.image = {256, 256, VK_FORMAT_R8G8B8A8_UNORM, {0, 0, 0, 1}};
+  s.camera.eye = {0, 4, 5};
+  scene::Light l;
+  l.position = {3, 6, 2};
+  l.shadows = true;
+  s.lights = {l};
+  scene::Object floor;
+  floor.mesh.generator = "plane";
+  floor.mesh.size = 6;
+  floor.castsShadows = false;
+  scene::Object ball;
+  ball.mesh.generator = "sphere";
+  ball.mesh.radius = 0.7f;
+  ball.transform.translate = {0, 1, 0};
+  ball.material.specular = {0.5f, 0.5f, 0.5f};
+  s.objects = {floor, ball};
+  for (int k = 0; k < 4; ++k) {  // an alpha stack of planes in front of the ball
+    scene::Object glass;
+    glass.mesh.generator = "plane";
+    glass.mesh.size = 1.2f;
+    glass.transform.rotateDegrees = {60, 0, 0};
+    glass.transform.translate = {-1.2f + 0.6f * float(k), 1.2f, 1.5f + 0.3f * float(k)};
+    glass.material.diffuse = {0.2f * float(k), 0.5f, 1.0f - 0.2f * float(k)};
+    glass.material.alpha = 0.35f;
+    glass.cull = false;
+    s.objects.push_back(glass);
+  }
+  for (bool pcf : {false, true}) {
+    s.pcf = pcf;
+    for (scene::ShadingMode m : {scene::ShadingMode::Phong, scene::ShadingMode::Gouraud, scene::ShadingMode::Cel}) {
+      const DriverPair r = runBoth(planOf(s, m), std::string("shadows-") + scene::shadingModeName(m) + (pcf ? "-pcf" : ""));
+      const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
+      EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
+      EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.995);
+    }
+  }
+}
 
 }  // namespace
 }  // namespace softvk::conformance
