@@ -118,6 +118,7 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
   tol.minWithinOneLsbShare = minWithin;
   tol.maxCoverageMismatchShare = maxMismatch;
   std::vector<conformance::SceneReport> reports;
+  const std::vector<conformance::AcceptedDifference> accepted = conformance::loadAcceptedDifferences(SOFTVK_EXPECTED_DIFFS);
   bool allPassed = true;
   for (size_t i = 0; i < inputs.size(); ++i) {
     conformance::SceneReport r;
@@ -164,6 +165,9 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
             scene::writePng(reportDir + "/" + r.heatmapPng, ours.width, ours.height, r.comparison.heatmap, &werr);
         if (!written) r.error = werr;
       }
+    }
+    for (const conformance::AcceptedDifference* d : conformance::rulesFor(accepted, inputs[i])) {
+      r.acceptedRules.push_back(d->rule + ": " + d->reason);
     }
     conformance::judge(r, tol);
     std::fprintf(stderr, "  %s: %s\n", r.passed ? "pass" : "FAIL", r.verdict.c_str());

@@ -41,6 +41,39 @@ std::string fmt(double v, int digits = 4) {
 
 }  // namespace
 
+std::vector<AcceptedDifference> loadAcceptedDifferences(const std::string& path) {
+  std::vector<AcceptedDifference> out;
+  std::ifstream in(path);
+  std::string line;
+  auto trim = [](std::string s) {
+    const size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
+    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+  };
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t p1 = line.find('|'), p2 = line.find('|', p1 + 1);
+    if (p1 == std::string::npos || p2 == std::string::npos) continue;
+    out.push_back({trim(line.substr(0, p1)), trim(line.substr(p1 + 1, p2 - p1 - 1)), trim(line.substr(p2 + 1))});
+  }
+  return out;
+}
+
+std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDifference>& all, const std::string& sceneName) {
+  std::vector<const AcceptedDifference*> out;
+  for (const AcceptedDifference& d : all) {
+    std::istringstream keys(d.scenes);
+    std::string key;
+    bool match = false;
+    while (std::getline(keys, key, ',')) {
+      key.erase(0, key.find_first_not_of(' '));
+      const std::string word = key.substr(0, key.find_first_of(" *("));
+      match = match || (!word.empty() && sceneName.find(word) != std::string::npos);
+    }
+    if (match) out.push_back(&d);
+  }
+  return out;
+}
+
 void judge(SceneReport& r, const Tolerance& t) {
   if (!r.error.empty()) {
     r.passed = false;
@@ -80,6 +113,7 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
                  {"lavapipeMs", r.lavapipeMs},
                  {"lavapipeDevice", r.lavapipeDevice},
                  {"validationErrors", r.validationErrors},
+                 {"acceptedDifferences", r.acceptedRules},
                  {"images", {{"softvk", r.softvkPng}, {"lavapipe", r.lavapipePng}, {"difference", r.heatmapPng}}}});
   }
   std::ofstream js(dir + "/report.json");
@@ -102,6 +136,11 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
   h << "</table>";
   for (const SceneReport& r : scenes) {
     h << "<h2>" << r.name << "</h2><p>" << r.verdict << "</p>";
+    if (!r.acceptedRules.empty()) {
+      h << "<p>Accepted differences that can apply:</p><ul>";
+      for (const std::string& rule : r.acceptedRules) h << "<li>" << rule << "</li>";
+      h << "</ul>";
+    }
     if (!r.error.empty()) continue;
     h << "<table><tr><th>softvk</th><th>lavapipe</th><th>difference</th></tr><tr>";
     for (const std::string& f : {r.softvkPng, r.lavapipePng, r.heatmapPng}) {

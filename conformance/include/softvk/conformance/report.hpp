@@ -24,7 +24,17 @@ struct SceneReport {
   std::string error;      // set when a driver failed
   bool passed = false;
   std::string verdict;    // why it passed or failed
+  std::vector<std::string> acceptedRules;  // "rule: reason" for the differences that are understood
 };
+
+// One accepted difference: which scenes it covers, its rule name, the reason.
+struct AcceptedDifference {
+  std::string scenes, rule, reason;
+};
+// Reads conformance/expected_diffs.txt ("scenes | rule | reason" lines).
+std::vector<AcceptedDifference> loadAcceptedDifferences(const std::string& path);
+// The rules that apply to `sceneName` (by keyword match on the scenes column).
+std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDifference>& all, const std::string& sceneName);
 
 // Applies the tolerance and fills passed/verdict.
 void judge(SceneReport& r, const Tolerance& t);
