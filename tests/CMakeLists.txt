@@ -33,6 +33,7 @@ softvk_add_test(shaders_tests SOURCES
 
 softvk_add_test(icd_tests SOURCES
   icd/command_buffer_test.cpp
+  icd/hard_cases_test.cpp
   icd/render_test.cpp
   icd/resources_test.cpp)
 

@@ -1,6 +1,7 @@
 #include "softvk/pipeline/clipper.hpp"
 
 #include <algorithm>
+#include <type_traits>
 #include <cmath>
 #include <cstring>
 
@@ -18,33 +19,56 @@ const Plane& plane(int i, const ClipContext& ctx) { return ctx.guardBand && i < 
 bool planeActive(int i, const ClipContext& ctx) { return i < 4 || ctx.depthClip; }
 
 // dot4 in lavapipe's order, unfused.
-float distance(const float* v, const Plane& p) { return v[0] * p[0] + v[1] * p[1] + v[2] * p[2] + v[3] * p[3]; }
+template <class T>
+T distance(const T* v, const Plane& p) { return v[0] * T(p[0]) + v[1] * T(p[1]) + v[2] * T(p[2]) + v[3] * T(p[3]); }
+
+// Clip coordinates beyond this magnitude are clipped in double: float's
+// out + t·(in - out) would be off by whole clip units there (lavapipe's float
+// clipper is; below it softvk follows lavapipe's float arithmetic exactly).
+constexpr float kPreciseClipMagnitude = 65536.0f;
 
 bool finiteClip(const float* v) {
   return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) && std::isfinite(v[3]);
 }
 
+// Window position of a clipper-made vertex: the unfused viewport transform.
+void applyViewport(float* v, const ClipContext& ctx) { ctx.viewport.applyUnfused(v); }
+void applyViewport(double* v, const ClipContext& ctx) {
+  const ViewportTransform& t = ctx.viewport;
+  const double oow = 1.0 / v[kClipW];
+  v[kWinX] = v[0] * oow * t.scaleX + t.translateX;
+  v[kWinY] = v[1] * oow * t.scaleY + t.translateY;
+  v[kWinZ] = v[2] * oow * t.scaleZ + t.translateZ;
+  v[kWinOOW] = oow;
+}
+
 // dst = out + t·(in - out) for the clip position and every varying; the
 // noperspective ones with the parameter measured in screen space.
-void interpolate(float* dst, float t, const float* out, const float* in, const ClipContext& ctx) {
+template <class T>
+void interpolate(T* dst, T t, const T* out, const T* in, const ClipContext& ctx) {
   for (uint32_t k = 0; k < 4; ++k) dst[k] = out[k] + t * (in[k] - out[k]);
   dst[kPointSize] = out[kPointSize] + t * (in[kPointSize] - out[kPointSize]);
-  ctx.viewport.applyUnfused(dst);
-  float tScreen = t;
+  applyViewport(dst, ctx);
+  T tScreen = t;
   for (uint32_t k = 0; k < 2; ++k) {
     if (in[k] != out[k]) {
-      const float inCoord = in[k] / in[kClipW];
-      const float outCoord = out[k] / out[kClipW];
-      const float dstCoord = dst[k] / dst[kClipW];
+      const T inCoord = in[k] / in[kClipW];
+      const T outCoord = out[k] / out[kClipW];
+      const T dstCoord = dst[k] / dst[kClipW];
       tScreen = (dstCoord - outCoord) / (inCoord - outCoord);
       break;
     }
   }
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
     const uint32_t k = kVaryingBase + j;
-    const float tj = (*ctx.interpolation)[j] == Interpolation::NoPerspective ? tScreen : t;
+    const T tj = (*ctx.interpolation)[j] == Interpolation::NoPerspective ? tScreen : t;
     dst[k] = out[k] + tj * (in[k] - out[k]);
   }
+}
+
+bool huge(const float* v) {
+  return std::fabs(v[0]) > kPreciseClipMagnitude || std::fabs(v[1]) > kPreciseClipMagnitude ||
+         std::fabs(v[2]) > kPreciseClipMagnitude || std::fabs(v[3]) > kPreciseClipMagnitude;
 }
 
 }  // namespace
@@ -57,48 +81,52 @@ uint32_t clipCode(const float* v, const ClipContext& ctx) {
   return code;
 }
 
-uint32_t clipTriangle(const float* v0, const float* v1, const float* v2, const ClipContext& ctx, float* out) {
-  if (!finiteClip(v0) || !finiteClip(v1) || !finiteClip(v2)) return 0;
+namespace {
+
+// Sutherland-Hodgman on records of T (float: lavapipe's arithmetic; double:
+// for huge coordinates). Writes float records to `out`.
+template <class T>
+uint32_t clipPolygon(const float* v0, const float* v1, const float* v2, uint32_t codes, const ClipContext& ctx, float* out) {
   const uint32_t stride = vertexStride(ctx.varyingCount);
   // Two polygon buffers of vertex records, ping-ponged between planes; each
   // gets one extra slot to close the loop without rotating the polygon.
-  std::array<float, (kMaxClipVertices + 1) * vertexStride(kMaxVaryingFloats)> bufA, bufB;
-  float* in = bufA.data();
-  float* next = bufB.data();
-  std::memcpy(in, v0, stride * sizeof(float));
-  std::memcpy(in + stride, v1, stride * sizeof(float));
-  std::memcpy(in + 2 * stride, v2, stride * sizeof(float));
+  std::array<T, (kMaxClipVertices + 1) * vertexStride(kMaxVaryingFloats)> bufA, bufB;
+  T* in = bufA.data();
+  T* next = bufB.data();
+  const float* src[3] = {v0, v1, v2};
+  for (uint32_t v = 0; v < 3; ++v) {
+    for (uint32_t k = 0; k < stride; ++k) in[v * stride + k] = T(src[v][k]);
+  }
   // Flat varyings come from the provoking vertex, whichever vertices survive.
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
     if ((*ctx.interpolation)[j] == Interpolation::Flat) {
-      in[stride + kVaryingBase + j] = v0[kVaryingBase + j];
-      in[2 * stride + kVaryingBase + j] = v0[kVaryingBase + j];
+      in[stride + kVaryingBase + j] = T(v0[kVaryingBase + j]);
+      in[2 * stride + kVaryingBase + j] = T(v0[kVaryingBase + j]);
     }
   }
   uint32_t n = 3;
-  const uint32_t codes = clipCode(v0, ctx) | clipCode(v1, ctx) | clipCode(v2, ctx);
   for (int p = 0; p < kPlaneCount; ++p) {
     if (!(codes & (1u << p))) continue;
     const Plane& pl = plane(p, ctx);
-    std::memcpy(in + n * stride, in, stride * sizeof(float));
+    std::copy(in, in + stride, in + n * stride);
     uint32_t m = 0;
-    const float* prev = in;
-    float dpPrev = distance(prev, pl);
+    const T* prev = in;
+    T dpPrev = distance(prev, pl);
     for (uint32_t i = 1; i <= n; ++i) {
-      const float* cur = in + i * stride;
-      const float dp = distance(cur, pl);
+      const T* cur = in + i * stride;
+      const T dp = distance(cur, pl);
       bool differentSign;
-      if (dpPrev >= 0.0f) {
+      if (dpPrev >= T(0)) {
         if (m >= kMaxClipVertices) return 0;
-        std::memcpy(next + m++ * stride, prev, stride * sizeof(float));
-        differentSign = dp < 0.0f;
+        std::copy(prev, prev + stride, next + m++ * stride);
+        differentSign = dp < T(0);
       } else {
-        differentSign = !(dp < 0.0f);
+        differentSign = !(dp < T(0));
       }
       if (differentSign) {
         if (m >= kMaxClipVertices) return 0;
-        float* dst = next + m++ * stride;
-        if (dp < 0.0f) {
+        T* dst = next + m++ * stride;
+        if (dp < T(0)) {
           interpolate(dst, dp / (dp - dpPrev), cur, prev, ctx);  // going out
         } else {
           interpolate(dst, dpPrev / (dpPrev - dp), prev, cur, ctx);  // coming back in
@@ -111,8 +139,27 @@ uint32_t clipTriangle(const float* v0, const float* v1, const float* v2, const C
     n = m;
     if (n < 3) return 0;
   }
-  std::memcpy(out, in, n * stride * sizeof(float));
+  for (uint32_t k = 0; k < n * stride; ++k) out[k] = static_cast<float>(in[k]);
+  if constexpr (std::is_same_v<T, double>) {
+    // The original vertices keep the vertex stage's (fused) window position.
+    for (uint32_t v = 0; v < n; ++v) {
+      for (const float* s : src) {
+        if (s[0] == out[v * stride] && s[1] == out[v * stride + 1] && s[2] == out[v * stride + 2] && s[3] == out[v * stride + 3]) {
+          std::copy(s + kWinX, s + kWinOOW + 1, out + v * stride + kWinX);
+        }
+      }
+    }
+  }
   return n;
+}
+
+}  // namespace
+
+uint32_t clipTriangle(const float* v0, const float* v1, const float* v2, const ClipContext& ctx, float* out) {
+  if (!finiteClip(v0) || !finiteClip(v1) || !finiteClip(v2)) return 0;
+  const uint32_t codes = clipCode(v0, ctx) | clipCode(v1, ctx) | clipCode(v2, ctx);
+  if (huge(v0) || huge(v1) || huge(v2)) return clipPolygon<double>(v0, v1, v2, codes, ctx, out);
+  return clipPolygon<float>(v0, v1, v2, codes, ctx, out);
 }
 
 bool clipLine(const float* v0, const float* v1, const ClipContext& ctx, float* out) {
