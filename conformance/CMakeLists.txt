@@ -28,6 +28,7 @@ add_custom_command(OUTPUT ${spirv_cpp}
 add_library(softvk_conformance
   src/compare.cpp
   src/lavapipe.cpp
+  src/reference.cpp
   src/report.cpp
   ${spirv_cpp})
 add_library(softvk::conformance ALIAS softvk_conformance)

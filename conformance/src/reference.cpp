@@ -1,0 +1,526 @@
+// The double-precision reference executor (reference.hpp).
+#include "softvk/conformance/reference.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+
+#include "softvk/pipeline/format.hpp"
+#include "softvk/pipeline/vertex_record.hpp"
+#include "softvk/shaders/shading.hpp"
+
+namespace softvk::conformance {
+namespace {
+
+using scene::FramePlan;
+using scene::PlanPass;
+using scene::PlanPipeline;
+using scene::ShaderPair;
+
+class Failed : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+constexpr uint32_t kMaxFloats = kVaryingBase + kMaxVaryingFloats;
+
+double blendFactor(VkBlendFactor f, int c, const std::array<double, 4>& s, const std::array<double, 4>& d,
+                   const std::array<float, 4>& k) {
+  switch (f) {
+    case VK_BLEND_FACTOR_ZERO: return 0;
+    case VK_BLEND_FACTOR_ONE: return 1;
+    case VK_BLEND_FACTOR_SRC_COLOR: return s[c];
+    case VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR: return 1 - s[c];
+    case VK_BLEND_FACTOR_DST_COLOR: return d[c];
+    case VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR: return 1 - d[c];
+    case VK_BLEND_FACTOR_SRC_ALPHA: return s[3];
+    case VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA: return 1 - s[3];
+    case VK_BLEND_FACTOR_DST_ALPHA: return d[3];
+    case VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA: return 1 - d[3];
+    case VK_BLEND_FACTOR_CONSTANT_COLOR: return k[size_t(c)];
+    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR: return 1 - k[size_t(c)];
+    case VK_BLEND_FACTOR_CONSTANT_ALPHA: return k[3];
+    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA: return 1 - k[3];
+    case VK_BLEND_FACTOR_SRC_ALPHA_SATURATE: return c == 3 ? 1 : std::min(s[3], 1 - d[3]);
+    default: return 0;
+  }
+}
+
+double blendOp(VkBlendOp op, double s, double sf, double d, double df) {
+  switch (op) {
+    case VK_BLEND_OP_SUBTRACT: return s * sf - d * df;
+    case VK_BLEND_OP_REVERSE_SUBTRACT: return d * df - s * sf;
+    case VK_BLEND_OP_MIN: return std::min(s, d);
+    case VK_BLEND_OP_MAX: return std::max(s, d);
+    default: return s * sf + d * df;
+  }
+}
+
+bool compareOp(VkCompareOp op, double a, double b) {
+  switch (op) {
+    case VK_COMPARE_OP_NEVER: return false;
+    case VK_COMPARE_OP_LESS: return a < b;
+    case VK_COMPARE_OP_EQUAL: return a == b;
+    case VK_COMPARE_OP_LESS_OR_EQUAL: return a <= b;
+    case VK_COMPARE_OP_GREATER: return a > b;
+    case VK_COMPARE_OP_NOT_EQUAL: return a != b;
+    case VK_COMPARE_OP_GREATER_OR_EQUAL: return a >= b;
+    default: return true;
+  }
+}
+
+struct Target {
+  uint32_t width = 0, height = 0;
+  std::vector<double> color;  // RGBA (empty for depth-only passes)
+  std::vector<double> depth;
+};
+
+struct Vertex {
+  std::array<double, kMaxFloats> v{};  // clip xyzw, (window slots unused), point size, varyings
+};
+
+class Reference {
+ public:
+  explicit Reference(const FramePlan& p) : plan_(p) {}
+
+  ReferenceOutput run() {
+    prepareResources();
+    ReferenceOutput out;
+    for (const PlanPass& pass : plan_.passes) {
+      Target t;
+      t.width = pass.width;
+      t.height = pass.height;
+      t.depth.assign(size_t{t.width} * t.height, 1.0);
+      if (!pass.shadowPass) {
+        t.color.resize(size_t{t.width} * t.height * 4);
+        for (size_t i = 0; i < size_t{t.width} * t.height; ++i) {
+          for (int c = 0; c < 4; ++c) t.color[i * 4 + size_t(c)] = stored(pass.clear[c], c == 3);
+        }
+      }
+      push_ = pass.pushConstants;
+      bias_ = {pass.biasConstant, pass.biasClamp, pass.biasSlope};
+      for (const scene::PlanDraw& d : pass.draws) draw(pass, d, t);
+      if (pass.shadowPass) {
+        // The map as a D32 texture for the main pass's lookups.
+        std::vector<float>& store = shadowStore_[pass.light];
+        store.resize(t.depth.size());
+        for (size_t i = 0; i < store.size(); ++i) store[i] = static_cast<float>(t.depth[i]);
+        TextureView& v = shadowViews_[pass.light];
+        v.format = VK_FORMAT_D32_SFLOAT;
+        v.depth = true;
+        v.levelCount = v.layerCount = 1;
+        v.levels[0] = {reinterpret_cast<const std::byte*>(store.data()), t.width, t.height, size_t{t.width} * 4,
+                       size_t{t.width} * t.height * 4};
+        frameRes_.sets[shaders::kFrameSet][shaders::kShadowMapBinding + pass.light].image.view = &v;
+      } else {
+        out.width = t.width;
+        out.height = t.height;
+        out.color = std::move(t.color);
+        out.depth = std::move(t.depth);
+      }
+    }
+    out.ok = true;
+    return out;
+  }
+
+ private:
+  void prepareResources() {
+    whiteTexel_ = {1.0f, 1.0f, 1.0f, 1.0f};
+    white_.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    white_.levelCount = white_.layerCount = 1;
+    white_.levels[0] = {reinterpret_cast<const std::byte*>(whiteTexel_.data()), 1, 1, 16, 16};
+    oneDepth_ = 1.0f;
+    noShadow_.format = VK_FORMAT_D32_SFLOAT;
+    noShadow_.depth = true;
+    noShadow_.levelCount = noShadow_.layerCount = 1;
+    noShadow_.levels[0] = {reinterpret_cast<const std::byte*>(&oneDepth_), 1, 1, 4, 4};
+    shadowSampler_.compareEnable = true;
+    shadowSampler_.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    shadowSampler_.addressModeU = shadowSampler_.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    shadowSampler_.magFilter = shadowSampler_.minFilter = plan_.pcf ? VK_FILTER_LINEAR : VK_FILTER_NEAREST;
+    // Textures from the plan's mip chains.
+    textureViews_.resize(plan_.textures.size());
+    samplers_.resize(plan_.textures.size());
+    for (size_t i = 0; i < plan_.textures.size(); ++i) {
+      const scene::PlanTexture& t = plan_.textures[i];
+      TextureView& v = textureViews_[i];
+      v.format = t.image.format;
+      v.levelCount = static_cast<uint32_t>(t.image.levels.size());
+      v.layerCount = 1;
+      const uint32_t bytes = formatInfo(t.image.format).texelBytes;
+      for (uint32_t l = 0; l < v.levelCount && l < kMaxMipLevels; ++l) {
+        const uint32_t w = std::max(1u, t.image.width >> l), h = std::max(1u, t.image.height >> l);
+        v.levels[l] = {t.image.levels[l].data(), w, h, size_t{w} * bytes, size_t{w} * h * bytes};
+      }
+      SamplerState& s = samplers_[i];
+      s.magFilter = t.sampler.magFilter;
+      s.minFilter = t.sampler.minFilter;
+      s.mipmapMode = t.sampler.mipmapMode;
+      s.addressModeU = t.sampler.addressModeU;
+      s.addressModeV = t.sampler.addressModeV;
+      s.minLod = t.sampler.minLod;
+      s.maxLod = t.sampler.maxLod;
+      s.borderColor = t.sampler.borderColor;
+    }
+    frameRes_.sets[shaders::kFrameSet][0] = {DescriptorBinding::Kind::UniformBuffer,
+                                             {reinterpret_cast<const std::byte*>(&plan_.frame), sizeof(plan_.frame)}, {}};
+    for (uint32_t i = 0; i < shaders::kMaxLights; ++i) {
+      frameRes_.sets[shaders::kFrameSet][shaders::kShadowMapBinding + i] = {DescriptorBinding::Kind::CombinedImageSampler, {},
+                                                                             {&noShadow_, &shadowSampler_}};
+    }
+  }
+
+  ShaderResources resourcesFor(const scene::PlanObject& o, bool shadowPass) const {
+    ShaderResources r = frameRes_;
+    if (shadowPass) {
+      for (uint32_t i = 0; i < shaders::kMaxLights; ++i) r.sets[shaders::kFrameSet][shaders::kShadowMapBinding + i].image.view = &noShadow_;
+    }
+    r.sets[shaders::kObjectSet][0] = {DescriptorBinding::Kind::UniformBuffer,
+                                      {reinterpret_cast<const std::byte*>(&o.uniforms), sizeof(o.uniforms)}, {}};
+    for (uint32_t k = 0; k < 2; ++k) {
+      const int t = o.textures[k];
+      r.sets[shaders::kObjectSet][shaders::kTextureBinding + k] = {
+          DescriptorBinding::Kind::CombinedImageSampler, {},
+          {t >= 0 ? &textureViews_[size_t(t)] : &white_, t >= 0 ? &samplers_[size_t(t)] : &plainSampler_}};
+    }
+    std::memcpy(r.pushConstantData.data(), &push_, sizeof(push_));
+    return r;
+  }
+
+  template <class F>
+  void withShaders(const PlanPipeline& pp, F f) {
+    switch (pp.shaders) {
+      case ShaderPair::Unlit: return f(shaders::SurfaceVS{}, shaders::UnlitFS{});
+      case ShaderPair::Constant: return f(shaders::ConstantVS{}, shaders::FlatFS{});
+      case ShaderPair::Flat: return f(shaders::FlatVS{pp.shadows}, shaders::FlatFS{});
+      case ShaderPair::Gouraud: return f(shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows});
+      case ShaderPair::Phong: return f(shaders::SurfaceVS{}, shaders::PhongFS{pp.shadows});
+      case ShaderPair::Cel: return f(shaders::SurfaceVS{}, shaders::CelFS{pp.shadows});
+      case ShaderPair::Shadow: return f(shaders::ShadowVS{}, shaders::ShadowFS{});
+    }
+  }
+
+  void draw(const PlanPass& pass, const scene::PlanDraw& d, Target& t) {
+    const PlanPipeline& pp = plan_.pipelines[d.pipeline];
+    const scene::PlanObject& o = plan_.objects[d.object];
+    if (pp.info.inputAssembly.topology != VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST || pp.info.rasterization.polygonMode != VK_POLYGON_MODE_FILL) {
+      throw Failed("reference: only filled triangle lists are supported (draw of object '" + o.name + "')");
+    }
+    const ShaderResources res = resourcesFor(o, pass.shadowPass);
+    withShaders(pp, [&](const auto& vs, const auto& fs) { drawWith(vs, fs, pp, o, res, t); });
+  }
+
+  template <class VS, class FS>
+  void drawWith(const VS& vs, const FS& fs, const PlanPipeline& pp, const scene::PlanObject& o, const ShaderResources& res, Target& t) {
+    using V = typename VS::template Varyings<double>;
+    constexpr uint32_t kN = detail::floatCount<typename VS::template Varyings<float>>();
+    static constexpr auto kInterp = interpolationOf<typename VS::template Varyings<float>>();
+    const size_t count = o.indices.empty() ? o.vertices.size() : o.indices.size();
+    std::vector<Vertex> verts(count);
+    for (size_t i = 0; i < count; ++i) {
+      const uint32_t idx = o.indices.empty() ? uint32_t(i) : o.indices[i];
+      const scene::PlanVertex& pv = o.vertices[idx];
+      VertexInput<double> in;
+      in.attributes[shaders::kPositionLocation] = {pv.position[0], pv.position[1], pv.position[2], 1.0f};
+      in.attributes[shaders::kNormalLocation] = {pv.normal[0], pv.normal[1], pv.normal[2], 1.0f};
+      in.attributes[shaders::kColorLocation] = {pv.color[0], pv.color[1], pv.color[2], pv.color[3]};
+      in.attributes[shaders::kUvLocation] = {pv.uv[0], pv.uv[1], 0.0f, 1.0f};
+      if (!o.corners.empty()) {
+        const scene::PlanCorners& c = o.corners[idx];
+        for (uint32_t k = 0; k < 3; ++k) in.attributes[shaders::kCorner0Location + k] = {c.p[3 * k], c.p[3 * k + 1], c.p[3 * k + 2], 1.0f};
+      }
+      in.vertexIndex = idx;
+      const auto out = vs(in, res);
+      Vertex& v = verts[i];
+      v.v[0] = out.position.x;
+      v.v[1] = out.position.y;
+      v.v[2] = out.position.z;
+      v.v[3] = out.position.w;
+      if constexpr (kN > 0) std::memcpy(v.v.data() + kVaryingBase, &out.varyings, kN * sizeof(double));
+    }
+    for (size_t tri = 0; tri + 2 < count; tri += 3) {
+      std::vector<Vertex> poly = clip({verts[tri], verts[tri + 1], verts[tri + 2]}, kN, kInterp);
+      for (size_t k = 2; k < poly.size(); ++k) {
+        rasterize<VS, FS, V, kN>(fs, pp, res, {poly[0], poly[k - 1], poly[k]}, kInterp, t);
+      }
+    }
+  }
+
+  // Sutherland-Hodgman in double against the six planes of the view volume.
+  static std::vector<Vertex> clip(std::vector<Vertex> poly, uint32_t n, const std::array<Interpolation, kMaxVaryingFloats>& interp) {
+    // Flat varyings from the provoking vertex.
+    for (uint32_t j = 0; j < n; ++j) {
+      if (interp[j] == Interpolation::Flat) {
+        for (Vertex& v : poly) v.v[kVaryingBase + j] = poly[0].v[kVaryingBase + j];
+      }
+    }
+    const double planes[6][4] = {{-1, 0, 0, 1}, {1, 0, 0, 1}, {0, -1, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}};
+    for (const auto& pl : planes) {
+      auto dist = [&](const Vertex& v) { return v.v[0] * pl[0] + v.v[1] * pl[1] + v.v[2] * pl[2] + v.v[3] * pl[3]; };
+      std::vector<Vertex> out;
+      for (size_t i = 0; i < poly.size(); ++i) {
+        const Vertex& a = poly[i];
+        const Vertex& b = poly[(i + 1) % poly.size()];
+        const double da = dist(a), db = dist(b);
+        if (da >= 0) out.push_back(a);
+        if ((da >= 0) != (db >= 0)) {
+          const double s = da / (da - db);
+          Vertex c;
+          for (uint32_t k = 0; k < kVaryingBase + n; ++k) c.v[k] = a.v[k] + s * (b.v[k] - a.v[k]);
+          // noperspective varyings: the screen-space parameter.
+          const double ax = a.v[0] / a.v[3], bx = b.v[0] / b.v[3], cx = c.v[0] / c.v[3];
+          const double ay = a.v[1] / a.v[3], by = b.v[1] / b.v[3], cy = c.v[1] / c.v[3];
+          const double ss = std::fabs(bx - ax) > std::fabs(by - ay) ? (cx - ax) / (bx - ax) : (by != ay ? (cy - ay) / (by - ay) : s);
+          for (uint32_t j = 0; j < n; ++j) {
+            if (interp[j] == Interpolation::NoPerspective) {
+              c.v[kVaryingBase + j] = a.v[kVaryingBase + j] + ss * (b.v[kVaryingBase + j] - a.v[kVaryingBase + j]);
+            }
+          }
+          out.push_back(c);
+        }
+      }
+      poly = std::move(out);
+      if (poly.size() < 3) return {};
+    }
+    return poly;
+  }
+
+  template <class VS, class FS, class V, uint32_t kN>
+  void rasterize(const FS& fs, const PlanPipeline& pp, const ShaderResources& res, std::array<Vertex, 3> tri,
+                 const std::array<Interpolation, kMaxVaryingFloats>& interp, Target& t) {
+    const double W = t.width, H = t.height;
+    struct Win {
+      double x, y, z, oow;
+    };
+    std::array<Win, 3> w;
+    for (int i = 0; i < 3; ++i) {
+      const auto& c = tri[size_t(i)].v;
+      if (!(c[3] != 0) || !std::isfinite(c[0] / c[3])) return;
+      const double oow = 1.0 / c[3];
+      w[size_t(i)] = {(c[0] * oow + 1) * W / 2, (c[1] * oow + 1) * H / 2, c[2] * oow, oow};
+    }
+    int64_t X[3], Y[3];
+    for (int i = 0; i < 3; ++i) {
+      X[i] = static_cast<int64_t>(std::nearbyint((w[size_t(i)].x - 0.5) * 256.0));
+      Y[i] = static_cast<int64_t>(std::nearbyint((w[size_t(i)].y - 0.5) * 256.0));
+    }
+    const int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
+    if (area == 0) return;
+    const bool front = (area > 0) == (pp.info.rasterization.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    const VkCullModeFlags cull = pp.info.rasterization.cullMode;
+    if (((cull & VK_CULL_MODE_FRONT_BIT) && front) || ((cull & VK_CULL_MODE_BACK_BIT) && !front)) return;
+    if (area < 0) {  // ccw, provoking vertex first
+      std::swap(tri[1], tri[2]);
+      std::swap(w[1], w[2]);
+      std::swap(X[1], X[2]);
+      std::swap(Y[1], Y[2]);
+    }
+    // Edge functions with the top-left bias.
+    int64_t c[3], dcdx[3], dcdy[3];
+    for (int i = 0; i < 3; ++i) {
+      const int j = (i + 1) % 3;
+      dcdx[i] = Y[i] - Y[j];
+      dcdy[i] = X[i] - X[j];
+      c[i] = dcdx[i] * X[i] - dcdy[i] * Y[i];
+      if (dcdx[i] < 0 || (dcdx[i] == 0 && dcdy[i] > 0)) c[i] += 1;
+    }
+    auto covered = [&](int64_t px, int64_t py) {
+      for (int i = 0; i < 3; ++i) {
+        if (c[i] + dcdy[i] * (py * 256) - dcdx[i] * (px * 256) <= 0) return false;
+      }
+      return true;
+    };
+    // Exact screen-space barycentrics from the unsnapped positions.
+    const double A = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[2].x - w[0].x) * (w[1].y - w[0].y);
+    if (A == 0) return;
+    auto bary = [&](double x, double y) {
+      const double b1 = ((x - w[0].x) * (w[2].y - w[0].y) - (w[2].x - w[0].x) * (y - w[0].y)) / A;
+      const double b2 = ((w[1].x - w[0].x) * (y - w[0].y) - (x - w[0].x) * (w[1].y - w[0].y)) / A;
+      return std::array<double, 3>{1 - b1 - b2, b1, b2};
+    };
+    // Depth bias (D32 rule: r = 2^(e - 23) of the largest |z|).
+    double offset = 0;
+    if (pp.info.rasterization.depthBiasEnable) {
+      const bool dynamic = std::find(pp.info.dynamicStates.begin(), pp.info.dynamicStates.end(), VK_DYNAMIC_STATE_DEPTH_BIAS) !=
+                           pp.info.dynamicStates.end();
+      const double constant = dynamic ? bias_[0] : pp.info.rasterization.depthBiasConstantFactor;
+      const double clampV = dynamic ? bias_[1] : pp.info.rasterization.depthBiasClamp;
+      const double slope = dynamic ? bias_[2] : pp.info.rasterization.depthBiasSlopeFactor;
+      const double dzdx = ((w[1].z - w[0].z) * (w[2].y - w[0].y) - (w[2].z - w[0].z) * (w[1].y - w[0].y)) / A;
+      const double dzdy = ((w[1].x - w[0].x) * (w[2].z - w[0].z) - (w[2].x - w[0].x) * (w[1].z - w[0].z)) / A;
+      const double zmax = std::max({std::fabs(w[0].z), std::fabs(w[1].z), std::fabs(w[2].z)});
+      int e = 0;
+      std::frexp(zmax, &e);  // zmax = f·2^e, f in [0.5, 1): the float exponent is e - 1
+      offset = std::max(std::fabs(dzdx), std::fabs(dzdy)) * slope + std::ldexp(1.0, std::max(e - 1 - 23, -149)) * constant;
+      if (clampV > 0) offset = std::min(clampV, offset);
+      else if (clampV < 0) offset = std::max(clampV, offset);
+    }
+    const int64_t minX = std::max<int64_t>(0, (std::min({X[0], X[1], X[2]}) >> 8) - 1);
+    const int64_t maxX = std::min<int64_t>(t.width - 1, (std::max({X[0], X[1], X[2]}) >> 8) + 1);
+    const int64_t minY = std::max<int64_t>(0, (std::min({Y[0], Y[1], Y[2]}) >> 8) - 1);
+    const int64_t maxY = std::min<int64_t>(t.height - 1, (std::max({Y[0], Y[1], Y[2]}) >> 8) + 1);
+    const auto& depthState = pp.info.depthStencil;
+    for (int64_t qy = minY & ~int64_t{1}; qy <= maxY; qy += 2) {
+      for (int64_t qx = minX & ~int64_t{1}; qx <= maxX; qx += 2) {
+        bool mask[4];
+        bool any = false;
+        std::array<double, 4> z{};
+        std::array<std::array<double, kN + 1>, 4> vals{};
+        for (int l = 0; l < 4; ++l) {
+          const int64_t px = qx + (l & 1), py = qy + (l >> 1);
+          mask[l] = px < t.width && py < t.height && px >= 0 && py >= 0 && covered(px, py);
+          const auto b = bary(double(px) + 0.5, double(py) + 0.5);
+          z[size_t(l)] = b[0] * w[0].z + b[1] * w[1].z + b[2] * w[2].z + offset;
+          const double invW = b[0] * w[0].oow + b[1] * w[1].oow + b[2] * w[2].oow;
+          for (uint32_t k = 0; k < kN; ++k) {
+            const double a0 = tri[0].v[kVaryingBase + k], a1 = tri[1].v[kVaryingBase + k], a2 = tri[2].v[kVaryingBase + k];
+            double a;
+            if (interp[k] == Interpolation::Flat) a = a0;
+            else if (interp[k] == Interpolation::NoPerspective) a = b[0] * a0 + b[1] * a1 + b[2] * a2;
+            else a = (b[0] * a0 * w[0].oow + b[1] * a1 * w[1].oow + b[2] * a2 * w[2].oow) / invW;
+            vals[size_t(l)][k] = a;
+          }
+          vals[size_t(l)][kN] = invW;
+          any = any || mask[l];
+        }
+        if (!any) continue;
+        // Depth test (early: the plan's shaders do not discard).
+        for (int l = 0; l < 4; ++l) {
+          if (!mask[l]) continue;
+          const size_t i = size_t((qy + (l >> 1)) * t.width + qx + (l & 1));
+          const double zc = std::clamp(z[size_t(l)], 0.0, 1.0);
+          if (depthState.depthTestEnable && !compareOp(depthState.depthCompareOp, zc, t.depth[i])) {
+            mask[l] = false;
+            continue;
+          }
+          if (depthState.depthTestEnable && depthState.depthWriteEnable) t.depth[i] = zc;
+        }
+        if (t.color.empty()) continue;
+        QuadD px, py;
+        for (int l = 0; l < 4; ++l) {
+          px[l] = double(qx + (l & 1));
+          py[l] = double(qy + (l >> 1));
+        }
+        typename VS::template Varyings<QuadD> vq{};
+        if constexpr (kN > 0) {
+          std::array<QuadD, kN> lanes;
+          for (uint32_t k = 0; k < kN; ++k) {
+            for (int l = 0; l < 4; ++l) lanes[k][l] = vals[size_t(l)][k];
+          }
+          std::memcpy(static_cast<void*>(&vq), lanes.data(), sizeof(vq));
+        }
+        QuadD zq, wq;
+        for (int l = 0; l < 4; ++l) {
+          zq[l] = z[size_t(l)];
+          wq[l] = vals[size_t(l)][kN];
+        }
+        FragmentContext<QuadD> ctx(res, {px + QuadD(0.5), py + QuadD(0.5), zq, wq}, true);
+        const Vec4<QuadD> color = fs(vq, ctx);
+        const VkPipelineColorBlendAttachmentState& bs = pp.info.colorBlendAttachments.empty()
+                                                            ? VkPipelineColorBlendAttachmentState{}
+                                                            : pp.info.colorBlendAttachments[0];
+        const bool defaultMask = pp.info.colorBlendAttachments.empty();
+        for (int l = 0; l < 4; ++l) {
+          if (!mask[l]) continue;
+          const size_t i = size_t((qy + (l >> 1)) * t.width + qx + (l & 1));
+          std::array<double, 4> s{color.x[l], color.y[l], color.z[l], color.w[l]};
+          std::array<double, 4> d{t.color[i * 4], t.color[i * 4 + 1], t.color[i * 4 + 2], t.color[i * 4 + 3]};
+          std::array<double, 4> r = s;
+          const bool unorm = formatInfo(plan_.image.format).numeric != NumericType::Sfloat;
+          if (bs.blendEnable) {
+            if (unorm) {
+              for (double& x : s) x = std::clamp(x, 0.0, 1.0);
+            }
+            for (int ch = 0; ch < 3; ++ch) {
+              r[size_t(ch)] = blendOp(bs.colorBlendOp, s[size_t(ch)], blendFactor(bs.srcColorBlendFactor, ch, s, d, pp.info.blendConstants),
+                                      d[size_t(ch)], blendFactor(bs.dstColorBlendFactor, ch, s, d, pp.info.blendConstants));
+            }
+            r[3] = blendOp(bs.alphaBlendOp, s[3], blendFactor(bs.srcAlphaBlendFactor, 3, s, d, pp.info.blendConstants), d[3],
+                           blendFactor(bs.dstAlphaBlendFactor, 3, s, d, pp.info.blendConstants));
+          }
+          const uint32_t writeMask = defaultMask ? 0xfu : bs.colorWriteMask;
+          for (int ch = 0; ch < 4; ++ch) {
+            if (writeMask & (1u << ch)) t.color[i * 4 + size_t(ch)] = stored(r[size_t(ch)], ch == 3);
+          }
+        }
+      }
+    }
+  }
+
+  // What the target holds after a store: exact rounding to its format (the
+  // next blend reads this value, as Vulkan blends with the stored colour).
+  double stored(double c, bool alpha) const {
+    const VkFormat f = plan_.image.format;
+    const FormatInfo& info = formatInfo(f);
+    if (info.numeric == NumericType::Unorm || (info.numeric == NumericType::Srgb && alpha)) {
+      return std::nearbyint(std::clamp(c, 0.0, 1.0) * 255.0) / 255.0;
+    }
+    if (info.numeric == NumericType::Srgb) {
+      const double x = std::clamp(c, 0.0, 1.0);
+      const double enc = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
+      const double q = std::nearbyint(enc * 255.0) / 255.0;
+      return q <= 0.04045 ? q / 12.92 : std::pow((q + 0.055) / 1.055, 2.4);
+    }
+    if (f == VK_FORMAT_R16G16B16A16_SFLOAT) return halfToFloat(floatToHalf(static_cast<float>(c)));
+    return static_cast<float>(c);
+  }
+
+  const FramePlan& plan_;
+  ShaderResources frameRes_;
+  std::vector<TextureView> textureViews_;
+  std::vector<SamplerState> samplers_;
+  SamplerState plainSampler_, shadowSampler_;
+  std::array<float, 4> whiteTexel_{};
+  float oneDepth_ = 1.0f;
+  TextureView white_, noShadow_;
+  std::array<std::vector<float>, shaders::kMaxLights> shadowStore_;
+  std::array<TextureView, shaders::kMaxLights> shadowViews_;
+  Mat4<float> push_ = Mat4<float>::identity();
+  std::array<double, 3> bias_{};
+};
+
+}  // namespace
+
+ReferenceOutput renderReference(const FramePlan& plan) {
+  try {
+    return Reference(plan).run();
+  } catch (const std::exception& e) {
+    ReferenceOutput out;
+    out.error = e.what();
+    return out;
+  }
+}
+
+ErrorStats errorAgainstReference(const scene::RenderOutput& image, const ReferenceOutput& ref) {
+  ErrorStats s;
+  if (image.width != ref.width || image.height != ref.height) return s;
+  const FormatInfo& info = formatInfo(image.format);
+  const size_t n = size_t{image.width} * image.height;
+  std::vector<double> errors;
+  errors.reserve(n * 4);
+  for (size_t i = 0; i < n; ++i) {
+    const bool a = i < image.depth.size() && image.depth[i] < 1.0f, b = ref.depth[i] < 1.0;
+    if (a != b) ++s.coverageDifferences;
+    if (!(a && b)) continue;
+    const Vec4<float> c = loadColor(image.format, image.color.data() + i * info.texelBytes);
+    for (int k = 0; k < 4; ++k) errors.push_back(std::fabs(double(c[k]) - ref.color[i * 4 + size_t(k)]));
+  }
+  s.samples = errors.size();
+  if (errors.empty()) return s;
+  double sum = 0;
+  size_t within = 0;
+  for (double e : errors) {
+    sum += e;
+    within += e <= 0.5 / 255.0 + 1e-12 ? 1 : 0;
+  }
+  s.mean = sum / double(errors.size());
+  s.withinHalfLsb = double(within) / double(errors.size());
+  std::sort(errors.begin(), errors.end());
+  s.max = errors.back();
+  s.p99 = errors[std::min(errors.size() - 1, size_t(double(errors.size()) * 0.99))];
+  return s;
+}
+
+}  // namespace softvk::conformance
