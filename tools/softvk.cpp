@@ -13,6 +13,7 @@
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
+#include "softvk/conformance/reference.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/scene/image_file.hpp"
 #include "softvk/scene/plan.hpp"
@@ -100,8 +101,33 @@ bool sceneFromArgument(const std::string& arg, scene::Scene& s, std::string& err
   return true;
 }
 
+// Errors of both drivers against the double reference, on the plan's own
+// format and on R32G32B32A32_SFLOAT.
+void measureAccuracy(const scene::FramePlan& plan, uint32_t threads, conformance::SceneReport& r) {
+  for (int pass = 0; pass < 2; ++pass) {
+    scene::FramePlan p = plan;
+    if (pass == 1) p.image.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+    for (scene::PlanPipeline& pp : p.pipelines) {
+      if (!pp.info.rendering.colorAttachmentFormats.empty()) pp.info.rendering.colorAttachmentFormats = {p.image.format};
+    }
+    const conformance::ReferenceOutput ref = conformance::renderReference(p);
+    if (!ref.ok) {
+      std::fprintf(stderr, "  reference: %s\n", ref.error.c_str());
+      return;
+    }
+    const scene::RenderOutput ours = scene::executePlan(p, threads);
+    conformance::LavapipeOptions lo;
+    lo.threads = threads;
+    const conformance::LavapipeOutput theirs = conformance::renderOnLavapipe(p, lo);
+    if (!ours.ok || !theirs.image.ok) return;
+    (pass == 0 ? r.softvk8 : r.softvkFloat) = conformance::errorAgainstReference(ours, ref);
+    (pass == 0 ? r.lavapipe8 : r.lavapipeFloat) = conformance::errorAgainstReference(theirs.image, ref);
+  }
+  r.hasReference = true;
+}
+
 int compare(const std::vector<std::string>& inputs, const std::string& reportDir, const std::string& mode, uint32_t threads,
-            bool validation, double minWithin, double maxMismatch) {
+            bool validation, double minWithin, double maxMismatch, bool reference, const std::string& accuracyOut) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(reportDir, ec);
@@ -151,6 +177,7 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
       if (!ours.ok) r.error = "softvk: " + ours.error;
       else if (!theirs.image.ok) r.error = theirs.image.error;
       if (theirs.validationErrors) std::fprintf(stderr, "  first validation error: %s\n", theirs.firstValidationError.c_str());
+      if (r.error.empty() && reference) measureAccuracy(plan.plan, threads, r);
       if (r.error.empty()) {
         r.comparison = conformance::compareRenders(ours, theirs.image);
         const std::string stem = "scene" + std::to_string(i);
@@ -178,6 +205,16 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
   if (!conformance::writeReport(reportDir, reports, error)) {
     std::fprintf(stderr, "softvk compare: %s\n", error.c_str());
     return 1;
+  }
+  if (!accuracyOut.empty()) {
+    std::FILE* f = std::fopen(accuracyOut.c_str(), "w");
+    if (f == nullptr) {
+      std::fprintf(stderr, "softvk compare: cannot write %s\n", accuracyOut.c_str());
+      return 1;
+    }
+    const std::string table = conformance::accuracyMarkdown(reports);
+    std::fwrite(table.data(), 1, table.size(), f);
+    std::fclose(f);
   }
   std::printf("softvk compare: %zu scenes, %s; report in %s/report.html\n", reports.size(), allPassed ? "all within tolerance" : "SOME OUTSIDE TOLERANCE",
               reportDir.c_str());
@@ -253,8 +290,15 @@ int main(int argc, char** argv) {
   c->add_flag("--validation", validation, "run lavapipe under the Khronos validation layer (errors fail the scene)");
   c->add_option("--min-within-1lsb", minWithin, "tolerance: share of covered pixels within 1 LSB")->capture_default_str();
   c->add_option("--max-coverage-mismatch", maxMismatch, "tolerance: coverage mismatches per covered pixel")->capture_default_str();
+  bool reference = false;
+  std::string accuracyOut;
+  c->add_flag("--reference", reference, "also measure both drivers against the double-precision reference (8-bit and float targets)");
+  c->add_option("--accuracy-table", accuracyOut, "with --reference: write the accuracy table (Markdown) to this file");
   CLI11_PARSE(app, argc, argv);
   if (r->parsed()) return render(input, output, depthOut, size, mode, threads);
-  if (c->parsed()) return compare(compareInputs, reportDir, compareMode, compareThreads, validation, minWithin, maxMismatch);
+  if (c->parsed()) {
+    return compare(compareInputs, reportDir, compareMode, compareThreads, validation, minWithin, maxMismatch, reference || !accuracyOut.empty(),
+                   accuracyOut);
+  }
   return info();
 }

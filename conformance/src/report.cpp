@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <algorithm>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -90,6 +91,29 @@ void judge(SceneReport& r, const Tolerance& t) {
               fmt(t.minWithinOneLsbShare * 100, 4) + "%)" + (r.validationErrors ? ", validation errors " + std::to_string(r.validationErrors) : "");
 }
 
+namespace {
+nlohmann::json errorJson(const ErrorStats& e) {
+  return {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"withinHalfLsb", e.withinHalfLsb},
+          {"coverageDifferences", e.coverageDifferences}, {"samples", e.samples}};
+}
+std::string cell(const ErrorStats& e) {
+  return fmt(e.mean, 3) + " / " + fmt(e.p99, 3) + " / " + fmt(e.max, 3) + " / " + fmt(100 * e.withinHalfLsb, 5) + "% / " +
+         std::to_string(e.coverageDifferences);
+}
+}  // namespace
+
+std::string accuracyMarkdown(const std::vector<SceneReport>& scenes) {
+  std::ostringstream m;
+  m << "| scene | target | softvk mean / p99 / max / within ½ LSB / coverage diff | lavapipe mean / p99 / max / within ½ LSB / coverage diff |\n";
+  m << "|---|---|---|---|\n";
+  for (const SceneReport& r : scenes) {
+    if (!r.hasReference) continue;
+    m << "| " << r.name << " | UNORM8 | " << cell(r.softvk8) << " | " << cell(r.lavapipe8) << " |\n";
+    m << "| " << r.name << " | RGBA32F | " << cell(r.softvkFloat) << " | " << cell(r.lavapipeFloat) << " |\n";
+  }
+  return m.str();
+}
+
 bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes, std::string& error) {
   nlohmann::json j = nlohmann::json::array();
   for (const SceneReport& r : scenes) {
@@ -114,6 +138,10 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
                  {"lavapipeDevice", r.lavapipeDevice},
                  {"validationErrors", r.validationErrors},
                  {"acceptedDifferences", r.acceptedRules},
+                 {"reference", r.hasReference ? nlohmann::json{{"softvk", errorJson(r.softvk8)}, {"lavapipe", errorJson(r.lavapipe8)},
+                                                               {"softvkFloat", errorJson(r.softvkFloat)},
+                                                               {"lavapipeFloat", errorJson(r.lavapipeFloat)}}
+                                              : nlohmann::json()},
                  {"images", {{"softvk", r.softvkPng}, {"lavapipe", r.lavapipePng}, {"difference", r.heatmapPng}}}});
   }
   std::ofstream js(dir + "/report.json");
@@ -134,6 +162,17 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
       << fmt(c.maxDepthDifference) << "</td><td>" << fmt(r.softvkMs) << "</td><td>" << fmt(r.lavapipeMs) << "</td></tr>";
   }
   h << "</table>";
+  if (std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& r) { return r.hasReference; })) {
+    h << "<h2>Error against the double-precision reference</h2><p>Absolute error per channel (mean / p99 / max / share within "
+         "0.5/255 / pixels whose coverage differs from the exact one).</p><table><tr><th>scene</th><th>target</th><th>softvk</th>"
+         "<th>lavapipe</th></tr>";
+    for (const SceneReport& r : scenes) {
+      if (!r.hasReference) continue;
+      h << "<tr><td>" << r.name << "</td><td>UNORM8</td><td>" << cell(r.softvk8) << "</td><td>" << cell(r.lavapipe8) << "</td></tr>";
+      h << "<tr><td>" << r.name << "</td><td>RGBA32F</td><td>" << cell(r.softvkFloat) << "</td><td>" << cell(r.lavapipeFloat) << "</td></tr>";
+    }
+    h << "</table>";
+  }
   for (const SceneReport& r : scenes) {
     h << "<h2>" << r.name << "</h2><p>" << r.verdict << "</p>";
     if (!r.acceptedRules.empty()) {

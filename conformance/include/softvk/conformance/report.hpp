@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "softvk/conformance/compare.hpp"
+#include "softvk/conformance/reference.hpp"
 
 namespace softvk::conformance {
 
@@ -25,7 +26,12 @@ struct SceneReport {
   bool passed = false;
   std::string verdict;    // why it passed or failed
   std::vector<std::string> acceptedRules;  // "rule: reason" for the differences that are understood
+  bool hasReference = false;  // errors against the double reference (softvk compare --reference)
+  ErrorStats softvk8, lavapipe8, softvkFloat, lavapipeFloat;
 };
+
+// The accuracy table (docs/accuracy.md) for scenes measured with a reference.
+std::string accuracyMarkdown(const std::vector<SceneReport>& scenes);
 
 // One accepted difference: which scenes it covers, its rule name, the reason.
 struct AcceptedDifference {
