@@ -18,6 +18,7 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
   const std::vector<uint8_t> pa = scene::toRgba8(a.format, a.color, a.width, a.height);
   const std::vector<uint8_t> pb = scene::toRgba8(b.format, b.color, b.width, b.height);
   c.heatmap.assign(c.pixels * 4, 0);
+  c.stencilCompared = a.stencil.size() == c.pixels && b.stencil.size() == c.pixels;
   double sumAbs = 0, sumSq = 0;
   for (uint64_t i = 0; i < c.pixels; ++i) {
     const bool ca = i < a.depth.size() && a.depth[i] < 1.0f, cb = i < b.depth.size() && b.depth[i] < 1.0f;
@@ -41,6 +42,10 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
       maxd = std::max(maxd, d);
       sumAbs += d;
       if (k < 3) sumSq += double(d) * d;
+    }
+    if (c.stencilCompared && a.stencil[i] != b.stencil[i]) {
+      ++c.stencilMismatches;
+      h[0] = h[1] = 255;  // yellow: stencil differs
     }
     ++c.histogram[size_t(maxd)];
     c.maxDifference = std::max(c.maxDifference, double(maxd));

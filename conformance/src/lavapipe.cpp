@@ -66,6 +66,7 @@ struct Image {
 };
 
 VkImageAspectFlags aspectOf(VkFormat f) {
+  if (f == VK_FORMAT_D24_UNORM_S8_UINT) return VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT;
   return f == VK_FORMAT_D32_SFLOAT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
 }
 
@@ -444,7 +445,7 @@ class Driver {
     }
     const scene::ImageSettings& im = plan_.image;
     color_ = image(im.format, im.width, im.height, 1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
-    depth_ = image(VK_FORMAT_D32_SFLOAT, im.width, im.height, 1, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
+    depth_ = image(plan_.depthFormat, im.width, im.height, 1, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT);
   }
 
   // ---------------------------------------------------------- pipelines --
@@ -563,7 +564,8 @@ class Driver {
   }
 
   // ------------------------------------------------------------ record --
-  void beginPass(VkCommandBuffer cb, const Image* color, const Image& depth, uint32_t w, uint32_t h, const Vec4<float>& clear) {
+  void beginPass(VkCommandBuffer cb, const Image* color, const Image& depth, uint32_t w, uint32_t h, const Vec4<float>& clear,
+                 uint8_t clearStencil = 0) {
     auto ca = make<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
     if (color != nullptr) {
       ca.imageView = color->view;
@@ -584,6 +586,9 @@ class Driver {
     ri.colorAttachmentCount = color != nullptr ? 1 : 0;
     ri.pColorAttachments = &ca;
     ri.pDepthAttachment = &da;
+    auto sa = da;
+    sa.clearValue.depthStencil = {1.0f, clearStencil};
+    if (depth.format == VK_FORMAT_D24_UNORM_S8_UINT) ri.pStencilAttachment = &sa;
     vkCmdBeginRendering(cb, &ri);
     const VkViewport viewport{0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1};
     const VkRect2D scissor{{0, 0}, {w, h}};
@@ -627,7 +632,7 @@ class Driver {
         }
         barrier(cb, color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
         barrier(cb, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
-        beginPass(cb, &color_, depth_, pass.width, pass.height, pass.clear);
+        beginPass(cb, &color_, depth_, pass.width, pass.height, pass.clear, pass.clearStencil);
         for (const scene::PlanDraw& d : pass.draws) draw(cb, pass, d);
         vkCmdEndRendering(cb);
       }
@@ -645,6 +650,9 @@ class Driver {
     const VkDeviceSize colorBytes = VkDeviceSize{im.width} * im.height * texel, depthBytes = VkDeviceSize{im.width} * im.height * 4;
     const Buffer colorBuf = buffer(colorBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     const Buffer depthBuf = buffer(depthBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+    const bool hasStencil = plan_.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT;
+    const VkDeviceSize stencilBytes = VkDeviceSize{im.width} * im.height;
+    const Buffer stencilBuf = buffer(stencilBytes, VK_BUFFER_USAGE_TRANSFER_DST_BIT);
     immediate([&](VkCommandBuffer cb) {
       barrier(cb, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
       barrier(cb, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL);
@@ -654,6 +662,10 @@ class Driver {
       vkCmdCopyImageToBuffer(cb, color_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, colorBuf.buffer, 1, &c);
       c.imageSubresource.aspectMask = VK_IMAGE_ASPECT_DEPTH_BIT;
       vkCmdCopyImageToBuffer(cb, depth_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, depthBuf.buffer, 1, &c);
+      if (hasStencil) {
+        c.imageSubresource.aspectMask = VK_IMAGE_ASPECT_STENCIL_BIT;
+        vkCmdCopyImageToBuffer(cb, depth_.image, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, stencilBuf.buffer, 1, &c);
+      }
     });
     void* p;
     vk(vkMapMemory(device_, colorBuf.memory, 0, colorBytes, 0, &p), "vkMapMemory");
@@ -661,9 +673,14 @@ class Driver {
     std::memcpy(out.color.data(), p, colorBytes);
     vkUnmapMemory(device_, colorBuf.memory);
     vk(vkMapMemory(device_, depthBuf.memory, 0, depthBytes, 0, &p), "vkMapMemory");
-    out.depth.resize(depthBytes / 4);
-    std::memcpy(out.depth.data(), p, depthBytes);
+    out.depth = scene::depthAsFloat(plan_.depthFormat, std::span(static_cast<const std::byte*>(p), depthBytes));
     vkUnmapMemory(device_, depthBuf.memory);
+    if (hasStencil) {
+      vk(vkMapMemory(device_, stencilBuf.memory, 0, stencilBytes, 0, &p), "vkMapMemory");
+      out.stencil.resize(stencilBytes);
+      std::memcpy(out.stencil.data(), p, stencilBytes);
+      vkUnmapMemory(device_, stencilBuf.memory);
+    }
     out.ok = true;
     return out;
   }
@@ -730,6 +747,11 @@ class Driver {
 }  // namespace
 
 LavapipeOutput renderOnLavapipe(const FramePlan& plan, const LavapipeOptions& options) {
+  if (std::string why = scene::checkPlanDepthFormat(plan); !why.empty()) {
+    LavapipeOutput out;
+    out.image.error = why;
+    return out;
+  }
   try {
     Driver d(plan, options);
     return d.run();

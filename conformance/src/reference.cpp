@@ -208,6 +208,9 @@ class Reference {
     if (pp.info.inputAssembly.topology != VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST || pp.info.rasterization.polygonMode != VK_POLYGON_MODE_FILL) {
       throw Failed("reference: only filled triangle lists are supported (draw of object '" + o.name + "')");
     }
+    if (pp.info.depthStencil.stencilTestEnable) {
+      throw Failed("reference: the stencil test is not supported (draw of object '" + o.name + "')");
+    }
     const ShaderResources res = resourcesFor(o, pass.shadowPass);
     withShaders(pp, [&](const auto& vs, const auto& fs) { drawWith(vs, fs, pp, o, res, t); });
   }

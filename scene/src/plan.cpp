@@ -9,6 +9,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "softvk/pipeline/format.hpp"
 #include "softvk/scene/ply.hpp"
 
 namespace softvk::scene {
@@ -360,6 +361,26 @@ PlanResult buildPlan(const Scene& scene, const RenderOptions& options) {
     r.error = e.what();
   }
   return r;
+}
+
+std::string checkPlanDepthFormat(const FramePlan& plan) {
+  if (plan.depthFormat == VK_FORMAT_D32_SFLOAT || plan.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT) return {};
+  return "FramePlan::depthFormat is " + std::string(formatInfo(plan.depthFormat).name) +
+         "; a plan's main depth attachment must be D32_SFLOAT or D24_UNORM_S8_UINT";
+}
+
+std::vector<float> depthAsFloat(VkFormat format, std::span<const std::byte> copied) {
+  std::vector<float> out(copied.size() / 4);
+  for (size_t i = 0; i < out.size(); ++i) {
+    if (format == VK_FORMAT_D24_UNORM_S8_UINT) {
+      uint32_t word;
+      std::memcpy(&word, copied.data() + i * 4, 4);
+      out[i] = static_cast<float>(static_cast<double>(word & 0xffffffu) / 16777215.0);
+    } else {
+      std::memcpy(&out[i], copied.data() + i * 4, 4);
+    }
+  }
+  return out;
 }
 
 }  // namespace softvk::scene

@@ -63,8 +63,14 @@ class Executor {
     std::vector<std::byte> depth;
     check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0,
                        {im.width, im.height}, 4, depth), "readImage(depth)");
-    out.depth.resize(depth.size() / 4);
-    std::memcpy(out.depth.data(), depth.data(), depth.size());
+    out.depth = depthAsFloat(plan_.depthFormat, depth);
+    if (formatInfo(plan_.depthFormat).hasStencil) {
+      std::vector<std::byte> stencil;
+      check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0,
+                         {im.width, im.height}, 1, stencil), "readImage(stencil)");
+      out.stencil.resize(stencil.size());
+      std::memcpy(out.stencil.data(), stencil.data(), stencil.size());
+    }
     out.ok = true;
     return out;
   }
@@ -231,7 +237,8 @@ class Executor {
     }
   }
 
-  void beginPass(ImageView colorView, ImageView depthView, uint32_t w, uint32_t h, const Vec4<float>& clear) {
+  void beginPass(ImageView colorView, ImageView depthView, uint32_t w, uint32_t h, const Vec4<float>& clear,
+                 bool stencil = false, uint8_t clearStencil = 0) {
     RenderingInfo ri;
     ri.renderArea = {{0, 0}, {w, h}};
     if (colorView) {
@@ -245,6 +252,10 @@ class Executor {
     ri.depthAttachment.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
     ri.depthAttachment.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     ri.depthAttachment.clearValue.depthStencil = {1.0f, 0};
+    if (stencil) {
+      ri.stencilAttachment = ri.depthAttachment;
+      ri.stencilAttachment.clearValue.depthStencil = {1.0f, clearStencil};
+    }
     check(*device_, cb_.beginRendering(ri), "beginRendering");
     check(*device_, cb_.setViewport({0, 0, static_cast<float>(w), static_cast<float>(h), 0, 1}), "setViewport");
     check(*device_, cb_.setScissor({{0, 0}, {w, h}}), "setScissor");
@@ -279,7 +290,8 @@ class Executor {
     const ImageSettings& im = plan_.image;
     check(d, d.createImage({im.format, {im.width, im.height}, 1, 1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}, &color_),
           "colour image");
-    check(d, d.createImage({VK_FORMAT_D32_SFLOAT, {im.width, im.height}, 1, 1,
+    const bool stencil = formatInfo(plan_.depthFormat).hasStencil;
+    check(d, d.createImage({plan_.depthFormat, {im.width, im.height}, 1, 1,
                             VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}, &depth_), "depth image");
     ImageView colorView, depthView;
     check(d, d.createImageView({color_}, &colorView), "colour view");
@@ -289,6 +301,8 @@ class Executor {
     check(d, d.allocateCommandBuffer(pool, &cb_), "command buffer");
     check(d, cb_.begin(), "begin");
     const VkImageSubresourceRange depthRange{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+    const VkImageSubresourceRange mainDepthRange{
+        static_cast<VkImageAspectFlags>(VK_IMAGE_ASPECT_DEPTH_BIT | (stencil ? VK_IMAGE_ASPECT_STENCIL_BIT : 0)), 0, 1, 0, 1};
     for (const PlanPass& pass : plan_.passes) {
       if (pass.shadowPass) {
         const Image map = shadowImages_[pass.light];
@@ -305,9 +319,9 @@ class Executor {
       }
       const ImageMemoryBarrier toAttachment[] = {
           {color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}},
-          {depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, depthRange}};
+          {depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, mainDepthRange}};
       check(d, cb_.pipelineBarrier(toAttachment), "barrier");
-      beginPass(colorView, depthView, pass.width, pass.height, pass.clear);
+      beginPass(colorView, depthView, pass.width, pass.height, pass.clear, stencil, pass.clearStencil);
       for (const PlanDraw& dr : pass.draws) draw(pass, dr);
       check(d, cb_.endRendering(), "endRendering");
     }
@@ -336,6 +350,11 @@ class Executor {
 }  // namespace
 
 RenderOutput executePlan(const FramePlan& plan, uint32_t workers) {
+  if (std::string why = checkPlanDepthFormat(plan); !why.empty()) {
+    RenderOutput out;
+    out.error = why;
+    return out;
+  }
   try {
     return Executor(plan, workers).run();
   } catch (const std::exception& e) {

@@ -5,7 +5,9 @@
 
 #include <filesystem>
 #include <cstring>
+#include <algorithm>
 #include <functional>
+#include <optional>
 #include <random>
 
 #include "softvk/conformance/compare.hpp"
@@ -445,6 +447,173 @@ TEST(Conformance, BlendFactorsAndOps) {
   // rounding per product compound to 2 LSB for some factor pairs.
   EXPECT_LE(r.c.maxDifference, 2.0);
   EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.95);
+}
+
+// Stencil on D24_UNORM_S8_UINT: every stencil op as the pass, fail and
+// depth-fail op, the wrapping and clamping ops at 0 and 255, write and
+// compare masks, every compare op against a reference below, equal to and
+// above the stored value, separate front and back state, and a last draw
+// masked by the result. The stencil aspects are read back and compared
+// value for value, beside the colours.
+TEST(Conformance, StencilOpsComparesMasksAndFaces) {
+  constexpr uint32_t kSize = 96;
+  constexpr uint32_t kSeed = 0x5a;
+  std::vector<DrawSpec> draws;
+  auto stencilState = [](VkStencilOpState front, std::optional<VkStencilOpState> back = {}) {
+    return [=](GraphicsPipelineCreateInfo& i) {
+      i.rendering.depthAttachmentFormat = i.rendering.stencilAttachmentFormat = VK_FORMAT_D24_UNORM_S8_UINT;
+      i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+      i.depthStencil.stencilTestEnable = true;
+      i.depthStencil.front = front;
+      i.depthStencil.back = back.value_or(front);
+    };
+  };
+  auto op = [](VkCompareOp compare, VkStencilOp pass, VkStencilOp fail, VkStencilOp depthFail, uint32_t ref,
+               uint32_t writeMask = 0xff, uint32_t compareMask = 0xff) {
+    return VkStencilOpState{fail, pass, depthFail, compare, compareMask, writeMask, ref};
+  };
+  int cell = 0;
+  auto cellRect = [&](float z, Vec4<float> color, bool reversed = false) {
+    const float x = float(cell % 12) * 8, y = float(cell / 12) * 8;
+    ++cell;
+    Primitive p = rect(x + 1, y + 1, x + 7, y + 7, kSize, z, color);
+    if (reversed) std::reverse(p.vertices.begin(), p.vertices.end());
+    return p;
+  };
+  // Seed: the whole target at depth 0.5 with stencil 0x5a.
+  DrawSpec seed;
+  seed.primitives = {rect(0, 0, float(kSize), float(kSize), kSize, 0.5f, {0.15f, 0.15f, 0.35f, 1})};
+  seed.state = stencilState(op(VK_COMPARE_OP_ALWAYS, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, kSeed));
+  draws.push_back(seed);
+  const Vec4<float> green{0.2f, 0.9f, 0.3f, 1};
+  for (int so = VK_STENCIL_OP_KEEP; so <= VK_STENCIL_OP_DECREMENT_AND_WRAP; ++so) {
+    const auto s = VkStencilOp(so);
+    const VkStencilOp k = VK_STENCIL_OP_KEEP;
+    DrawSpec pass, fail, depthFail, masked;
+    pass.primitives = {cellRect(0.3f, green)};
+    pass.state = stencilState(op(VK_COMPARE_OP_ALWAYS, s, k, k, 0x33));
+    fail.primitives = {cellRect(0.3f, green)};
+    fail.state = stencilState(op(VK_COMPARE_OP_NEVER, k, s, k, 0x33));
+    depthFail.primitives = {cellRect(0.7f, green)};
+    depthFail.state = stencilState(op(VK_COMPARE_OP_ALWAYS, k, k, s, 0x33));
+    masked.primitives = {cellRect(0.3f, green)};
+    masked.state = stencilState(op(VK_COMPARE_OP_ALWAYS, s, k, k, 0x33, 0x0f));
+    draws.insert(draws.end(), {pass, fail, depthFail, masked});
+  }
+  // Wrapping and clamping at both ends: set 0xff or 0x00, then step.
+  for (const auto& [start, step] : {std::pair{0xffu, VK_STENCIL_OP_INCREMENT_AND_WRAP}, std::pair{0xffu, VK_STENCIL_OP_INCREMENT_AND_CLAMP},
+                                    std::pair{0x00u, VK_STENCIL_OP_DECREMENT_AND_WRAP}, std::pair{0x00u, VK_STENCIL_OP_DECREMENT_AND_CLAMP}}) {
+    const Primitive p = cellRect(0.4f, green);
+    DrawSpec set, then;
+    set.primitives = {p};
+    set.state = stencilState(op(VK_COMPARE_OP_ALWAYS, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, start));
+    then.primitives = {p};
+    then.primitives[0].vertices = p.vertices;
+    for (Vec3<float>& v : then.primitives[0].vertices) v.z = 0.3f;
+    then.state = stencilState(op(VK_COMPARE_OP_ALWAYS, step, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, 0));
+    draws.insert(draws.end(), {set, then});
+  }
+  // Every compare op against references below, equal to and above the seed,
+  // and with a compare mask that hides the low bits; passing fragments draw
+  // and increment.
+  for (int cmp = VK_COMPARE_OP_NEVER; cmp <= VK_COMPARE_OP_ALWAYS; ++cmp) {
+    for (const auto& [ref, mask] : {std::pair{kSeed - 1, 0xffu}, std::pair{kSeed, 0xffu}, std::pair{kSeed + 1, 0xffu}, std::pair{0x53u, 0xf0u}}) {
+      DrawSpec d;
+      d.primitives = {cellRect(0.3f, {0.9f, 0.6f, 0.1f, 1})};
+      d.state = stencilState(op(VkCompareOp(cmp), VK_STENCIL_OP_INCREMENT_AND_CLAMP, VK_STENCIL_OP_DECREMENT_AND_CLAMP,
+                                VK_STENCIL_OP_KEEP, ref, 0xff, mask));
+      draws.push_back(d);
+    }
+  }
+  // Front and back state differ: the same cell drawn in both windings.
+  for (bool reversed : {false, true}) {
+    DrawSpec d;
+    d.primitives = {cellRect(0.3f, {0.8f, 0.2f, 0.8f, 1}, reversed)};
+    d.state = stencilState(op(VK_COMPARE_OP_ALWAYS, VK_STENCIL_OP_INVERT, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, 0),
+                           op(VK_COMPARE_OP_ALWAYS, VK_STENCIL_OP_REPLACE, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, 0x11));
+    draws.push_back(d);
+  }
+  // A final draw over everything, shown only where the stencil still holds
+  // the seed, with depth off.
+  DrawSpec reveal;
+  reveal.primitives = {rect(0, 0, float(kSize), float(kSize), kSize, 0.1f, {1, 1, 1, 1})};
+  reveal.state = [inner = stencilState(op(VK_COMPARE_OP_EQUAL, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, VK_STENCIL_OP_KEEP, kSeed))](
+                     GraphicsPipelineCreateInfo& i) {
+    inner(i);
+    i.depthStencil.depthTestEnable = false;
+    i.depthStencil.depthWriteEnable = false;
+  };
+  draws.push_back(reveal);
+  ASSERT_LE(cell, 12 * 12);
+  scene::FramePlan plan = customPlan(kSize, draws);
+  plan.depthFormat = VK_FORMAT_D24_UNORM_S8_UINT;
+  plan.passes[0].clearStencil = 0x07;
+  const DriverPair r = runBoth(plan, "stencil");
+  EXPECT_TRUE(r.c.stencilCompared);
+  EXPECT_EQ(r.c.stencilMismatches, 0u);
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  // Accepted difference lavapipe-unorm-double-rounding: 0.9, 0.3 and 0.1
+  // land on ties after fl(f·255), and D24 depth after fl(z·(2^24-1)).
+  EXPECT_LE(r.c.maxDifference, 1.0);
+  EXPECT_LE(r.c.maxDepthDifference, 1.0001 / 16777215.0);
+}
+
+TEST(Conformance, StencilPlanErrorsAreClear) {
+  // A plan asking for a depth format neither executor renders is refused by
+  // both with the same message.
+  scene::FramePlan plan = customPlan(16, {});
+  plan.depthFormat = VK_FORMAT_R8G8B8A8_UNORM;
+  const scene::RenderOutput ours = scene::executePlan(plan, 1);
+  EXPECT_FALSE(ours.ok);
+  EXPECT_NE(ours.error.find("FramePlan::depthFormat"), std::string::npos) << ours.error;
+  const LavapipeOutput theirs = renderOnLavapipe(plan, {});
+  EXPECT_FALSE(theirs.image.ok);
+  EXPECT_EQ(theirs.image.error, ours.error);
+}
+
+TEST(Conformance, EveryBlendFactorPairAndOp) {
+  // The whole matrix: 15 source × 15 destination factors × 5 ops, one 6×6
+  // cell each, with the alpha factors swapped against the colour ones so
+  // the alpha equation is exercised independently.
+  const VkBlendFactor factors[] = {
+      VK_BLEND_FACTOR_ZERO, VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_SRC_COLOR, VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR,
+      VK_BLEND_FACTOR_DST_COLOR, VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR, VK_BLEND_FACTOR_SRC_ALPHA,
+      VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_FACTOR_DST_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA,
+      VK_BLEND_FACTOR_CONSTANT_COLOR, VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR, VK_BLEND_FACTOR_CONSTANT_ALPHA,
+      VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA, VK_BLEND_FACTOR_SRC_ALPHA_SATURATE};
+  constexpr uint32_t kGrid = 34, kCell = 6, kSize = kGrid * kCell;
+  std::vector<DrawSpec> draws;
+  DrawSpec background;
+  background.primitives = {rect(0, 0, float(kSize), float(kSize), kSize, 0.5f, {0.2f, 0.55f, 0.85f, 0.35f})};
+  draws.push_back(background);
+  uint32_t cell = 0;
+  for (int op = VK_BLEND_OP_ADD; op <= VK_BLEND_OP_MAX; ++op) {
+    for (VkBlendFactor sf : factors) {
+      for (VkBlendFactor df : factors) {
+        const float x = float(cell % kGrid * kCell), y = float(cell / kGrid * kCell);
+        ++cell;
+        DrawSpec d;
+        d.primitives = {rect(x + 1, y + 1, x + kCell - 1, y + kCell - 1, kSize, 0.5f, {0.8f, 0.35f, 0.15f, 0.6f})};
+        d.state = [=](GraphicsPipelineCreateInfo& i) {
+          VkPipelineColorBlendAttachmentState b{};
+          b.blendEnable = VK_TRUE;
+          b.srcColorBlendFactor = b.dstAlphaBlendFactor = sf;
+          b.dstColorBlendFactor = b.srcAlphaBlendFactor = df;
+          b.colorBlendOp = b.alphaBlendOp = VkBlendOp(op);
+          b.colorWriteMask = 0xf;
+          i.colorBlendAttachments = {b};
+          i.blendConstants = {0.25f, 0.5f, 0.75f, 0.4f};
+        };
+        draws.push_back(d);
+      }
+    }
+  }
+  ASSERT_LE(cell, kGrid * kGrid);
+  const DriverPair r = runBoth(customPlan(kSize, draws), "blend-matrix");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  // Accepted difference lavapipe-8bit-blend: measured at most 1 LSB on this
+  // matrix (12.4% of pixels).
+  EXPECT_LE(r.c.maxDifference, 1.0);
 }
 
 TEST(Conformance, LinesOfSeveralWidthsAndPoints) {

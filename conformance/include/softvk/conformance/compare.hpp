@@ -24,6 +24,8 @@ struct Comparison {
   double psnr = 0;                  // dB over RGB (infinite when equal: reported as 999)
   double maxDepthDifference = 0;    // where both cover
   uint64_t depthUlpsOverOne = 0;    // pixels covered by both whose depths differ by more than 1 ULP
+  bool stencilCompared = false;     // both renders carry a stencil aspect
+  uint64_t stencilMismatches = 0;   // pixels whose stencil values differ (over all pixels)
   std::vector<uint8_t> heatmap;     // RGBA8: black equal, blue..red growing difference, magenta coverage mismatch
 
   double identicalShare() const { return pixels ? double(identical) / double(pixels) : 1.0; }

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -67,6 +68,7 @@ struct PlanPass {
   uint32_t light = 0;
   uint32_t width = 0, height = 0;
   Vec4<float> clear{0, 0, 0, 1};
+  uint8_t clearStencil = 0;         // main pass, when FramePlan::depthFormat has stencil
   float biasConstant = 0, biasClamp = 0, biasSlope = 0;  // dynamic depth bias (shadow passes)
   Mat4<float> pushConstants = Mat4<float>::identity();   // the light's view-projection (shadow passes)
   std::vector<PlanDraw> draws;
@@ -74,6 +76,9 @@ struct PlanPass {
 
 struct FramePlan {
   ImageSettings image;
+  // The main pass's depth attachment: D32_SFLOAT, or D24_UNORM_S8_UINT for
+  // plans that use stencil (the pipelines' rendering formats must agree).
+  VkFormat depthFormat = VK_FORMAT_D32_SFLOAT;
   bool pcf = false;
   shaders::FrameUniforms frame{};
   std::array<uint32_t, shaders::kMaxLights> shadowMapSize{};  // 0: no shadow map for that light
@@ -96,6 +101,12 @@ PlanResult buildPlan(const Scene& scene, const RenderOptions& options = {});
 // frame UBO + 8 shadow maps, set 1 = object UBO + 2 textures, and 64 bytes of
 // push constants.
 inline constexpr uint32_t kPlanPushConstantBytes = sizeof(Mat4<float>);
+
+// Whether an executor can render `plan`'s main depth format (empty) or why
+// not; and a depth aspect copied to a buffer (D32: floats; D24: the low 24
+// bits of each 32-bit word) as floats in [0,1].
+std::string checkPlanDepthFormat(const FramePlan& plan);
+std::vector<float> depthAsFloat(VkFormat format, std::span<const std::byte> copied);
 
 // Runs a plan on softvk (what renderScene does after buildPlan).
 RenderOutput executePlan(const FramePlan& plan, uint32_t workers);

@@ -124,7 +124,8 @@ struct RenderOutput {
   uint32_t width = 0, height = 0;
   VkFormat format = VK_FORMAT_R8G8B8A8_UNORM;
   std::vector<std::byte> color;  // texels of `format`, row 0 at the top
-  std::vector<float> depth;      // D32 values, row 0 at the top
+  std::vector<float> depth;      // depth in [0,1] as float (D24 converted), row 0 at the top
+  std::vector<uint8_t> stencil;  // when the depth format has stencil, row 0 at the top
   double loadMs = 0, renderMs = 0;
   uint64_t triangles = 0;
 };
