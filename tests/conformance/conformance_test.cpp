@@ -3,7 +3,11 @@
 // tests need lavapipe; without it they fail with what to install.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <limits>
+#include <numbers>
 #include <cstring>
 #include <algorithm>
 #include <functional>
@@ -26,6 +30,7 @@ const fs::path kReportDir = SOFTVK_CONFORMANCE_REPORT_DIR;
 struct DriverPair {
   Comparison c;
   uint32_t validationErrors = 0;
+  scene::RenderOutput ours, theirs;  // the two renders, for invariants on each
 };
 
 // Runs `plan` on both drivers, writes the images into the report folder, and
@@ -43,6 +48,8 @@ DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
   r.validationErrors = theirs.validationErrors;
   if (!ours.ok || !theirs.image.ok) return r;
   r.c = compareRenders(ours, theirs.image);
+  r.ours = ours;
+  r.theirs = theirs.image;
   fs::create_directories(kReportDir);
   const std::string stem = (kReportDir / name).string();
   scene::writePng(stem + "-softvk.png", ours.width, ours.height, scene::toRgba8(ours.format, ours.color, ours.width, ours.height));
@@ -676,6 +683,216 @@ TEST(Conformance, ShadowsAndAlphaStack) {
       const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
       EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
       EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.995);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Hard cases on both drivers (issue: accuracy). softvk's invariants are
+// asserted; lavapipe's behaviour on the same input is printed beside them
+// ("hard-case ..." lines) and its images land in the report folder.
+
+// Hits per pixel of an additive 1/255 render (red channel).
+std::vector<int> hitsOf(const scene::RenderOutput& r) {
+  const std::vector<uint8_t> px = scene::toRgba8(r.format, r.color, r.width, r.height);
+  std::vector<int> h(px.size() / 4);
+  for (size_t i = 0; i < h.size(); ++i) h[i] = px[i * 4];
+  return h;
+}
+
+struct HitStats {
+  uint64_t zero = 0, one = 0, more = 0;
+};
+HitStats hitStats(const std::vector<int>& h, const std::function<bool(size_t)>& inside) {
+  HitStats s;
+  for (size_t i = 0; i < h.size(); ++i) {
+    if (!inside(i)) continue;
+    (h[i] == 0 ? s.zero : h[i] == 1 ? s.one : s.more) += 1;
+  }
+  return s;
+}
+
+void printHits(const char* name, const HitStats& ours, const HitStats& theirs) {
+  std::printf("hard-case %-26s softvk: %llu once, %llu missed, %llu twice+ | lavapipe: %llu once, %llu missed, %llu twice+\n", name,
+              static_cast<unsigned long long>(ours.one), static_cast<unsigned long long>(ours.zero),
+              static_cast<unsigned long long>(ours.more), static_cast<unsigned long long>(theirs.one),
+              static_cast<unsigned long long>(theirs.zero), static_cast<unsigned long long>(theirs.more));
+}
+
+TEST(HardCasesOnBothDrivers, HugeClipCoordinatesCoverEveryPixelOnce) {
+  // Two triangles sharing the diagonal, vertices at ±M in clip space (w = 1),
+  // far outside the viewport and lavapipe's guard band.
+  for (float m : {1e6f, 1e7f, 1e8f, 1e9f}) {
+    DrawSpec d;
+    d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+    const float step = 1.0f / 255.0f;
+    d.primitives = {{{{-m, -m, 0.5f}, {-m, m, 0.5f}, {m, -m, 0.5f}, {m, -m, 0.5f}, {-m, m, 0.5f}, {m, m, 0.5f}}, {step, step, step, step}}};
+    const std::string name = "huge-" + std::to_string(int(std::log10(m)));
+    const DriverPair r = runBoth(customPlan(64, {d}), name);
+    if (!r.ours.ok || !r.theirs.ok) continue;
+    const HitStats ours = hitStats(hitsOf(r.ours), [](size_t) { return true; });
+    const HitStats theirs = hitStats(hitsOf(r.theirs), [](size_t) { return true; });
+    printHits(name.c_str(), ours, theirs);
+    EXPECT_EQ(ours.one, 64u * 64u) << name;
+  }
+}
+
+TEST(HardCasesOnBothDrivers, ThousandTriangleFanAroundAPixelCentre) {
+  // 1200 triangles around the centre of pixel (32, 32): inside the fan's
+  // inscribed disc every pixel is hit exactly once.
+  constexpr uint32_t kSize = 64;
+  constexpr int kCount = 1200;
+  const float cx = clipOf(32.5f, kSize), cy = clipOf(32.5f, kSize), radius = 0.8f;
+  DrawSpec d;
+  d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+  const float step = 1.0f / 255.0f;
+  Primitive p;
+  p.color = {step, step, step, step};
+  for (int k = 0; k < kCount; ++k) {
+    const double a0 = 2 * std::numbers::pi * k / kCount, a1 = 2 * std::numbers::pi * (k + 1) / kCount;
+    p.vertices.push_back({cx, cy, 0.5f});
+    p.vertices.push_back({cx + radius * float(std::cos(a0)), cy + radius * float(std::sin(a0)), 0.5f});
+    p.vertices.push_back({cx + radius * float(std::cos(a1)), cy + radius * float(std::sin(a1)), 0.5f});
+  }
+  d.primitives = {p};
+  const DriverPair r = runBoth(customPlan(kSize, {d}), "fan-1200");
+  ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+  const double inner = radius * std::cos(std::numbers::pi / kCount) * kSize / 2 - 1.0;  // pixels, with a margin
+  auto inside = [&](size_t i) {
+    const double x = double(i % kSize) + 0.5 - 32.5, y = double(i / kSize) + 0.5 - 32.5;
+    return x * x + y * y < inner * inner;
+  };
+  const HitStats ours = hitStats(hitsOf(r.ours), inside), theirs = hitStats(hitsOf(r.theirs), inside);
+  printHits("fan-1200", ours, theirs);
+  EXPECT_EQ(ours.zero, 0u);
+  EXPECT_EQ(ours.more, 0u);
+  EXPECT_GT(ours.one, 1800u);  // π·(25.6 - 1)² ≈ 1901 pixels
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+}
+
+TEST(HardCasesOnBothDrivers, SliversNeedlesAndCollinearTriangles) {
+  // Area below 1/256 pixel, needles across the screen, collinear and
+  // repeated vertices; coverage compared with lavapipe, and no pixel hit by
+  // a zero-area triangle.
+  constexpr uint32_t kSize = 128;
+  const float step = 1.0f / 255.0f;
+  DrawSpec d;
+  d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+  Primitive slivers{{}, {step, step, step, step}};
+  for (int k = 0; k < 40; ++k) {
+    // Through a row of pixel centres, from 1/640 to 1/16 pixel high (below
+    // 1/256 they snap to nothing).
+    const float y = clipOf(2.5f + 3.0f * float(k), kSize), x0 = clipOf(1.0f, kSize), x1 = clipOf(127.0f, kSize);
+    const float thin = float(k + 1) / 640.0f * (2.0f / float(kSize));
+    slivers.vertices.insert(slivers.vertices.end(), {{x0, y, 0.5f}, {x1, y + thin, 0.5f}, {x1, y - thin, 0.5f}});
+  }
+  Primitive degenerate{{}, {step, step, step, step}};
+  for (int k = 0; k < 20; ++k) {
+    const float a = clipOf(float(k) * 6.0f + 0.5f, kSize), b = clipOf(float(k) * 6.0f + 3.5f, kSize);
+    degenerate.vertices.insert(degenerate.vertices.end(), {{a, a, 0.5f}, {b, b, 0.5f}, {(a + b) / 2, (a + b) / 2, 0.5f}});  // collinear
+    degenerate.vertices.insert(degenerate.vertices.end(), {{a, b, 0.5f}, {a, b, 0.5f}, {b, a, 0.5f}});                    // repeated vertex
+  }
+  d.primitives = {slivers, degenerate};
+  const DriverPair r = runBoth(customPlan(kSize, {d}), "slivers");
+  ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+  std::printf("hard-case %-26s coverage mismatches %llu, max difference %.0f LSB\n", "slivers",
+              static_cast<unsigned long long>(r.c.coverageMismatches), r.c.maxDifference);
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+}
+
+TEST(HardCasesOnBothDrivers, NaNAndInfinitePositionsDrawNothing) {
+  // Triangles with a NaN or ±Inf coordinate beside a normal one: neither
+  // driver crashes; softvk drops exactly the bad ones.
+  constexpr uint32_t kSize = 32;
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  DrawSpec d;
+  d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+  const float step = 1.0f / 255.0f;
+  Primitive p = rect(4, 4, 28, 28, kSize, 0.5f, {step, step, step, step});
+  for (float bad : {nan, inf, -inf}) {
+    p.vertices.insert(p.vertices.end(), {{bad, -1, 0.5f}, {-1, 1, 0.5f}, {1, 1, 0.5f}});
+    p.vertices.insert(p.vertices.end(), {{-1, -1, bad}, {-1, 1, 0.5f}, {1, -1, 0.5f}});
+  }
+  d.primitives = {p};
+  const DriverPair r = runBoth(customPlan(kSize, {d}), "nan-inf");
+  ASSERT_TRUE(r.ours.ok) << r.ours.error;
+  const auto inRect = [](size_t i) {
+    const size_t x = i % kSize, y = i / kSize;
+    return x >= 4 && x < 28 && y >= 4 && y < 28;
+  };
+  const HitStats oursIn = hitStats(hitsOf(r.ours), inRect);
+  const HitStats oursOut = hitStats(hitsOf(r.ours), [&](size_t i) { return !inRect(i); });
+  EXPECT_EQ(oursIn.one, 24u * 24u);
+  EXPECT_EQ(oursOut.one + oursOut.more, 0u);
+  if (r.theirs.ok) {
+    const HitStats theirsIn = hitStats(hitsOf(r.theirs), inRect);
+    const HitStats theirsOut = hitStats(hitsOf(r.theirs), [&](size_t i) { return !inRect(i); });
+    std::printf("hard-case %-26s softvk: rect %llu/576 once, %llu pixels outside | lavapipe: rect %llu/576 once, %llu pixels outside\n",
+                "nan-inf", static_cast<unsigned long long>(oursIn.one), static_cast<unsigned long long>(oursOut.one + oursOut.more),
+                static_cast<unsigned long long>(theirsIn.one), static_cast<unsigned long long>(theirsOut.one + theirsOut.more));
+  }
+}
+
+TEST(HardCasesOnBothDrivers, ExtremeLightingStaysFiniteAndClamped) {
+  // Light exactly at a vertex (d = 0), shininess 0 and 10000, attenuation
+  // making the light 1e12 times brighter, emission above 1, flipped and
+  // zero-length normals: on a float target both drivers must write finite
+  // colours in [0,1] (SHADING.md's clamp).
+  const fs::path dir = fs::path(SOFTVK_CONFORMANCE_REPORT_DIR) / "hard-case-inputs";
+  fs::create_directories(dir);
+  {
+    // Two triangles: one with flipped normals, one with zero-length ones.
+    std::ofstream ply(dir / "bad_normals.ply");
+    ply << "ply\nformat ascii 1.0\nelement vertex 6\nproperty float x\nproperty float y\nproperty float z\n"
+           "property float nx\nproperty float ny\nproperty float nz\nelement face 2\nproperty list uchar int vertex_indices\n"
+           "end_header\n"
+           "-1 0 0 0 0 -1\n0 1 0 0 0 -1\n-1 1 0 0 0 -1\n"
+           "0 0 0 0 0 0\n1 1 0 0 0 0\n0 1 0 0 0 0\n"
+           "3 0 2 1\n3 3 5 4\n";
+  }
+  for (float shininess : {0.0f, 10000.0f}) {
+    scene::Scene s;
+    s.image = {96, 96, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 1}};
+    s.camera.eye = {0, 0.5f, 3};
+    s.camera.target = {0, 0.3f, 0};
+    scene::Object ball;
+    ball.name = "ball";
+    ball.mesh.generator = "sphere";
+    ball.mesh.radius = 0.5f;
+    ball.material.specular = {1, 1, 1};
+    ball.material.shininess = shininess;
+    ball.material.emission = {0.5f, 1.5f, 3.0f};
+    scene::Object tris;
+    tris.name = "bad normals";
+    tris.mesh.file = (dir / "bad_normals.ply").string();
+    tris.cull = false;
+    tris.material.specular = {1, 1, 1};
+    tris.material.shininess = shininess;
+    s.objects = {ball, tris};
+    scene::Light atVertex;
+    atVertex.position = {0, 0.5f, 0};  // the sphere's north pole, a vertex
+    scene::Light blinding;
+    blinding.position = {2, 2, 2};
+    blinding.attenuation = {1e-12f, 0, 0};
+    s.lights = {atVertex, blinding};
+    for (scene::ShadingMode m : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong, scene::ShadingMode::Cel}) {
+      const std::string name = std::string("lighting-") + scene::shadingModeName(m) + "-n" + std::to_string(int(shininess));
+      const DriverPair r = runBoth(planOf(s, m), name);
+      if (!r.ours.ok || !r.theirs.ok) continue;
+      auto check = [](const scene::RenderOutput& o, uint64_t& bad) {
+        const auto* f = reinterpret_cast<const float*>(o.color.data());
+        for (size_t i = 0; i < o.color.size() / 4; ++i) {
+          if (!(f[i] >= 0.0f && f[i] <= 1.0f)) ++bad;
+        }
+      };
+      uint64_t oursBad = 0, theirsBad = 0;
+      check(r.ours, oursBad);
+      check(r.theirs, theirsBad);
+      std::printf("hard-case %-26s softvk: %llu channels non-finite or outside [0,1] | lavapipe: %llu\n", name.c_str(),
+                  static_cast<unsigned long long>(oursBad), static_cast<unsigned long long>(theirsBad));
+      EXPECT_EQ(oursBad, 0u) << name;
+      EXPECT_EQ(r.c.coverageMismatches, 0u) << name;
     }
   }
 }
