@@ -244,6 +244,10 @@ TEST(Conformance, DemoScene) {
   const DriverPair r = runBoth(planOf(s), "demo");
   EXPECT_EQ(r.c.coverageMismatches, 0u);
   EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.995);
+  // Blending, LOD and sRGB decode rules: measured max 2 LSB. Depth is
+  // bit-identical (the vertex stage sums M·v in Mesa's order).
+  EXPECT_LE(r.c.maxDifference, 2.0);
+  EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
 }
 
 class ModeTest : public ::testing::TestWithParam<scene::ShadingMode> {};
@@ -683,6 +687,7 @@ TEST(Conformance, ShadowsAndAlphaStack) {
       const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
       EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
       EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.995);
+      EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
     }
   }
 }
@@ -893,6 +898,7 @@ TEST(HardCasesOnBothDrivers, ExtremeLightingStaysFiniteAndClamped) {
                   static_cast<unsigned long long>(oursBad), static_cast<unsigned long long>(theirsBad));
       EXPECT_EQ(oursBad, 0u) << name;
       EXPECT_EQ(r.c.coverageMismatches, 0u) << name;
+      EXPECT_EQ(r.c.depthUlpsOverOne, 0u) << name;
     }
   }
 }

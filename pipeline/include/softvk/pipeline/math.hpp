@@ -278,12 +278,18 @@ struct Mat4 {
   constexpr void set(int r, int c, T v) { col[c][r] = v; }
 };
 
-// M·v with the products summed in column order (x, y, z, w), unfused.
+// M·v summed from the last column inwards, unfused:
+// c0·x + (c1·y + (c2·z + c3·w)). That is the order SPIR-V's
+// OpMatrixTimesVector gets in Mesa (an ffma chain from the last column,
+// which llvmpipe lowers to separate multiplies and adds), so the functor
+// shaders' positions match the GLSL twins' on lavapipe bit for bit; summing
+// in column order instead moves depth by up to 5 ULP on perspective
+// triangles (docs/conformance.md).
 template <class T, class U>
 Vec4<U> operator*(const Mat4<T>& m, const Vec4<U>& v) {
   Vec4<U> r;
   for (int i = 0; i < 4; ++i) {
-    r[i] = U(m.col[0][i]) * v.x + U(m.col[1][i]) * v.y + U(m.col[2][i]) * v.z + U(m.col[3][i]) * v.w;
+    r[i] = U(m.col[0][i]) * v.x + (U(m.col[1][i]) * v.y + (U(m.col[2][i]) * v.z + U(m.col[3][i]) * v.w));
   }
   return r;
 }
