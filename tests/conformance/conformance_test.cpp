@@ -415,16 +415,18 @@ TEST(Conformance, EveryDepthCompareOp) {
   }
 }
 
+// Every core blend factor.
+constexpr VkBlendFactor kBlendFactors[] = {
+    VK_BLEND_FACTOR_ZERO, VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_SRC_COLOR, VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR,
+    VK_BLEND_FACTOR_DST_COLOR, VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR, VK_BLEND_FACTOR_SRC_ALPHA,
+    VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_FACTOR_DST_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA,
+    VK_BLEND_FACTOR_CONSTANT_COLOR, VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR, VK_BLEND_FACTOR_CONSTANT_ALPHA,
+    VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA, VK_BLEND_FACTOR_SRC_ALPHA_SATURATE};
+
 TEST(Conformance, BlendFactorsAndOps) {
   // Cells over a background: every factor as source (destination
   // ONE_MINUS_SRC_ALPHA), every factor as destination (source SRC_ALPHA),
   // and every op; lavapipe blends UNORM8 in 8-bit fixed point.
-  const VkBlendFactor factors[] = {
-      VK_BLEND_FACTOR_ZERO, VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_SRC_COLOR, VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR,
-      VK_BLEND_FACTOR_DST_COLOR, VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR, VK_BLEND_FACTOR_SRC_ALPHA,
-      VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_FACTOR_DST_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA,
-      VK_BLEND_FACTOR_CONSTANT_COLOR, VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR, VK_BLEND_FACTOR_CONSTANT_ALPHA,
-      VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA, VK_BLEND_FACTOR_SRC_ALPHA_SATURATE};
   std::vector<DrawSpec> draws;
   DrawSpec background;
   background.primitives = {rect(0, 0, 64, 64, 64, 0.5f, {0.2f, 0.5f, 0.9f, 0.3f})};
@@ -447,8 +449,8 @@ TEST(Conformance, BlendFactorsAndOps) {
     };
     draws.push_back(d);
   };
-  for (VkBlendFactor f : factors) add(f, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_OP_ADD);
-  for (VkBlendFactor f : factors) add(VK_BLEND_FACTOR_SRC_ALPHA, f, VK_BLEND_OP_ADD);
+  for (VkBlendFactor f : kBlendFactors) add(f, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_OP_ADD);
+  for (VkBlendFactor f : kBlendFactors) add(VK_BLEND_FACTOR_SRC_ALPHA, f, VK_BLEND_OP_ADD);
   for (int op = VK_BLEND_OP_ADD; op <= VK_BLEND_OP_MAX; ++op) {
     add(VK_BLEND_FACTOR_SRC_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VkBlendOp(op));
   }
@@ -586,12 +588,6 @@ TEST(Conformance, EveryBlendFactorPairAndOp) {
   // The whole matrix: 15 source × 15 destination factors × 5 ops, one 6×6
   // cell each, with the alpha factors swapped against the colour ones so
   // the alpha equation is exercised independently.
-  const VkBlendFactor factors[] = {
-      VK_BLEND_FACTOR_ZERO, VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_SRC_COLOR, VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR,
-      VK_BLEND_FACTOR_DST_COLOR, VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR, VK_BLEND_FACTOR_SRC_ALPHA,
-      VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA, VK_BLEND_FACTOR_DST_ALPHA, VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA,
-      VK_BLEND_FACTOR_CONSTANT_COLOR, VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR, VK_BLEND_FACTOR_CONSTANT_ALPHA,
-      VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA, VK_BLEND_FACTOR_SRC_ALPHA_SATURATE};
   constexpr uint32_t kGrid = 34, kCell = 6, kSize = kGrid * kCell;
   std::vector<DrawSpec> draws;
   DrawSpec background;
@@ -599,8 +595,8 @@ TEST(Conformance, EveryBlendFactorPairAndOp) {
   draws.push_back(background);
   uint32_t cell = 0;
   for (int op = VK_BLEND_OP_ADD; op <= VK_BLEND_OP_MAX; ++op) {
-    for (VkBlendFactor sf : factors) {
-      for (VkBlendFactor df : factors) {
+    for (VkBlendFactor sf : kBlendFactors) {
+      for (VkBlendFactor df : kBlendFactors) {
         const float x = float(cell % kGrid * kCell), y = float(cell / kGrid * kCell);
         ++cell;
         DrawSpec d;
