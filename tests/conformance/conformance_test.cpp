@@ -899,5 +899,76 @@ TEST(HardCasesOnBothDrivers, ExtremeLightingStaysFiniteAndClamped) {
   }
 }
 
+TEST(HardCasesOnBothDrivers, SubPixelMotionChangesCoverageMonotonically) {
+  // A triangle swept right across two pixels in steps of 16/512 pixel:
+  // every pixel enters the coverage at most once and leaves at most once.
+  constexpr uint32_t kSize = 16;
+  constexpr int kSamples = 64;
+  std::vector<std::vector<int>> ours(kSize * kSize), theirs(kSize * kSize);
+  for (int s = 0; s < kSamples; ++s) {
+    const float dx = float(s * 16) / 512.0f;
+    DrawSpec d;
+    d.primitives = {{{{clipOf(3.3f + dx, kSize), clipOf(2.1f, kSize), 0.5f},
+                      {clipOf(5.2f + dx, kSize), clipOf(13.7f, kSize), 0.5f},
+                      {clipOf(11.9f + dx, kSize), clipOf(6.4f, kSize), 0.5f}},
+                     {1, 1, 1, 1}}};
+    const DriverPair r = runBoth(customPlan(kSize, {d}), "motion-" + std::to_string(s));
+    ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+    for (size_t i = 0; i < kSize * kSize; ++i) {
+      ours[i].push_back(r.ours.depth[i] < 1.0f ? 1 : 0);
+      theirs[i].push_back(r.theirs.depth[i] < 1.0f ? 1 : 0);
+    }
+  }
+  auto nonMonotonic = [](const std::vector<std::vector<int>>& seq) {
+    uint64_t bad = 0;
+    for (const auto& px : seq) {
+      int transitions = 0;
+      for (size_t k = 1; k < px.size(); ++k) transitions += px[k] != px[k - 1] ? 1 : 0;
+      bad += transitions > 2 ? 1 : 0;
+    }
+    return bad;
+  };
+  const uint64_t oursBad = nonMonotonic(ours), theirsBad = nonMonotonic(theirs);
+  std::printf("hard-case %-26s softvk: %llu pixels non-monotonic | lavapipe: %llu\n", "sub-pixel-motion",
+              static_cast<unsigned long long>(oursBad), static_cast<unsigned long long>(theirsBad));
+  EXPECT_EQ(oursBad, 0u);
+}
+
+TEST(HardCasesOnBothDrivers, CoplanarDepthFarFromTheEyeAndFarPlaneCrossings) {
+  // near 0.01, far 1000: a plane 500 units away drawn red with LESS, then
+  // again green with LESS_OR_EQUAL, must be green everywhere (identical
+  // vertices give identical depth); triangles crossing the far plane are
+  // clipped there.
+  const Mat4<float> vp = scene::perspective(1.0f, 1.0f, 0.01f, 1000.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+  constexpr uint32_t kSize = 64;
+  const float z = -500.0f, e = 200.0f;
+  auto plane = [&](Vec4<float> color) {
+    return Primitive{{{-e, -e, z}, {-e, e, z}, {e, -e, z}, {e, -e, z}, {-e, e, z}, {e, e, z * 1.0001f}}, color};
+  };
+  DrawSpec red, green, far;
+  red.primitives = {plane({1, 0, 0, 1})};
+  red.state = [](GraphicsPipelineCreateInfo& i) { i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS; };
+  green.primitives = {plane({0, 1, 0, 1})};
+  green.state = [](GraphicsPipelineCreateInfo& i) { i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL; };
+  // Reaching from 400 to 3000 away: the far plane cuts it.
+  far.primitives = {{{{-100, -200, -400}, {1000, 0, -3000}, {-100, 200, -400}}, {0, 0, 1, 1}}};
+  far.state = [](GraphicsPipelineCreateInfo& i) { i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS; };
+  const DriverPair r = runBoth(customPlan(kSize, {red, green, far}, vp), "coplanar-far");
+  ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+  auto redPixels = [](const scene::RenderOutput& o) {
+    const std::vector<uint8_t> px = scene::toRgba8(o.format, o.color, o.width, o.height);
+    uint64_t n = 0;
+    for (size_t i = 0; i < px.size(); i += 4) n += px[i] > 128 && px[i + 1] < 128 ? 1 : 0;
+    return n;
+  };
+  const uint64_t oursRed = redPixels(r.ours), theirsRed = redPixels(r.theirs);
+  std::printf("hard-case %-26s softvk: %llu red (z-fighting) pixels | lavapipe: %llu; coverage mismatches %llu\n", "coplanar-far",
+              static_cast<unsigned long long>(oursRed), static_cast<unsigned long long>(theirsRed),
+              static_cast<unsigned long long>(r.c.coverageMismatches));
+  EXPECT_EQ(oursRed, 0u);
+  EXPECT_GT(r.c.coveredBoth, 1000u);
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+}
+
 }  // namespace
 }  // namespace softvk::conformance
