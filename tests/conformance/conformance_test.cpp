@@ -18,6 +18,7 @@
 #include "softvk/conformance/lavapipe.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/scene/image_file.hpp"
+#include "softvk/scene/mesh.hpp"
 #include "softvk/scene/plan.hpp"
 
 namespace softvk::conformance {
@@ -968,6 +969,77 @@ TEST(HardCasesOnBothDrivers, CoplanarDepthFarFromTheEyeAndFarPlaneCrossings) {
   EXPECT_EQ(oursRed, 0u);
   EXPECT_GT(r.c.coveredBoth, 1000u);
   EXPECT_EQ(r.c.coverageMismatches, 0u);
+}
+
+TEST(HardCasesOnBothDrivers, ClosedSphereAtSubPixelOffsetsIsWatertight) {
+  // A closed sphere (no culling, additive): every pixel is covered by the
+  // front and the back exactly once each, so 0 or 2 hits, never 1 or 3.
+  constexpr uint32_t kSize = 64;
+  const scene::Mesh sphere = scene::makeSphere(0.7f, 40, 20);
+  uint64_t oursBad = 0, theirsBad = 0;
+  for (int k = 0; k < 4; ++k) {
+    const float off = float(k) / 8.0f * (2.0f / float(kSize));  // k/8 pixel
+    Primitive p;
+    const float step = 1.0f / 255.0f;
+    p.color = {step, step, step, step};
+    for (uint32_t idx : sphere.indices) {
+      const Vec3<float>& v = sphere.positions[idx];
+      p.vertices.push_back({v.x + off, v.y + off * 0.37f, 0.5f + 0.25f * v.z});
+    }
+    DrawSpec d;
+    d.primitives = {p};
+    d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+    const DriverPair r = runBoth(customPlan(kSize, {d}), "sphere-offset-" + std::to_string(k));
+    ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+    uint64_t twice = 0;
+    for (int h : hitsOf(r.ours)) {
+      oursBad += (h == 1 || h > 2) ? 1 : 0;
+      twice += h == 2 ? 1 : 0;
+    }
+    EXPECT_GT(twice, 1200u);  // π·22² ≈ 1500 pixels inside the silhouette
+    for (int h : hitsOf(r.theirs)) theirsBad += (h == 1 || h > 2) ? 1 : 0;
+    EXPECT_EQ(r.c.coverageMismatches, 0u);
+  }
+  std::printf("hard-case %-26s softvk: %llu pixels hit once or 3+ times | lavapipe: %llu\n", "sphere-sub-pixel",
+              static_cast<unsigned long long>(oursBad), static_cast<unsigned long long>(theirsBad));
+  EXPECT_EQ(oursBad, 0u);
+}
+
+TEST(HardCasesOnBothDrivers, NaNAndInfiniteUniformsNeverReachTheFramebuffer) {
+  // NaN in a material colour and in the shininess, an infinite light
+  // position and attenuation: on a float target every channel either
+  // driver writes is finite.
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  scene::Scene s;
+  s.image = {64, 64, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 1}};
+  s.camera.eye = {0, 0, 3};
+  scene::Object ball;
+  ball.mesh.generator = "sphere";
+  ball.material.diffuse = {nan, 0.5f, 0.5f};
+  ball.material.specular = {1, 1, 1};
+  ball.material.shininess = nan;
+  s.objects = {ball};
+  scene::Light l1, l2;
+  l1.position = {inf, 1, 1};
+  l2.attenuation = {0, inf, 0};
+  s.lights = {l1, l2};
+  for (scene::ShadingMode m : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong, scene::ShadingMode::Cel}) {
+    const std::string name = std::string("nan-uniforms-") + scene::shadingModeName(m);
+    const DriverPair r = runBoth(planOf(s, m), name);
+    ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+    auto nonFinite = [](const scene::RenderOutput& o) {
+      const auto* f = reinterpret_cast<const float*>(o.color.data());
+      uint64_t n = 0;
+      for (size_t i = 0; i < o.color.size() / 4; ++i) n += std::isfinite(f[i]) ? 0 : 1;
+      return n;
+    };
+    const uint64_t ours = nonFinite(r.ours), theirs = nonFinite(r.theirs);
+    std::printf("hard-case %-26s softvk: %llu non-finite channels | lavapipe: %llu; coverage mismatches %llu\n", name.c_str(),
+                static_cast<unsigned long long>(ours), static_cast<unsigned long long>(theirs),
+                static_cast<unsigned long long>(r.c.coverageMismatches));
+    EXPECT_EQ(ours, 0u) << name;
+    EXPECT_GT(r.c.coveredBoth, 500u) << name;
+  }
 }
 
 }  // namespace
