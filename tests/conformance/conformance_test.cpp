@@ -13,6 +13,7 @@
 #include <functional>
 #include <optional>
 #include <random>
+#include <tuple>
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
@@ -1026,6 +1027,79 @@ TEST(HardCasesOnBothDrivers, NaNAndInfiniteUniformsNeverReachTheFramebuffer) {
   for (scene::ShadingMode m : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong, scene::ShadingMode::Cel}) {
     const std::string name = std::string("nan-uniforms-") + scene::shadingModeName(m);
     const DriverPair r = runBoth(planOf(s, m), name);
+    ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+    auto nonFinite = [](const scene::RenderOutput& o) {
+      const auto* f = reinterpret_cast<const float*>(o.color.data());
+      uint64_t n = 0;
+      for (size_t i = 0; i < o.color.size() / 4; ++i) n += std::isfinite(f[i]) ? 0 : 1;
+      return n;
+    };
+    const uint64_t ours = nonFinite(r.ours), theirs = nonFinite(r.theirs);
+    std::printf("hard-case %-26s softvk: %llu non-finite channels | lavapipe: %llu; coverage mismatches %llu\n", name.c_str(),
+                static_cast<unsigned long long>(ours), static_cast<unsigned long long>(theirs),
+                static_cast<unsigned long long>(r.c.coverageMismatches));
+    EXPECT_EQ(ours, 0u) << name;
+    EXPECT_GT(r.c.coveredBoth, 500u) << name;
+  }
+}
+
+TEST(HardCasesOnBothDrivers, DepthBiasExtremesStayInRange) {
+  // Constant and slope factors of ±1e30 (and a clamp): on D32_SFLOAT every
+  // stored depth stays finite and in [0,1].
+  constexpr uint32_t kSize = 32;
+  const float tilt[] = {-0.9f, 0.2f, 0.9f};
+  for (const auto& [constant, slope, clamp] : {std::tuple{1e30f, 1e30f, 0.0f}, std::tuple{-1e30f, -1e30f, 0.0f},
+                                               std::tuple{1e30f, -1e30f, 0.25f}}) {
+    DrawSpec biased;
+    biased.primitives = {{{{-1, -1, tilt[1]}, {-1, 1, tilt[0]}, {1, -1, tilt[2]}, {1, -1, tilt[2]}, {-1, 1, tilt[0]}, {1, 1, tilt[1]}},
+                          {0.2f, 0.4f, 0.8f, 1}}};
+    biased.state = [=](GraphicsPipelineCreateInfo& i) {
+      i.rasterization.depthBiasEnable = true;
+      i.rasterization.depthBiasConstantFactor = constant;
+      i.rasterization.depthBiasSlopeFactor = slope;
+      i.rasterization.depthBiasClamp = clamp;
+    };
+    const std::string name = "bias-" + std::to_string(int(constant > 0)) + std::to_string(int(slope > 0)) + (clamp > 0 ? "-clamp" : "");
+    const DriverPair r = runBoth(customPlan(kSize, {biased}), name);
+    ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+    auto outOfRange = [](const scene::RenderOutput& o) {
+      uint64_t n = 0;
+      for (float d : o.depth) n += (d >= 0.0f && d <= 1.0f) ? 0 : 1;
+      return n;
+    };
+    const uint64_t ours = outOfRange(r.ours), theirs = outOfRange(r.theirs);
+    std::printf("hard-case %-26s softvk: %llu depths outside [0,1] | lavapipe: %llu; coverage mismatches %llu, max depth difference %g\n",
+                name.c_str(), static_cast<unsigned long long>(ours), static_cast<unsigned long long>(theirs),
+                static_cast<unsigned long long>(r.c.coverageMismatches), r.c.maxDepthDifference);
+    EXPECT_EQ(ours, 0u) << name;
+  }
+}
+
+TEST(HardCasesOnBothDrivers, NaNNormalsAndTextureCoordinates) {
+  // Every third vertex of a lit, textured sphere gets a NaN normal and an
+  // infinite texture coordinate: no non-finite channel on a float target.
+  scene::Scene s;
+  s.image = {64, 64, VK_FORMAT_R32G32B32A32_SFLOAT, {0, 0, 0, 1}};
+  s.camera.eye = {0, 0, 3};
+  scene::Object ball;
+  ball.mesh.generator = "sphere";
+  ball.material.specular = {1, 1, 1};
+  scene::TextureStage checker;
+  checker.procedural = "checker";
+  ball.material.stages = {checker};
+  s.objects = {ball};
+  s.lights = {scene::Light{}};
+  const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
+  for (scene::ShadingMode m : {scene::ShadingMode::Gouraud, scene::ShadingMode::Phong}) {
+    scene::FramePlan plan = planOf(s, m);
+    ASSERT_FALSE(plan.objects.empty());
+    for (size_t i = 0; i < plan.objects[0].vertices.size(); i += 3) {
+      scene::PlanVertex& v = plan.objects[0].vertices[i];
+      v.normal[0] = nan;
+      v.uv[1] = inf;
+    }
+    const std::string name = std::string("nan-normals-uv-") + scene::shadingModeName(m);
+    const DriverPair r = runBoth(plan, name);
     ASSERT_TRUE(r.ours.ok && r.theirs.ok);
     auto nonFinite = [](const scene::RenderOutput& o) {
       const auto* f = reinterpret_cast<const float*>(o.color.data());
