@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/format.hpp"
 #include "softvk/pipeline/vertex_record.hpp"
 #include "softvk/shaders/shading.hpp"
@@ -25,38 +26,6 @@ class Failed : public std::runtime_error {
 };
 
 constexpr uint32_t kMaxFloats = kVaryingBase + kMaxVaryingFloats;
-
-double blendFactor(VkBlendFactor f, int c, const std::array<double, 4>& s, const std::array<double, 4>& d,
-                   const std::array<float, 4>& k) {
-  switch (f) {
-    case VK_BLEND_FACTOR_ZERO: return 0;
-    case VK_BLEND_FACTOR_ONE: return 1;
-    case VK_BLEND_FACTOR_SRC_COLOR: return s[c];
-    case VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR: return 1 - s[c];
-    case VK_BLEND_FACTOR_DST_COLOR: return d[c];
-    case VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR: return 1 - d[c];
-    case VK_BLEND_FACTOR_SRC_ALPHA: return s[3];
-    case VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA: return 1 - s[3];
-    case VK_BLEND_FACTOR_DST_ALPHA: return d[3];
-    case VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA: return 1 - d[3];
-    case VK_BLEND_FACTOR_CONSTANT_COLOR: return k[size_t(c)];
-    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR: return 1 - k[size_t(c)];
-    case VK_BLEND_FACTOR_CONSTANT_ALPHA: return k[3];
-    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA: return 1 - k[3];
-    case VK_BLEND_FACTOR_SRC_ALPHA_SATURATE: return c == 3 ? 1 : std::min(s[3], 1 - d[3]);
-    default: return 0;
-  }
-}
-
-double blendOp(VkBlendOp op, double s, double sf, double d, double df) {
-  switch (op) {
-    case VK_BLEND_OP_SUBTRACT: return s * sf - d * df;
-    case VK_BLEND_OP_REVERSE_SUBTRACT: return d * df - s * sf;
-    case VK_BLEND_OP_MIN: return std::min(s, d);
-    case VK_BLEND_OP_MAX: return std::max(s, d);
-    default: return s * sf + d * df;
-  }
-}
 
 bool compareOp(VkCompareOp op, double a, double b) {
   switch (op) {
@@ -436,12 +405,9 @@ class Reference {
             if (unorm) {
               for (double& x : s) x = std::clamp(x, 0.0, 1.0);
             }
-            for (int ch = 0; ch < 3; ++ch) {
-              r[size_t(ch)] = blendOp(bs.colorBlendOp, s[size_t(ch)], blendFactor(bs.srcColorBlendFactor, ch, s, d, pp.info.blendConstants),
-                                      d[size_t(ch)], blendFactor(bs.dstColorBlendFactor, ch, s, d, pp.info.blendConstants));
-            }
-            r[3] = blendOp(bs.alphaBlendOp, s[3], blendFactor(bs.srcAlphaBlendFactor, 3, s, d, pp.info.blendConstants), d[3],
-                           blendFactor(bs.dstAlphaBlendFactor, 3, s, d, pp.info.blendConstants));
+            const std::array<float, 4>& k = pp.info.blendConstants;
+            r = reference::blend(bs.srcColorBlendFactor, bs.dstColorBlendFactor, bs.colorBlendOp, bs.srcAlphaBlendFactor,
+                                 bs.dstAlphaBlendFactor, bs.alphaBlendOp, s, d, {k[0], k[1], k[2], k[3]});
           }
           const uint32_t writeMask = defaultMask ? 0xfu : bs.colorWriteMask;
           for (int ch = 0; ch < 4; ++ch) {

@@ -6,7 +6,7 @@
 #include <cmath>
 #include <random>
 
-#include "reference/blend_reference.hpp"
+#include "softvk/conformance/blend_reference.hpp"
 #include "softvk/shaders/basic.hpp"
 #include "support/harness.hpp"
 

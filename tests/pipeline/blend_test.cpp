@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "reference/blend_reference.hpp"
+#include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/blend.hpp"
 
 namespace softvk {

@@ -1,5 +1,7 @@
-// Blending in double, straight from the spec's factor and op tables, for
-// checking pipeline/blend.cpp.
+// Blending in double, straight from the spec's factor and op tables: the
+// double reference executor's blend (reference.cpp) and the oracle the icd
+// tests check pipeline/blend.cpp against. It shares no code with the
+// pipeline.
 #pragma once
 
 #include <algorithm>
