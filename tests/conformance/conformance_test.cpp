@@ -722,6 +722,14 @@ void printHits(const char* name, const HitStats& ours, const HitStats& theirs) {
               static_cast<unsigned long long>(theirs.zero), static_cast<unsigned long long>(theirs.more));
 }
 
+// Channels of a float render that are NaN or infinite.
+uint64_t nonFiniteChannels(const scene::RenderOutput& o) {
+  const auto* f = reinterpret_cast<const float*>(o.color.data());
+  uint64_t n = 0;
+  for (size_t i = 0; i < o.color.size() / 4; ++i) n += std::isfinite(f[i]) ? 0 : 1;
+  return n;
+}
+
 TEST(HardCasesOnBothDrivers, HugeClipCoordinatesCoverEveryPixelOnce) {
   // Two triangles sharing the diagonal, vertices at ±M in clip space (w = 1),
   // far outside the viewport and lavapipe's guard band.
@@ -1028,13 +1036,7 @@ TEST(HardCasesOnBothDrivers, NaNAndInfiniteUniformsNeverReachTheFramebuffer) {
     const std::string name = std::string("nan-uniforms-") + scene::shadingModeName(m);
     const DriverPair r = runBoth(planOf(s, m), name);
     ASSERT_TRUE(r.ours.ok && r.theirs.ok);
-    auto nonFinite = [](const scene::RenderOutput& o) {
-      const auto* f = reinterpret_cast<const float*>(o.color.data());
-      uint64_t n = 0;
-      for (size_t i = 0; i < o.color.size() / 4; ++i) n += std::isfinite(f[i]) ? 0 : 1;
-      return n;
-    };
-    const uint64_t ours = nonFinite(r.ours), theirs = nonFinite(r.theirs);
+    const uint64_t ours = nonFiniteChannels(r.ours), theirs = nonFiniteChannels(r.theirs);
     std::printf("hard-case %-26s softvk: %llu non-finite channels | lavapipe: %llu; coverage mismatches %llu\n", name.c_str(),
                 static_cast<unsigned long long>(ours), static_cast<unsigned long long>(theirs),
                 static_cast<unsigned long long>(r.c.coverageMismatches));
@@ -1101,13 +1103,7 @@ TEST(HardCasesOnBothDrivers, NaNNormalsAndTextureCoordinates) {
     const std::string name = std::string("nan-normals-uv-") + scene::shadingModeName(m);
     const DriverPair r = runBoth(plan, name);
     ASSERT_TRUE(r.ours.ok && r.theirs.ok);
-    auto nonFinite = [](const scene::RenderOutput& o) {
-      const auto* f = reinterpret_cast<const float*>(o.color.data());
-      uint64_t n = 0;
-      for (size_t i = 0; i < o.color.size() / 4; ++i) n += std::isfinite(f[i]) ? 0 : 1;
-      return n;
-    };
-    const uint64_t ours = nonFinite(r.ours), theirs = nonFinite(r.theirs);
+    const uint64_t ours = nonFiniteChannels(r.ours), theirs = nonFiniteChannels(r.theirs);
     std::printf("hard-case %-26s softvk: %llu non-finite channels | lavapipe: %llu; coverage mismatches %llu\n", name.c_str(),
                 static_cast<unsigned long long>(ours), static_cast<unsigned long long>(theirs),
                 static_cast<unsigned long long>(r.c.coverageMismatches));
