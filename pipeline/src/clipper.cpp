@@ -126,10 +126,20 @@ uint32_t clipPolygon(const float* v0, const float* v1, const float* v2, uint32_t
       if (differentSign) {
         if (m >= kMaxClipVertices) return 0;
         T* dst = next + m++ * stride;
-        if (dp < T(0)) {
-          interpolate(dst, dp / (dp - dpPrev), cur, prev, ctx);  // going out
-        } else {
-          interpolate(dst, dpPrev / (dpPrev - dp), prev, cur, ctx);  // coming back in
+        // From whichever endpoint is nearer the plane, so t <= 0.5.
+        const T denom = dp - dpPrev;
+        if (dp < T(0)) {  // going out
+          if (-dp < dpPrev) {
+            interpolate(dst, dp / denom, cur, prev, ctx);
+          } else {
+            interpolate(dst, -dpPrev / denom, prev, cur, ctx);
+          }
+        } else {  // coming back in
+          if (-dpPrev < dp) {
+            interpolate(dst, -dpPrev / denom, prev, cur, ctx);
+          } else {
+            interpolate(dst, dp / denom, cur, prev, ctx);
+          }
         }
       }
       prev = cur;

@@ -397,10 +397,33 @@ TEST(Conformance, NearPlaneCrossingsWithVerticesBehindTheEye) {
   }
   d.primitives.push_back({{{-1, -1, 0}, {1, -1, -2}, {0, 1, 2}}, {step, step, step, step}});  // a vertex on the eye plane (w = 0)
   const DriverPair r = runBoth(customPlan(128, {d}, vp), "near-plane");
-  const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
-  // lavapipe's own clipper: about 1e-4 of covered pixels (LAVAPIPE-RULES.md §4.6).
-  EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
-  EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.999);
+  // softvk clips as lavapipe does (new vertices from the endpoint nearer the
+  // plane, unfused viewport transform), so coverage, colour and depth match.
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+  EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
+}
+
+TEST(Conformance, PerspectiveTrianglesClippedAtTheSides) {
+  // Every vertex in front of the near plane, w between 0.5 and 8, but the
+  // triangles reach far beyond the x/y planes: the cut vertices have w != 1.
+  const Mat4<float> vp = scene::perspective(1.0f, 1.0f, 0.1f, 50.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+  std::mt19937 rng(91);
+  std::uniform_real_distribution<float> u(-12.0f, 12.0f), zf(-8.0f, -0.5f);
+  const float step = 1.0f / 255.0f;
+  DrawSpec d;
+  d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
+  for (int i = 0; i < 60; ++i) {
+    Primitive p;
+    for (int k = 0; k < 3; ++k) p.vertices.push_back({u(rng), u(rng), zf(rng)});
+    p.color = {step, step, step, step};
+    d.primitives.push_back(p);
+  }
+  const DriverPair r = runBoth(customPlan(128, {d}, vp), "side-clipped");
+  EXPECT_GT(r.c.coveredBoth, 4000u);
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+  EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
 }
 
 TEST(Conformance, EveryDepthCompareOp) {

@@ -84,6 +84,45 @@ TEST(Clipper, TriangleCrossingTheNearPlaneWithAVertexBehindTheEye) {
   EXPECT_NEAR(cut[kVaryingBase], 1.25f, 1e-6f);
 }
 
+// A cut vertex is interpolated from the edge's endpoint nearer the plane
+// (t <= 0.5), as Mesa 22.3's clipper does: near = near + t·(far - near) with
+// t = dp_near / (dp_near - dp_far). Interpolating from the other endpoint
+// rounds differently, and the depth of the clipped triangle shows it.
+TEST(Clipper, CutVerticesInterpolateFromTheEndpointNearerThePlane) {
+  const ClipContext c = context();
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> xy(-0.7f, 0.7f), w(0.5f, 3.0f), inside(0.01f, 0.99f), behind(-2.0f, -0.01f);
+  std::vector<float> out(kMaxClipVertices * vertexStride(kN));
+  int distinguishing = 0;
+  for (int i = 0; i < 200; ++i) {
+    // Only the near plane (z >= 0) cuts: a is behind it, b and d in front.
+    const float wa = w(rng), wb = w(rng), wd = w(rng);
+    const auto a = vertex(xy(rng) * wa, xy(rng) * wa, behind(rng) * wa, wa, 0);
+    const auto b = vertex(xy(rng) * wb, xy(rng) * wb, inside(rng) * wb, wb, 1);
+    const auto d = vertex(xy(rng) * wd, xy(rng) * wd, inside(rng) * wd, wd, 2);
+    ASSERT_EQ(clipTriangle(a.data(), b.data(), d.data(), c, out.data()), 4u);
+    // Output: cut(a→b), b, d, cut(d→a).
+    const float* cuts[2] = {out.data(), out.data() + 3 * vertexStride(kN)};
+    const float* ends[2] = {b.data(), d.data()};
+    for (int e = 0; e < 2; ++e) {
+      const float dpIn = ends[e][2], dpOut = a[2];
+      const bool outNearer = -dpOut < dpIn;
+      const float* nearV = outNearer ? a.data() : ends[e];
+      const float* farV = outNearer ? ends[e] : a.data();
+      const float dpNear = outNearer ? dpOut : dpIn, dpFar = outNearer ? dpIn : dpOut;
+      const float t = dpNear / (dpNear - dpFar);
+      const float tOther = dpFar / (dpFar - dpNear);
+      for (int k = 0; k < 4; ++k) {
+        const float expected = nearV[k] + t * (farV[k] - nearV[k]);
+        const float other = farV[k] + tOther * (nearV[k] - farV[k]);
+        EXPECT_EQ(cuts[e][k], expected) << "triangle " << i << " edge " << e << " component " << k;
+        distinguishing += expected != other ? 1 : 0;
+      }
+    }
+  }
+  EXPECT_GT(distinguishing, 50);  // the rule is observable in these cases
+}
+
 TEST(Clipper, EverythingBehindTheEyeOrOutsideVanishes) {
   const ClipContext c = context();
   std::vector<float> out(kMaxClipVertices * vertexStride(kN));
