@@ -127,7 +127,7 @@ void measureAccuracy(const scene::FramePlan& plan, uint32_t threads, conformance
 }
 
 int compare(const std::vector<std::string>& inputs, const std::string& reportDir, const std::string& mode, uint32_t threads,
-            bool validation, double minWithin, double maxMismatch, bool reference, const std::string& accuracyOut) {
+            bool validation, double minWithin, double maxMismatch, bool allowUnexplained, bool reference, const std::string& accuracyOut) {
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(reportDir, ec);
@@ -143,8 +143,13 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
   conformance::Tolerance tol;
   tol.minWithinOneLsbShare = minWithin;
   tol.maxCoverageMismatchShare = maxMismatch;
+  tol.requireExplained = !allowUnexplained;
   std::vector<conformance::SceneReport> reports;
-  const std::vector<conformance::AcceptedDifference> accepted = conformance::loadAcceptedDifferences(SOFTVK_EXPECTED_DIFFS);
+  std::vector<conformance::AcceptedDifference> accepted;
+  if (std::string err; !conformance::loadAcceptedDifferences(SOFTVK_EXPECTED_DIFFS, accepted, err)) {
+    std::fprintf(stderr, "softvk compare: %s\n", err.c_str());
+    return 2;
+  }
   bool allPassed = true;
   for (size_t i = 0; i < inputs.size(); ++i) {
     conformance::SceneReport r;
@@ -193,9 +198,10 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
         if (!written) r.error = werr;
       }
     }
-    for (const conformance::AcceptedDifference* d : conformance::rulesFor(accepted, inputs[i])) {
-      r.acceptedRules.push_back(d->rule + ": " + d->reason);
-    }
+    const std::vector<const conformance::AcceptedDifference*> rules =
+        conformance::rulesFor(accepted, inputs[i], plan.ok ? conformance::planFeatures(plan.plan) : std::vector<std::string>{});
+    for (const conformance::AcceptedDifference* d : rules) r.acceptedRules.push_back(d->rule + ": " + d->reason);
+    if (r.error.empty()) r.attribution = conformance::attribute(r.comparison, rules);
     conformance::judge(r, tol);
     std::fprintf(stderr, "  %s: %s\n", r.passed ? "pass" : "FAIL", r.verdict.c_str());
     allPassed = allPassed && r.passed;
@@ -290,6 +296,9 @@ int main(int argc, char** argv) {
   c->add_flag("--validation", validation, "run lavapipe under the Khronos validation layer (errors fail the scene)");
   c->add_option("--min-within-1lsb", minWithin, "tolerance: share of covered pixels within 1 LSB")->capture_default_str();
   c->add_option("--max-coverage-mismatch", maxMismatch, "tolerance: coverage mismatches per covered pixel")->capture_default_str();
+  bool allowUnexplained = false;
+  c->add_flag("--allow-unexplained", allowUnexplained,
+              "pass scenes whose coverage, depth, stencil or >1 LSB colour mismatches no rule in conformance/expected_diffs.txt explains");
   bool reference = false;
   std::string accuracyOut;
   c->add_flag("--reference", reference, "also measure both drivers against the double-precision reference (8-bit and float targets)");
@@ -297,7 +306,7 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (r->parsed()) return render(input, output, depthOut, size, mode, threads);
   if (c->parsed()) {
-    return compare(compareInputs, reportDir, compareMode, compareThreads, validation, minWithin, maxMismatch, reference || !accuracyOut.empty(),
+    return compare(compareInputs, reportDir, compareMode, compareThreads, validation, minWithin, maxMismatch, allowUnexplained, reference || !accuracyOut.empty(),
                    accuracyOut);
   }
   return info();

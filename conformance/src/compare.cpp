@@ -18,6 +18,8 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
   const std::vector<uint8_t> pa = scene::toRgba8(a.format, a.color, a.width, a.height);
   const std::vector<uint8_t> pb = scene::toRgba8(b.format, b.color, b.width, b.height);
   c.heatmap.assign(c.pixels * 4, 0);
+  c.pixelDifference.assign(c.pixels, 0);
+  c.pixelFlags.assign(c.pixels, 0);
   c.stencilCompared = a.stencil.size() == c.pixels && b.stencil.size() == c.pixels;
   double sumAbs = 0, sumSq = 0;
   for (uint64_t i = 0; i < c.pixels; ++i) {
@@ -26,6 +28,7 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
     h[3] = 255;
     if (ca != cb) {
       ++c.coverageMismatches;
+      c.pixelFlags[i] |= Comparison::kCoverageMismatch;
       h[0] = 255;
       h[2] = 255;
     }
@@ -34,7 +37,10 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
       const double dz = std::fabs(double(a.depth[i]) - double(b.depth[i]));
       c.maxDepthDifference = std::max(c.maxDepthDifference, dz);
       const auto ua = std::bit_cast<int32_t>(a.depth[i]), ub = std::bit_cast<int32_t>(b.depth[i]);
-      if (std::abs(int64_t{ua} - ub) > 1) ++c.depthUlpsOverOne;
+      if (std::abs(int64_t{ua} - ub) > 1) {
+        ++c.depthUlpsOverOne;
+        c.pixelFlags[i] |= Comparison::kDepthOverOneUlp;
+      }
     }
     int maxd = 0;
     for (int k = 0; k < 4; ++k) {
@@ -45,8 +51,10 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
     }
     if (c.stencilCompared && a.stencil[i] != b.stencil[i]) {
       ++c.stencilMismatches;
+      c.pixelFlags[i] |= Comparison::kStencilMismatch;
       h[0] = h[1] = 255;  // yellow: stencil differs
     }
+    c.pixelDifference[i] = uint8_t(maxd);
     ++c.histogram[size_t(maxd)];
     c.maxDifference = std::max(c.maxDifference, double(maxd));
     if (maxd == 0) ++c.identical;

@@ -42,37 +42,192 @@ std::string fmt(double v, int digits = 4) {
 
 }  // namespace
 
-std::vector<AcceptedDifference> loadAcceptedDifferences(const std::string& path) {
-  std::vector<AcceptedDifference> out;
-  std::ifstream in(path);
-  std::string line;
-  auto trim = [](std::string s) {
-    const size_t a = s.find_first_not_of(" \t"), b = s.find_last_not_of(" \t");
-    return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
-  };
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t p1 = line.find('|'), p2 = line.find('|', p1 + 1);
-    if (p1 == std::string::npos || p2 == std::string::npos) continue;
-    out.push_back({trim(line.substr(0, p1)), trim(line.substr(p1 + 1, p2 - p1 - 1)), trim(line.substr(p2 + 1))});
+namespace {
+std::string trim(const std::string& s) {
+  const size_t a = s.find_first_not_of(" \t\r"), b = s.find_last_not_of(" \t\r");
+  return a == std::string::npos ? std::string() : s.substr(a, b - a + 1);
+}
+std::vector<std::string> splitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::istringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    if (!trim(item).empty()) out.push_back(trim(item));
   }
   return out;
 }
+bool parseEffects(AcceptedDifference& d, std::string& error) {
+  const std::vector<std::string> items = splitList(d.effects);
+  if (items.empty()) {
+    error = "no effects (expected colour<=N, depth, coverage or stencil)";
+    return false;
+  }
+  for (const std::string& e : items) {
+    if (e == "depth") d.depth = true;
+    else if (e == "coverage") d.coverage = true;
+    else if (e == "stencil") d.stencil = true;
+    else if (e.rfind("colour<=", 0) == 0 && e.size() > 8 && e.size() <= 11 &&
+             e.find_first_not_of("0123456789", 8) == std::string::npos) {
+      d.colourLsb = uint32_t(std::stoul(e.substr(8)));
+    } else {
+      error = "unknown effect \"" + e + "\" (expected colour<=N, depth, coverage or stencil)";
+      return false;
+    }
+  }
+  return true;
+}
+}  // namespace
 
-std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDifference>& all, const std::string& sceneName) {
+bool loadAcceptedDifferences(const std::string& path, std::vector<AcceptedDifference>& out, std::string& error) {
+  out.clear();
+  std::ifstream in(path);
+  if (!in) {
+    error = path + ": cannot open";
+    return false;
+  }
+  std::string line;
+  for (uint32_t number = 1; std::getline(in, line); ++number) {
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    AcceptedDifference d;
+    std::string why;
+    if (!parseAcceptedDifference(line, d, why)) {
+      error = path + ":" + std::to_string(number) + ": " + why;
+      return false;
+    }
+    d.line = number;
+    out.push_back(std::move(d));
+  }
+  return true;
+}
+
+bool parseAcceptedDifference(const std::string& line, AcceptedDifference& d, std::string& error) {
+  std::vector<std::string> columns;
+  size_t start = 0;
+  for (int k = 0; k < 3; ++k) {
+    const size_t bar = line.find('|', start);
+    if (bar == std::string::npos) break;
+    columns.push_back(trim(line.substr(start, bar - start)));
+    start = bar + 1;
+  }
+  columns.push_back(trim(line.substr(start)));
+  if (columns.size() != 4) {
+    error = "expected 4 columns \"scenes | rule | effects | reason\", found " + std::to_string(columns.size());
+    return false;
+  }
+  d = {columns[0], columns[1], columns[2], columns[3]};
+  if (d.scenes.empty() || d.rule.empty() || d.reason.empty()) {
+    error = "empty scenes, rule or reason column";
+    return false;
+  }
+  return parseEffects(d, error);
+}
+
+std::vector<std::string> planFeatures(const scene::FramePlan& plan) {
+  std::vector<std::string> f;
+  const bool unorm8 = plan.image.format == VK_FORMAT_R8G8B8A8_UNORM || plan.image.format == VK_FORMAT_B8G8R8A8_UNORM ||
+                      plan.image.format == VK_FORMAT_R8G8B8A8_SRGB || plan.image.format == VK_FORMAT_B8G8R8A8_SRGB;
+  bool blend = false, lighting = false;
+  for (const scene::PlanPipeline& p : plan.pipelines) {
+    for (const VkPipelineColorBlendAttachmentState& a : p.info.colorBlendAttachments) blend = blend || a.blendEnable;
+    lighting = lighting || (p.shaders != scene::ShaderPair::Unlit && p.shaders != scene::ShaderPair::Constant);
+  }
+  bool linear = false, mipmaps = false, srgb = false;
+  for (const scene::PlanObject& o : plan.objects) {
+    for (int t : o.textures) {
+      if (t < 0 || size_t(t) >= plan.textures.size()) continue;
+      const scene::PlanTexture& tex = plan.textures[size_t(t)];
+      linear = linear || tex.sampler.magFilter == VK_FILTER_LINEAR || tex.sampler.minFilter == VK_FILTER_LINEAR;
+      mipmaps = mipmaps || (tex.sampler.mipmapMode == VK_SAMPLER_MIPMAP_MODE_LINEAR && tex.image.levels.size() > 1);
+      srgb = srgb || tex.image.format == VK_FORMAT_R8G8B8A8_SRGB;
+    }
+  }
+  if (blend && unorm8) f.push_back("[blend]");
+  if (linear) f.push_back("[linear-filter]");
+  if (mipmaps) f.push_back("[mipmaps]");
+  if (srgb) f.push_back("[srgb-texture]");
+  if (unorm8) f.push_back("[unorm8]");
+  if (plan.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT) f.push_back("[d24]");
+  if (lighting) f.push_back("[lighting]");
+  return f;
+}
+
+std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDifference>& all, const std::string& sceneName,
+                                                const std::vector<std::string>& features) {
   std::vector<const AcceptedDifference*> out;
   for (const AcceptedDifference& d : all) {
-    std::istringstream keys(d.scenes);
-    std::string key;
     bool match = false;
-    while (std::getline(keys, key, ',')) {
-      key.erase(0, key.find_first_not_of(' '));
-      const std::string word = key.substr(0, key.find_first_of(" *("));
-      match = match || (!word.empty() && sceneName.find(word) != std::string::npos);
+    for (const std::string& key : splitList(d.scenes)) {
+      if (key.front() == '[') {
+        match = match || std::find(features.begin(), features.end(), key) != features.end();
+      } else {
+        const std::string word = key.substr(0, key.find_first_of(" *("));
+        match = match || (!word.empty() && sceneName.find(word) != std::string::npos);
+      }
     }
     if (match) out.push_back(&d);
   }
   return out;
+}
+
+Attribution attribute(const Comparison& c, const std::vector<const AcceptedDifference*>& rules) {
+  Attribution a;
+  for (const AcceptedDifference* d : rules) a.rules.push_back({d->rule});
+  auto first = [&](auto explains) -> RuleCount* {
+    for (size_t k = 0; k < rules.size(); ++k) {
+      if (explains(*rules[k])) return &a.rules[k];
+    }
+    return nullptr;
+  };
+  for (size_t i = 0; i < c.pixelFlags.size(); ++i) {
+    const uint8_t flags = c.pixelFlags[i];
+    const uint32_t diff = c.pixelDifference[i];
+    if (flags == 0 && diff == 0) continue;
+    if (flags & Comparison::kCoverageMismatch) {
+      if (RuleCount* r = first([](const AcceptedDifference& d) { return d.coverage; })) ++r->coverage;
+      else ++a.unexplainedCoverage;
+    } else if (diff > 0) {  // colour of a pixel both cover (or neither)
+      if (RuleCount* r = first([&](const AcceptedDifference& d) { return d.colourLsb >= diff; })) {
+        ++r->colour;
+      } else {
+        ++(diff > 1 ? a.unexplainedColourOverOneLsb : a.unexplainedColourOneLsb);
+        a.maxUnexplainedColour = std::max(a.maxUnexplainedColour, diff);
+      }
+    }
+    if (flags & Comparison::kDepthOverOneUlp) {
+      if (RuleCount* r = first([](const AcceptedDifference& d) { return d.depth; })) ++r->depth;
+      else ++a.unexplainedDepth;
+    }
+    if (flags & Comparison::kStencilMismatch) {
+      if (RuleCount* r = first([](const AcceptedDifference& d) { return d.stencil; })) ++r->stencil;
+      else ++a.unexplainedStencil;
+    }
+  }
+  return a;
+}
+
+std::string describe(const Attribution& a) {
+  std::string s;
+  auto add = [&](const char* what, uint64_t n) {
+    if (n) s += std::string(s.empty() || s.back() == ':' ? " " : ", ") + what + " " + std::to_string(n);
+  };
+  for (const RuleCount& r : a.rules) {
+    if (!(r.coverage || r.colour || r.depth || r.stencil)) continue;
+    s += (s.empty() ? "" : ";") + std::string(s.empty() ? "" : " ") + r.rule + ":";
+    add("coverage", r.coverage);
+    add("colour", r.colour);
+    add("depth", r.depth);
+    add("stencil", r.stencil);
+  }
+  s += (s.empty() ? "" : "; ") + std::string("unexplained:");
+  const size_t before = s.size();
+  add("coverage", a.unexplainedCoverage);
+  add("colour 1 LSB", a.unexplainedColourOneLsb);
+  add("colour >1 LSB", a.unexplainedColourOverOneLsb);
+  add("depth", a.unexplainedDepth);
+  add("stencil", a.unexplainedStencil);
+  if (s.size() == before) s += " none";
+  else if (a.maxUnexplainedColour > 1) s += " (max " + std::to_string(a.maxUnexplainedColour) + " LSB)";
+  return s;
 }
 
 void judge(SceneReport& r, const Tolerance& t) {
@@ -85,16 +240,30 @@ void judge(SceneReport& r, const Tolerance& t) {
   const double covered = double(std::max<uint64_t>(c.coveredBoth, 1));
   const double mismatch = double(c.coverageMismatches) / covered;
   const double within = c.withinOneLsbShareOfCovered();
-  r.passed = mismatch <= t.maxCoverageMismatchShare && within >= t.minWithinOneLsbShare && r.validationErrors == 0;
+  const uint64_t unexplained = r.attribution.unexplainedBeyondTolerance();
+  r.passed = mismatch <= t.maxCoverageMismatchShare && within >= t.minWithinOneLsbShare && r.validationErrors == 0 &&
+             (unexplained == 0 || !t.requireExplained);
   r.verdict = "coverage mismatches " + std::to_string(c.coverageMismatches) + " (" + fmt(mismatch * 100, 3) + "% of covered, limit " +
               fmt(t.maxCoverageMismatchShare * 100, 3) + "%), within 1 LSB " + fmt(within * 100, 5) + "% (limit " +
-              fmt(t.minWithinOneLsbShare * 100, 4) + "%)" + (r.validationErrors ? ", validation errors " + std::to_string(r.validationErrors) : "");
+              fmt(t.minWithinOneLsbShare * 100, 4) + "%); " + describe(r.attribution) +
+              (unexplained && t.requireExplained ? " (every mismatch beyond 1 LSB must fall under a rule)" : "") + (r.validationErrors ? ", validation errors " + std::to_string(r.validationErrors) : "");
 }
 
 namespace {
 nlohmann::json errorJson(const ErrorStats& e) {
   return {{"mean", e.mean}, {"p99", e.p99}, {"max", e.max}, {"withinHalfLsb", e.withinHalfLsb},
           {"coverageDifferences", e.coverageDifferences}, {"samples", e.samples}};
+}
+nlohmann::json attributionJson(const Attribution& a) {
+  nlohmann::json rules = nlohmann::json::array();
+  for (const RuleCount& r : a.rules) {
+    rules.push_back({{"rule", r.rule}, {"coverage", r.coverage}, {"colour", r.colour}, {"depth", r.depth}, {"stencil", r.stencil}});
+  }
+  return {{"rules", rules},
+          {"unexplained",
+           {{"coverage", a.unexplainedCoverage}, {"colourOneLsb", a.unexplainedColourOneLsb},
+            {"colourOverOneLsb", a.unexplainedColourOverOneLsb}, {"maxColour", a.maxUnexplainedColour},
+            {"depth", a.unexplainedDepth}, {"stencil", a.unexplainedStencil}}}};
 }
 std::string cell(const ErrorStats& e) {
   return fmt(e.mean, 3) + " / " + fmt(e.p99, 3) + " / " + fmt(e.max, 3) + " / " + fmt(100 * e.withinHalfLsb, 5) + "% / " +
@@ -139,6 +308,7 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
                  {"lavapipeDevice", r.lavapipeDevice},
                  {"validationErrors", r.validationErrors},
                  {"acceptedDifferences", r.acceptedRules},
+                 {"attribution", attributionJson(r.attribution)},
                  {"reference", r.hasReference ? nlohmann::json{{"softvk", errorJson(r.softvk8)}, {"lavapipe", errorJson(r.lavapipe8)},
                                                                {"softvkFloat", errorJson(r.softvkFloat)},
                                                                {"lavapipeFloat", errorJson(r.lavapipeFloat)}}
@@ -180,6 +350,18 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
       h << "<p>Accepted differences that can apply:</p><ul>";
       for (const std::string& rule : r.acceptedRules) h << "<li>" << rule << "</li>";
       h << "</ul>";
+    }
+    if (r.error.empty()) {
+      const Attribution& a = r.attribution;
+      h << "<p>Mismatching pixels by rule (each pixel counted under the first listed rule that explains its kind and size):"
+           "</p><table><tr><th>rule</th><th>coverage</th><th>colour</th><th>depth &gt;1 ULP</th><th>stencil</th></tr>";
+      for (const RuleCount& rc : a.rules) {
+        h << "<tr><td>" << rc.rule << "</td><td>" << rc.coverage << "</td><td>" << rc.colour << "</td><td>" << rc.depth << "</td><td>"
+          << rc.stencil << "</td></tr>";
+      }
+      h << "<tr><td><b>unexplained</b></td><td>" << a.unexplainedCoverage << "</td><td>" << a.unexplainedColourOneLsb
+        << " at 1 LSB, " << a.unexplainedColourOverOneLsb << " over</td><td>" << a.unexplainedDepth << "</td><td>"
+        << a.unexplainedStencil << "</td></tr></table>";
     }
     if (!r.error.empty()) continue;
     h << "<table><tr><th>softvk</th><th>lavapipe</th><th>difference</th></tr><tr>";

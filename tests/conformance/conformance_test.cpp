@@ -33,10 +33,22 @@ struct DriverPair {
   Comparison c;
   uint32_t validationErrors = 0;
   scene::RenderOutput ours, theirs;  // the two renders, for invariants on each
+  Attribution attribution;           // the mismatches by accepted rule
 };
 
-// Runs `plan` on both drivers, writes the images into the report folder, and
-// prints the figures.
+// conformance/expected_diffs.txt, read once.
+const std::vector<AcceptedDifference>& acceptedDifferences() {
+  static const std::vector<AcceptedDifference> rules = [] {
+    std::vector<AcceptedDifference> out;
+    std::string error;
+    if (!loadAcceptedDifferences(SOFTVK_EXPECTED_DIFFS, out, error)) ADD_FAILURE() << error;
+    return out;
+  }();
+  return rules;
+}
+
+// Runs `plan` on both drivers, writes the images into the report folder,
+// prints the figures and attributes each mismatch to an accepted rule.
 DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
   const scene::RenderOutput ours = scene::executePlan(plan, 2);
   EXPECT_TRUE(ours.ok) << ours.error;
@@ -62,6 +74,11 @@ DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
               name.c_str(), static_cast<unsigned long long>(r.c.coveredBoth), static_cast<unsigned long long>(r.c.coverageMismatches),
               100 * r.c.identicalShare(), 100 * r.c.withinOneLsbShareOfCovered(), r.c.maxDifference,
               static_cast<unsigned long long>(r.c.depthUlpsOverOne));
+  // Every mismatch beyond 1 LSB (and every coverage, depth or stencil one)
+  // must fall under a rule of conformance/expected_diffs.txt.
+  r.attribution = attribute(r.c, rulesFor(acceptedDifferences(), name, planFeatures(plan)));
+  std::printf("%-28s %s\n", "", describe(r.attribution).c_str());
+  EXPECT_EQ(r.attribution.unexplainedBeyondTolerance(), 0u) << name << ": " << describe(r.attribution);
   return r;
 }
 
@@ -1133,6 +1150,74 @@ TEST(HardCasesOnBothDrivers, NaNNormalsAndTextureCoordinates) {
     EXPECT_EQ(ours, 0u) << name;
     EXPECT_GT(r.c.coveredBoth, 500u) << name;
   }
+}
+
+}  // namespace
+}  // namespace softvk::conformance
+
+namespace softvk::conformance {
+namespace {
+
+// The checked-in list parses, and a malformed line is an error naming it.
+TEST(AcceptedDifferences, TheListParsesAndMalformedLinesNameTheLine) {
+  EXPECT_GE(acceptedDifferences().size(), 8u);
+  const fs::path dir = fs::temp_directory_path() / "softvk-expected-diffs";
+  fs::create_directories(dir);
+  const std::pair<const char*, const char*> bad[] = {
+      {"demo | rule | colour<=2\n", ":1: expected 4 columns"},
+      {"# comment\n\ndemo | rule | shading | why\n", ":3: unknown effect \"shading\""},
+      {"demo | rule | colour<=x | why\n", "unknown effect \"colour<=x\""},
+      {"demo | rule |  | why\n", "no effects"},
+      {" | rule | depth | why\n", "empty scenes, rule or reason"},
+  };
+  for (const auto& [text, message] : bad) {
+    const fs::path f = dir / "diffs.txt";
+    std::ofstream(f) << text;
+    std::vector<AcceptedDifference> out;
+    std::string error;
+    EXPECT_FALSE(loadAcceptedDifferences(f.string(), out, error)) << text;
+    EXPECT_NE(error.find(message), std::string::npos) << error;
+  }
+  std::vector<AcceptedDifference> out;
+  std::string error;
+  EXPECT_FALSE(loadAcceptedDifferences((dir / "missing.txt").string(), out, error));
+  EXPECT_NE(error.find("cannot open"), std::string::npos) << error;
+}
+
+// Each mismatching pixel goes to the first applicable rule that explains its
+// kind and size; what none explains is counted, by kind.
+TEST(AcceptedDifferences, EachMismatchFallsUnderTheFirstRuleThatExplainsIt) {
+  AcceptedDifference blend, d24, huge;
+  std::string error;
+  ASSERT_TRUE(parseAcceptedDifference("[blend] | blend | colour<=2 | r", blend, error)) << error;
+  ASSERT_TRUE(parseAcceptedDifference("[d24] | d24 | depth | r", d24, error)) << error;
+  ASSERT_TRUE(parseAcceptedDifference("huge-8 | huge | coverage, colour<=1 | r", huge, error)) << error;
+  EXPECT_EQ(blend.colourLsb, 2u);
+  EXPECT_TRUE(huge.coverage && !huge.depth && huge.colourLsb == 1);
+  const std::vector<AcceptedDifference> all = {blend, d24, huge};
+  // Rules apply by feature or by scene name.
+  EXPECT_EQ(rulesFor(all, "scene", {"[blend]"}).size(), 1u);
+  EXPECT_EQ(rulesFor(all, "huge-8", {}).size(), 1u);
+  EXPECT_EQ(rulesFor(all, "scene", {"[unorm8]"}).size(), 0u);
+  Comparison c;
+  c.pixelDifference = {0, 1, 2, 3, 1, 0, 0};
+  c.pixelFlags = {0, 0, 0, 0, Comparison::kCoverageMismatch, Comparison::kDepthOverOneUlp, Comparison::kStencilMismatch};
+  const Attribution a = attribute(c, rulesFor(all, "huge-8", {"[blend]", "[d24]"}));
+  ASSERT_EQ(a.rules.size(), 3u);
+  EXPECT_EQ(a.rules[0].colour, 2u);  // the 1 and 2 LSB pixels: blend comes first
+  EXPECT_EQ(a.rules[1].depth, 1u);
+  EXPECT_EQ(a.rules[2].coverage, 1u);
+  EXPECT_EQ(a.unexplainedColourOverOneLsb, 1u);  // 3 LSB: over every bound
+  EXPECT_EQ(a.maxUnexplainedColour, 3u);
+  EXPECT_EQ(a.unexplainedStencil, 1u);
+  EXPECT_EQ(a.unexplainedBeyondTolerance(), 2u);
+  EXPECT_NE(describe(a).find("unexplained: colour >1 LSB 1, stencil 1 (max 3 LSB)"), std::string::npos) << describe(a);
+  // Without the rules everything is unexplained.
+  const Attribution none = attribute(c, {});
+  EXPECT_EQ(none.unexplainedCoverage, 1u);
+  EXPECT_EQ(none.unexplainedColourOneLsb, 1u);
+  EXPECT_EQ(none.unexplainedColourOverOneLsb, 2u);
+  EXPECT_EQ(none.unexplainedDepth, 1u);
 }
 
 }  // namespace

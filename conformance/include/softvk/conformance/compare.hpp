@@ -27,6 +27,11 @@ struct Comparison {
   bool stencilCompared = false;     // both renders carry a stencil aspect
   uint64_t stencilMismatches = 0;   // pixels whose stencil values differ (over all pixels)
   std::vector<uint8_t> heatmap;     // RGBA8: black equal, blue..red growing difference, magenta coverage mismatch
+  // Per pixel: the max channel difference (8-bit steps, clamped to 255) and
+  // the mismatch kinds below, for attributing each mismatch to a rule.
+  std::vector<uint8_t> pixelDifference;
+  std::vector<uint8_t> pixelFlags;
+  static constexpr uint8_t kCoverageMismatch = 1, kDepthOverOneUlp = 2, kStencilMismatch = 4;
 
   double identicalShare() const { return pixels ? double(identical) / double(pixels) : 1.0; }
   double withinOneLsbShareOfCovered() const {

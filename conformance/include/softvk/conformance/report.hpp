@@ -7,13 +7,69 @@
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/reference.hpp"
+#include "softvk/scene/plan.hpp"
 
 namespace softvk::conformance {
 
 struct Tolerance {
   double maxCoverageMismatchShare = 1e-3;  // of the pixels covered by both
   double minWithinOneLsbShare = 0.995;     // of the pixels covered by both
+  bool requireExplained = true;            // fail on coverage/depth/stencil or >1 LSB mismatches no rule explains
 };
+
+
+
+// One accepted difference (a line of conformance/expected_diffs.txt):
+// which scenes it covers, its rule name, the mismatches it can explain, the
+// reason. Scenes are keywords matched against the scene name ("demo",
+// "shadows-*") or plan features in brackets ("[blend]", see planFeatures).
+struct AcceptedDifference {
+  std::string scenes, rule, effects, reason;
+  uint32_t colourLsb = 0;  // explains colour differences up to this many 8-bit steps
+  bool depth = false;      // depth differences over 1 ULP
+  bool coverage = false;   // pixels covered by one driver only
+  bool stencil = false;    // stencil values
+  uint32_t line = 0;       // in the file
+};
+// Reads "scenes | rule | effects | reason" lines; effects is a comma list of
+// "colour<=N", "depth", "coverage", "stencil". A malformed line is an error
+// naming the file and line.
+bool loadAcceptedDifferences(const std::string& path, std::vector<AcceptedDifference>& out, std::string& error);
+// One such line; false with `error` saying what is wrong.
+bool parseAcceptedDifference(const std::string& line, AcceptedDifference& out, std::string& error);
+
+// The features of a plan that accepted differences can key on: [blend]
+// (blending on a UNORM target), [linear-filter], [mipmaps] (linear between
+// levels), [srgb-texture], [unorm8] (8-bit UNORM colour target), [d24],
+// [lighting] (shader pairs that light).
+std::vector<std::string> planFeatures(const scene::FramePlan& plan);
+
+// The rules that apply to `sceneName` with `features`.
+std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDifference>& all, const std::string& sceneName,
+                                                const std::vector<std::string>& features = {});
+
+// Each mismatching pixel attributed to the first applicable rule that can
+// explain it (per kind: coverage, colour, depth, stencil). A rule explains a
+// colour difference of d steps if d <= its colourLsb. Attribution is by kind
+// and size, not a proof of cause: the rules are the measured behaviours of
+// LAVAPIPE-RULES.md, and what no rule covers is counted as unexplained.
+struct RuleCount {
+  std::string rule;
+  uint64_t coverage = 0, colour = 0, depth = 0, stencil = 0;
+};
+struct Attribution {
+  std::vector<RuleCount> rules;  // one per applicable rule, in file order
+  uint64_t unexplainedCoverage = 0, unexplainedDepth = 0, unexplainedStencil = 0;
+  uint64_t unexplainedColourOneLsb = 0, unexplainedColourOverOneLsb = 0;
+  uint32_t maxUnexplainedColour = 0;
+  // Unexplained mismatches that the targets do not allow: coverage, depth,
+  // stencil, and colour over 1 LSB.
+  uint64_t unexplainedBeyondTolerance() const {
+    return unexplainedCoverage + unexplainedDepth + unexplainedStencil + unexplainedColourOverOneLsb;
+  }
+};
+Attribution attribute(const Comparison& c, const std::vector<const AcceptedDifference*>& rules);
+std::string describe(const Attribution& a);  // one line: "rule: N px, …; unexplained: …"
 
 struct SceneReport {
   std::string name;
@@ -26,21 +82,13 @@ struct SceneReport {
   bool passed = false;
   std::string verdict;    // why it passed or failed
   std::vector<std::string> acceptedRules;  // "rule: reason" for the differences that are understood
+  Attribution attribution;                 // which rule each mismatching pixel falls under
   bool hasReference = false;  // errors against the double reference (softvk compare --reference)
   ErrorStats softvk8, lavapipe8, softvkFloat, lavapipeFloat;
 };
 
 // The accuracy table (docs/accuracy.md) for scenes measured with a reference.
 std::string accuracyMarkdown(const std::vector<SceneReport>& scenes);
-
-// One accepted difference: which scenes it covers, its rule name, the reason.
-struct AcceptedDifference {
-  std::string scenes, rule, reason;
-};
-// Reads conformance/expected_diffs.txt ("scenes | rule | reason" lines).
-std::vector<AcceptedDifference> loadAcceptedDifferences(const std::string& path);
-// The rules that apply to `sceneName` (by keyword match on the scenes column).
-std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDifference>& all, const std::string& sceneName);
 
 // Applies the tolerance and fills passed/verdict.
 void judge(SceneReport& r, const Tolerance& t);
