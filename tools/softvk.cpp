@@ -1,7 +1,8 @@
 // The softvk command-line program.
 //
 //   softvk render [scene.json | mesh.ply] [-o out.png] [--depth out.pfm]
-//                 [--size WxH] [--mode MODE] [--threads N]
+//                 [--size WxH] [--mode MODE] [--threads N] [--lod exact|fast]
+//   softvk compare SCENE… [--report DIR] [--validation] [--reference] [--lod exact|fast] …
 //   softvk info
 #include <cstdio>
 #include <string>
@@ -30,7 +31,7 @@ bool endsWith(const std::string& s, const std::string& suffix) {
 }
 
 int render(const std::string& input, const std::string& output, const std::string& depthOut, const std::string& size,
-           const std::string& mode, uint32_t threads) {
+           const std::string& mode, uint32_t threads, LodPrecision lod) {
   std::optional<scene::ShadingMode> modeOverride;
   if (!mode.empty()) {
     modeOverride = scene::parseShadingMode(mode);
@@ -65,6 +66,7 @@ int render(const std::string& input, const std::string& output, const std::strin
   scene::RenderOptions options;
   options.workers = threads;
   options.modeOverride = modeOverride;
+  options.lodPrecision = lod;
   const scene::RenderOutput out = scene::renderScene(s, options);
   if (!out.ok) {
     std::fprintf(stderr, "softvk render: %s\n", out.error.c_str());
@@ -126,8 +128,24 @@ void measureAccuracy(const scene::FramePlan& plan, uint32_t threads, conformance
   r.hasReference = true;
 }
 
-int compare(const std::vector<std::string>& inputs, const std::string& reportDir, const std::string& mode, uint32_t threads,
-            bool validation, double minWithin, double maxMismatch, bool allowUnexplained, bool reference, const std::string& accuracyOut) {
+struct CompareArgs {
+  std::vector<std::string> inputs;
+  std::string reportDir = "conformance-report", mode;
+  uint32_t threads = 2;
+  bool validation = false;
+  double minWithin = 0.995, maxMismatch = 1e-3;
+  bool allowUnexplained = false, reference = false;
+  std::string accuracyOut;
+  LodPrecision lod = LodPrecision::Exact;
+};
+
+int compare(const CompareArgs& a) {
+  const std::vector<std::string>& inputs = a.inputs;
+  const std::string& reportDir = a.reportDir;
+  const std::string& mode = a.mode;
+  const uint32_t threads = a.threads;
+  const bool reference = a.reference || !a.accuracyOut.empty();
+  const std::string& accuracyOut = a.accuracyOut;
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(reportDir, ec);
@@ -141,9 +159,9 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
     return 2;
   }
   conformance::Tolerance tol;
-  tol.minWithinOneLsbShare = minWithin;
-  tol.maxCoverageMismatchShare = maxMismatch;
-  tol.requireExplained = !allowUnexplained;
+  tol.minWithinOneLsbShare = a.minWithin;
+  tol.maxCoverageMismatchShare = a.maxMismatch;
+  tol.requireExplained = !a.allowUnexplained;
   std::vector<conformance::SceneReport> reports;
   std::vector<conformance::AcceptedDifference> accepted;
   if (std::string err; !conformance::loadAcceptedDifferences(SOFTVK_EXPECTED_DIFFS, accepted, err)) {
@@ -160,6 +178,7 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
     scene::RenderOptions options;
     options.workers = threads;
     options.modeOverride = modeOverride;
+    options.lodPrecision = a.lod;
     scene::PlanResult plan;
     if (!sceneFromArgument(inputs[i], s, error)) {
       r.error = error;
@@ -171,7 +190,7 @@ int compare(const std::vector<std::string>& inputs, const std::string& reportDir
       const scene::RenderOutput ours = scene::executePlan(plan.plan, threads);
       const auto t1 = std::chrono::steady_clock::now();
       conformance::LavapipeOptions lo;
-      lo.validation = validation;
+      lo.validation = a.validation;
       lo.threads = threads;
       const conformance::LavapipeOutput theirs = conformance::renderOnLavapipe(plan.plan, lo);
       const auto t2 = std::chrono::steady_clock::now();
@@ -283,31 +302,31 @@ int main(int argc, char** argv) {
   r->add_option("--mode", mode, "shading mode for every object: wireframe, hidden-line, constant, flat, gouraud, phong, cel");
   r->add_option("--threads", threads, "worker threads (0: synchronous)")->capture_default_str()->check(CLI::Range(0u, 64u));
   app.add_subcommand("info", "Print the device's properties and limits");
-  std::vector<std::string> compareInputs;
-  std::string reportDir = "conformance-report", compareMode;
-  bool validation = false;
-  double minWithin = 0.995, maxMismatch = 1e-3;
-  uint32_t compareThreads = 2;
+  std::string renderLod = "exact";
+  r->add_option("--lod", renderLod, "texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
+      ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));
+  CompareArgs ca;
+  std::string compareLod = "exact";
   CLI::App* c = app.add_subcommand("compare", "Render scenes on softvk and on lavapipe and compare them");
-  c->add_option("scenes", compareInputs, "scene files, PLY files, or 'demo'")->required();
-  c->add_option("--report", reportDir, "folder for report.html, report.json and the images")->capture_default_str();
-  c->add_option("--mode", compareMode, "shading mode for every object");
-  c->add_option("--threads", compareThreads, "worker threads for both drivers")->capture_default_str()->check(CLI::Range(0u, 64u));
-  c->add_flag("--validation", validation, "run lavapipe under the Khronos validation layer (errors fail the scene)");
-  c->add_option("--min-within-1lsb", minWithin, "tolerance: share of covered pixels within 1 LSB")->capture_default_str();
-  c->add_option("--max-coverage-mismatch", maxMismatch, "tolerance: coverage mismatches per covered pixel")->capture_default_str();
-  bool allowUnexplained = false;
-  c->add_flag("--allow-unexplained", allowUnexplained,
+  c->add_option("scenes", ca.inputs, "scene files, PLY files, or 'demo'")->required();
+  c->add_option("--report", ca.reportDir, "folder for report.html, report.json and the images")->capture_default_str();
+  c->add_option("--mode", ca.mode, "shading mode for every object");
+  c->add_option("--threads", ca.threads, "worker threads for both drivers")->capture_default_str()->check(CLI::Range(0u, 64u));
+  c->add_flag("--validation", ca.validation, "run lavapipe under the Khronos validation layer (errors fail the scene)");
+  c->add_option("--min-within-1lsb", ca.minWithin, "tolerance: share of covered pixels within 1 LSB")->capture_default_str();
+  c->add_option("--max-coverage-mismatch", ca.maxMismatch, "tolerance: coverage mismatches per covered pixel")->capture_default_str();
+  c->add_flag("--allow-unexplained", ca.allowUnexplained,
               "pass scenes whose coverage, depth, stencil or >1 LSB colour mismatches no rule in conformance/expected_diffs.txt explains");
-  bool reference = false;
-  std::string accuracyOut;
-  c->add_flag("--reference", reference, "also measure both drivers against the double-precision reference (8-bit and float targets)");
-  c->add_option("--accuracy-table", accuracyOut, "with --reference: write the accuracy table (Markdown) to this file");
+  c->add_flag("--reference", ca.reference, "also measure both drivers against the double-precision reference (8-bit and float targets)");
+  c->add_option("--accuracy-table", ca.accuracyOut, "with --reference: write the accuracy table (Markdown) to this file");
+  c->add_option("--lod", compareLod, "softvk's texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
+      ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));
   CLI11_PARSE(app, argc, argv);
-  if (r->parsed()) return render(input, output, depthOut, size, mode, threads);
+  auto lodOf = [](const std::string& v) { return v == "fast" ? LodPrecision::FastLog2 : LodPrecision::Exact; };
+  if (r->parsed()) return render(input, output, depthOut, size, mode, threads, lodOf(renderLod));
   if (c->parsed()) {
-    return compare(compareInputs, reportDir, compareMode, compareThreads, validation, minWithin, maxMismatch, allowUnexplained, reference || !accuracyOut.empty(),
-                   accuracyOut);
+    ca.lod = lodOf(compareLod);
+    return compare(ca);
   }
   return info();
 }

@@ -131,7 +131,7 @@ class Reference {
       s.addressModeV = t.sampler.addressModeV;
       s.minLod = t.sampler.minLod;
       s.maxLod = t.sampler.maxLod;
-      s.borderColor = t.sampler.borderColor;
+      s.borderColor = t.sampler.borderColor;  // lodPrecision stays Exact: this is the reference
     }
     frameRes_.sets[shaders::kFrameSet][0] = {DescriptorBinding::Kind::UniformBuffer,
                                              {reinterpret_cast<const std::byte*>(&plan_.frame), sizeof(plan_.frame)}, {}};

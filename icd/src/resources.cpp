@@ -224,6 +224,9 @@ Result Device::createSampler(const SamplerCreateInfo& info, Sampler* sampler) {
   constexpr std::string_view fn = "createSampler";
   if (sampler == nullptr) return core_->fail(ValidationId::NullPointer, fn, "sampler");
   const float maxBias = limits().maxSamplerLodBias;
+  if (info.lodPrecision != LodPrecision::Exact && info.lodPrecision != LodPrecision::FastLog2) {
+    return core_->fail(ValidationId::SamplerInvalid, fn, "lodPrecision = " + std::to_string(int(info.lodPrecision)) + " is not a LodPrecision");
+  }
   if (!validFilter(info.magFilter) || !validFilter(info.minFilter) ||
       (info.mipmapMode != VK_SAMPLER_MIPMAP_MODE_NEAREST && info.mipmapMode != VK_SAMPLER_MIPMAP_MODE_LINEAR) ||
       !validAddress(info.addressModeU) || !validAddress(info.addressModeV) || !validAddress(info.addressModeW) ||
@@ -247,6 +250,7 @@ Result Device::createSampler(const SamplerCreateInfo& info, Sampler* sampler) {
   s.compareEnable = info.compareEnable;
   s.compareOp = info.compareOp;
   s.borderColor = info.borderColor;
+  s.lodPrecision = info.lodPrecision;
   std::lock_guard lock(core_->mutex);
   *sampler = core_->samplers.add(std::move(obj));
   return Result::Success;

@@ -150,13 +150,20 @@ float sampleCompareLod(const TextureView& view, const SamplerState& smp, float s
   return r.x;
 }
 
-float quadLod(const TextureView& view, const Quad& s, const Quad& t) {
+float fastLog2(float x) {
+  int e;
+  const float f = std::frexp(x, &e);  // x = f·2^e, f in [0.5, 1): mantissa 2f in [1, 2)
+  return static_cast<float>(e - 1) + (2.0f * f - 1.0f);
+}
+
+float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision) {
   if (view.levelCount == 0) return 0.0f;
   const float w = static_cast<float>(view.levels[0].width), h = static_cast<float>(view.levels[0].height);
   const float dsdx = (s[1] - s[0]) * w, dtdx = (t[1] - t[0]) * h;
   const float dsdy = (s[2] - s[0]) * w, dtdy = (t[2] - t[0]) * h;
   const float rho2 = std::max(dsdx * dsdx + dtdx * dtdx, dsdy * dsdy + dtdy * dtdy);
   if (std::isnan(rho2)) return 0.0f;
+  if (precision == LodPrecision::FastLog2 && rho2 > 0.0f && std::isfinite(rho2)) return 0.5f * fastLog2(rho2);
   return 0.5f * std::log2(rho2);  // log2(ρmax); -inf for a constant coordinate (magnification)
 }
 

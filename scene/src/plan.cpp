@@ -219,6 +219,7 @@ class Planner {
     if (mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine) u.params.x = 0.0f;
     for (size_t k = 0; k < mat.stages.size(); ++k) {
       plan_.textures.push_back(stageTexture(scene_, mat.stages[k]));
+      plan_.textures.back().sampler.lodPrecision = opt_.lodPrecision;
       g.textures[k] = static_cast<int>(plan_.textures.size() - 1);
       (k == 0 ? u.params.y : u.params.z) = static_cast<float>(mat.stages[k].mode);
     }

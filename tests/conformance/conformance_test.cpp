@@ -299,6 +299,7 @@ struct TextureCase {
   VkFilter filter;
   VkSamplerAddressMode address;
   bool mipmaps;
+  LodPrecision lod = LodPrecision::Exact;
 };
 
 class TextureTest : public ::testing::TestWithParam<TextureCase> {};
@@ -326,16 +327,20 @@ TEST_P(TextureTest, CheckerOnATiltedPlane) {
   s.objects = {o};
   // Texture coordinates beyond [0,1] so the address mode matters.
   scene::FramePlan plan = planOf(s);
+  for (scene::PlanTexture& tex : plan.textures) tex.sampler.lodPrecision = GetParam().lod;
+  const bool fastLod = GetParam().lod == LodPrecision::FastLog2;
   for (auto& v : plan.objects[0].vertices) {
     v.uv[0] = v.uv[0] * 3.0f - 1.0f;
     v.uv[1] = v.uv[1] * 3.0f - 1.0f;
   }
   const DriverPair r = runBoth(plan, std::string("texture-") + (GetParam().filter == VK_FILTER_LINEAR ? "linear" : "nearest") + "-" +
-                                         std::to_string(GetParam().address) + (GetParam().mipmaps ? "-mips" : ""));
+                                         std::to_string(GetParam().address) + (GetParam().mipmaps ? "-mips" : "") +
+                                         (fastLod ? "-fastlod" : ""));
   EXPECT_EQ(r.c.coverageMismatches, 0u);
-  if (!GetParam().mipmaps) {
+  if (!GetParam().mipmaps || fastLod) {
     // Bilinear or nearest on one level: lavapipe's 8-bit filtering path is
     // within 1 LSB of exact (accepted difference lavapipe-8bit-filtering).
+    // Trilinear with LodPrecision::FastLog2: the same LOD as lavapipe's.
     EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 1.0);
   } else {
     // Trilinear: lavapipe's piecewise-linear log2 moves the mip weights by up
@@ -355,10 +360,12 @@ INSTANTIATE_TEST_SUITE_P(FiltersAndAddressModes, TextureTest,
                                            TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, false},
                                            TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, false},
                                            TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true},
-                                           TextureCase{VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_REPEAT, true}),
+                                           TextureCase{VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_REPEAT, true},
+                                           TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true, LodPrecision::FastLog2}),
                          [](const ::testing::TestParamInfo<TextureCase>& p) {
                            return std::string(p.param.filter == VK_FILTER_LINEAR ? "linear" : "nearest") + "_address" +
-                                  std::to_string(p.param.address) + (p.param.mipmaps ? "_mips" : "");
+                                  std::to_string(p.param.address) + (p.param.mipmaps ? "_mips" : "") +
+                                  (p.param.lod == LodPrecision::FastLog2 ? "_fastlod" : "");
                          });
 
 

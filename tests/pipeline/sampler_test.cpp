@@ -101,6 +101,28 @@ TEST(Sampler, QuadLodFromDerivatives) {
   EXPECT_LT(quadLod(t.view, c, c), -100.0f);
 }
 
+// LodPrecision::FastLog2: exact at powers of two, linear in between, never
+// more than 0.0861 (in log2) below the exact value; λ is half of it.
+TEST(Sampler, FastLog2IsPiecewiseLinearAndExactAtPowersOfTwo) {
+  for (int e = -20; e <= 20; ++e) EXPECT_EQ(fastLog2(std::ldexp(1.0f, e)), float(e)) << e;
+  EXPECT_EQ(fastLog2(3.0f), 1.5f);  // 2^1 · 1.5 -> 1 + 0.5
+  float worst = 0, prev = -1e9f;
+  for (float x = 0.01f; x < 1000.0f; x *= 1.001f) {
+    const float f = fastLog2(x), d = std::log2(x) - f;
+    EXPECT_GE(d, -1e-5f) << x;  // never above the exact value
+    worst = std::max(worst, d);
+    EXPECT_GE(f, prev) << x;    // monotone
+    prev = f;
+  }
+  EXPECT_NEAR(worst, 0.0861f, 1e-3f);
+  Texture t;
+  Quad s{}, v{};
+  s[1] = s[3] = 0.75f;  // 3 texels per pixel in x: ρ² = 9
+  v[2] = v[3] = 0.25f;
+  EXPECT_FLOAT_EQ(quadLod(t.view, s, v, LodPrecision::FastLog2), 0.5f * fastLog2(9.0f));
+  EXPECT_FLOAT_EQ(quadLod(t.view, s, v, LodPrecision::Exact), 0.5f * std::log2(9.0f));
+}
+
 TEST(Sampler, DepthCompare) {
   std::vector<float> depth = {0.25f, 0.75f, 0.25f, 0.75f};
   TextureView view;

@@ -108,6 +108,7 @@ struct SamplerCreateInfo {
   float minLod = 0.0f;
   float maxLod = VK_LOD_CLAMP_NONE;
   VkBorderColor borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+  LodPrecision lodPrecision = LodPrecision::Exact;  // softvk extension (pipeline/state.hpp)
 };
 
 // ------------------------------------------------------------- descriptors --

@@ -47,6 +47,7 @@ struct SamplerState {
   bool compareEnable = false;
   VkCompareOp compareOp = VK_COMPARE_OP_NEVER;
   VkBorderColor borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
+  LodPrecision lodPrecision = LodPrecision::Exact;
 };
 
 // Sample at an explicit LOD λ (before sampler bias and clamps are applied).
@@ -54,7 +55,9 @@ Vec4<float> sampleLod(const TextureView& view, const SamplerState& sampler, floa
 // Depth-compare sample: the filtered result of (dref op texel) ? 1 : 0.
 float sampleCompareLod(const TextureView& view, const SamplerState& sampler, float s, float t, float dref, float lambda);
 // λ for one quad from its coordinates (lane order TL, TR, BL, BR).
-float quadLod(const TextureView& view, const Quad& s, const Quad& t);
+float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision = LodPrecision::Exact);
+// The piecewise-linear log2 of LodPrecision::FastLog2 (x > 0, finite).
+float fastLog2(float x);
 
 // Typed entry points the fragment context forwards to.
 inline Vec4<float> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<float>& uv, float bias = 0.0f) {
@@ -67,7 +70,7 @@ template <class E>
 Vec4<Lanes<E, 4>> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<Lanes<E, 4>>& uv, E bias = E(0)) {
   Quad s, t;
   for (int i = 0; i < 4; ++i) { s[i] = static_cast<float>(uv.x[i]); t[i] = static_cast<float>(uv.y[i]); }
-  const float lambda = quadLod(v, s, t) + static_cast<float>(bias);
+  const float lambda = quadLod(v, s, t, smp.lodPrecision) + static_cast<float>(bias);
   Vec4<Lanes<E, 4>> r;
   for (int i = 0; i < 4; ++i) {
     const Vec4<float> c = sampleLod(v, smp, s[i], t[i], 0.0f, lambda);

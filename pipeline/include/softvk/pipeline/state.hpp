@@ -26,6 +26,13 @@ inline constexpr uint32_t kMaxMipLevels = 15;  // log2(16384) + 1
 // How a line is rasterized (VkLineRasterizationModeEXT's useful subset).
 enum class LineMode : uint8_t { Rectangular, Bresenham };
 
+// How a sampler computes the level of detail from ρ² (a softvk extension of
+// the sampler create-info; Vulkan allows either, mipmapPrecisionBits aside).
+// Exact: λ = ½·log2(ρ²) by the C library. FastLog2: λ = ½·(e + m − 1) for
+// ρ² = m·2^e with m in [1,2), a piecewise-linear log2 exact at powers of two
+// and at most 0.043 off in λ; lavapipe's LOD, and cheaper.
+enum class LodPrecision : uint8_t { Exact, FastLog2 };
+
 struct VertexInputState {
   uint32_t bindingCount = 0;
   std::array<VkVertexInputBindingDescription, kMaxVertexBindings> bindings{};

@@ -11,6 +11,7 @@
 #include <vulkan/vulkan_core.h>
 
 #include "softvk/pipeline/math.hpp"
+#include "softvk/pipeline/state.hpp"
 #include "softvk/scene/mesh.hpp"
 
 namespace softvk::scene {
@@ -116,6 +117,9 @@ Mat4<float> normalMatrix(const Mat4<float>& model);  // inverse-transpose of the
 struct RenderOptions {
   uint32_t workers = 2;
   std::optional<ShadingMode> modeOverride;
+  // Every texture sampler's LOD computation (pipeline/state.hpp): exact, or
+  // the piecewise-linear log2 that lavapipe uses (faster, ≤ 0.043 off in λ).
+  LodPrecision lodPrecision = LodPrecision::Exact;
 };
 
 struct RenderOutput {
