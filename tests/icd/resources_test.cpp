@@ -69,6 +69,13 @@ TEST(Device, SamplerParametersAreValidated) {
   si.mipLodBias = 100.0f;
   EXPECT_EQ(d->createSampler(si, &s), Result::ErrorValidation);
   si = {};
+  si.lodPrecision = static_cast<LodPrecision>(7);
+  EXPECT_EQ(d->createSampler(si, &s), Result::ErrorValidation);
+  EXPECT_NE(d->lastError().message.find("lodPrecision = 7"), std::string::npos) << d->lastError().message;
+  si.lodPrecision = LodPrecision::FastLog2;
+  EXPECT_EQ(d->createSampler(si, &s), Result::Success);
+  EXPECT_EQ(d->destroySampler(s), Result::Success);
+  si = {};
   si.addressModeU = VK_SAMPLER_ADDRESS_MODE_MIRROR_CLAMP_TO_EDGE;
   EXPECT_EQ(d->createSampler(si, &s), Result::ErrorValidation);
   si = {};
