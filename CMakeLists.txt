@@ -21,6 +21,7 @@ add_subdirectory(icd)
 add_subdirectory(shaders)
 add_subdirectory(scene)
 add_subdirectory(conformance)
+add_subdirectory(bench)
 add_subdirectory(tools)
 
 if(SOFTVK_BUILD_EXAMPLES)

@@ -11,6 +11,17 @@ target_compile_options(softvk_build_options INTERFACE
   -ffp-contract=off
   $<$<BOOL:${SOFTVK_WARNINGS_AS_ERRORS}>:-Werror>)
 
+# Instruction set: the rasterizer and shaders are written as plain lane loops
+# that the compiler vectorizes, and std::fma must be an instruction, not a
+# libm call. Results do not depend on this setting (no contraction, std::fma
+# is exact either way); only speed does. softvk checks at device creation
+# that the CPU has what the build assumes.
+set(SOFTVK_ARCH "x86-64-v3" CACHE STRING
+    "Target ISA passed to -march: x86-64-v3 (AVX2, FMA; the default), x86-64-v4 (AVX-512), native, or empty for the compiler's baseline")
+if(NOT SOFTVK_ARCH STREQUAL "")
+  target_compile_options(softvk_build_options INTERFACE -march=${SOFTVK_ARCH})
+endif()
+
 if(SOFTVK_SANITIZE STREQUAL "address")
   target_compile_options(softvk_build_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

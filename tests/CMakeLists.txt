@@ -18,6 +18,7 @@ softvk_add_test(pipeline_tests SOURCES
   pipeline/clipper_test.cpp
   pipeline/depth_stencil_test.cpp
   pipeline/format_test.cpp
+  pipeline/math_test.cpp
   pipeline/primitive_assembly_test.cpp
   pipeline/rasterizer_test.cpp
   pipeline/sampler_test.cpp)

@@ -3,8 +3,10 @@
 //   softvk render [scene.json | mesh.ply] [-o out.png] [--depth out.pfm]
 //                 [--size WxH] [--mode MODE] [--threads N] [--lod exact|fast]
 //   softvk compare SCENE… [--report DIR] [--validation] [--reference] [--lod exact|fast] …
+//   softvk bench [SCENE…] [--threads N] [--frames N] [--smoke] [--out DIR]
 //   softvk info
 #include <cstdio>
+#include <unistd.h>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +17,7 @@
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
 #include "softvk/conformance/reference.hpp"
+#include "softvk/bench/bench.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/scene/image_file.hpp"
 #include "softvk/scene/plan.hpp"
@@ -86,20 +89,14 @@ int render(const std::string& input, const std::string& output, const std::strin
   return 0;
 }
 
-// A scene from a command-line argument: "demo", a PLY file (with `mode`), or a scene file.
+// A scene from a command-line argument: "demo", a PLY file, or a scene file.
 bool sceneFromArgument(const std::string& arg, scene::Scene& s, std::string& error) {
-  if (arg == "demo") {
-    s = scene::demoScene();
-  } else if (endsWith(arg, ".ply") || endsWith(arg, ".PLY")) {
-    s = scene::meshScene(arg, scene::ShadingMode::Phong);
-  } else {
-    scene::SceneFileResult r = scene::loadSceneFile(arg);
-    if (!r.ok) {
-      error = r.error;
-      return false;
-    }
-    s = std::move(r.scene);
+  scene::SceneFileResult r = scene::loadSceneArgument(arg);
+  if (!r.ok) {
+    error = r.error;
+    return false;
   }
+  s = std::move(r.scene);
   return true;
 }
 
@@ -321,12 +318,60 @@ int main(int argc, char** argv) {
   c->add_option("--accuracy-table", ca.accuracyOut, "with --reference: write the accuracy table (Markdown) to this file");
   c->add_option("--lod", compareLod, "softvk's texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
       ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));
+  bench::Options bo;
+  bench::ChildOptions child;
+  std::string benchLod = "exact";
+  bool smoke = false, noReference = false, noScaling = false, noTunables = false;
+  CLI::App* b = app.add_subcommand("bench", "Benchmark scenes on softvk and on lavapipe, side by side, with error beside speed");
+  b->add_option("scenes", bo.scenes, "scene files, PLY files or 'demo' (default: bench/scenes/*.json and demo)");
+  b->add_option("--threads", bo.threads, "worker threads for both drivers")->capture_default_str()->check(CLI::Range(1u, 64u));
+  b->add_option("--warmup", bo.warmup, "untimed frames per driver")->capture_default_str()->check(CLI::Range(0u, 1000u));
+  b->add_option("--frames", bo.frames, "timed frames per driver (median, min, max)")->capture_default_str()->check(CLI::Range(1u, 10000u));
+  b->add_option("--out", bo.outDir, "folder for results.json, table.md and speed-vs-error.svg")->capture_default_str();
+  b->add_flag("--smoke", smoke, "one frame per driver, no warm-up, no thread scaling (CI: keeps the command working)");
+  b->add_flag("--no-reference", noReference, "skip the error against the double reference");
+  b->add_flag("--no-scaling", noScaling, "skip the 1-thread softvk run");
+  b->add_flag("--no-malloc-tunables", noTunables, "run both drivers without the GLIBC_TUNABLES allocator settings");
+  // Internal: one driver on one scene in a child process.
+  b->add_option("--child", child.driver)->group("");
+  b->add_option("--lod", benchLod)->group("")->check(CLI::IsMember({"exact", "fast"}));
   CLI11_PARSE(app, argc, argv);
   auto lodOf = [](const std::string& v) { return v == "fast" ? LodPrecision::FastLog2 : LodPrecision::Exact; };
   if (r->parsed()) return render(input, output, depthOut, size, mode, threads, lodOf(renderLod));
   if (c->parsed()) {
     ca.lod = lodOf(compareLod);
     return compare(ca);
+  }
+  if (b->parsed()) {
+    if (!child.driver.empty()) {
+      if (bo.scenes.size() != 1) {
+        std::fprintf(stderr, "softvk bench --child: exactly one scene\n");
+        return 2;
+      }
+      child.scene = bo.scenes[0];
+      child.out = bo.outDir;
+      child.threads = bo.threads;
+      child.warmup = bo.warmup;
+      child.frames = bo.frames;
+      child.lod = lodOf(benchLod);
+      return bench::runChild(child);
+    }
+    if (smoke) {
+      bo.warmup = 0;
+      bo.frames = 1;
+      bo.scaling = false;
+    }
+    bo.reference = !noReference;
+    bo.scaling = bo.scaling && !noScaling;
+    bo.mallocTunables = !noTunables;
+    char self[4096];
+    const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+    if (n <= 0) {
+      std::fprintf(stderr, "softvk bench: cannot find this executable (/proc/self/exe)\n");
+      return 1;
+    }
+    bo.self.assign(self, size_t(n));
+    return bench::run(bo);
   }
   return info();
 }

@@ -3,6 +3,7 @@
 #include "softvk/conformance/lavapipe.hpp"
 
 #include <cstdlib>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
@@ -82,9 +83,28 @@ class Driver {
     createLayouts();
     createResources();
     createPipelines();
-    record();
+    const VkCommandBuffer frame = record();
+    std::vector<double> frameMs;
+    auto fi = make<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
+    VkFence fence;
+    vk(vkCreateFence(device_, &fi, nullptr, &fence), "vkCreateFence");
+    auto si = make<VkSubmitInfo>(VK_STRUCTURE_TYPE_SUBMIT_INFO);
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &frame;
+    for (uint32_t f = 0; f < opt_.warmupFrames + std::max(opt_.frames, 1u); ++f) {
+      const auto t0 = std::chrono::steady_clock::now();
+      vk(vkQueueSubmit(queue_, 1, &si, fence), "vkQueueSubmit");
+      vk(vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (f >= opt_.warmupFrames) frameMs.push_back(ms);
+      vk(vkResetFences(device_, 1, &fence), "vkResetFences");
+    }
+    vkDestroyFence(device_, fence, nullptr);
+    vkFreeCommandBuffers(device_, pool_, 1, &frame);
     LavapipeOutput out;
     out.image = readBack();
+    out.image.frameMs = frameMs;
+    out.image.renderMs = frameMs.back();
     out.deviceName = deviceName_;
     out.driverName = driverName_;
     out.driverInfo = driverInfo_;
@@ -615,8 +635,17 @@ class Driver {
     }
   }
 
-  void record() {
-    immediate([&](VkCommandBuffer cb) {
+  // The frame's command buffer, recorded once and submitted once per frame.
+  VkCommandBuffer record() {
+    auto ai = make<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
+    ai.commandPool = pool_;
+    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+    ai.commandBufferCount = 1;
+    VkCommandBuffer cb;
+    vk(vkAllocateCommandBuffers(device_, &ai, &cb), "vkAllocateCommandBuffers");
+    auto bi = make<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
+    vk(vkBeginCommandBuffer(cb, &bi), "vkBeginCommandBuffer");
+    {
       for (const PlanPass& pass : plan_.passes) {
         if (pass.shadowPass) {
           const Image& map = shadowMaps_[pass.light];
@@ -636,7 +665,9 @@ class Driver {
         for (const scene::PlanDraw& d : pass.draws) draw(cb, pass, d);
         vkCmdEndRendering(cb);
       }
-    });
+    }
+    vk(vkEndCommandBuffer(cb), "vkEndCommandBuffer");
+    return cb;
   }
 
   scene::RenderOutput readBack() {

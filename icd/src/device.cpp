@@ -2,6 +2,7 @@
 #include <chrono>
 #include <new>
 
+#include <cstdio>
 #include "device_core.hpp"
 #include "softvk/device.hpp"
 
@@ -119,7 +120,29 @@ std::string_view validationIdRule(ValidationId id) {
 
 // ----------------------------------------------------------------- device --
 
+// The instruction set the build targets (SOFTVK_ARCH) must be there.
+static const char* missingCpuFeature() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_cpu_init();
+#if defined(__AVX2__)
+  if (!__builtin_cpu_supports("avx2")) return "avx2";
+#endif
+#if defined(__FMA__)
+  if (!__builtin_cpu_supports("fma")) return "fma";
+#endif
+#if defined(__AVX512F__)
+  if (!__builtin_cpu_supports("avx512f")) return "avx512f";
+#endif
+#endif
+  return nullptr;
+}
+
 std::unique_ptr<Device> Device::create(const DeviceCreateInfo& info) {
+  if (const char* missing = missingCpuFeature()) {
+    std::fprintf(stderr, "softvk: this build needs the CPU feature %s (configured with SOFTVK_ARCH); rebuild with "
+                 "-DSOFTVK_ARCH= for the baseline instruction set\n", missing);
+    return nullptr;
+  }
   try {
     return std::unique_ptr<Device>(new Device(std::make_shared<DeviceCore>(info)));
   } catch (const std::exception&) {

@@ -37,7 +37,7 @@ class Executor {
     if (!device_) throw Failed("cannot create the device");
   }
 
-  RenderOutput run() {
+  RenderOutput run(uint32_t warmupFrames, uint32_t frames) {
     RenderOutput out;
     Device& d = *device_;
     createLayouts();
@@ -47,12 +47,17 @@ class Executor {
     writeFrameSets();
     createPipelines();
     record();
-    const auto t0 = std::chrono::steady_clock::now();
     Fence fence;
     check(d, d.createFence(false, &fence), "createFence");
-    check(d, d.getQueue().submit(cb_, fence), "submit");
-    check(d, d.waitForFence(fence), "waitForFence");
-    out.renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    for (uint32_t f = 0; f < warmupFrames + std::max(frames, 1u); ++f) {
+      const auto t0 = std::chrono::steady_clock::now();
+      check(d, d.getQueue().submit(cb_, fence), "submit");
+      check(d, d.waitForFence(fence), "waitForFence");
+      out.renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      if (f >= warmupFrames) out.frameMs.push_back(out.renderMs);
+      check(d, d.resetFence(fence), "resetFence");
+    }
+    check(d, d.destroyFence(fence), "destroyFence");
     const ImageSettings& im = plan_.image;
     out.width = im.width;
     out.height = im.height;
@@ -350,13 +355,19 @@ class Executor {
 }  // namespace
 
 RenderOutput executePlan(const FramePlan& plan, uint32_t workers) {
+  ExecuteOptions options;
+  options.workers = workers;
+  return executePlan(plan, options);
+}
+
+RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options) {
   if (std::string why = checkPlanDepthFormat(plan); !why.empty()) {
     RenderOutput out;
     out.error = why;
     return out;
   }
   try {
-    return Executor(plan, workers).run();
+    return Executor(plan, options.workers).run(options.warmupFrames, options.frames);
   } catch (const std::exception& e) {
     RenderOutput out;
     out.error = e.what();

@@ -324,4 +324,14 @@ SceneFileResult loadSceneFile(const std::string& path) {
   return parseSceneJson(text.str(), path, slash == std::string::npos ? "." : path.substr(0, slash));
 }
 
+SceneFileResult loadSceneArgument(const std::string& arg) {
+  auto endsWith = [&](const char* suffix) {
+    const std::string x(suffix);
+    return arg.size() >= x.size() && arg.compare(arg.size() - x.size(), x.size(), x) == 0;
+  };
+  if (arg == "demo") return {true, "", demoScene()};
+  if (endsWith(".ply") || endsWith(".PLY")) return {true, "", meshScene(arg, ShadingMode::Phong)};
+  return loadSceneFile(arg);
+}
+
 }  // namespace softvk::scene

@@ -5,6 +5,11 @@
 
 #include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/blend.hpp"
+#include "softvk/pipeline/output_merger.hpp"
+
+#include <cstring>
+#include <limits>
+#include <vector>
 
 namespace softvk {
 namespace {
@@ -67,6 +72,59 @@ TEST(Blend, UnormInputsAreClampedFloatInputsAreNot) {
   EXPECT_EQ(unclamped.y, -0.75f);
   EXPECT_TRUE(usesBlendConstants(VK_BLEND_FACTOR_CONSTANT_ALPHA));
   EXPECT_FALSE(usesBlendConstants(VK_BLEND_FACTOR_SRC_ALPHA));
+}
+
+// The output merger's fast path (8-bit UNORM, all channels written) against
+// the lane-by-lane reference: every factor pair and op, blend off, random
+// colours (out of range and NaN included), random destination bytes and
+// coverage masks, RGBA and BGRA: the bytes written must be identical.
+TEST(OutputMerger, FastPathIsBitIdenticalToTheReference) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> u(-0.2f, 1.2f);
+  std::uniform_int_distribution<int> byte(0, 255), mask(1, 15);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  ColorBlendState blendState;
+  blendState.attachmentCount = 1;
+  DynamicValues dyn;
+  uint64_t compared = 0;
+  for (VkFormat format : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_B8G8R8A8_UNORM}) {
+    for (int caseIndex = 0; caseIndex < 15 * 15 * 5 + 1; ++caseIndex) {
+      VkPipelineColorBlendAttachmentState& st = blendState.attachments[0];
+      st = {};
+      st.colorWriteMask = 0xf;
+      if (caseIndex < 15 * 15 * 5) {
+        st.blendEnable = VK_TRUE;
+        st.srcColorBlendFactor = kFactors[caseIndex % 15];
+        st.dstColorBlendFactor = kFactors[(caseIndex / 15) % 15];
+        st.srcAlphaBlendFactor = kFactors[(caseIndex / 15) % 15];
+        st.dstAlphaBlendFactor = kFactors[caseIndex % 15];
+        st.colorBlendOp = kOps[caseIndex / 225];
+        st.alphaBlendOp = kOps[(caseIndex / 225 + 1) % 5];
+      }
+      blendState.blendConstants = {u(rng), u(rng), u(rng), u(rng)};
+      for (int trial = 0; trial < 4; ++trial) {
+        std::vector<std::byte> a(4 * 4 * 4), b;
+        for (std::byte& x : a) x = std::byte(byte(rng));
+        b = a;
+        Vec4<Quad> c;
+        for (int ch = 0; ch < 4; ++ch) {
+          for (int l = 0; l < 4; ++l) c[ch][l] = (trial == 3 && l == ch) ? nan : u(rng);
+        }
+        const uint32_t m = uint32_t(mask(rng));
+        OutputMergerOps ops;
+        ops.blend = &blendState;
+        ops.dynamic = &dyn;
+        ops.colorCount = 1;
+        ops.color[0] = {a.data(), 16, format, 4};
+        writeQuad(ops, 1, 1, m, &c);
+        ops.color[0].data = b.data();
+        writeQuadReference(ops, 1, 1, m, &c);
+        ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size()), 0) << "case " << caseIndex << " trial " << trial << " format " << format;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2u * (15 * 15 * 5 + 1) * 4);
 }
 
 }  // namespace

@@ -1,6 +1,10 @@
 // Depth compares, stencil ops and the quad test's order of operations.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <vector>
 
 #include "softvk/pipeline/depth_stencil.hpp"
@@ -89,6 +93,49 @@ TEST(DepthStencil, FragmentDepthIsClamped) {
   o.viewportMaxDepth = 0.75f;
   EXPECT_EQ(fragmentDepth(o, 0.1f), 0.25f);
   EXPECT_EQ(fragmentDepth(o, 0.9f), 0.75f);
+}
+
+// The D32_SFLOAT fast path against the reference: every compare op, depth
+// writes on and off, depth clamp, random stored and incoming depths (out of
+// [0,1] and NaN included) and coverage masks; lanes passed and depths stored
+// must be identical.
+TEST(DepthStencil, D32FastPathIsBitIdenticalToTheReference) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-0.25f, 1.25f);
+  std::uniform_int_distribution<int> mask(0, 15);
+  for (int op = VK_COMPARE_OP_NEVER; op <= VK_COMPARE_OP_ALWAYS; ++op) {
+    for (int variant = 0; variant < 4; ++variant) {
+      for (int trial = 0; trial < 200; ++trial) {
+        std::vector<std::byte> a(16), b;
+        for (int i = 0; i < 4; ++i) {
+          const float v = std::clamp(u(rng), 0.0f, 1.0f);
+          std::memcpy(a.data() + i * 4, &v, 4);
+        }
+        b = a;
+        float z[4];
+        for (float& v : z) v = u(rng);
+        if (trial % 17 == 0) z[trial % 4] = std::numeric_limits<float>::quiet_NaN();
+        DepthStencilState st;
+        st.depthTestEnable = true;
+        st.depthWriteEnable = (variant & 1) != 0;
+        st.depthCompareOp = VkCompareOp(op);
+        DynamicValues dyn;
+        DepthStencilOps o;
+        o.state = &st;
+        o.dynamic = &dyn;
+        o.depthClamp = (variant & 2) != 0;
+        o.viewportMinDepth = 0.2f;
+        o.viewportMaxDepth = 0.8f;
+        o.target = {a.data(), 8, VK_FORMAT_D32_SFLOAT, 4, true, false};
+        const uint32_t m = uint32_t(mask(rng));
+        const uint32_t fast = depthStencilQuad(o, 0, 0, m, z, true);
+        o.target.data = b.data();
+        const uint32_t reference = depthStencilQuadReference(o, 0, 0, m, z, true);
+        ASSERT_EQ(fast, reference) << "op " << op << " variant " << variant << " trial " << trial;
+        ASSERT_EQ(std::memcmp(a.data(), b.data(), 16), 0) << "op " << op << " variant " << variant << " trial " << trial;
+      }
+    }
+  }
 }
 
 }  // namespace

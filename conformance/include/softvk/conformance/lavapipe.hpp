@@ -16,6 +16,11 @@ namespace softvk::conformance {
 struct LavapipeOptions {
   bool validation = false;  // run under VK_LAYER_KHRONOS_validation and count its errors
   uint32_t threads = 2;     // LP_NUM_THREADS
+  // Benchmarking: the frame's command buffer is recorded once and submitted
+  // warmupFrames times untimed, then `frames` times timed (submit to fence
+  // wait); image.frameMs has the timed ones.
+  uint32_t warmupFrames = 0;
+  uint32_t frames = 1;
 };
 
 struct LavapipeOutput {

@@ -41,7 +41,12 @@ float fragmentDepth(const DepthStencilOps& ops, float z);
 
 // Tests the covered lanes (mask bits) of the quad at (x, y) with depths z[4]
 // and returns the lanes that pass; performs stencil and depth writes.
+// D32_SFLOAT depth without stencil and an ordering compare op takes a fast
+// path specialized per op; depthStencilQuadReference is the general lane by
+// lane version the fast path is tested against (bit-identical).
 uint32_t depthStencilQuad(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z,
                           bool frontFacing);
+uint32_t depthStencilQuadReference(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z,
+                                   bool frontFacing);
 
 }  // namespace softvk

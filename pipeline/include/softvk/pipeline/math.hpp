@@ -115,11 +115,16 @@ constexpr Lanes<E, N> map2(const Lanes<E, N>& a, const Lanes<E, N>& b, F f) {
 }  // namespace detail
 
 // GLSL semantics: min/max return the non-NaN operand where one exists
-// (fmin/fmax), which is what keeps NaN out of clamped results.
-inline float min(float a, float b) { return std::fmin(a, b); }
-inline float max(float a, float b) { return std::fmax(a, b); }
-inline double min(double a, double b) { return std::fmin(a, b); }
-inline double max(double a, double b) { return std::fmax(a, b); }
+// (fmin/fmax), which is what keeps NaN out of clamped results. Written out
+// so they inline to minss/maxss and a NaN fix-up instead of libm calls; the
+// results equal glibc's fminf/fmaxf for every input, signed zeros included
+// (the second operand wins a tie), which tests/pipeline pins.
+template <class T> inline T fminLike(T a, T b) { return (a < b || b != b) ? a : b; }
+template <class T> inline T fmaxLike(T a, T b) { return (a > b || b != b) ? a : b; }
+inline float min(float a, float b) { return fminLike(a, b); }
+inline float max(float a, float b) { return fmaxLike(a, b); }
+inline double min(double a, double b) { return fminLike(a, b); }
+inline double max(double a, double b) { return fmaxLike(a, b); }
 inline float sqrt(float a) { return std::sqrt(a); }
 inline double sqrt(double a) { return std::sqrt(a); }
 inline float abs(float a) { return std::fabs(a); }

@@ -34,7 +34,14 @@ struct OutputMergerOps {
 void writeColor(const OutputMergerOps& ops, uint32_t index, int32_t x, int32_t y, const Vec4<float>& color);
 
 // Writes the covered lanes of the quad at (x, y); colors[i] is attachment i's
-// output (lanes TL, TR, BL, BR).
+// output (lanes TL, TR, BL, BR). A single 8-bit UNORM RGBA/BGRA attachment
+// with all channels written takes a fast path (whole quad on lanes, blend
+// factors chosen once); everything else, and the fast path's tests, use
+// writeQuadReference, lane by lane through writeColor. Both give
+// bit-identical results. Quads never straddle the framebuffer's edge: the
+// rasterizer only emits lanes inside it, but the fast path touches only
+// covered lanes' texels.
 void writeQuad(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors);
+void writeQuadReference(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors);
 
 }  // namespace softvk

@@ -111,4 +111,14 @@ std::vector<float> depthAsFloat(VkFormat format, std::span<const std::byte> copi
 // Runs a plan on softvk (what renderScene does after buildPlan).
 RenderOutput executePlan(const FramePlan& plan, uint32_t workers);
 
+// Benchmarking: everything is created and recorded once, then the command
+// buffer is submitted `warmupFrames` times untimed and `frames` times timed
+// (submit to fence wait each), and the image of the last frame read back.
+struct ExecuteOptions {
+  uint32_t workers = 2;
+  uint32_t warmupFrames = 0;
+  uint32_t frames = 1;
+};
+RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options);
+
 }  // namespace softvk::scene

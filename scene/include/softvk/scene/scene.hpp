@@ -130,7 +130,8 @@ struct RenderOutput {
   std::vector<std::byte> color;  // texels of `format`, row 0 at the top
   std::vector<float> depth;      // depth in [0,1] as float (D24 converted), row 0 at the top
   std::vector<uint8_t> stencil;  // when the depth format has stencil, row 0 at the top
-  double loadMs = 0, renderMs = 0;
+  double loadMs = 0, renderMs = 0;  // renderMs: the last frame, submit to fence
+  std::vector<double> frameMs;      // every timed frame (executePlan with frames > 1)
   uint64_t triangles = 0;
 };
 

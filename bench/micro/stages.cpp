@@ -1,0 +1,225 @@
+// Google Benchmark microbenchmarks of softvk's stages.
+//
+//   build/release/bench/softvk_microbench [--benchmark_filter=…]
+//
+// Stage benchmarks call the pipeline stages directly (setup per triangle,
+// coverage per pixel, blending per pixel, texture sampling per quad). The
+// per-mode shading and vertex benchmarks run a whole frame plan through the
+// driver (recorded once, submitted every iteration) and report the frame
+// time per pixel or per vertex; manual time is the submit-to-fence time.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "softvk/pipeline/blend.hpp"
+#include "softvk/pipeline/rasterizer.hpp"
+#include "softvk/pipeline/sampler.hpp"
+#include "softvk/pipeline/setup.hpp"
+#include "softvk/pipeline/vertex_record.hpp"
+#include "softvk/scene/plan.hpp"
+
+namespace softvk {
+namespace {
+
+constexpr uint32_t kVaryings = 4;
+
+std::vector<float> randomRecords(uint32_t count, float extent, float size, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> c(0, extent), d(-size, size);
+  std::vector<float> r(size_t(count) * 3 * vertexStride(kVaryings));
+  for (uint32_t t = 0; t < count; ++t) {
+    const float cx = c(rng), cy = c(rng);
+    for (uint32_t k = 0; k < 3; ++k) {
+      float* v = r.data() + (size_t(t) * 3 + k) * vertexStride(kVaryings);
+      v[0] = v[1] = v[2] = 0;
+      v[3] = 1;
+      v[kWinX] = cx + d(rng);
+      v[kWinY] = cy + d(rng);
+      v[kWinZ] = 0.5f;
+      v[kWinOOW] = 1.0f;
+      for (uint32_t j = 0; j < kVaryings; ++j) v[kVaryingBase + j] = float(j);
+    }
+  }
+  return r;
+}
+
+SetupContext setupContext() {
+  static const std::array<Interpolation, kMaxVaryingFloats> interp{};
+  SetupContext s;
+  s.varyingCount = kVaryings;
+  s.interpolation = &interp;
+  s.depthFormat = VK_FORMAT_D32_SFLOAT;
+  s.drawRect = {0, 0, 1024, 1024};
+  return s;
+}
+
+// Triangle setup (snapping, edges, planes for 4 varyings) per triangle.
+void BM_SetupTriangle(benchmark::State& state) {
+  const std::vector<float> r = randomRecords(4096, 1024, 8, 1);
+  const SetupContext ctx = setupContext();
+  const uint32_t stride = vertexStride(kVaryings);
+  PrimitiveSetup s;
+  std::array<Plane, kVaryings> planes;
+  size_t i = 0;
+  for (auto _ : state) {
+    const float* v = r.data() + (i++ % 4096) * 3 * stride;
+    benchmark::DoNotOptimize(setupTriangle(v, v + stride, v + 2 * stride, ctx, s, planes.data()));
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+BENCHMARK(BM_SetupTriangle);
+
+// Coverage of one large triangle over a 64x64 tile, per pixel of the tile.
+void BM_CoveragePerPixel(benchmark::State& state) {
+  const SetupContext ctx = setupContext();
+  const uint32_t stride = vertexStride(kVaryings);
+  std::vector<float> v(3 * stride, 0.0f);
+  const float xy[3][2] = {{-10, -10}, {200, 20}, {10, 150}};
+  for (int k = 0; k < 3; ++k) {
+    v[k * stride + kWinX] = xy[k][0];
+    v[k * stride + kWinY] = xy[k][1];
+    v[k * stride + kWinZ] = 0.5f;
+    v[k * stride + kWinOOW] = 1.0f;
+    v[k * stride + 3] = 1.0f;
+  }
+  PrimitiveSetup s;
+  std::array<Plane, kVaryings> planes;
+  if (!setupTriangle(v.data(), v.data() + stride, v.data() + 2 * stride, ctx, s, planes.data())) {
+    state.SkipWithError("triangle culled");
+    return;
+  }
+  std::vector<QuadCoverage> quads;
+  for (auto _ : state) {
+    quads.clear();
+    rasterizePrimitive(s, {0, 0, 64, 64}, quads);
+    benchmark::DoNotOptimize(quads.data());
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * 64 * 64);
+}
+BENCHMARK(BM_CoveragePerPixel);
+
+// Alpha blending (SRC_ALPHA, ONE_MINUS_SRC_ALPHA) per pixel, in float.
+void BM_BlendPerPixel(benchmark::State& state) {
+  VkPipelineColorBlendAttachmentState st{};
+  st.blendEnable = VK_TRUE;
+  st.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+  st.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  st.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+  st.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  st.colorWriteMask = 0xf;
+  Vec4<float> d{0.2f, 0.3f, 0.4f, 1.0f};
+  const Vec4<float> s{0.9f, 0.5f, 0.1f, 0.35f};
+  for (auto _ : state) {
+    d = blend(st, s, d, {0, 0, 0, 0}, true);
+    benchmark::DoNotOptimize(d);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+BENCHMARK(BM_BlendPerPixel);
+
+// Texture sampling of one quad (four lanes) on a 256x256 RGBA8 texture with
+// its mip chain, per filter: 0 nearest, 1 bilinear, 2 trilinear.
+void BM_SampleQuad(benchmark::State& state) {
+  constexpr uint32_t kSize = 256;
+  std::vector<std::vector<std::byte>> levels;
+  TextureView view;
+  view.format = VK_FORMAT_R8G8B8A8_UNORM;
+  view.layerCount = 1;
+  for (uint32_t w = kSize; w >= 1; w /= 2) {
+    levels.emplace_back(size_t(w) * w * 4);
+    for (size_t i = 0; i < levels.back().size(); ++i) levels.back()[i] = std::byte(i * 37);
+  }
+  view.levelCount = uint32_t(levels.size());
+  for (uint32_t l = 0; l < view.levelCount; ++l) {
+    const uint32_t w = kSize >> l;
+    view.levels[l] = {levels[l].data(), w, w, size_t(w) * 4, size_t(w) * w * 4};
+  }
+  SamplerState smp;
+  const int64_t filter = state.range(0);
+  smp.magFilter = smp.minFilter = filter == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+  smp.mipmapMode = filter == 2 ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  float u = 0.1f;
+  for (auto _ : state) {
+    Vec2<Quad> uv;
+    for (int l = 0; l < 4; ++l) {
+      uv.x[l] = u + 0.0061f * float(l & 1);
+      uv.y[l] = 0.3f + 0.0047f * float(l >> 1);
+    }
+    const Vec4<Quad> c = sampleTexture(view, smp, uv);
+    benchmark::DoNotOptimize(c);
+    u += 0.001f;
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * 4);
+}
+BENCHMARK(BM_SampleQuad)->Arg(0)->Arg(1)->Arg(2)->ArgName("filter");
+
+// A whole frame through the driver: `frames` timed frames of a plan,
+// reported per pixel (or per vertex).
+void runPlanFrames(benchmark::State& state, const scene::Scene& s, double itemsPerFrame) {
+  scene::PlanResult plan = scene::buildPlan(s);
+  if (!plan.ok) {
+    state.SkipWithError(plan.error.c_str());
+    return;
+  }
+  scene::ExecuteOptions eo;
+  eo.workers = 2;
+  eo.warmupFrames = 1;
+  eo.frames = 10;
+  const scene::RenderOutput out = scene::executePlan(plan.plan, eo);
+  if (!out.ok) {
+    state.SkipWithError(out.error.c_str());
+    return;
+  }
+  size_t i = 0;
+  for (auto _ : state) state.SetIterationTime(out.frameMs[i++ % out.frameMs.size()] * 1e-3);
+  state.SetItemsProcessed(int64_t(double(state.iterations()) * itemsPerFrame));
+}
+
+scene::Scene sphereScene(scene::ShadingMode mode, uint32_t size, uint32_t segments, uint32_t rings) {
+  scene::Scene s;
+  s.image = {size, size, VK_FORMAT_R8G8B8A8_UNORM, {0, 0, 0, 1}};
+  s.camera.eye = {0, 0, 2.2f};
+  scene::Object ball;
+  ball.mesh.generator = "sphere";
+  ball.mesh.segments = segments;
+  ball.mesh.rings = rings;
+  ball.mode = mode;
+  ball.material.specular = {0.5f, 0.5f, 0.5f};
+  s.objects = {ball};
+  s.lights = {scene::Light{}};
+  return s;
+}
+
+// Shading per covered pixel, per mode: a 64x32-segment sphere filling most
+// of a 512x512 target (the frame time over the sphere's pixels, so it also
+// includes the small vertex and setup cost).
+void BM_ShadePerPixel(benchmark::State& state) {
+  const auto mode = static_cast<scene::ShadingMode>(state.range(0));
+  const double pixels = 3.14159 * 0.5 * 512 * 512 * 0.5;  // about the disc the sphere covers
+  runPlanFrames(state, sphereScene(mode, 512, 64, 32), pixels);
+  state.SetLabel(scene::shadingModeName(mode));
+}
+BENCHMARK(BM_ShadePerPixel)
+    ->ArgName("mode")
+    ->Arg(int(scene::ShadingMode::Constant))
+    ->Arg(int(scene::ShadingMode::Flat))
+    ->Arg(int(scene::ShadingMode::Gouraud))
+    ->Arg(int(scene::ShadingMode::Phong))
+    ->Arg(int(scene::ShadingMode::Cel))
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+// Vertex stage, clipping, setup and binning per vertex: a 500x250-segment
+// sphere on a 64x64 target (front-end bound).
+void BM_FrontEndPerVertex(benchmark::State& state) {
+  const double vertices = 501.0 * 251.0;
+  runPlanFrames(state, sphereScene(scene::ShadingMode::Gouraud, 64, 500, 250), vertices);
+}
+BENCHMARK(BM_FrontEndPerVertex)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace softvk
+
+BENCHMARK_MAIN();

@@ -1,0 +1,467 @@
+#include "softvk/bench/bench.hpp"
+
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "softvk/conformance/compare.hpp"
+#include "softvk/conformance/lavapipe.hpp"
+#include "softvk/conformance/reference.hpp"
+#include "softvk/conformance/report.hpp"
+#include "softvk/scene/plan.hpp"
+#include "softvk/scene/scene_file.hpp"
+
+extern char** environ;
+
+namespace softvk::bench {
+namespace fs = std::filesystem;
+namespace {
+
+// lavapipe allocates and frees its large per-frame buffers (scene bins,
+// vertex buffers) with malloc; above glibc's mmap threshold each one is a
+// fresh mmap, so every frame page-faults its memory in again, which in this
+// VM costs more than the rendering. With mmap off and trimming effectively
+// off, freed memory is reused and the frame time is the rendering work.
+// Both drivers' processes get the same setting.
+constexpr const char* kMallocTunables = "glibc.malloc.mmap_max=0:glibc.malloc.trim_threshold=17179869184";
+
+// ------------------------------------------------------------ image files --
+constexpr char kMagic[8] = {'S', 'V', 'K', 'I', 'M', 'G', '0', '1'};
+
+bool writeImage(const std::string& path, const scene::RenderOutput& o) {
+  std::ofstream f(path, std::ios::binary);
+  const uint64_t header[6] = {o.width, o.height, uint64_t(o.format), o.color.size(), o.depth.size(), o.stencil.size()};
+  f.write(kMagic, sizeof kMagic);
+  f.write(reinterpret_cast<const char*>(header), sizeof header);
+  f.write(reinterpret_cast<const char*>(o.color.data()), std::streamsize(o.color.size()));
+  f.write(reinterpret_cast<const char*>(o.depth.data()), std::streamsize(o.depth.size() * sizeof(float)));
+  f.write(reinterpret_cast<const char*>(o.stencil.data()), std::streamsize(o.stencil.size()));
+  return bool(f);
+}
+
+bool readImage(const std::string& path, scene::RenderOutput& o, std::string& error) {
+  std::ifstream f(path, std::ios::binary);
+  char magic[8];
+  uint64_t h[6];
+  if (!f.read(magic, 8) || std::memcmp(magic, kMagic, 8) != 0 || !f.read(reinterpret_cast<char*>(h), sizeof h)) {
+    error = path + ": not a bench image";
+    return false;
+  }
+  if (h[0] > 16384 || h[1] > 16384 || h[3] > h[0] * h[1] * 16 || h[4] > h[0] * h[1] || h[5] > h[0] * h[1]) {
+    error = path + ": bad header";
+    return false;
+  }
+  o.width = uint32_t(h[0]);
+  o.height = uint32_t(h[1]);
+  o.format = VkFormat(h[2]);
+  o.color.resize(h[3]);
+  o.depth.resize(h[4]);
+  o.stencil.resize(h[5]);
+  f.read(reinterpret_cast<char*>(o.color.data()), std::streamsize(h[3]));
+  f.read(reinterpret_cast<char*>(o.depth.data()), std::streamsize(h[4] * sizeof(float)));
+  f.read(reinterpret_cast<char*>(o.stencil.data()), std::streamsize(h[5]));
+  if (!f) {
+    error = path + ": truncated";
+    return false;
+  }
+  o.ok = true;
+  return true;
+}
+
+// This process's peak resident memory (VmHWM). Not wait4's ru_maxrss: a
+// spawned child's ru_maxrss also counts the parent's memory at spawn time.
+long peakRssKb() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::atol(line.c_str() + 6);
+  }
+  return 0;
+}
+
+// ------------------------------------------------------------- statistics --
+struct Timing {
+  std::vector<double> frameMs;
+  double median = 0, min = 0, max = 0;
+  long peakRssKb = 0;
+  bool ok = false;
+  std::string error;
+  scene::RenderOutput image;
+};
+
+void summarize(Timing& t) {
+  if (t.frameMs.empty()) return;
+  std::vector<double> v = t.frameMs;
+  std::sort(v.begin(), v.end());
+  t.min = v.front();
+  t.max = v.back();
+  t.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+}
+
+// ---------------------------------------------------------------- children --
+struct Config {
+  std::string driver;
+  uint32_t threads;
+  LodPrecision lod;
+  std::string tag() const {
+    return driver + "-t" + std::to_string(threads) + (lod == LodPrecision::FastLog2 ? "-fastlod" : "");
+  }
+};
+
+Timing runConfig(const Options& o, const std::string& scene, const Config& c, const std::string& stem) {
+  Timing t;
+  const std::string out = stem + "-" + c.tag();
+  std::vector<std::string> args = {o.self, "bench", "--child", c.driver, "--threads", std::to_string(c.threads),
+                                   "--warmup", std::to_string(o.warmup), "--frames", std::to_string(o.frames),
+                                   "--lod", c.lod == LodPrecision::FastLog2 ? "fast" : "exact", "--out", out, scene};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> envStrings;
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (std::strncmp(*e, "GLIBC_TUNABLES=", 15) != 0) envStrings.emplace_back(*e);
+  }
+  if (o.mallocTunables) envStrings.push_back(std::string("GLIBC_TUNABLES=") + kMallocTunables);
+  std::vector<char*> envp;
+  for (std::string& e : envStrings) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid;
+  if (posix_spawn(&pid, o.self.c_str(), nullptr, nullptr, argv.data(), envp.data()) != 0) {
+    t.error = "cannot start " + o.self + ": " + std::strerror(errno);
+    return t;
+  }
+  int status = 0;
+  if (waitpid(pid, &status, 0) < 0) {
+    t.error = std::string("waitpid: ") + std::strerror(errno);
+    return t;
+  }
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    std::ifstream ef(out + ".error");
+    std::string msg((std::istreambuf_iterator<char>(ef)), {});
+    t.error = c.tag() + " failed (" + (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) : "signal " + std::to_string(WTERMSIG(status))) +
+              ")" + (msg.empty() ? "" : ": " + msg);
+    return t;
+  }
+  std::ifstream jf(out + ".json");
+  const nlohmann::json j = nlohmann::json::parse(jf, nullptr, false);
+  if (j.is_discarded() || !j.contains("frameMs")) {
+    t.error = out + ".json: unreadable";
+    return t;
+  }
+  t.frameMs = j["frameMs"].get<std::vector<double>>();
+  t.peakRssKb = j.value("peakRssKb", 0L);
+  if (!readImage(out + ".bin", t.image, t.error)) return t;
+  summarize(t);
+  t.ok = !t.frameMs.empty();
+  return t;
+}
+
+// ----------------------------------------------------------------- machine --
+struct Machine {
+  std::string cpu;
+  double mhz = 0;
+  unsigned cores = 0;
+  bool avx2 = false, avx512 = false;
+  double bandwidthGBs = 0;  // memcpy, bytes read + written per second
+};
+
+Machine probeMachine() {
+  Machine m;
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    auto value = [&] { return line.substr(line.find(':') + 2); };
+    if (m.cpu.empty() && line.rfind("model name", 0) == 0) m.cpu = value();
+    if (m.mhz == 0 && line.rfind("cpu MHz", 0) == 0) m.mhz = std::atof(value().c_str());
+    if (line.rfind("processor", 0) == 0) ++m.cores;
+    if (line.rfind("flags", 0) == 0) {
+      m.avx2 = line.find(" avx2") != std::string::npos;
+      m.avx512 = line.find(" avx512f") != std::string::npos;
+    }
+  }
+  // Memory bandwidth: copy 256 MiB, best of 3 (bytes read + written).
+  const size_t n = size_t{256} << 20;
+  std::vector<char> a(n, 1), b(n, 2);
+  double best = 1e30;
+  for (int r = 0; r < 3; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::memcpy(b.data(), a.data(), n);
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    a[size_t(r)] = b[n - 1 - size_t(r)];
+  }
+  m.bandwidthGBs = 2.0 * double(n) / best / 1e9;
+  return m;
+}
+
+std::string fmt(double v, int precision = 2) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.*f", precision, v);
+  return b;
+}
+std::string sci(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.2g", v);
+  return b;
+}
+
+// ------------------------------------------------------------------- rows --
+struct ErrorPair {
+  bool ok = false;
+  conformance::ErrorStats stats;
+};
+
+struct Row {
+  std::string scene;
+  uint32_t width = 0, height = 0;
+  uint64_t triangles = 0;
+  Timing softvk, softvk1, lavapipe, fastLod;
+  bool hasFastLod = false;
+  conformance::Comparison vsLavapipe, fastVsLavapipe;
+  ErrorPair errSoftvk, errLavapipe, errFastLod;
+  std::string referenceNote;
+  std::string error;
+};
+
+double ratio(const Row& r) { return r.lavapipe.median > 0 ? r.softvk.median / r.lavapipe.median : 0; }
+
+std::string shortName(const std::string& scene) {
+  std::string n = fs::path(scene).stem().string();
+  return n.empty() ? scene : n;
+}
+
+// Speed (ms per frame) against error (mean absolute error against the
+// reference), log-log, one marker per driver and precision mode.
+std::string speedVsErrorSvg(const std::vector<Row>& rows) {
+  const double W = 760, H = 460, L = 70, R = 20, T = 30, B = 50;
+  double emin = 1e-9, emax = 1e-1, tmin = 0.1, tmax = 10000;
+  auto x = [&](double e) { return L + (std::log10(std::clamp(e, emin, emax)) - std::log10(emin)) / (std::log10(emax) - std::log10(emin)) * (W - L - R); };
+  auto y = [&](double t) { return H - B - (std::log10(std::clamp(t, tmin, tmax)) - std::log10(tmin)) / (std::log10(tmax) - std::log10(tmin)) * (H - T - B); };
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"11\">"
+    << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>"
+    << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\">ms per frame against mean absolute error (vs the double reference)</text>";
+  for (int e = -9; e <= -1; ++e) {
+    s << "<line x1=\"" << x(std::pow(10, e)) << "\" y1=\"" << T << "\" x2=\"" << x(std::pow(10, e)) << "\" y2=\"" << H - B
+      << "\" stroke=\"#eee\"/><text x=\"" << x(std::pow(10, e)) << "\" y=\"" << H - B + 15 << "\" text-anchor=\"middle\">1e" << e << "</text>";
+  }
+  for (int t = -1; t <= 4; ++t) {
+    s << "<line x1=\"" << L << "\" y1=\"" << y(std::pow(10, t)) << "\" x2=\"" << W - R << "\" y2=\"" << y(std::pow(10, t))
+      << "\" stroke=\"#eee\"/><text x=\"" << L - 5 << "\" y=\"" << y(std::pow(10, t)) + 4 << "\" text-anchor=\"end\">" << std::pow(10, t) << "</text>";
+  }
+  s << "<text x=\"" << W / 2 << "\" y=\"" << H - 12 << "\" text-anchor=\"middle\">mean |error| per channel, in [0,1]</text>"
+    << "<text x=\"15\" y=\"" << H / 2 << "\" transform=\"rotate(-90 15 " << H / 2 << ")\" text-anchor=\"middle\">ms per frame (median)</text>";
+  auto point = [&](double e, double t, const char* colour, const std::string& label) {
+    s << "<circle cx=\"" << x(e) << "\" cy=\"" << y(t) << "\" r=\"4\" fill=\"" << colour << "\"/><text x=\"" << x(e) + 6 << "\" y=\""
+      << y(t) - 4 << "\" fill=\"" << colour << "\">" << label << "</text>";
+  };
+  for (const Row& r : rows) {
+    if (!r.error.empty()) continue;
+    const std::string n = shortName(r.scene);
+    if (r.errSoftvk.ok && r.errLavapipe.ok) {
+      s << "<line x1=\"" << x(r.errSoftvk.stats.mean) << "\" y1=\"" << y(r.softvk.median) << "\" x2=\"" << x(r.errLavapipe.stats.mean)
+        << "\" y2=\"" << y(r.lavapipe.median) << "\" stroke=\"#bbb\"/>";
+      point(r.errLavapipe.stats.mean, r.lavapipe.median, "#c0392b", n);
+      point(r.errSoftvk.stats.mean, r.softvk.median, "#2155a5", n);
+    }
+    if (r.hasFastLod && r.errFastLod.ok) point(r.errFastLod.stats.mean, r.fastLod.median, "#1e8449", n + " (fast LOD)");
+  }
+  s << "<circle cx=\"" << L + 10 << "\" cy=\"" << T + 10 << "\" r=\"4\" fill=\"#2155a5\"/><text x=\"" << L + 18 << "\" y=\"" << T + 14
+    << "\">softvk (exact)</text><circle cx=\"" << L + 120 << "\" cy=\"" << T + 10 << "\" r=\"4\" fill=\"#1e8449\"/><text x=\"" << L + 128
+    << "\" y=\"" << T + 14 << "\">softvk (LodPrecision::FastLog2)</text><circle cx=\"" << L + 320 << "\" cy=\"" << T + 10
+    << "\" r=\"4\" fill=\"#c0392b\"/><text x=\"" << L + 328 << "\" y=\"" << T + 14 << "\">lavapipe</text></svg>\n";
+  return s.str();
+}
+
+std::string table(const std::vector<Row>& rows, const Options& o, const Machine& m) {
+  std::ostringstream t;
+  t << "| scene | size | triangles | softvk ms (min–max) | lavapipe ms (min–max) | ratio | softvk 1→" << o.threads
+    << " threads | peak RSS softvk / lavapipe MB | vs lavapipe: max diff LSB, within 1 LSB | mean error vs reference softvk / lavapipe | softvk cycles/px | softvk Mtri/s |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  for (const Row& r : rows) {
+    if (!r.error.empty()) {
+      t << "| " << shortName(r.scene) << " | | | FAILED: " << r.error << " | | | | | | | | |\n";
+      continue;
+    }
+    const double px = double(r.width) * r.height;
+    const double cyclesPerPx = r.softvk.median * 1e-3 * m.mhz * 1e6 * o.threads / px;
+    t << "| " << shortName(r.scene) << " | " << r.width << "×" << r.height << " | " << r.triangles << " | " << fmt(r.softvk.median) << " ("
+      << fmt(r.softvk.min) << "–" << fmt(r.softvk.max) << ") | " << fmt(r.lavapipe.median) << " (" << fmt(r.lavapipe.min) << "–"
+      << fmt(r.lavapipe.max) << ") | **" << fmt(ratio(r)) << "** | "
+      << (r.softvk1.ok ? fmt(r.softvk1.median / r.softvk.median) + "×" : std::string("–")) << " | " << fmt(double(r.softvk.peakRssKb) / 1024.0, 0)
+      << " / " << fmt(double(r.lavapipe.peakRssKb) / 1024.0, 0) << " | " << r.vsLavapipe.maxDifference << ", "
+      << fmt(100 * r.vsLavapipe.withinOneLsbShareOfCovered(), 3) << "% | "
+      << (r.errSoftvk.ok ? sci(r.errSoftvk.stats.mean) + " / " + sci(r.errLavapipe.stats.mean) : r.referenceNote) << " | "
+      << fmt(cyclesPerPx, 0) << " | " << fmt(double(r.triangles) / (r.softvk.median * 1e-3) / 1e6, 1) << " |\n";
+    if (r.hasFastLod && r.fastLod.ok) {
+      t << "| " << shortName(r.scene) << " (fast LOD) | | | " << fmt(r.fastLod.median) << " (" << fmt(r.fastLod.min) << "–" << fmt(r.fastLod.max)
+        << ") | | **" << fmt(r.lavapipe.median > 0 ? r.fastLod.median / r.lavapipe.median : 0) << "** | | " << fmt(double(r.fastLod.peakRssKb) / 1024.0, 0)
+        << " | " << r.fastVsLavapipe.maxDifference << ", " << fmt(100 * r.fastVsLavapipe.withinOneLsbShareOfCovered(), 3) << "% | "
+        << (r.errFastLod.ok ? sci(r.errFastLod.stats.mean) : r.referenceNote) << " | | |\n";
+    }
+  }
+  return t.str();
+}
+
+nlohmann::json timingJson(const Timing& t) {
+  return {{"ok", t.ok}, {"error", t.error}, {"frameMs", t.frameMs}, {"median", t.median}, {"min", t.min}, {"max", t.max}, {"peakRssKb", t.peakRssKb}};
+}
+nlohmann::json errorJson(const ErrorPair& e) {
+  if (!e.ok) return nullptr;
+  return {{"mean", e.stats.mean}, {"p99", e.stats.p99}, {"max", e.stats.max}, {"withinHalfLsb", e.stats.withinHalfLsb}};
+}
+
+}  // namespace
+
+std::vector<std::string> defaultScenes() {
+  std::vector<std::string> out;
+  const fs::path dir = fs::path(SOFTVK_BENCH_SCENES);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().extension() == ".json") out.push_back(e.path().string());
+  }
+  std::sort(out.begin(), out.end());
+  out.push_back("demo");
+  return out;
+}
+
+int runChild(const ChildOptions& c) {
+  auto fail = [&](const std::string& msg) {
+    std::ofstream(c.out + ".error") << msg;
+    std::fprintf(stderr, "softvk bench --child %s: %s\n", c.driver.c_str(), msg.c_str());
+    return 1;
+  };
+  scene::SceneFileResult s = scene::loadSceneArgument(c.scene);
+  if (!s.ok) return fail(s.error);
+  scene::RenderOptions ro;
+  ro.workers = c.threads;
+  ro.lodPrecision = c.lod;
+  scene::PlanResult plan = scene::buildPlan(s.scene, ro);
+  if (!plan.ok) return fail(plan.error);
+  scene::RenderOutput out;
+  if (c.driver == "softvk") {
+    scene::ExecuteOptions eo;
+    eo.workers = c.threads;
+    eo.warmupFrames = c.warmup;
+    eo.frames = c.frames;
+    out = scene::executePlan(plan.plan, eo);
+  } else if (c.driver == "lavapipe") {
+    conformance::LavapipeOptions lo;
+    lo.threads = c.threads;
+    lo.warmupFrames = c.warmup;
+    lo.frames = c.frames;
+    conformance::LavapipeOutput lp = conformance::renderOnLavapipe(plan.plan, lo);
+    out = std::move(lp.image);
+  } else {
+    return fail("unknown driver '" + c.driver + "' (softvk or lavapipe)");
+  }
+  if (!out.ok) return fail(out.error);
+  std::ofstream(c.out + ".json") << nlohmann::json{{"frameMs", out.frameMs}, {"triangles", plan.plan.triangles}, {"peakRssKb", peakRssKb()}}.dump()
+                                 << "\n";
+  if (!writeImage(c.out + ".bin", out)) return fail("cannot write " + c.out + ".bin");
+  return 0;
+}
+
+int run(const Options& o) {
+  std::error_code ec;
+  fs::create_directories(o.outDir, ec);
+  if (ec) {
+    std::fprintf(stderr, "softvk bench: cannot create %s: %s\n", o.outDir.c_str(), ec.message().c_str());
+    return 1;
+  }
+  const std::vector<std::string> scenes = o.scenes.empty() ? defaultScenes() : o.scenes;
+  const Machine m = probeMachine();
+  std::printf("softvk bench: %zu scenes, %u threads, %u warm-up + %u timed frames per driver (submit to fence wait)\n", scenes.size(),
+              o.threads, o.warmup, o.frames);
+  std::printf("machine: %s, %u logical CPUs at %.0f MHz, AVX2 %s, AVX-512 %s, memcpy bandwidth %.1f GB/s (read + write)\n", m.cpu.c_str(),
+              m.cores, m.mhz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs);
+  if (o.mallocTunables) {
+    std::printf("both drivers run with GLIBC_TUNABLES=%s, so that lavapipe's per-frame allocations reuse memory instead of page-faulting "
+                "it in every frame (--no-malloc-tunables to measure without)\n", kMallocTunables);
+  }
+  std::vector<Row> rows;
+  int failures = 0;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    Row r;
+    r.scene = scenes[i];
+    std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, scenes.size(), r.scene.c_str());
+    scene::SceneFileResult s = scene::loadSceneArgument(r.scene);
+    scene::PlanResult plan;
+    if (!s.ok) r.error = s.error;
+    else if (plan = scene::buildPlan(s.scene); !plan.ok) r.error = plan.error;
+    if (r.error.empty()) {
+      r.width = plan.plan.image.width;
+      r.height = plan.plan.image.height;
+      r.triangles = plan.plan.triangles;
+      const std::string stem = (fs::path(o.outDir) / ("scene" + std::to_string(i))).string();
+      const std::vector<std::string> features = conformance::planFeatures(plan.plan);
+      r.hasFastLod = std::find(features.begin(), features.end(), "[mipmaps]") != features.end();
+      r.softvk = runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::Exact}, stem);
+      r.lavapipe = runConfig(o, r.scene, {"lavapipe", o.threads, LodPrecision::Exact}, stem);
+      if (o.scaling && o.threads > 1) r.softvk1 = runConfig(o, r.scene, {"softvk", 1, LodPrecision::Exact}, stem);
+      if (r.hasFastLod) r.fastLod = runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::FastLog2}, stem);
+      for (const Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod}) {
+        if (!t->error.empty() && r.error.empty()) r.error = t->error;
+      }
+      if (r.error.empty()) {
+        r.vsLavapipe = conformance::compareRenders(r.softvk.image, r.lavapipe.image);
+        if (r.hasFastLod) r.fastVsLavapipe = conformance::compareRenders(r.fastLod.image, r.lavapipe.image);
+        if (o.reference) {
+          const conformance::ReferenceOutput ref = conformance::renderReference(plan.plan);
+          if (ref.ok) {
+            r.errSoftvk = {true, conformance::errorAgainstReference(r.softvk.image, ref)};
+            r.errLavapipe = {true, conformance::errorAgainstReference(r.lavapipe.image, ref)};
+            if (r.hasFastLod) r.errFastLod = {true, conformance::errorAgainstReference(r.fastLod.image, ref)};
+          } else {
+            r.referenceNote = "no reference (" + ref.error + ")";
+          }
+        } else {
+          r.referenceNote = "not measured";
+        }
+      }
+    }
+    if (!r.error.empty()) {
+      ++failures;
+      std::fprintf(stderr, "  FAILED: %s\n", r.error.c_str());
+    } else {
+      std::fprintf(stderr, "  softvk %.2f ms, lavapipe %.2f ms, ratio %.2f\n", r.softvk.median, r.lavapipe.median, ratio(r));
+    }
+    for (Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod}) t->image = {};  // keep memory flat
+    rows.push_back(std::move(r));
+  }
+  const std::string md = table(rows, o, m);
+  std::printf("\n%s", md.c_str());
+  nlohmann::json j;
+  j["machine"] = {{"cpu", m.cpu}, {"mhz", m.mhz}, {"logicalCpus", m.cores}, {"avx2", m.avx2}, {"avx512", m.avx512}, {"memcpyGBs", m.bandwidthGBs}};
+  j["settings"] = {{"threads", o.threads}, {"warmup", o.warmup}, {"frames", o.frames}, {"mallocTunables", o.mallocTunables ? kMallocTunables : ""}};
+  j["scenes"] = nlohmann::json::array();
+  for (const Row& r : rows) {
+    j["scenes"].push_back({{"scene", r.scene}, {"error", r.error}, {"width", r.width}, {"height", r.height}, {"triangles", r.triangles},
+                           {"softvk", timingJson(r.softvk)}, {"lavapipe", timingJson(r.lavapipe)}, {"softvk1Thread", timingJson(r.softvk1)},
+                           {"softvkFastLod", r.hasFastLod ? timingJson(r.fastLod) : nlohmann::json(nullptr)}, {"ratio", ratio(r)},
+                           {"vsLavapipe", {{"maxDifference", r.vsLavapipe.maxDifference},
+                                           {"withinOneLsb", r.vsLavapipe.withinOneLsbShareOfCovered()},
+                                           {"coverageMismatches", r.vsLavapipe.coverageMismatches}}},
+                           {"errorSoftvk", errorJson(r.errSoftvk)}, {"errorLavapipe", errorJson(r.errLavapipe)},
+                           {"errorSoftvkFastLod", errorJson(r.errFastLod)}, {"referenceNote", r.referenceNote}});
+  }
+  std::ofstream(fs::path(o.outDir) / "results.json") << j.dump(2) << "\n";
+  std::ofstream(fs::path(o.outDir) / "table.md") << md;
+  std::ofstream(fs::path(o.outDir) / "speed-vs-error.svg") << speedVsErrorSvg(rows);
+  std::printf("\nsoftvk bench: results in %s/ (results.json, table.md, speed-vs-error.svg)%s\n", o.outDir.c_str(),
+              failures ? "; SOME SCENES FAILED" : "");
+  return failures ? 1 : 0;
+}
+
+}  // namespace softvk::bench
