@@ -36,3 +36,11 @@ endif()
 function(softvk_configure_target target)
   target_link_libraries(${target} PRIVATE $<BUILD_INTERFACE:softvk_build_options>)
 endfunction()
+
+# The rendering code (pipeline stages, the driver, and scene/, where the
+# shader functors are instantiated) is built with -O3 in optimized builds:
+# more inlining of the lane templates and loop vectorization than -O2.
+function(softvk_optimize_hot target)
+  target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O3>)
+endfunction()
+

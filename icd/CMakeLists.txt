@@ -16,3 +16,4 @@ target_include_directories(softvk_icd PUBLIC
 target_link_libraries(softvk_icd PUBLIC softvk_pipeline)
 set_target_properties(softvk_icd PROPERTIES OUTPUT_NAME softvk EXPORT_NAME softvk)
 softvk_configure_target(softvk_icd)
+softvk_optimize_hot(softvk_icd)

@@ -19,3 +19,4 @@ target_include_directories(softvk_scene PUBLIC
 target_link_libraries(softvk_scene PUBLIC softvk_icd softvk_shaders PRIVATE PkgConfig::STB nlohmann_json::nlohmann_json)
 set_target_properties(softvk_scene PROPERTIES EXPORT_NAME scene)
 softvk_configure_target(softvk_scene)
+softvk_optimize_hot(softvk_scene)

@@ -48,8 +48,11 @@ struct ShaderProgram {
 
 namespace detail {
 
+// flatten: the functors and every lane helper they call are inlined into
+// these entry points, so the quad's lanes stay in vector registers (out of
+// line, Lanes<float, 4> travels through memory at each call).
 template <class VS>
-void runVertex(const void* vsp, const VertexInput<float>& in, const ShaderResources& res, float* rec) {
+[[gnu::flatten]] void runVertex(const void* vsp, const VertexInput<float>& in, const ShaderResources& res, float* rec) {
   using V = typename VS::template Varyings<float>;
   const auto out = (*static_cast<const VS*>(vsp))(in, res);
   rec[0] = out.position.x;
@@ -61,7 +64,7 @@ void runVertex(const void* vsp, const VertexInput<float>& in, const ShaderResour
 }
 
 template <class VS, class FS>
-void shadeFragments(const void* fsp, const FragmentJob& job) {
+[[gnu::flatten]] void shadeFragments(const void* fsp, const FragmentJob& job) {
   using VQ = typename VS::template Varyings<Quad>;
   constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
   constexpr bool kMayDiscard = fragmentMayDiscard<FS>();
