@@ -42,14 +42,6 @@ namespace {
 // the results are bit-identical (tests/pipeline/blend_test.cpp compares the
 // two on random inputs for every factor and op).
 
-// floatToUnorm(f, 8): clamp, then round the exact product f·255 to nearest
-// even (the product is exact in double).
-inline uint8_t toUnorm8(float f) {
-  if (!(f > 0.0f)) return 0;
-  if (f >= 1.0f) return 255;
-  return static_cast<uint8_t>(std::nearbyint(static_cast<double>(f) * 255.0));
-}
-
 const std::array<float, 256>& unorm8ToFloat() {
   static const std::array<float, 256> table = [] {
     std::array<float, 256> t{};
@@ -111,7 +103,7 @@ bool fastUnorm8(const ColorTarget& t, const VkPipelineColorBlendAttachmentState&
   return (t.format == VK_FORMAT_R8G8B8A8_UNORM || t.format == VK_FORMAT_B8G8R8A8_UNORM) && st.colorWriteMask == 0xf;
 }
 
-void writeQuadUnorm8(const OutputMergerOps& ops, uint32_t index, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>& src) {
+[[gnu::flatten]] void writeQuadUnorm8(const OutputMergerOps& ops, uint32_t index, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>& src) {
   const ColorTarget& t = ops.color[index];
   const VkPipelineColorBlendAttachmentState& st = ops.blend->attachments[index];
   const bool bgra = t.format == VK_FORMAT_B8G8R8A8_UNORM;
@@ -141,10 +133,24 @@ void writeQuadUnorm8(const OutputMergerOps& ops, uint32_t index, int32_t x, int3
     out.w = opQuad(st.alphaBlendOp, s.w, factorQuad(st.srcAlphaBlendFactor, 3, s, d, k), d.w,
                    factorQuad(st.dstAlphaBlendFactor, 3, s, d, k));
   }
+  // Convert all 16 values at once (toUnorm8, written branch-free so it
+  // vectorizes): texel bytes per lane, in memory order.
+  if (bgra) std::swap(out.x, out.z);
+  alignas(16) uint8_t bytes[4][4];
+  for (int c = 0; c < 4; ++c) {
+    for (int l = 0; l < 4; ++l) {
+      const float v = out[c][l];
+      const float f = v > 0.0f ? (v < 1.0f ? v : 1.0f) : 0.0f;  // NaN -> 0
+      bytes[l][c] = static_cast<uint8_t>(std::nearbyint(static_cast<double>(f) * 255.0));
+    }
+  }
+  if (mask == 0xf) {
+    std::memcpy(texel(0), bytes[0], 8);
+    std::memcpy(texel(2), bytes[2], 8);
+    return;
+  }
   for (int l = 0; l < 4; ++l) {
-    if (!(mask & (1u << l))) continue;
-    const uint8_t b[4] = {toUnorm8(bgra ? out.z[l] : out.x[l]), toUnorm8(out.y[l]), toUnorm8(bgra ? out.x[l] : out.z[l]), toUnorm8(out.w[l])};
-    std::memcpy(texel(l), b, 4);
+    if (mask & (1u << l)) std::memcpy(texel(l), bytes[l], 4);
   }
 }
 
