@@ -105,9 +105,7 @@ template <class VS, class FS>
     for (int l = 0; l < 4; ++l) zq[l] = z[l];
     const Vec4<Quad> fragCoord{px + Quad(0.5f), py + Quad(0.5f), zq, w};
     FragmentContext<Quad> ctx(*job.resources, fragCoord, p.frontFacing);
-    std::array<Vec4<Quad>, kMaxColorAttachments> colors;
-    colors[0] = fs(v, ctx);
-    for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = ctx.extraOutput(i);
+    const Vec4<Quad> color0 = fs(v, ctx);
     if constexpr (kMayDiscard) {
       for (int l = 0; l < 4; ++l) {
         if (ctx.discarded()[l]) mask &= ~(1u << l);
@@ -115,7 +113,14 @@ template <class VS, class FS>
       mask = depthStencilQuad(*job.depthStencil, q.x, q.y, mask, z, p.frontFacing);
       if (mask == 0) continue;
     }
-    writeQuad(*job.output, q.x, q.y, mask, colors.data());
+    if (job.output->colorCount <= 1) {
+      writeQuad(*job.output, q.x, q.y, mask, &color0);
+    } else {
+      std::array<Vec4<Quad>, kMaxColorAttachments> colors;
+      colors[0] = color0;
+      for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = ctx.extraOutput(i);
+      writeQuad(*job.output, q.x, q.y, mask, colors.data());
+    }
   }
 }
 

@@ -152,13 +152,22 @@ class FragmentContext {
   const Mask<T>& discarded() const { return discarded_; }
 
   // Outputs to colour attachments 1..7 (attachment 0 is the return value).
+  // Unwritten ones read as zero. The storage is left uninitialized (a quad's
+  // context is made per quad; zeroing eight Vec4<Quad> each time showed in
+  // profiles), so extraOutput copies out only what output() wrote.
   void output(uint32_t attachment, const Vec4<T>& color) {
     if (attachment > 0 && attachment < kMaxColorAttachments) {
-      extra_[attachment] = color;
+      std::memcpy(extra_ + attachment * sizeof(Vec4<T>), &color, sizeof(Vec4<T>));
       written_ |= 1u << attachment;
     }
   }
-  const Vec4<T>& extraOutput(uint32_t attachment) const { return extra_[attachment]; }
+  Vec4<T> extraOutput(uint32_t attachment) const {
+    Vec4<T> r{};
+    if (attachment < kMaxColorAttachments && (written_ & (1u << attachment))) {
+      std::memcpy(&r, extra_ + attachment * sizeof(Vec4<T>), sizeof(Vec4<T>));
+    }
+    return r;
+  }
   uint32_t extraWritten() const { return written_; }
 
   template <class U> const U& uniform(uint32_t set, uint32_t binding) const { return resources_->uniform<U>(set, binding); }
@@ -175,7 +184,8 @@ class FragmentContext {
   Vec4<T> fragCoord_;
   bool frontFacing_;
   Mask<T> discarded_{};
-  std::array<Vec4<T>, kMaxColorAttachments> extra_{};
+  static_assert(std::is_trivially_copyable_v<Vec4<T>>);
+  alignas(Vec4<T>) unsigned char extra_[sizeof(Vec4<T>) * kMaxColorAttachments];
   uint32_t written_ = 0;
 };
 
