@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstring>
 
+#include "softvk/pipeline/fast_paths.hpp"
 #include "softvk/pipeline/format.hpp"
 
 namespace softvk {
@@ -40,57 +41,10 @@ uint8_t applyStencilOp(VkStencilOp op, uint8_t s, uint8_t ref) {
   }
 }
 
-float fragmentDepth(const DepthStencilOps& ops, float z) {
-  z = std::clamp(z, 0.0f, 1.0f);  // NaN stays NaN and fails every ordered compare
-  if (ops.depthClamp) {
-    z = std::clamp(z, std::min(ops.viewportMinDepth, ops.viewportMaxDepth),
-                   std::max(ops.viewportMinDepth, ops.viewportMaxDepth));
-  }
-  return z;
-}
-
-namespace {
-
-// Fast path: D32_SFLOAT with the depth test on and no stencil aspect; the
-// reference's arithmetic (fragmentDepth, compare, store) with the format and
-// state decisions taken once per quad instead of per lane.
-template <VkCompareOp kOp>
-uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z, bool write) {
-  const DepthStencilTarget& t = ops.target;
-  uint32_t pass = 0;
-  for (uint32_t lane = 0; lane < 4; ++lane) {
-    if (!(mask & (1u << lane))) continue;
-    auto* texel = reinterpret_cast<float*>(t.data + static_cast<size_t>(y + static_cast<int32_t>(lane >> 1)) * t.rowPitch +
-                                           static_cast<size_t>(x + static_cast<int32_t>(lane & 1u)) * 4);
-    const float zq = fragmentDepth(ops, z[lane]);
-    float stored;
-    std::memcpy(&stored, texel, 4);
-    if (compare(kOp, zq, stored)) {
-      pass |= 1u << lane;
-      if (write) std::memcpy(texel, &zq, 4);
-    }
-  }
-  return pass;
-}
-
-}  // namespace
-
 uint32_t depthStencilQuad(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z,
                           bool frontFacing) {
-  const DepthStencilTarget& t = ops.target;
-  if (t.data == nullptr) return mask;
-  const DepthStencilState& st = *ops.state;
-  if (t.format == VK_FORMAT_D32_SFLOAT && t.depthAttached && st.depthTestEnable) {
-    const bool write = st.depthWriteEnable;
-    switch (st.depthCompareOp) {
-      case VK_COMPARE_OP_LESS: return depthQuadD32<VK_COMPARE_OP_LESS>(ops, x, y, mask, z, write);
-      case VK_COMPARE_OP_LESS_OR_EQUAL: return depthQuadD32<VK_COMPARE_OP_LESS_OR_EQUAL>(ops, x, y, mask, z, write);
-      case VK_COMPARE_OP_GREATER: return depthQuadD32<VK_COMPARE_OP_GREATER>(ops, x, y, mask, z, write);
-      case VK_COMPARE_OP_GREATER_OR_EQUAL: return depthQuadD32<VK_COMPARE_OP_GREATER_OR_EQUAL>(ops, x, y, mask, z, write);
-      default: break;
-    }
-  }
-  return depthStencilQuadReference(ops, x, y, mask, z, frontFacing);
+  if (ops.target.data == nullptr) return mask;
+  return depthTestQuad(depthFastPath(ops), ops, x, y, mask, z, frontFacing);
 }
 
 uint32_t depthStencilQuadReference(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z,

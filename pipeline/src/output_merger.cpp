@@ -2,14 +2,12 @@
 
 #include "softvk/pipeline/blend.hpp"
 #include "softvk/pipeline/format.hpp"
+#include "softvk/pipeline/fast_paths.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
-#if defined(__AVX2__)
-#include <immintrin.h>
-#endif
 
 namespace softvk {
 
@@ -36,140 +34,8 @@ void writeColor(const OutputMergerOps& ops, uint32_t index, int32_t x, int32_t y
   storeColor(t.format, texel, out);
 }
 
-namespace {
-
-#if defined(__AVX2__)
-// ---------------------------------------------------------------------------
-// Fast path (AVX2 builds): 8-bit UNORM RGBA/BGRA attachments with every
-// channel written, blended or not. One 128-bit register per channel holds
-// the quad's four lanes; the blend factors are chosen once per quad. The
-// arithmetic is the reference's (writeColor → blend → storeColor) operation
-// for operation, with min/max operands ordered to match std::min/std::max,
-// so the bytes are identical (tests/pipeline/blend_test.cpp compares the two
-// for every factor pair and op on random inputs, NaN included).
-struct Channels {
-  __m128 c[4];
-};
-
-inline __m128 saturate4(__m128 x) {  // clamp(x, 0, 1), NaN -> 0 (maxps returns the second operand on NaN)
-  return _mm_min_ps(_mm_max_ps(x, _mm_setzero_ps()), _mm_set1_ps(1.0f));
-}
-inline __m128 stdMin(__m128 a, __m128 b) { return _mm_min_ps(b, a); }  // std::min(a, b) = b < a ? b : a
-inline __m128 stdMax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }  // std::max(a, b) = a < b ? b : a
-
-inline __m128 factor(VkBlendFactor f, int c, const Channels& s, const Channels& d, const std::array<float, 4>& k) {
-  const __m128 one = _mm_set1_ps(1.0f);
-  switch (f) {
-    case VK_BLEND_FACTOR_ZERO: return _mm_setzero_ps();
-    case VK_BLEND_FACTOR_ONE: return one;
-    case VK_BLEND_FACTOR_SRC_COLOR: return s.c[c];
-    case VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR: return _mm_sub_ps(one, s.c[c]);
-    case VK_BLEND_FACTOR_DST_COLOR: return d.c[c];
-    case VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR: return _mm_sub_ps(one, d.c[c]);
-    case VK_BLEND_FACTOR_SRC_ALPHA: return s.c[3];
-    case VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA: return _mm_sub_ps(one, s.c[3]);
-    case VK_BLEND_FACTOR_DST_ALPHA: return d.c[3];
-    case VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA: return _mm_sub_ps(one, d.c[3]);
-    case VK_BLEND_FACTOR_CONSTANT_COLOR: return _mm_set1_ps(k[static_cast<size_t>(c)]);
-    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR: return _mm_set1_ps(1.0f - k[static_cast<size_t>(c)]);
-    case VK_BLEND_FACTOR_CONSTANT_ALPHA: return _mm_set1_ps(k[3]);
-    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA: return _mm_set1_ps(1.0f - k[3]);
-    case VK_BLEND_FACTOR_SRC_ALPHA_SATURATE: return c == 3 ? one : stdMin(s.c[3], _mm_sub_ps(one, d.c[3]));
-    default: return _mm_setzero_ps();
-  }
-}
-
-inline __m128 blendOp(VkBlendOp op, __m128 s, __m128 sf, __m128 d, __m128 df) {
-  switch (op) {
-    case VK_BLEND_OP_ADD: return _mm_add_ps(_mm_mul_ps(s, sf), _mm_mul_ps(d, df));
-    case VK_BLEND_OP_SUBTRACT: return _mm_sub_ps(_mm_mul_ps(s, sf), _mm_mul_ps(d, df));
-    case VK_BLEND_OP_REVERSE_SUBTRACT: return _mm_sub_ps(_mm_mul_ps(d, df), _mm_mul_ps(s, sf));
-    case VK_BLEND_OP_MIN: return stdMin(s, d);
-    case VK_BLEND_OP_MAX: return stdMax(s, d);
-    default: return s;
-  }
-}
-
-// floatToUnorm(v, 8) on four lanes: saturate, then the exact product v·255
-// (in double) rounded to nearest even.
-inline __m128i toUnorm8(__m128 v) {
-  const __m256d d = _mm256_mul_pd(_mm256_cvtps_pd(saturate4(v)), _mm256_set1_pd(255.0));
-  return _mm256_cvtpd_epi32(_mm256_round_pd(d, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
-}
-
-bool fastUnorm8(const ColorTarget& t, const VkPipelineColorBlendAttachmentState& st) {
-  return (t.format == VK_FORMAT_R8G8B8A8_UNORM || t.format == VK_FORMAT_B8G8R8A8_UNORM) && st.colorWriteMask == 0xf;
-}
-
-template <bool kBgra>
-void writeQuadUnorm8(const OutputMergerOps& ops, uint32_t index, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>& src) {
-  const ColorTarget& t = ops.color[index];
-  const VkPipelineColorBlendAttachmentState& st = ops.blend->attachments[index];
-  std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
-  auto texel = [&](int l) { return row0 + static_cast<size_t>(l >> 1) * t.rowPitch + static_cast<size_t>(l & 1) * 4; };
-  constexpr int kShift[4] = {kBgra ? 16 : 0, 8, kBgra ? 0 : 16, 24};  // bit position of channel c in a pixel word
-  Channels s{{_mm_loadu_ps(src.x.v.data()), _mm_loadu_ps(src.y.v.data()), _mm_loadu_ps(src.z.v.data()), _mm_loadu_ps(src.w.v.data())}};
-  Channels out = s;
-  if (st.blendEnable) {
-    __m128i pixels;
-    if (mask == 0xf) {
-      pixels = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(0))),
-                                  _mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(2))));
-    } else {
-      alignas(16) uint32_t words[4] = {0, 0, 0, 0};
-      for (int l = 0; l < 4; ++l) {
-        if (mask & (1u << l)) std::memcpy(words + l, texel(l), 4);
-      }
-      pixels = _mm_load_si128(reinterpret_cast<const __m128i*>(words));
-    }
-    Channels d;
-    const __m128i byteMask = _mm_set1_epi32(0xff);
-    const __m128 max8 = _mm_set1_ps(255.0f);
-    d.c[0] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[0]), byteMask)), max8);  // unormToFloat
-    d.c[1] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[1]), byteMask)), max8);
-    d.c[2] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[2]), byteMask)), max8);
-    d.c[3] = _mm_div_ps(_mm_cvtepi32_ps(_mm_srli_epi32(pixels, 24)), max8);
-    for (__m128& v : s.c) v = saturate4(v);
-    std::array<float, 4> k = ops.dynamicBlendConstants ? ops.dynamic->blendConstants : ops.blend->blendConstants;
-    for (float& v : k) v = std::clamp(v, 0.0f, 1.0f);
-    for (int c = 0; c < 3; ++c) {
-      out.c[c] = blendOp(st.colorBlendOp, s.c[c], factor(st.srcColorBlendFactor, c, s, d, k), d.c[c],
-                         factor(st.dstColorBlendFactor, c, s, d, k));
-    }
-    out.c[3] = blendOp(st.alphaBlendOp, s.c[3], factor(st.srcAlphaBlendFactor, 3, s, d, k), d.c[3],
-                       factor(st.dstAlphaBlendFactor, 3, s, d, k));
-  }
-  __m128i words = _mm_slli_epi32(toUnorm8(out.c[0]), kShift[0]);
-  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[1]), kShift[1]));
-  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[2]), kShift[2]));
-  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[3]), kShift[3]));
-  if (mask == 0xf) {
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(texel(0)), words);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(texel(2)), _mm_unpackhi_epi64(words, words));
-    return;
-  }
-  alignas(16) uint32_t w[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(w), words);
-  for (int l = 0; l < 4; ++l) {
-    if (mask & (1u << l)) std::memcpy(texel(l), w + l, 4);
-  }
-}
-#endif  // __AVX2__
-
-}  // namespace
-
 void writeQuad(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors) {
-#if defined(__AVX2__)
-  if (ops.colorCount == 1 && ops.color[0].data != nullptr && fastUnorm8(ops.color[0], ops.blend->attachments[0])) {
-    if (ops.color[0].format == VK_FORMAT_B8G8R8A8_UNORM) {
-      writeQuadUnorm8<true>(ops, 0, x, y, mask, colors[0]);
-    } else {
-      writeQuadUnorm8<false>(ops, 0, x, y, mask, colors[0]);
-    }
-    return;
-  }
-#endif
-  writeQuadReference(ops, x, y, mask, colors);
+  writeQuadWith(outputFastPath(ops), ops, x, y, mask, colors);
 }
 
 void writeQuadReference(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors) {

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <algorithm>
 #include <cstdint>
 
 #include <vulkan/vulkan_core.h>
@@ -36,8 +37,15 @@ bool compare(VkCompareOp op, float reference, float stored);
 bool compareStencil(VkCompareOp op, uint32_t reference, uint32_t stored, uint32_t compareMask);
 uint8_t applyStencilOp(VkStencilOp op, uint8_t stored, uint8_t reference);
 
-// The depth a fragment carries into the test: clamped as the spec requires.
-float fragmentDepth(const DepthStencilOps& ops, float z);
+// The depth a fragment carries into the test: clamped as the spec requires
+// (NaN stays NaN and fails every ordered compare).
+inline float fragmentDepth(const DepthStencilOps& ops, float z) {
+  z = std::clamp(z, 0.0f, 1.0f);
+  if (ops.depthClamp) {
+    z = std::clamp(z, std::min(ops.viewportMinDepth, ops.viewportMaxDepth), std::max(ops.viewportMinDepth, ops.viewportMaxDepth));
+  }
+  return z;
+}
 
 // Tests the covered lanes (mask bits) of the quad at (x, y) with depths z[4]
 // and returns the lanes that pass; performs stencil and depth writes.

@@ -16,6 +16,7 @@
 #include <memory>
 
 #include "softvk/pipeline/depth_stencil.hpp"
+#include "softvk/pipeline/fast_paths.hpp"
 #include "softvk/pipeline/output_merger.hpp"
 #include "softvk/pipeline/rasterizer.hpp"
 #include "softvk/pipeline/setup.hpp"
@@ -71,6 +72,12 @@ template <class VS, class FS>
   static constexpr auto kInterp = interpolationOf<typename VS::template Varyings<float>>();
   const FS& fs = *static_cast<const FS*>(fsp);
   const PrimitiveSetup& p = *job.primitive;
+  const DepthFastPath depthPath = job.depthStencil->target.data != nullptr ? depthFastPath(*job.depthStencil) : DepthFastPath::None;
+  const OutputFastPath outputPath = outputFastPath(*job.output);
+  auto depthTest = [&](const QuadCoverage& q, uint32_t m, const float* z) {
+    if (job.depthStencil->target.data == nullptr) return m;
+    return depthTestQuad(depthPath, *job.depthStencil, q.x, q.y, m, z, p.frontFacing);
+  };
   for (uint32_t qi = 0; qi < job.quadCount; ++qi) {
     const QuadCoverage& q = job.quads[qi];
     Quad px, py;
@@ -82,7 +89,7 @@ template <class VS, class FS>
     for (int l = 0; l < 4; ++l) z[l] = evalPlane(p.z, px[l], py[l]) + p.depthOffset;
     uint32_t mask = q.mask;
     if constexpr (!kMayDiscard) {
-      mask = depthStencilQuad(*job.depthStencil, q.x, q.y, mask, z, p.frontFacing);
+      mask = depthTest(q, mask, z);
       if (mask == 0) continue;
     }
     Quad w;
@@ -110,11 +117,11 @@ template <class VS, class FS>
       for (int l = 0; l < 4; ++l) {
         if (ctx.discarded()[l]) mask &= ~(1u << l);
       }
-      mask = depthStencilQuad(*job.depthStencil, q.x, q.y, mask, z, p.frontFacing);
+      mask = depthTest(q, mask, z);
       if (mask == 0) continue;
     }
     if (job.output->colorCount <= 1) {
-      writeQuad(*job.output, q.x, q.y, mask, &color0);
+      writeQuadWith(outputPath, *job.output, q.x, q.y, mask, &color0);
     } else {
       std::array<Vec4<Quad>, kMaxColorAttachments> colors;
       colors[0] = color0;

@@ -1,0 +1,219 @@
+// Fast paths of the per-quad back end, inline so the fragment entry point
+// (program.hpp) keeps a quad's values in registers from shader to memory.
+// Each is chosen once per fragment job and is bit-identical to the general
+// path it stands in for (depthStencilQuadReference, writeQuadReference);
+// tests/pipeline compares them on random inputs.
+//   - D32_SFLOAT depth, test on, no stencil, an ordering compare op;
+//   - one 8-bit UNORM RGBA/BGRA colour attachment, all channels written,
+//     blended or not (AVX2 builds; SOFTVK_ARCH=x86-64-v3 is the default).
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
+#include "softvk/pipeline/depth_stencil.hpp"
+#include "softvk/pipeline/output_merger.hpp"
+
+namespace softvk {
+
+// ------------------------------------------------------------------ depth --
+
+enum class DepthFastPath : uint8_t { None, Less, LessOrEqual, Greater, GreaterOrEqual };
+
+inline DepthFastPath depthFastPath(const DepthStencilOps& ops) {
+  const DepthStencilTarget& t = ops.target;
+  if (t.data == nullptr || t.format != VK_FORMAT_D32_SFLOAT || !t.depthAttached || !ops.state->depthTestEnable) {
+    return DepthFastPath::None;
+  }
+  switch (ops.state->depthCompareOp) {
+    case VK_COMPARE_OP_LESS: return DepthFastPath::Less;
+    case VK_COMPARE_OP_LESS_OR_EQUAL: return DepthFastPath::LessOrEqual;
+    case VK_COMPARE_OP_GREATER: return DepthFastPath::Greater;
+    case VK_COMPARE_OP_GREATER_OR_EQUAL: return DepthFastPath::GreaterOrEqual;
+    default: return DepthFastPath::None;
+  }
+}
+
+template <DepthFastPath kOp>
+inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z) {
+  const DepthStencilTarget& t = ops.target;
+  const bool write = ops.state->depthWriteEnable;
+  uint32_t pass = 0;
+  for (uint32_t lane = 0; lane < 4; ++lane) {
+    if (!(mask & (1u << lane))) continue;
+    std::byte* texel = t.data + static_cast<size_t>(y + static_cast<int32_t>(lane >> 1)) * t.rowPitch +
+                       static_cast<size_t>(x + static_cast<int32_t>(lane & 1u)) * 4;
+    const float zq = fragmentDepth(ops, z[lane]);
+    float stored;
+    std::memcpy(&stored, texel, 4);
+    bool ok;
+    if constexpr (kOp == DepthFastPath::Less) ok = zq < stored;
+    else if constexpr (kOp == DepthFastPath::LessOrEqual) ok = zq <= stored;
+    else if constexpr (kOp == DepthFastPath::Greater) ok = zq > stored;
+    else ok = zq >= stored;
+    if (ok) {
+      pass |= 1u << lane;
+      if (write) std::memcpy(texel, &zq, 4);
+    }
+  }
+  return pass;
+}
+
+// depthStencilQuad with the fast path already chosen.
+inline uint32_t depthTestQuad(DepthFastPath path, const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z,
+                              bool frontFacing) {
+  switch (path) {
+    case DepthFastPath::Less: return depthQuadD32<DepthFastPath::Less>(ops, x, y, mask, z);
+    case DepthFastPath::LessOrEqual: return depthQuadD32<DepthFastPath::LessOrEqual>(ops, x, y, mask, z);
+    case DepthFastPath::Greater: return depthQuadD32<DepthFastPath::Greater>(ops, x, y, mask, z);
+    case DepthFastPath::GreaterOrEqual: return depthQuadD32<DepthFastPath::GreaterOrEqual>(ops, x, y, mask, z);
+    case DepthFastPath::None: break;
+  }
+  return depthStencilQuadReference(ops, x, y, mask, z, frontFacing);
+}
+
+// ----------------------------------------------------------------- colour --
+
+enum class OutputFastPath : uint8_t { None, Rgba8, Bgra8 };
+
+inline OutputFastPath outputFastPath(const OutputMergerOps& ops) {
+#if defined(__AVX2__)
+  if (ops.colorCount != 1 || ops.color[0].data == nullptr || ops.blend->attachments[0].colorWriteMask != 0xf) {
+    return OutputFastPath::None;
+  }
+  if (ops.color[0].format == VK_FORMAT_R8G8B8A8_UNORM) return OutputFastPath::Rgba8;
+  if (ops.color[0].format == VK_FORMAT_B8G8R8A8_UNORM) return OutputFastPath::Bgra8;
+#else
+  (void)ops;
+#endif
+  return OutputFastPath::None;
+}
+
+#if defined(__AVX2__)
+// One 128-bit register per channel holds the quad's four lanes; the blend
+// factors are chosen once per quad. The arithmetic is the reference's
+// (writeColor → blend → storeColor) operation for operation, with min/max
+// operands ordered to match std::min/std::max, so the bytes are identical
+// (tests/pipeline/blend_test.cpp: every factor pair and op, NaN included).
+struct Channels {
+  __m128 c[4];
+};
+
+inline __m128 saturate4(__m128 x) {  // clamp(x, 0, 1), NaN -> 0 (maxps returns the second operand on NaN)
+  return _mm_min_ps(_mm_max_ps(x, _mm_setzero_ps()), _mm_set1_ps(1.0f));
+}
+inline __m128 stdMin(__m128 a, __m128 b) { return _mm_min_ps(b, a); }  // std::min(a, b) = b < a ? b : a
+inline __m128 stdMax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }  // std::max(a, b) = a < b ? b : a
+
+inline __m128 factor(VkBlendFactor f, int c, const Channels& s, const Channels& d, const std::array<float, 4>& k) {
+  const __m128 one = _mm_set1_ps(1.0f);
+  switch (f) {
+    case VK_BLEND_FACTOR_ZERO: return _mm_setzero_ps();
+    case VK_BLEND_FACTOR_ONE: return one;
+    case VK_BLEND_FACTOR_SRC_COLOR: return s.c[c];
+    case VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR: return _mm_sub_ps(one, s.c[c]);
+    case VK_BLEND_FACTOR_DST_COLOR: return d.c[c];
+    case VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR: return _mm_sub_ps(one, d.c[c]);
+    case VK_BLEND_FACTOR_SRC_ALPHA: return s.c[3];
+    case VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA: return _mm_sub_ps(one, s.c[3]);
+    case VK_BLEND_FACTOR_DST_ALPHA: return d.c[3];
+    case VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA: return _mm_sub_ps(one, d.c[3]);
+    case VK_BLEND_FACTOR_CONSTANT_COLOR: return _mm_set1_ps(k[static_cast<size_t>(c)]);
+    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR: return _mm_set1_ps(1.0f - k[static_cast<size_t>(c)]);
+    case VK_BLEND_FACTOR_CONSTANT_ALPHA: return _mm_set1_ps(k[3]);
+    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA: return _mm_set1_ps(1.0f - k[3]);
+    case VK_BLEND_FACTOR_SRC_ALPHA_SATURATE: return c == 3 ? one : stdMin(s.c[3], _mm_sub_ps(one, d.c[3]));
+    default: return _mm_setzero_ps();
+  }
+}
+
+inline __m128 blendOp(VkBlendOp op, __m128 s, __m128 sf, __m128 d, __m128 df) {
+  switch (op) {
+    case VK_BLEND_OP_ADD: return _mm_add_ps(_mm_mul_ps(s, sf), _mm_mul_ps(d, df));
+    case VK_BLEND_OP_SUBTRACT: return _mm_sub_ps(_mm_mul_ps(s, sf), _mm_mul_ps(d, df));
+    case VK_BLEND_OP_REVERSE_SUBTRACT: return _mm_sub_ps(_mm_mul_ps(d, df), _mm_mul_ps(s, sf));
+    case VK_BLEND_OP_MIN: return stdMin(s, d);
+    case VK_BLEND_OP_MAX: return stdMax(s, d);
+    default: return s;
+  }
+}
+
+// floatToUnorm(v, 8) on four lanes: saturate, then the exact product v·255
+// (in double) rounded to nearest even.
+inline __m128i toUnorm8(__m128 v) {
+  const __m256d d = _mm256_mul_pd(_mm256_cvtps_pd(saturate4(v)), _mm256_set1_pd(255.0));
+  return _mm256_cvtpd_epi32(_mm256_round_pd(d, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+}
+
+template <bool kBgra>
+inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>& src) {
+  const ColorTarget& t = ops.color[0];
+  const VkPipelineColorBlendAttachmentState& st = ops.blend->attachments[0];
+  std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
+  auto texel = [&](int l) { return row0 + static_cast<size_t>(l >> 1) * t.rowPitch + static_cast<size_t>(l & 1) * 4; };
+  constexpr int kShift[4] = {kBgra ? 16 : 0, 8, kBgra ? 0 : 16, 24};  // bit position of channel c in a pixel word
+  Channels s{{_mm_loadu_ps(src.x.v.data()), _mm_loadu_ps(src.y.v.data()), _mm_loadu_ps(src.z.v.data()), _mm_loadu_ps(src.w.v.data())}};
+  Channels out = s;
+  if (st.blendEnable) {
+    __m128i pixels;
+    if (mask == 0xf) {
+      pixels = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(0))),
+                                  _mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(2))));
+    } else {
+      alignas(16) uint32_t words[4] = {0, 0, 0, 0};
+      for (int l = 0; l < 4; ++l) {
+        if (mask & (1u << l)) std::memcpy(words + l, texel(l), 4);
+      }
+      pixels = _mm_load_si128(reinterpret_cast<const __m128i*>(words));
+    }
+    Channels d;
+    const __m128i byteMask = _mm_set1_epi32(0xff);
+    const __m128 max8 = _mm_set1_ps(255.0f);
+    d.c[0] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[0]), byteMask)), max8);  // unormToFloat
+    d.c[1] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[1]), byteMask)), max8);
+    d.c[2] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[2]), byteMask)), max8);
+    d.c[3] = _mm_div_ps(_mm_cvtepi32_ps(_mm_srli_epi32(pixels, 24)), max8);
+    for (__m128& v : s.c) v = saturate4(v);
+    std::array<float, 4> k = ops.dynamicBlendConstants ? ops.dynamic->blendConstants : ops.blend->blendConstants;
+    for (float& v : k) v = std::clamp(v, 0.0f, 1.0f);
+    for (int c = 0; c < 3; ++c) {
+      out.c[c] = blendOp(st.colorBlendOp, s.c[c], factor(st.srcColorBlendFactor, c, s, d, k), d.c[c],
+                         factor(st.dstColorBlendFactor, c, s, d, k));
+    }
+    out.c[3] = blendOp(st.alphaBlendOp, s.c[3], factor(st.srcAlphaBlendFactor, 3, s, d, k), d.c[3],
+                       factor(st.dstAlphaBlendFactor, 3, s, d, k));
+  }
+  __m128i words = _mm_slli_epi32(toUnorm8(out.c[0]), kShift[0]);
+  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[1]), kShift[1]));
+  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[2]), kShift[2]));
+  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[3]), kShift[3]));
+  if (mask == 0xf) {
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(texel(0)), words);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(texel(2)), _mm_unpackhi_epi64(words, words));
+    return;
+  }
+  alignas(16) uint32_t w[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(w), words);
+  for (int l = 0; l < 4; ++l) {
+    if (mask & (1u << l)) std::memcpy(texel(l), w + l, 4);
+  }
+}
+#endif  // __AVX2__
+
+// writeQuad with the fast path already chosen.
+inline void writeQuadWith(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors) {
+#if defined(__AVX2__)
+  if (path == OutputFastPath::Rgba8) return writeQuadUnorm8<false>(ops, x, y, mask, colors[0]);
+  if (path == OutputFastPath::Bgra8) return writeQuadUnorm8<true>(ops, x, y, mask, colors[0]);
+#else
+  (void)path;
+#endif
+  writeQuadReference(ops, x, y, mask, colors);
+}
+
+}  // namespace softvk
