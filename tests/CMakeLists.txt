@@ -88,3 +88,12 @@ if(SOFTVK_SANITIZE STREQUAL "")
                              SOFTVK_CONFORMANCE_REPORT_DIR="${CMAKE_CURRENT_BINARY_DIR}/conformance-report"
                              SOFTVK_EXPECTED_DIFFS="${PROJECT_SOURCE_DIR}/conformance/expected_diffs.txt")
 endif()
+
+# softvk bench in smoke mode: one frame per scene on both drivers, so the
+# benchmark command keeps working. Timings are printed, never asserted; the
+# test fails if a scene cannot be rendered by either driver or compared.
+if(SOFTVK_SANITIZE STREQUAL "")
+  add_test(NAME bench_smoke COMMAND ${cli} bench --smoke --no-reference --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
+  set_tests_properties(bench_smoke PROPERTIES TIMEOUT 900 FAIL_REGULAR_EXPRESSION "FAILED")
+endif()
+

@@ -70,6 +70,7 @@ class Executor {
     ExecutionState fresh;
     st_ = &fresh;
     for (const Command& c : cb.commands) std::visit([&](const auto& cmd) { exec(cmd); }, c);
+    core_.renderer.flush();  // nothing queued outlives the command buffer's state
     st_ = nullptr;
   }
 
@@ -125,7 +126,10 @@ class Executor {
     }
     if (clearAspects != 0) r.clearDepthStencil(s.fb, clearAspects, clear, c.renderArea);
   }
-  void exec(const CmdEndRendering&) { st_->rendering = false; }
+  void exec(const CmdEndRendering&) {
+    core_.renderer.flush();
+    st_->rendering = false;
+  }
   void exec(const CmdBindPipeline& c) {
     auto l = lock();
     st_->pipeline = core_.pipelines.get(c.pipeline);

@@ -162,6 +162,25 @@ void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, co
   processTriangle(fe, chunk, v0, v1, v2);
 }
 
+// A draw whose front end has run and whose back end waits for the flush:
+// its own copies of the call and its resources, so the command stream can
+// move on. The pointers inside point into the record itself.
+struct PendingDraw {
+  DrawCall call;
+  ShaderResources resources;
+  FrontEnd fe;
+  DepthStencilOps ds;
+  OutputMergerOps om;
+  size_t chunkBegin = 0, chunkEnd = 0;  // its chunks in Scratch::chunks
+
+  void pointIntoSelf() {
+    call.resources = &resources;
+    fe.call = &call;
+    ds.dynamic = &call.dynamic;
+    om.dynamic = &call.dynamic;
+  }
+};
+
 }  // namespace
 
 struct Renderer::Scratch {
@@ -172,6 +191,16 @@ struct Renderer::Scratch {
   std::vector<Chunk> chunks;
   size_t chunksUsed = 0;
   size_t bufferedPrimitives = 0;
+  // Draws binned but not yet rasterized, all into `framebuffer` (pooled:
+  // records are reused, not reallocated, from frame to frame).
+  std::vector<std::unique_ptr<PendingDraw>> pending;
+  size_t pendingCount = 0;
+  Framebuffer framebuffer;
+
+  PendingDraw& nextPending() {
+    if (pendingCount == pending.size()) pending.push_back(std::make_unique<PendingDraw>());
+    return *pending[pendingCount++];
+  }
 };
 
 Renderer::Renderer(uint32_t workerCount) : pool_(workerCount), scratch_(std::make_unique<Scratch>()) {}
@@ -179,50 +208,82 @@ Renderer::~Renderer() = default;
 
 namespace {
 
-// Back end: every tile visits the buffered chunks in order.
-void runBackEnd(WorkerPool& pool, const FrontEnd& fe, std::vector<Chunk>& chunks, size_t chunkCount,
-                const Framebuffer& fb, const DepthStencilOps& ds, const OutputMergerOps& om, DrawStats& stats) {
-  const DrawCall& call = *fe.call;
-  const uint32_t tileCount = fe.tilesX * fe.tilesY;
+// Back end: every tile visits the pending draws in order, each draw's
+// chunks in order and their primitives in order, so each pixel sees the
+// primitives of the whole batch in API order while its tile stays in cache.
+void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount,
+                std::vector<Chunk>& chunks, const Framebuffer& fb, DrawStats& stats) {
+  const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
+  const uint32_t tileCount = tilesX * tilesY;
   std::vector<uint64_t> quadCounts(tileCount, 0);
   pool.parallelFor(tileCount, [&](uint32_t tile) {
     thread_local std::vector<QuadCoverage> quads;
-    const int32_t tx = static_cast<int32_t>(tile % fe.tilesX), ty = static_cast<int32_t>(tile / fe.tilesX);
+    const int32_t tx = static_cast<int32_t>(tile % tilesX), ty = static_cast<int32_t>(tile / tilesX);
     const PixelRect rect{tx * kTileSize, ty * kTileSize, std::min<int32_t>((tx + 1) * kTileSize, static_cast<int32_t>(fb.width)),
                          std::min<int32_t>((ty + 1) * kTileSize, static_cast<int32_t>(fb.height))};
-    for (size_t c = 0; c < chunkCount; ++c) {
-      const Chunk& chunk = chunks[c];
-      for (uint32_t index : chunk.bins[tile]) {
-        const PrimitiveSetup& s = chunk.setups[index];
-        quads.clear();
-        rasterizePrimitive(s, rect, quads);
-        if (quads.empty()) continue;
-        FragmentJob job;
-        job.primitive = &s;
-        job.planes = chunk.planes.data() + s.planeOffset;
-        job.quads = quads.data();
-        job.quadCount = static_cast<uint32_t>(quads.size());
-        job.resources = call.resources;
-        job.depthStencil = &ds;
-        job.output = &om;
-        call.program->fragment(call.program->fragmentShader.get(), job);
-        quadCounts[tile] += quads.size();
+    for (size_t d = 0; d < pendingCount; ++d) {
+      const PendingDraw& pd = *pending[d];
+      const DrawCall& call = pd.call;
+      for (size_t c = pd.chunkBegin; c < pd.chunkEnd; ++c) {
+        const Chunk& chunk = chunks[c];
+        for (uint32_t index : chunk.bins[tile]) {
+          const PrimitiveSetup& s = chunk.setups[index];
+          quads.clear();
+          rasterizePrimitive(s, rect, quads);
+          if (quads.empty()) continue;
+          FragmentJob job;
+          job.primitive = &s;
+          job.planes = chunk.planes.data() + s.planeOffset;
+          job.quads = quads.data();
+          job.quadCount = static_cast<uint32_t>(quads.size());
+          job.resources = call.resources;
+          job.depthStencil = &pd.ds;
+          job.output = &pd.om;
+          call.program->fragment(call.program->fragmentShader.get(), job);
+          quadCounts[tile] += quads.size();
+        }
       }
     }
   });
   for (uint64_t q : quadCounts) stats.quadsShaded += q;
 }
 
+bool sameTargets(const Framebuffer& a, const Framebuffer& b) {
+  if (a.width != b.width || a.height != b.height || a.colorCount != b.colorCount || a.depthStencil.data != b.depthStencil.data) {
+    return false;
+  }
+  for (uint32_t i = 0; i < a.colorCount; ++i) {
+    if (a.color[i].data != b.color[i].data) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
-void Renderer::draw(const DrawCall& call, const Framebuffer& fb) {
-  stats_ = {};
+void Renderer::flush() {
   Scratch& sc = *scratch_;
+  if (sc.pendingCount > 0) runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, stats_);
+  stats_.primitivesSetUp += sc.bufferedPrimitives;
+  sc.pendingCount = 0;
+  sc.chunksUsed = 0;
+  sc.bufferedPrimitives = 0;
+}
+
+void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
+  Scratch& sc = *scratch_;
+  if (sc.pendingCount > 0 && (!sameTargets(sc.framebuffer, fb) || sc.bufferedPrimitives >= kFlushPrimitives)) flush();
+  if (sc.pendingCount == 0) stats_ = {};
+  if (fb.width == 0 || fb.height == 0 || drawCall.count == 0 || drawCall.instanceCount == 0) return;
+  sc.framebuffer = fb;
+  PendingDraw* pd = &sc.nextPending();
+  pd->call = drawCall;
+  pd->resources = *drawCall.resources;
+  pd->pointIntoSelf();
+  const DrawCall& call = pd->call;
   const GraphicsState& st = *call.state;
   const ShaderProgram& prog = *call.program;
-  if (fb.width == 0 || fb.height == 0 || call.count == 0 || call.instanceCount == 0) return;
-
-  FrontEnd fe;
+  FrontEnd& fe = pd->fe;
+  fe = {};
   fe.call = &call;
   fe.stride = vertexStride(prog.varyingCount);
   fe.tilesX = (fb.width + kTileSize - 1) / kTileSize;
@@ -258,14 +319,16 @@ void Renderer::draw(const DrawCall& call, const Framebuffer& fb) {
                           static_cast<int32_t>(std::min<int64_t>(int64_t{sc2.offset.y} + sc2.extent.height, INT32_MAX))};
   sx.drawRect = fbRect.intersect(scissor).intersect(viewportRect(call.dynamic.viewport));
 
-  DepthStencilOps ds;
+  DepthStencilOps& ds = pd->ds;
+  ds = {};
   ds.state = &st.depthStencil;
   ds.dynamic = &call.dynamic;
   ds.target = fb.depthStencil;
   ds.depthClamp = st.rasterization.depthClampEnable;
   ds.viewportMinDepth = call.dynamic.viewport.minDepth;
   ds.viewportMaxDepth = call.dynamic.viewport.maxDepth;
-  OutputMergerOps om;
+  OutputMergerOps& om = pd->om;
+  om = {};
   om.blend = &st.colorBlend;
   om.dynamic = &call.dynamic;
   om.dynamicBlendConstants = (st.dynamicMask & kDynamicBlendConstants) != 0;
@@ -323,8 +386,7 @@ void Renderer::draw(const DrawCall& call, const Framebuffer& fb) {
   const uint32_t primitiveChunk = std::max(kMinPrimitiveChunk, (primitiveCount + 4 * workers - 1) / (4 * workers));
   const uint32_t chunksPerInstance = (primitiveCount + primitiveChunk - 1) / primitiveChunk;
   const size_t tileCount = size_t{fe.tilesX} * fe.tilesY;
-  sc.chunksUsed = 0;
-  sc.bufferedPrimitives = 0;
+  pd->chunkBegin = pd->chunkEnd = sc.chunksUsed;
 
   for (uint32_t instance = 0; instance < call.instanceCount; ++instance) {
     const uint32_t instanceIndex = call.firstInstance + instance;
@@ -356,21 +418,25 @@ void Renderer::draw(const DrawCall& call, const Framebuffer& fb) {
     });
     sc.chunksUsed += chunksPerInstance;
     for (size_t c = base; c < sc.chunksUsed; ++c) sc.bufferedPrimitives += sc.chunks[c].setups.size();
-    if (sc.bufferedPrimitives >= kFlushPrimitives || instance + 1 == call.instanceCount) {
-      runBackEnd(pool_, fe, sc.chunks, sc.chunksUsed, fb, ds, om, stats_);
-      stats_.primitivesSetUp += sc.bufferedPrimitives;
-      sc.chunksUsed = 0;
-      sc.bufferedPrimitives = 0;
+    pd->chunkEnd = sc.chunksUsed;
+    if (sc.bufferedPrimitives >= kFlushPrimitives && instance + 1 < call.instanceCount) {
+      // Too much binned: rasterize what there is, then go on with this draw
+      // in a fresh record (the pool keeps the old one valid to copy from).
+      flush();
+      PendingDraw* next = &sc.nextPending();
+      if (next != pd) {
+        *next = *pd;
+        next->pointIntoSelf();
+        pd = next;
+      }
+      pd->chunkBegin = pd->chunkEnd = 0;
     }
-  }
-  if (sc.chunksUsed > 0) {  // rasterizer discard or trailing empty instances
-    sc.chunksUsed = 0;
-    sc.bufferedPrimitives = 0;
   }
 }
 
 void Renderer::clearColor(const Framebuffer& fb, uint32_t attachment, const VkClearColorValue& value,
                           const VkRect2D& rect) {
+  flush();
   const ColorTarget& t = fb.color[attachment];
   if (t.data == nullptr) return;
   std::array<std::byte, 16> texel{};
@@ -384,6 +450,7 @@ void Renderer::clearColor(const Framebuffer& fb, uint32_t attachment, const VkCl
 
 void Renderer::clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspects, const VkClearDepthStencilValue& value,
                                  const VkRect2D& rect) {
+  flush();
   const DepthStencilTarget& t = fb.depthStencil;
   if (t.data == nullptr) return;
   const FormatInfo& info = formatInfo(t.format);

@@ -1,12 +1,13 @@
-// The draw executor: runs one draw call through every stage.
+// The draw executor: runs draw calls through every stage.
 //
 // Front end, in parallel over chunks of work: vertex fetch and the vertex
 // stage (each vertex shaded once per instance), viewport transform,
 // primitive assembly, clipping, setup; each chunk bins its primitives into
-// 64x64-pixel tiles. Back end, in parallel over tiles: each tile visits the
-// chunks in order and their primitives in order, so every pixel sees
-// primitives in API order and the image does not depend on the number of
-// workers. A tile is written by one worker only; no lock guards the
+// 64x64-pixel tiles. Back end, deferred to flush() so that consecutive draws
+// into the same targets share it, in parallel over tiles: each tile visits
+// the queued draws in order, their chunks in order and their primitives in
+// order, so every pixel sees primitives in API order and the image does not
+// depend on the number of workers. A tile is written by one worker only; no lock guards the
 // framebuffer.
 #pragma once
 
@@ -85,13 +86,24 @@ class Renderer {
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
 
+  // Runs the draw's front end (vertex stage, clipping, setup, binning) and
+  // queues its back end: draws into the same targets are rasterized together
+  // at flush(), tile by tile, each tile through every queued draw in order
+  // (so a tile stays in cache across draws). The call's resources are copied;
+  // the targets, buffers, images and the program must stay alive until the
+  // flush. Too much binned work flushes by itself.
   void draw(const DrawCall& call, const Framebuffer& fb);
+  // Rasterizes and shades every queued draw. Called at the end of a render
+  // pass, before clears, and by the command executor at the end of each
+  // command buffer.
+  void flush();
   // Fills `rect` of every colour target / the depth-stencil target (clears).
   void clearColor(const Framebuffer& fb, uint32_t attachment, const VkClearColorValue& value, const VkRect2D& rect);
   void clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspects, const VkClearDepthStencilValue& value,
                          const VkRect2D& rect);
 
   uint32_t workerCount() const { return pool_.workerCount(); }
+  // Statistics since the last flush (quads: of the last flush).
   const DrawStats& lastStats() const { return stats_; }
 
  private:
