@@ -69,7 +69,8 @@ template <class T> void writeAs(std::byte* p, T v) { std::memcpy(p, &v, sizeof(T
 
 }  // namespace
 
-const FormatInfo& formatInfo(VkFormat format) {
+namespace {
+const FormatInfo& searchFormat(VkFormat format) {
   for (const FormatInfo& f : kFormats) {
     if (f.format == format && f.klass != FC::Vertex) return f;
   }
@@ -78,6 +79,26 @@ const FormatInfo& formatInfo(VkFormat format) {
   }
   return kUnsupported;
 }
+// Core formats have small enum values: a direct table for those (formatInfo
+// is called per texel and per pixel on general paths).
+constexpr uint32_t kDirectFormats = 256;
+const std::array<const FormatInfo*, kDirectFormats>& directFormats() {
+  static const std::array<const FormatInfo*, kDirectFormats> table = [] {
+    std::array<const FormatInfo*, kDirectFormats> t{};
+    for (uint32_t f = 0; f < kDirectFormats; ++f) t[f] = &searchFormat(static_cast<VkFormat>(f));
+    return t;
+  }();
+  return table;
+}
+}  // namespace
+
+const FormatInfo& formatInfo(VkFormat format) {
+  const auto index = static_cast<uint32_t>(format);
+  if (index < kDirectFormats) return *directFormats()[index];
+  return searchFormat(format);
+}
+
+const float* srgb8DecodeTable() { return srgbTables().decode.data(); }
 
 std::string_view formatName(VkFormat format) {
   const FormatInfo& f = formatInfo(format);

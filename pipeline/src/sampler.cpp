@@ -20,7 +20,12 @@ float texelCoordinate(float normalized, uint32_t size) {
   return std::clamp(u, -kCoordLimit, kCoordLimit);
 }
 
-int32_t positiveMod(int64_t a, int64_t m) { return static_cast<int32_t>(((a % m) + m) % m); }
+// a mod m in [0, m): a mask for powers of two, else one division.
+int32_t positiveMod(int64_t a, int64_t m) {
+  if ((m & (m - 1)) == 0) return static_cast<int32_t>(a & (m - 1));
+  const int64_t r = a % m;
+  return static_cast<int32_t>(r < 0 ? r + m : r);
+}
 
 // "Wrapping Operation". Returns -1 for a border texel.
 int32_t wrap(int64_t i, uint32_t size, VkSamplerAddressMode mode) {
@@ -51,6 +56,16 @@ Vec4<float> borderColor(VkBorderColor c) {
 Vec4<float> fetchTexel(const TextureView& view, const TextureLevel& level, uint32_t layer, int32_t i, int32_t j,
                        const SamplerState& smp) {
   if (i < 0 || j < 0) return borderColor(smp.borderColor);
+  if (!view.depth && (view.format == VK_FORMAT_R8G8B8A8_SRGB || view.format == VK_FORMAT_R8G8B8A8_UNORM)) {
+    // The common texture formats without the general switch (same values
+    // as loadColor: unormToFloat, srgb8ToLinear).
+    const auto* b = reinterpret_cast<const uint8_t*>(level.data + layer * level.layerPitch + static_cast<size_t>(j) * level.rowPitch +
+                                                     static_cast<size_t>(i) * 4);
+    const float a = unormToFloat(b[3], 8);
+    if (view.format == VK_FORMAT_R8G8B8A8_UNORM) return {unormToFloat(b[0], 8), unormToFloat(b[1], 8), unormToFloat(b[2], 8), a};
+    const float* decode = srgb8DecodeTable();
+    return {decode[b[0]], decode[b[1]], decode[b[2]], a};
+  }
   const FormatInfo& info = formatInfo(view.format);
   const std::byte* p = level.data + layer * level.layerPitch + static_cast<size_t>(j) * level.rowPitch +
                        static_cast<size_t>(i) * info.texelBytes;

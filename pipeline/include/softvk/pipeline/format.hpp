@@ -53,6 +53,7 @@ inline float unormToFloat(uint32_t c, int bits) {
 uint8_t linearToSrgb8(float linear);
 // Exact decode of an 8-bit sRGB code (a table computed in double).
 float srgb8ToLinear(uint8_t code);
+const float* srgb8DecodeTable();  // the 256 entries srgb8ToLinear returns
 // IEEE binary16 <-> binary32, round to nearest even, NaN kept NaN.
 uint16_t floatToHalf(float f);
 float halfToFloat(uint16_t h);
