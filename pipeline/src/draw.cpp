@@ -216,11 +216,16 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
   const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
   const uint32_t tileCount = tilesX * tilesY;
   std::vector<uint64_t> quadCounts(tileCount, 0);
-  pool.parallelFor(tileCount, [&](uint32_t tile) {
+  pool.parallelFor(tileCount, [&](uint32_t task) {
     thread_local std::vector<QuadCoverage> quads;
+    // Tiles are handed out column by column, so the tiles that workers run at
+    // the same time are vertically adjacent and share no cache lines of the
+    // targets (horizontal neighbours meet inside a row).
+    const uint32_t tile = (task % tilesY) * tilesX + task / tilesY;
     const int32_t tx = static_cast<int32_t>(tile % tilesX), ty = static_cast<int32_t>(tile / tilesX);
     const PixelRect rect{tx * kTileSize, ty * kTileSize, std::min<int32_t>((tx + 1) * kTileSize, static_cast<int32_t>(fb.width)),
                          std::min<int32_t>((ty + 1) * kTileSize, static_cast<int32_t>(fb.height))};
+    uint64_t tileQuads = 0;  // written once per tile: no false sharing between workers
     for (size_t d = 0; d < pendingCount; ++d) {
       const PendingDraw& pd = *pending[d];
       const DrawCall& call = pd.call;
@@ -240,10 +245,11 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
           job.depthStencil = &pd.ds;
           job.output = &pd.om;
           call.program->fragment(call.program->fragmentShader.get(), job);
-          quadCounts[tile] += quads.size();
+          tileQuads += quads.size();
         }
       }
     }
+    quadCounts[tile] = tileQuads;
   });
   for (uint64_t q : quadCounts) stats.quadsShaded += q;
 }
