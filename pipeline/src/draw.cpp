@@ -14,6 +14,7 @@ namespace softvk {
 namespace {
 
 constexpr uint32_t kVertexChunk = 1024;     // vertices per vertex-stage task
+constexpr uint32_t kElementBlock = 65536;   // elements per index-fetch task
 constexpr uint32_t kMinPrimitiveChunk = 256;
 constexpr size_t kFlushPrimitives = 1u << 18;  // set-up primitives buffered before the back end runs
 
@@ -188,6 +189,7 @@ struct Renderer::Scratch {
   std::vector<uint32_t> slotVertex;      // per slot: the vertex index it shades
   std::vector<float> records;            // per slot: the vertex record
   std::vector<uint32_t> primitives;      // assembled primitives (slots)
+  std::vector<uint32_t> blockLo, blockHi;  // per element block: index range
   std::vector<Chunk> chunks;
   size_t chunksUsed = 0;
   size_t bufferedPrimitives = 0;
@@ -285,6 +287,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   pd->call = drawCall;
   pd->resources = *drawCall.resources;
   pd->pointIntoSelf();
+  pd->chunkBegin = pd->chunkEnd = sc.chunksUsed;  // empty until binned (early returns leave it so)
   const DrawCall& call = pd->call;
   const GraphicsState& st = *call.state;
   const ShaderProgram& prog = *call.program;
@@ -346,11 +349,52 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   sc.slotStream.resize(call.count);
   sc.slotVertex.clear();
   const bool restart = call.indexed && st.inputAssembly.primitiveRestartEnable;
+  const uint32_t blocks = (call.count + kElementBlock - 1) / kElementBlock;
+  auto blockRange = [&](uint32_t b) {
+    return std::pair<uint32_t, uint32_t>{b * kElementBlock, std::min(call.count, (b + 1) * kElementBlock)};
+  };
   if (!call.indexed) {
     sc.slotVertex.resize(call.count);
-    for (uint32_t i = 0; i < call.count; ++i) {
-      sc.slotStream[i] = i;
-      sc.slotVertex[i] = call.first + i;
+    pool_.parallelFor(blocks, [&](uint32_t b) {
+      const auto [begin, end] = blockRange(b);
+      for (uint32_t i = begin; i < end; ++i) {
+        sc.slotStream[i] = i;
+        sc.slotVertex[i] = call.first + i;
+      }
+    });
+  } else if (!restart) {
+    // Without restart every element is a vertex: fetch and find the range in
+    // parallel blocks, then make the slots relative to the range.
+    sc.blockLo.assign(blocks, UINT32_MAX);
+    sc.blockHi.assign(blocks, 0);
+    pool_.parallelFor(blocks, [&](uint32_t b) {
+      const auto [begin, end] = blockRange(b);
+      uint32_t lo = UINT32_MAX, hi = 0;
+      for (uint32_t i = begin; i < end; ++i) {
+        const uint32_t vertex = fetchIndex(call.indexBuffer, call.indexType, uint64_t{call.first} + i) +
+                                static_cast<uint32_t>(call.vertexOffset);  // wraps like Vulkan's uint32
+        sc.slotStream[i] = vertex;
+        lo = std::min(lo, vertex);
+        hi = std::max(hi, vertex);
+      }
+      sc.blockLo[b] = lo;
+      sc.blockHi[b] = hi;
+    });
+    const uint32_t lo = *std::min_element(sc.blockLo.begin(), sc.blockLo.end());
+    const uint32_t hi = *std::max_element(sc.blockHi.begin(), sc.blockHi.end());
+    const uint64_t range = uint64_t{hi} - lo + 1;
+    if (range <= uint64_t{call.count} * 2 + 1024) {
+      sc.slotVertex.resize(range);
+      for (uint64_t v = 0; v < range; ++v) sc.slotVertex[v] = static_cast<uint32_t>(lo + v);
+      pool_.parallelFor(blocks, [&](uint32_t b) {
+        const auto [begin, end] = blockRange(b);
+        for (uint32_t i = begin; i < end; ++i) sc.slotStream[i] -= lo;
+      });
+    } else {
+      for (uint32_t i = 0; i < call.count; ++i) {
+        sc.slotVertex.push_back(sc.slotStream[i]);
+        sc.slotStream[i] = static_cast<uint32_t>(sc.slotVertex.size() - 1);
+      }
     }
   } else {
     const uint32_t restartIndex = restartValue(call.indexType);
@@ -382,9 +426,21 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
       }
     }
   }
-  sc.primitives.clear();
-  assemblePrimitives(topology, sc.slotStream, sc.primitives);
-  const uint32_t primitiveCount = static_cast<uint32_t>(sc.primitives.size() / fe.primitiveVertices);
+  // Lists without restart are their own primitive stream (whole primitives
+  // only); everything else goes through primitive assembly.
+  const uint32_t* primitiveSlots;
+  uint32_t primitiveCount;
+  const bool list = topology == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST || topology == VK_PRIMITIVE_TOPOLOGY_LINE_LIST ||
+                    topology == VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+  if (list && !restart) {
+    primitiveSlots = sc.slotStream.data();
+    primitiveCount = call.count / fe.primitiveVertices;
+  } else {
+    sc.primitives.clear();
+    assemblePrimitives(topology, sc.slotStream, sc.primitives);
+    primitiveSlots = sc.primitives.data();
+    primitiveCount = static_cast<uint32_t>(sc.primitives.size() / fe.primitiveVertices);
+  }
   const uint32_t slotCount = static_cast<uint32_t>(sc.slotVertex.size());
   sc.records.resize(static_cast<size_t>(slotCount) * fe.stride);
 
@@ -419,7 +475,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
       chunk.reset(tileCount);
       const uint32_t end = std::min(primitiveCount, (task + 1) * primitiveChunk);
       for (uint32_t p = task * primitiveChunk; p < end; ++p) {
-        processPrimitive(fe, chunk, sc.records.data(), sc.primitives.data() + static_cast<size_t>(p) * fe.primitiveVertices);
+        processPrimitive(fe, chunk, sc.records.data(), primitiveSlots + static_cast<size_t>(p) * fe.primitiveVertices);
       }
     });
     sc.chunksUsed += chunksPerInstance;
