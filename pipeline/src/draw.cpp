@@ -496,6 +496,24 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   }
 }
 
+namespace {
+// Fills `rect` of an image with one texel value (clears): rows in parallel,
+// 4-byte texels as 32-bit stores.
+void fillRows(WorkerPool& pool, std::byte* data, size_t rowPitch, uint32_t texelBytes, const VkRect2D& rect, const std::byte* texel) {
+  pool.parallelFor(rect.extent.height, [&](uint32_t row) {
+    std::byte* p = data + static_cast<size_t>(rect.offset.y + static_cast<int32_t>(row)) * rowPitch +
+                   static_cast<size_t>(rect.offset.x) * texelBytes;
+    if (texelBytes == 4) {
+      uint32_t v;
+      std::memcpy(&v, texel, 4);
+      for (uint32_t x = 0; x < rect.extent.width; ++x) std::memcpy(p + size_t{x} * 4, &v, 4);
+      return;
+    }
+    for (uint32_t x = 0; x < rect.extent.width; ++x, p += texelBytes) std::memcpy(p, texel, texelBytes);
+  });
+}
+}  // namespace
+
 void Renderer::clearColor(const Framebuffer& fb, uint32_t attachment, const VkClearColorValue& value,
                           const VkRect2D& rect) {
   flush();
@@ -503,11 +521,7 @@ void Renderer::clearColor(const Framebuffer& fb, uint32_t attachment, const VkCl
   if (t.data == nullptr) return;
   std::array<std::byte, 16> texel{};
   storeColor(t.format, texel.data(), {value.float32[0], value.float32[1], value.float32[2], value.float32[3]});
-  pool_.parallelFor(rect.extent.height, [&](uint32_t row) {
-    std::byte* p = t.data + static_cast<size_t>(rect.offset.y + static_cast<int32_t>(row)) * t.rowPitch +
-                   static_cast<size_t>(rect.offset.x) * t.texelBytes;
-    for (uint32_t x = 0; x < rect.extent.width; ++x, p += t.texelBytes) std::memcpy(p, texel.data(), t.texelBytes);
-  });
+  fillRows(pool_, t.data, t.rowPitch, t.texelBytes, rect, texel.data());
 }
 
 void Renderer::clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspects, const VkClearDepthStencilValue& value,
@@ -516,6 +530,16 @@ void Renderer::clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspec
   const DepthStencilTarget& t = fb.depthStencil;
   if (t.data == nullptr) return;
   const FormatInfo& info = formatInfo(t.format);
+  const bool depth = (aspects & VK_IMAGE_ASPECT_DEPTH_BIT) && info.hasDepth;
+  const bool stencil = (aspects & VK_IMAGE_ASPECT_STENCIL_BIT) && info.hasStencil;
+  if (depth && (stencil || !info.hasStencil)) {
+    // Every byte of the texel is replaced: fill with one encoded texel.
+    std::array<std::byte, 16> texel{};
+    storeDepth(t.format, texel.data(), std::clamp(value.depth, 0.0f, 1.0f));
+    if (stencil) storeStencil(t.format, texel.data(), static_cast<uint8_t>(value.stencil));
+    fillRows(pool_, t.data, t.rowPitch, t.texelBytes, rect, texel.data());
+    return;
+  }
   pool_.parallelFor(rect.extent.height, [&](uint32_t row) {
     std::byte* p = t.data + static_cast<size_t>(rect.offset.y + static_cast<int32_t>(row)) * t.rowPitch +
                    static_cast<size_t>(rect.offset.x) * t.texelBytes;
