@@ -1,8 +1,10 @@
 #include "softvk/pipeline/rasterizer.hpp"
 
+#include <algorithm>
+
 namespace softvk {
 
-void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std::vector<QuadCoverage>& out) {
+void rasterizePrimitiveReference(const PrimitiveSetup& prim, const PixelRect& region, std::vector<QuadCoverage>& out) {
   const PixelRect r = prim.bounds.intersect(region);
   if (r.empty()) return;
   const int32_t qx0 = r.x0 & ~1, qy0 = r.y0 & ~1;
@@ -37,4 +39,57 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
   }
 }
 
+namespace {
+constexpr int32_t kBlock = 8;  // pixels per block side (4x4 quads)
+}  // namespace
+
+void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std::vector<QuadCoverage>& out) {
+  const PixelRect r = prim.bounds.intersect(region);
+  if (r.empty()) return;
+  const uint32_t n = prim.edgeCount;
+  int64_t dx[4], dy[4];  // edge change per pixel in x and y
+  for (uint32_t i = 0; i < n; ++i) {
+    dx[i] = -prim.edges[i].dcdx * kSubpixelOne;
+    dy[i] = prim.edges[i].dcdy * kSubpixelOne;
+  }
+  auto edgeAt = [&](uint32_t i, int32_t px, int32_t py) {
+    const EdgeFunction& e = prim.edges[i];
+    return e.c + e.dcdy * (static_cast<int64_t>(py) << kSubpixelBits) - e.dcdx * (static_cast<int64_t>(px) << kSubpixelBits);
+  };
+  const int32_t bx0 = r.x0 & ~1, by0 = r.y0 & ~1;  // quads stay on even pixels
+  for (int32_t by = by0; by < r.y1; by += kBlock) {
+    const int32_t yEnd = std::min(by + kBlock, r.y1);
+    for (int32_t bx = bx0; bx < r.x1; bx += kBlock) {
+      const int32_t xEnd = std::min(bx + kBlock, r.x1);
+      // The block's pixels inside r: [max(bx, r.x0), xEnd) x [max(by, r.y0), yEnd).
+      const int32_t cx0 = std::max(bx, r.x0), cy0 = std::max(by, r.y0), cx1 = xEnd - 1, cy1 = yEnd - 1;
+      bool outside = false, inside = true;
+      int64_t base[4];
+      for (uint32_t i = 0; i < n && !outside; ++i) {
+        const int64_t a = edgeAt(i, cx0, cy0), b = a + dx[i] * (cx1 - cx0), c = a + dy[i] * (cy1 - cy0), d = b + dy[i] * (cy1 - cy0);
+        if (a <= 0 && b <= 0 && c <= 0 && d <= 0) outside = true;
+        inside = inside && a > 0 && b > 0 && c > 0 && d > 0;
+        base[i] = edgeAt(i, bx, by);
+      }
+      if (outside) continue;
+      for (int32_t qy = by; qy < yEnd; qy += 2) {
+        for (int32_t qx = bx; qx < xEnd; qx += 2) {
+          uint32_t mask = 0;
+          for (uint32_t lane = 0; lane < 4; ++lane) {
+            const int32_t px = qx + static_cast<int32_t>(lane & 1u), py = qy + static_cast<int32_t>(lane >> 1);
+            if (px < r.x0 || px >= r.x1 || py < r.y0 || py >= r.y1) continue;
+            bool covered = true;
+            if (!inside) {
+              for (uint32_t k = 0; k < n && covered; ++k) covered = base[k] + dx[k] * (px - bx) + dy[k] * (py - by) > 0;
+            }
+            if (covered) mask |= 1u << lane;
+          }
+          if (mask != 0) out.push_back({qx, qy, mask});
+        }
+      }
+    }
+  }
+}
+
 }  // namespace softvk
+

@@ -2,7 +2,9 @@
 // edges, top-left ties, snapping ties and degenerate triangles.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "reference/coverage_reference.hpp"
@@ -84,6 +86,41 @@ TEST(Rasterizer, ThousandRandomTrianglesMatchTheReference) {
   }
   EXPECT_EQ(mismatches, 0);
   EXPECT_GT(covered, 1000000);  // the triangles really cover something
+}
+
+// The block walk (8x8 blocks, corner accept/reject) against the plain walk:
+// the same quads with the same masks, for random triangles of every size
+// and for regions that start and end on odd pixels (as tiles clipped by a
+// scissor do).
+TEST(Rasterizer, BlockWalkMatchesThePlainWalk) {
+  std::mt19937 rng(4242);
+  std::uniform_real_distribution<float> coord(-40.0f, 300.0f), size(0.3f, 120.0f), unit(-1.0f, 1.0f);
+  std::uniform_int_distribution<int> edge(0, 255);
+  uint64_t quadsCompared = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const float cx = coord(rng), cy = coord(rng), sz = size(rng);
+    const Record a = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
+    const Record b = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
+    const Record c = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
+    PrimitiveSetup s;
+    if (!setupTriangle(a.v.data(), b.v.data(), c.v.data(), context(256, 256), s, nullptr)) continue;
+    int32_t x0 = edge(rng), x1 = edge(rng), y0 = edge(rng), y1 = edge(rng);
+    if (x0 > x1) std::swap(x0, x1);
+    if (y0 > y1) std::swap(y0, y1);
+    const PixelRect region = (i % 3 == 0) ? PixelRect{0, 0, 256, 256} : PixelRect{x0, y0, x1 + 1, y1 + 1};
+    std::vector<QuadCoverage> fast, plain;
+    rasterizePrimitive(s, region, fast);
+    rasterizePrimitiveReference(s, region, plain);
+    auto key = [](const QuadCoverage& q) { return std::tuple(q.y, q.x, q.mask); };
+    std::sort(fast.begin(), fast.end(), [&](const auto& l, const auto& r) { return key(l) < key(r); });
+    std::sort(plain.begin(), plain.end(), [&](const auto& l, const auto& r) { return key(l) < key(r); });
+    ASSERT_EQ(fast.size(), plain.size()) << "triangle " << i;
+    for (size_t q = 0; q < fast.size(); ++q) {
+      ASSERT_EQ(key(fast[q]), key(plain[q])) << "triangle " << i << " quad " << q;
+    }
+    quadsCompared += fast.size();
+  }
+  EXPECT_GT(quadsCompared, 100000u);
 }
 
 TEST(Rasterizer, FanAroundAPixelCentreCoversEveryPixelOnce) {

@@ -18,7 +18,16 @@ struct QuadCoverage {
   uint32_t mask = 0;     // covered lanes
 };
 
-// Appends the covered quads of `prim` inside `region` (in row order).
+// Appends the covered quads of `prim` inside `region`. The region is walked
+// in 8x8-pixel blocks: a block whose four corner pixels are all outside one
+// edge is skipped, one whose corners are inside every edge is emitted as
+// full quads without per-pixel tests (edges are linear, so the corners
+// decide), and the rest are tested pixel by pixel. Quads come block by
+// block; within a primitive every pixel appears at most once, so the order
+// does not change any result.
 void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std::vector<QuadCoverage>& out);
+// The plain version: every quad of the bounding box, pixel by pixel, in row
+// order. The test of the block walk above (same quads, same masks).
+void rasterizePrimitiveReference(const PrimitiveSetup& prim, const PixelRect& region, std::vector<QuadCoverage>& out);
 
 }  // namespace softvk
