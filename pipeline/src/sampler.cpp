@@ -171,6 +171,30 @@ float fastLog2(float x) {
   return static_cast<float>(e - 1) + (2.0f * f - 1.0f);
 }
 
+[[gnu::flatten]] Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& smp, const Quad& s, const Quad& t, float lambda) {
+  Vec4<Quad> r{Quad(0.0f), Quad(0.0f), Quad(0.0f), Quad(0.0f)};
+  if (view.levelCount == 0 || view.layerCount == 0) return r;
+  // As sampleLod on each lane (layer 0), with the level choice made once.
+  const LevelChoice c = chooseLevels(view, smp, lambda);
+  auto texelAt = [&](const TextureLevel& lv, int32_t i, int32_t j) { return fetchTexel(view, lv, 0, i, j, smp); };
+  for (int l = 0; l < 4; ++l) {
+    auto one = [&](uint32_t level) {
+      const TextureLevel& lv = view.levels[level];
+      return filterLevel(lv, c.filter, smp, s[l], t[l], [&](int32_t i, int32_t j) { return texelAt(lv, i, j); });
+    };
+    Vec4<float> v = one(c.hi);
+    if (!(c.delta == 0.0f || c.lo == c.hi)) {
+      const Vec4<float> lo = one(c.lo);
+      v = v * (1.0f - c.delta) + lo * c.delta;
+    }
+    r.x[l] = v.x;
+    r.y[l] = v.y;
+    r.z[l] = v.z;
+    r.w[l] = v.w;
+  }
+  return r;
+}
+
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision) {
   if (view.levelCount == 0) return 0.0f;
   const float w = static_cast<float>(view.levels[0].width), h = static_cast<float>(view.levels[0].height);

@@ -1,6 +1,7 @@
 // Texture sampling: address modes, filters, mip selection, compare.
 #include <gtest/gtest.h>
 
+#include <random>
 #include <vector>
 
 #include "softvk/pipeline/format.hpp"
@@ -121,6 +122,58 @@ TEST(Sampler, FastLog2IsPiecewiseLinearAndExactAtPowersOfTwo) {
   v[2] = v[3] = 0.25f;
   EXPECT_FLOAT_EQ(quadLod(t.view, s, v, LodPrecision::FastLog2), 0.5f * fastLog2(9.0f));
   EXPECT_FLOAT_EQ(quadLod(t.view, s, v, LodPrecision::Exact), 0.5f * std::log2(9.0f));
+}
+
+// The quad entry point (one level choice per quad) against sampleLod on each
+// lane: bit-identical for every filter, mip mode, address mode and format,
+// coordinates in and out of [0,1], λ over magnification and minification,
+// on float, 8-bit UNORM and sRGB textures with odd sizes (wrap by division).
+TEST(Sampler, QuadSamplingEqualsLaneSampling) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> coord(-1.5f, 2.5f), lod(-2.0f, 4.0f);
+  std::uniform_int_distribution<int> byte(0, 255);
+  std::vector<std::vector<uint8_t>> bytes;
+  const uint32_t sizes[4] = {7, 3, 1, 1};
+  for (uint32_t w : sizes) {
+    bytes.emplace_back(size_t(w) * w * 4);
+    for (uint8_t& b : bytes.back()) b = uint8_t(byte(rng));
+  }
+  Texture f;
+  for (VkFormat format : {VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB}) {
+    TextureView view = f.view;
+    if (format != VK_FORMAT_R32G32B32A32_SFLOAT) {
+      view.format = format;
+      view.levelCount = 3;
+      for (uint32_t l = 0; l < 3; ++l) {
+        view.levels[l] = {reinterpret_cast<const std::byte*>(bytes[l].data()), sizes[l], sizes[l], sizes[l] * 4u, size_t(sizes[l]) * sizes[l] * 4};
+      }
+    }
+    for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
+      for (VkSamplerMipmapMode mip : {VK_SAMPLER_MIPMAP_MODE_NEAREST, VK_SAMPLER_MIPMAP_MODE_LINEAR}) {
+        for (VkSamplerAddressMode address : {VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT,
+                                             VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER}) {
+          SamplerState smp;
+          smp.magFilter = smp.minFilter = filter;
+          smp.mipmapMode = mip;
+          smp.addressModeU = smp.addressModeV = address;
+          smp.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+          for (int trial = 0; trial < 50; ++trial) {
+            Quad s, t;
+            for (int l = 0; l < 4; ++l) {
+              s[l] = coord(rng);
+              t[l] = coord(rng);
+            }
+            const float lambda = lod(rng);
+            const Vec4<Quad> q = sampleQuadLod(view, smp, s, t, lambda);
+            for (int l = 0; l < 4; ++l) {
+              const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, lambda);
+              for (int c = 0; c < 4; ++c) ASSERT_EQ(q[c][l], one[c]) << "format " << format << " filter " << filter << " lane " << l;
+            }
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(Sampler, DepthCompare) {

@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 #include <vulkan/vulkan_core.h>
 
@@ -54,6 +55,9 @@ struct SamplerState {
 Vec4<float> sampleLod(const TextureView& view, const SamplerState& sampler, float s, float t, float layer, float lambda);
 // Depth-compare sample: the filtered result of (dref op texel) ? 1 : 0.
 float sampleCompareLod(const TextureView& view, const SamplerState& sampler, float s, float t, float dref, float lambda);
+// sampleLod on the four lanes of a quad (layer 0) with one λ: the level
+// choice is made once; each lane's value is the one sampleLod gives.
+Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& sampler, const Quad& s, const Quad& t, float lambda);
 // λ for one quad from its coordinates (lane order TL, TR, BL, BR).
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision = LodPrecision::Exact);
 // The piecewise-linear log2 of LodPrecision::FastLog2 (x > 0, finite).
@@ -71,12 +75,16 @@ Vec4<Lanes<E, 4>> sampleTexture(const TextureView& v, const SamplerState& smp, c
   Quad s, t;
   for (int i = 0; i < 4; ++i) { s[i] = static_cast<float>(uv.x[i]); t[i] = static_cast<float>(uv.y[i]); }
   const float lambda = quadLod(v, s, t, smp.lodPrecision) + static_cast<float>(bias);
-  Vec4<Lanes<E, 4>> r;
-  for (int i = 0; i < 4; ++i) {
-    const Vec4<float> c = sampleLod(v, smp, s[i], t[i], 0.0f, lambda);
-    r.x[i] = c.x; r.y[i] = c.y; r.z[i] = c.z; r.w[i] = c.w;
+  if constexpr (std::is_same_v<E, float>) {
+    return sampleQuadLod(v, smp, s, t, lambda);
+  } else {
+    Vec4<Lanes<E, 4>> r;
+    for (int i = 0; i < 4; ++i) {
+      const Vec4<float> c = sampleLod(v, smp, s[i], t[i], 0.0f, lambda);
+      r.x[i] = c.x; r.y[i] = c.y; r.z[i] = c.z; r.w[i] = c.w;
+    }
+    return r;
   }
-  return r;
 }
 
 }  // namespace softvk
