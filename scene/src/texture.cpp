@@ -1,8 +1,11 @@
 #include "softvk/scene/texture.hpp"
 
 #include <algorithm>
+#include <climits>
 #include <cstring>
+#include <fstream>
 #include <memory>
+#include <vector>
 
 #include <stb_image.h>
 
@@ -10,24 +13,35 @@
 
 namespace softvk::scene {
 
-bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error) {
-  int w = 0, h = 0, n = 0;
-  if (stbi_info(path.c_str(), &w, &h, &n) == 0) {
-    error = path + ": cannot read as an image: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
+// At most this many texels in a decoded image (256 MiB of RGBA8), whatever
+// the header claims: a hostile file cannot make the decoder allocate more.
+constexpr uint64_t kMaxTexels = uint64_t{1} << 26;
+
+bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error) {
+  if (encoded.size() > static_cast<size_t>(INT32_MAX)) {
+    error = name + ": larger than 2 GiB";
     return false;
   }
-  if (w <= 0 || h <= 0 || w > 16384 || h > 16384) {
-    error = path + ": " + std::to_string(w) + "x" + std::to_string(h) + " is outside 1..16384 texels per side";
+  const auto* bytes = reinterpret_cast<const stbi_uc*>(encoded.data());
+  const int length = static_cast<int>(encoded.size());
+  int w = 0, h = 0, n = 0;
+  if (stbi_info_from_memory(bytes, length, &w, &h, &n) == 0) {
+    error = name + ": cannot read as an image: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
+    return false;
+  }
+  if (w <= 0 || h <= 0 || w > 16384 || h > 16384 || uint64_t(w) * uint64_t(h) > kMaxTexels) {
+    error = name + ": " + std::to_string(w) + "x" + std::to_string(h) + " is outside 1..16384 texels per side or over " +
+            std::to_string(kMaxTexels) + " texels";
     return false;
   }
   out = {};
   out.width = static_cast<uint32_t>(w);
   out.height = static_cast<uint32_t>(h);
   const size_t texels = size_t{out.width} * out.height;
-  if (stbi_is_hdr(path.c_str())) {
-    std::unique_ptr<float, void (*)(void*)> data(stbi_loadf(path.c_str(), &w, &h, &n, 4), stbi_image_free);
-    if (!data) {
-      error = path + ": HDR decode failed: " + stbi_failure_reason();
+  if (stbi_is_hdr_from_memory(bytes, length)) {
+    std::unique_ptr<float, void (*)(void*)> data(stbi_loadf_from_memory(bytes, length, &w, &h, &n, 4), stbi_image_free);
+    if (!data || size_t(w) * size_t(h) != texels) {
+      error = name + ": HDR decode failed: " + (stbi_failure_reason() ? stbi_failure_reason() : "size changed");
       return false;
     }
     out.format = VK_FORMAT_R32G32B32A32_SFLOAT;
@@ -35,15 +49,36 @@ bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::str
     std::memcpy(out.levels[0].data(), data.get(), texels * 16);
     return true;
   }
-  std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load(path.c_str(), &w, &h, &n, 4), stbi_image_free);
-  if (!data) {
-    error = path + ": decode failed: " + stbi_failure_reason();
+  std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load_from_memory(bytes, length, &w, &h, &n, 4), stbi_image_free);
+  if (!data || size_t(w) * size_t(h) != texels) {
+    error = name + ": decode failed: " + (stbi_failure_reason() ? stbi_failure_reason() : "size changed");
     return false;
   }
   out.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
   out.levels.emplace_back(texels * 4);
   std::memcpy(out.levels[0].data(), data.get(), texels * 4);
   return true;
+}
+
+bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    error = path + ": cannot open";
+    return false;
+  }
+  in.seekg(0, std::ios::end);
+  const std::streamoff size = in.tellg();
+  if (size < 0 || size > std::streamoff(INT32_MAX)) {
+    error = path + ": cannot read (or larger than 2 GiB)";
+    return false;
+  }
+  in.seekg(0);
+  std::vector<std::byte> bytes(static_cast<size_t>(size));
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
+    error = path + ": read failed";
+    return false;
+  }
+  return decodeTexture(bytes, path, srgb, out, error);
 }
 
 TextureImage makeChecker(uint32_t size, uint32_t tiles, const Vec3<float>& a, const Vec3<float>& b, bool srgb) {

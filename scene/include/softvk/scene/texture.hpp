@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct TextureImage {
 // HDR images R32G32B32A32_SFLOAT. Images over 16384 texels on a side are
 // rejected before decoding. Returns false with `error` set on failure.
 bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error);
+// The same from an encoded image in memory; `name` is used in errors.
+bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error);
 
 // A checkerboard of `tiles`×`tiles` squares of `size` texels, colours given
 // as sRGB-encoded values.
