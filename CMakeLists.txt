@@ -7,7 +7,8 @@ option(SOFTVK_BUILD_EXAMPLES "Build the examples" ON)
 option(SOFTVK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 set(SOFTVK_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real-world test data (meshes, malformed files, textures); the tests need it")
-set(SOFTVK_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan) or thread (TSan)")
+set(SOFTVK_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan), thread (TSan) or fuzzer (libFuzzer+ASan+UBSan, clang)")
+option(SOFTVK_BUILD_FUZZERS "Build the libFuzzer targets (needs clang and SOFTVK_SANITIZE=fuzzer)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SoftvkOptions)
@@ -23,6 +24,10 @@ add_subdirectory(scene)
 add_subdirectory(conformance)
 add_subdirectory(bench)
 add_subdirectory(tools)
+
+if(SOFTVK_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
+endif()
 
 if(SOFTVK_BUILD_EXAMPLES)
   add_subdirectory(examples)

@@ -26,11 +26,16 @@ if(SOFTVK_SANITIZE STREQUAL "address")
   target_compile_options(softvk_build_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
   target_link_options(softvk_build_options INTERFACE -fsanitize=address,undefined)
+elseif(SOFTVK_SANITIZE STREQUAL "fuzzer")
+  # libFuzzer builds (clang): coverage for the fuzzer plus ASan and UBSan.
+  target_compile_options(softvk_build_options INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(softvk_build_options INTERFACE -fsanitize=address,undefined)
 elseif(SOFTVK_SANITIZE STREQUAL "thread")
   target_compile_options(softvk_build_options INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
   target_link_options(softvk_build_options INTERFACE -fsanitize=thread)
 elseif(NOT SOFTVK_SANITIZE STREQUAL "")
-  message(FATAL_ERROR "SOFTVK_SANITIZE must be empty, 'address' or 'thread', not '${SOFTVK_SANITIZE}'")
+  message(FATAL_ERROR "SOFTVK_SANITIZE must be empty, 'address', 'thread' or 'fuzzer', not '${SOFTVK_SANITIZE}'")
 endif()
 
 function(softvk_configure_target target)

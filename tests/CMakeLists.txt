@@ -26,8 +26,10 @@ softvk_add_test(pipeline_tests SOURCES
 softvk_add_test(scene_tests SOURCES
   scene/ply_test.cpp
   scene/render_test.cpp
-  scene/texture_test.cpp)
-target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}")
+  scene/texture_test.cpp
+  scene/fuzz_regression_test.cpp)
+target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
+                           SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
 
 softvk_add_test(shaders_tests SOURCES
   shaders/basic_test.cpp

@@ -298,7 +298,7 @@ SceneFileResult parseSceneJson(const std::string& text, const std::string& name,
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, and out_of_range for numbers beyond double (found by fuzzing)
     r.error = name + ": not valid JSON: " + e.what();
     return r;
   }
@@ -307,6 +307,8 @@ SceneFileResult parseSceneJson(const std::string& text, const std::string& name,
     r.ok = true;
   } catch (const ParseError& e) {
     r.error = name + ": " + e.message;
+  } catch (const json::exception& e) {
+    r.error = name + ": " + e.what();
   }
   return r;
 }

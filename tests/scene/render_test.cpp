@@ -290,6 +290,7 @@ TEST(SceneFile, ErrorsNameTheFieldPath) {
        "objects[0].material.textures[0]: give exactly one of"},
       {R"([1, 2])", "(top level): expected an object"},
       {R"({"objects": [)", "not valid JSON"},
+      {R"({"image": {"width": 1e999}})", "not valid JSON"},  // a number beyond double: found by fuzzing
   };
   for (const Case& c : cases) {
     const SceneFileResult r = parseSceneJson(c.json, "test.json", ".");
