@@ -12,13 +12,20 @@ namespace softvk {
 namespace {
 
 // min/max are written out to inline; they must equal the C library's
-// fmin/fmax bit for bit on every kind of input: NaN, infinities, signed
-// zeros (either order), denormals and ordinary values.
+// fmin/fmax bit for bit on every kind of input (NaN, infinities, denormals,
+// ordinary values) except the +0/-0 tie, which C leaves unspecified and
+// softvk decides: the second operand.
 TEST(Math, MinMaxEqualTheCLibraryBitForBit) {
   const float nan = std::numeric_limits<float>::quiet_NaN(), inf = std::numeric_limits<float>::infinity();
   const std::vector<float> values = {0.0f, -0.0f, 1.0f, -1.0f, 0.5f, 1e-40f, -1e-40f, inf, -inf, nan, -nan, 3.0e38f, 1.0f + 1e-7f};
   for (float a : values) {
     for (float b : values) {
+      if (a == 0.0f && b == 0.0f) {  // the signed-zero tie
+        EXPECT_EQ(std::bit_cast<uint32_t>(min(a, b)), std::bit_cast<uint32_t>(b));
+        EXPECT_EQ(std::bit_cast<uint32_t>(max(a, b)), std::bit_cast<uint32_t>(b));
+        EXPECT_EQ(std::bit_cast<uint64_t>(min(double(a), double(b))), std::bit_cast<uint64_t>(double(b)));
+        continue;
+      }
       const float m = min(a, b), M = max(a, b);
       const float rm = std::fmin(a, b), rM = std::fmax(a, b);
       if (std::isnan(rm)) {

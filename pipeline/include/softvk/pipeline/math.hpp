@@ -116,9 +116,11 @@ constexpr Lanes<E, N> map2(const Lanes<E, N>& a, const Lanes<E, N>& b, F f) {
 
 // GLSL semantics: min/max return the non-NaN operand where one exists
 // (fmin/fmax), which is what keeps NaN out of clamped results. Written out
-// so they inline to minss/maxss and a NaN fix-up instead of libm calls; the
-// results equal glibc's fminf/fmaxf for every input, signed zeros included
-// (the second operand wins a tie), which tests/pipeline pins.
+// so they inline to minss/maxss and a NaN fix-up instead of libm calls. The
+// results equal fmin/fmax for every input except a tie of +0 and -0, where
+// C leaves the sign unspecified (glibc returns the second operand, GCC's
+// constant folding the first): here the second operand always wins, in
+// every build (tests/pipeline/math_test.cpp).
 template <class T> inline T fminLike(T a, T b) { return (a < b || b != b) ? a : b; }
 template <class T> inline T fmaxLike(T a, T b) { return (a > b || b != b) ? a : b; }
 inline float min(float a, float b) { return fminLike(a, b); }
