@@ -269,9 +269,8 @@ class Driver {
     return im;
   }
 
-  // One-off command buffers for uploads.
-  template <class F>
-  void immediate(F f) {
+  // A primary command buffer from the pool, begun.
+  VkCommandBuffer beginCommandBuffer(VkCommandBufferUsageFlags flags) {
     auto ai = make<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
     ai.commandPool = pool_;
     ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
@@ -279,8 +278,15 @@ class Driver {
     VkCommandBuffer cb;
     vk(vkAllocateCommandBuffers(device_, &ai, &cb), "vkAllocateCommandBuffers");
     auto bi = make<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
-    bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+    bi.flags = flags;
     vk(vkBeginCommandBuffer(cb, &bi), "vkBeginCommandBuffer");
+    return cb;
+  }
+
+  // One-off command buffers for uploads.
+  template <class F>
+  void immediate(F f) {
+    VkCommandBuffer cb = beginCommandBuffer(VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT);
     f(cb);
     vk(vkEndCommandBuffer(cb), "vkEndCommandBuffer");
     submitAndWait(cb);
@@ -637,14 +643,7 @@ class Driver {
 
   // The frame's command buffer, recorded once and submitted once per frame.
   VkCommandBuffer record() {
-    auto ai = make<VkCommandBufferAllocateInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO);
-    ai.commandPool = pool_;
-    ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-    ai.commandBufferCount = 1;
-    VkCommandBuffer cb;
-    vk(vkAllocateCommandBuffers(device_, &ai, &cb), "vkAllocateCommandBuffers");
-    auto bi = make<VkCommandBufferBeginInfo>(VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO);
-    vk(vkBeginCommandBuffer(cb, &bi), "vkBeginCommandBuffer");
+    VkCommandBuffer cb = beginCommandBuffer(0);
     {
       for (const PlanPass& pass : plan_.passes) {
         if (pass.shadowPass) {

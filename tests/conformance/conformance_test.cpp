@@ -404,21 +404,30 @@ TEST(Conformance, TopLeftAndSnappingProbes) {
   EXPECT_EQ(r.c.maxDifference, 0.0);
 }
 
-TEST(Conformance, NearPlaneCrossingsWithVerticesBehindTheEye) {
-  // A perspective camera at the origin looking down -z; triangles with some
-  // vertices behind it (w < 0) and some on the eye plane.
-  const Mat4<float> vp = scene::perspective(1.2f, 1.0f, 0.1f, 50.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
-  std::mt19937 rng(77);
-  std::uniform_real_distribution<float> u(-3.0f, 3.0f), zf(-8.0f, 3.0f);
+// `count` seeded random triangles, x and y in [-extent, extent], z in
+// [z0, z1], each adding 1/255 with additive blending (a pixel hit twice or
+// missed shows).
+DrawSpec additiveRandomTriangles(unsigned seed, int count, float extent, float z0, float z1) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-extent, extent), zf(z0, z1);
   const float step = 1.0f / 255.0f;
   DrawSpec d;
   d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < count; ++i) {
     Primitive p;
     for (int k = 0; k < 3; ++k) p.vertices.push_back({u(rng), u(rng), zf(rng)});
     p.color = {step, step, step, step};
     d.primitives.push_back(p);
   }
+  return d;
+}
+
+TEST(Conformance, NearPlaneCrossingsWithVerticesBehindTheEye) {
+  // A perspective camera at the origin looking down -z; triangles with some
+  // vertices behind it (w < 0) and some on the eye plane.
+  const Mat4<float> vp = scene::perspective(1.2f, 1.0f, 0.1f, 50.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+  const float step = 1.0f / 255.0f;
+  DrawSpec d = additiveRandomTriangles(77, 60, 3.0f, -8.0f, 3.0f);
   d.primitives.push_back({{{-1, -1, 0}, {1, -1, -2}, {0, 1, 2}}, {step, step, step, step}});  // a vertex on the eye plane (w = 0)
   const DriverPair r = runBoth(customPlan(128, {d}, vp), "near-plane");
   // softvk clips as lavapipe does (new vertices from the endpoint nearer the
@@ -432,17 +441,7 @@ TEST(Conformance, PerspectiveTrianglesClippedAtTheSides) {
   // Every vertex in front of the near plane, w between 0.5 and 8, but the
   // triangles reach far beyond the x/y planes: the cut vertices have w != 1.
   const Mat4<float> vp = scene::perspective(1.0f, 1.0f, 0.1f, 50.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
-  std::mt19937 rng(91);
-  std::uniform_real_distribution<float> u(-12.0f, 12.0f), zf(-8.0f, -0.5f);
-  const float step = 1.0f / 255.0f;
-  DrawSpec d;
-  d.state = [](GraphicsPipelineCreateInfo& i) { i.colorBlendAttachments = {additiveBlend()}; };
-  for (int i = 0; i < 60; ++i) {
-    Primitive p;
-    for (int k = 0; k < 3; ++k) p.vertices.push_back({u(rng), u(rng), zf(rng)});
-    p.color = {step, step, step, step};
-    d.primitives.push_back(p);
-  }
+  const DrawSpec d = additiveRandomTriangles(91, 60, 12.0f, -8.0f, -0.5f);
   const DriverPair r = runBoth(customPlan(128, {d}, vp), "side-clipped");
   EXPECT_GT(r.c.coveredBoth, 4000u);
   EXPECT_EQ(r.c.coverageMismatches, 0u);
