@@ -190,6 +190,7 @@ struct Renderer::Scratch {
   std::vector<float> records;            // per slot: the vertex record
   std::vector<uint32_t> primitives;      // assembled primitives (slots)
   std::vector<uint32_t> blockLo, blockHi;  // per element block: index range
+  std::vector<uint64_t> quadCounts;        // per tile, for the statistics
   std::vector<Chunk> chunks;
   size_t chunksUsed = 0;
   size_t bufferedPrimitives = 0;
@@ -214,10 +215,10 @@ namespace {
 // chunks in order and their primitives in order, so each pixel sees the
 // primitives of the whole batch in API order while its tile stays in cache.
 void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount,
-                std::vector<Chunk>& chunks, const Framebuffer& fb, DrawStats& stats) {
+                std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, DrawStats& stats) {
   const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
   const uint32_t tileCount = tilesX * tilesY;
-  std::vector<uint64_t> quadCounts(tileCount, 0);
+  quadCounts.assign(tileCount, 0);  // reused: no allocation per flush once grown
   pool.parallelFor(tileCount, [&](uint32_t task) {
     thread_local std::vector<QuadCoverage> quads;
     // Tiles are handed out column by column, so the tiles that workers run at
@@ -270,7 +271,7 @@ bool sameTargets(const Framebuffer& a, const Framebuffer& b) {
 
 void Renderer::flush() {
   Scratch& sc = *scratch_;
-  if (sc.pendingCount > 0) runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, stats_);
+  if (sc.pendingCount > 0) runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, stats_);
   stats_.primitivesSetUp += sc.bufferedPrimitives;
   sc.pendingCount = 0;
   sc.chunksUsed = 0;

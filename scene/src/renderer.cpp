@@ -49,6 +49,7 @@ class Executor {
     record();
     Fence fence;
     check(d, d.createFence(false, &fence), "createFence");
+    out.frameMs.reserve(std::max(frames, 1u));
     for (uint32_t f = 0; f < warmupFrames + std::max(frames, 1u); ++f) {
       const auto t0 = std::chrono::steady_clock::now();
       check(d, d.getQueue().submit(cb_, fence), "submit");
