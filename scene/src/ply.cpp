@@ -164,9 +164,12 @@ std::variant<Header, Failure> parseHeader(std::span<const std::byte> data, const
     const size_t start = pos;
     while (pos < size && text[pos] != '\n' && text[pos] != '\r') ++pos;
     out = std::string_view(text + start, pos - start);
-    if (pos < size && text[pos] == '\r') ++pos;
-    if (pos < size && text[pos - 1] == '\r' && text[pos] == '\n') ++pos;
-    else if (pos < size && text[pos] == '\n') ++pos;
+    if (pos < size && text[pos] == '\r') {
+      ++pos;
+      if (pos < size && text[pos] == '\n') ++pos;  // CR LF
+    } else if (pos < size && text[pos] == '\n') {
+      ++pos;
+    }
     ++line;
     return true;
   };
