@@ -16,7 +16,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   // Keep plans small: the fuzzer explores the parser, not big renders.
-  softvk::scene::Scene s = r.scene;
+  const softvk::scene::Scene& s = r.scene;
   if (uint64_t{s.image.width} * s.image.height > 256 * 256) return 0;
   for (const auto& o : s.objects) {
     if (o.mesh.segments > 256 || o.mesh.rings > 256) return 0;

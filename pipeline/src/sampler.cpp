@@ -123,11 +123,9 @@ LevelChoice chooseLevels(const TextureView& view, const SamplerState& smp, float
   return c;
 }
 
+// One sample with the levels already chosen.
 template <class TexelAt>
-Vec4<float> sampleLevels(const TextureView& view, const SamplerState& smp, float s, float t, float lambda,
-                         TexelAt texelAt) {
-  if (view.levelCount == 0 || view.layerCount == 0) return {};
-  const LevelChoice c = chooseLevels(view, smp, lambda);
+Vec4<float> sampleChosen(const TextureView& view, const LevelChoice& c, const SamplerState& smp, float s, float t, TexelAt texelAt) {
   auto one = [&](uint32_t level) {
     const TextureLevel& lv = view.levels[level];
     return filterLevel(lv, c.filter, smp, s, t, [&](int32_t i, int32_t j) { return texelAt(lv, i, j); });
@@ -136,6 +134,13 @@ Vec4<float> sampleLevels(const TextureView& view, const SamplerState& smp, float
   if (c.delta == 0.0f || c.lo == c.hi) return hi;
   const Vec4<float> lo = one(c.lo);
   return hi * (1.0f - c.delta) + lo * c.delta;
+}
+
+template <class TexelAt>
+Vec4<float> sampleLevels(const TextureView& view, const SamplerState& smp, float s, float t, float lambda,
+                         TexelAt texelAt) {
+  if (view.levelCount == 0 || view.layerCount == 0) return {};
+  return sampleChosen(view, chooseLevels(view, smp, lambda), smp, s, t, texelAt);
 }
 
 uint32_t chooseLayer(const TextureView& view, float layer) {
@@ -178,15 +183,7 @@ float fastLog2(float x) {
   const LevelChoice c = chooseLevels(view, smp, lambda);
   auto texelAt = [&](const TextureLevel& lv, int32_t i, int32_t j) { return fetchTexel(view, lv, 0, i, j, smp); };
   for (int l = 0; l < 4; ++l) {
-    auto one = [&](uint32_t level) {
-      const TextureLevel& lv = view.levels[level];
-      return filterLevel(lv, c.filter, smp, s[l], t[l], [&](int32_t i, int32_t j) { return texelAt(lv, i, j); });
-    };
-    Vec4<float> v = one(c.hi);
-    if (!(c.delta == 0.0f || c.lo == c.hi)) {
-      const Vec4<float> lo = one(c.lo);
-      v = v * (1.0f - c.delta) + lo * c.delta;
-    }
+    const Vec4<float> v = sampleChosen(view, c, smp, s[l], t[l], texelAt);
     r.x[l] = v.x;
     r.y[l] = v.y;
     r.z[l] = v.z;

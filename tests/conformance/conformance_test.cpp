@@ -194,11 +194,7 @@ scene::FramePlan countingPlan(const std::vector<std::array<float, 9>>& triangles
                            {shaders::kColorLocation, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 24},
                            {shaders::kUvLocation, 0, VK_FORMAT_R32G32_SFLOAT, 40}};
   for (uint32_t k = 0; k < 3; ++k) info.vertexAttributes.push_back({shaders::kCorner0Location + k, 1, VK_FORMAT_R32G32B32_SFLOAT, 12 * k});
-  VkPipelineColorBlendAttachmentState add{};
-  add.blendEnable = VK_TRUE;
-  add.srcColorBlendFactor = add.dstColorBlendFactor = add.srcAlphaBlendFactor = add.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
-  add.colorWriteMask = 0xf;
-  info.colorBlendAttachments = {add};
+  info.colorBlendAttachments = {additiveBlend()};
   info.rendering.colorAttachmentFormats = {VK_FORMAT_R8G8B8A8_UNORM};
   info.rendering.depthAttachmentFormat = VK_FORMAT_D32_SFLOAT;
   info.depthStencil.depthTestEnable = true;  // ALWAYS with writes: coverage also shows in the depth buffer
