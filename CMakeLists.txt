@@ -25,9 +25,7 @@ add_subdirectory(conformance)
 add_subdirectory(bench)
 add_subdirectory(tools)
 
-if(SOFTVK_BUILD_FUZZERS)
-  add_subdirectory(fuzz)
-endif()
+add_subdirectory(fuzz)   # the command-stream library always; the fuzz targets with SOFTVK_BUILD_FUZZERS
 
 if(SOFTVK_BUILD_EXAMPLES)
   add_subdirectory(examples)

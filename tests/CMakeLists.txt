@@ -39,7 +39,10 @@ softvk_add_test(icd_tests SOURCES
   icd/command_buffer_test.cpp
   icd/hard_cases_test.cpp
   icd/render_test.cpp
-  icd/resources_test.cpp)
+  icd/resources_test.cpp
+  icd/command_stream_test.cpp)
+target_link_libraries(icd_tests PRIVATE softvk_command_stream)
+target_compile_definitions(icd_tests PRIVATE SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
 
 # The examples run and write their PNGs.
 foreach(example triangle render_to_texture)

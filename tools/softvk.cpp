@@ -270,6 +270,8 @@ int info() {
   std::printf("maxUniformBufferRange     %u\n", l.maxUniformBufferRange);
   std::printf("minUniformBufferOffsetAlignment %llu\n", static_cast<unsigned long long>(l.minUniformBufferOffsetAlignment));
   std::printf("maxDrawCount              %u\n", l.maxDrawCount);
+  std::printf("maxInstanceCount          %u\n", l.maxInstanceCount);
+  std::printf("maxDrawInvocations        %u\n", l.maxDrawInvocations);
   std::printf("maxSamplerLodBias         %g\n", l.maxSamplerLodBias);
   std::printf("lineWidthRange            [%g, %g]\n", l.lineWidthRange[0], l.lineWidthRange[1]);
   std::printf("pointSizeRange            [%g, %g]\n", l.pointSizeRange[0], l.pointSizeRange[1]);

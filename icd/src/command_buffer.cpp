@@ -478,9 +478,12 @@ Result validateDraw(Recorder& r, bool indexed, uint32_t count, uint32_t instance
   const detail::PipelineObject* p = core.pipelines.get(rs.pipeline);
   if (p == nullptr) return r.fail(ValidationId::NoPipelineBound, rs.pipeline ? "the bound pipeline was destroyed" : "");
   const DeviceLimits& lim = core.properties.limits;
-  if (count > lim.maxDrawCount || instanceCount > lim.maxInstanceCount) {
-    return r.fail(ValidationId::DrawCountTooLarge, "count " + std::to_string(count) + ", instances " +
-                                                       std::to_string(instanceCount) + ", limit " + std::to_string(lim.maxDrawCount));
+  if (count > lim.maxDrawCount || instanceCount > lim.maxInstanceCount ||
+      uint64_t{count} * instanceCount > lim.maxDrawInvocations) {
+    return r.fail(ValidationId::DrawCountTooLarge,
+                  "count " + std::to_string(count) + ", instances " + std::to_string(instanceCount) + "; limits: maxDrawCount " +
+                      std::to_string(lim.maxDrawCount) + ", maxInstanceCount " + std::to_string(lim.maxInstanceCount) +
+                      ", maxDrawInvocations " + std::to_string(lim.maxDrawInvocations));
   }
   // Attachment formats must match the pipeline's rendering formats.
   const PipelineRenderingInfo& pr = p->rendering;

@@ -174,6 +174,11 @@ TEST_F(Misuse, DynamicStateAndBindingsMustBeSet) {
   ASSERT_EQ(cb_.bindVertexBuffers(0, {&vb_, 1}, {&off, 1}), Result::Success);
   expectError(cb_.drawIndexed(3), ValidationId::IndexBufferNotBound, "drawIndexed");
   expectError(cb_.draw(d().limits().maxDrawCount + 1), ValidationId::DrawCountTooLarge, "draw");
+  expectError(cb_.draw(3, d().limits().maxInstanceCount + 1), ValidationId::DrawCountTooLarge, "draw");
+  // Each count within its limit, the product over maxDrawInvocations: an absurd draw, rejected up front.
+  expectError(cb_.drawIndexed(1u << 16, d().limits().maxDrawInvocations / (1u << 16) + 1), ValidationId::DrawCountTooLarge,
+              "maxDrawInvocations");
+  expectError(cb_.draw(UINT32_MAX, UINT32_MAX), ValidationId::DrawCountTooLarge, "draw");
 }
 
 TEST_F(Misuse, InvalidViewportScissorAndLineWidth) {

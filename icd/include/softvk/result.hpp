@@ -84,7 +84,7 @@ inline bool succeeded(Result r) { return static_cast<int32_t>(r) >= 0; }
   X(DescriptorSetNotBound, "VUID-vkCmdDraw-None-02697: every set of the pipeline layout must be bound with a compatible layout") \
   X(DescriptorSetIndexOutOfRange, "VUID-vkCmdBindDescriptorSets-firstSet-00360: firstSet + count exceeds the layout's set count") \
   X(PushConstantRangeInvalid, "VUID-vkCmdPushConstants-offset-01795: offset and size must be multiples of 4 within the layout's range") \
-  X(DrawCountTooLarge, "the draw's vertex, index or instance count exceeds the device's limit")              \
+  X(DrawCountTooLarge, "the draw's vertex, index or instance count, or their product, exceeds the device's limit")              \
   X(CopyRegionInvalid, "VUID-vkCmdCopyBufferToImage-pRegions-06218: the copy region must lie inside both resources") \
   X(CopyAspectInvalid, "the copy must name exactly one aspect that the image has")                             \
   X(BarrierInvalid, "the barrier's image, subresource range or layouts are invalid")                           \

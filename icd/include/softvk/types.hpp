@@ -44,6 +44,7 @@ struct DeviceLimits {
   uint32_t maxDrawIndexedIndexValue = 0xffffffffu;
   uint32_t maxDrawCount = 1u << 24;      // vertices or indices per draw (softvk's bound)
   uint32_t maxInstanceCount = 1u << 24;  // instances per draw (softvk's bound)
+  uint32_t maxDrawInvocations = 1u << 26;  // vertex or index count × instance count per draw (softvk's bound)
   float maxSamplerLodBias = 16.0f;
   float lineWidthRange[2] = {1.0f, 255.0f};
   float lineWidthGranularity = 0.0078125f;
