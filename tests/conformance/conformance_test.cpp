@@ -47,11 +47,28 @@ const std::vector<AcceptedDifference>& acceptedDifferences() {
   return rules;
 }
 
+// softvk's render of `plan` with 0, 1 and 7 workers must be bit-identical
+// (colour, depth, stencil) to `withTwo`, its render with 2: each tile is
+// written by one worker and sees its primitives in API order.
+void expectSameForEveryWorkerCount(const scene::FramePlan& plan, const std::string& name, const scene::RenderOutput& withTwo) {
+  for (uint32_t workers : {0u, 1u, 7u}) {
+    const scene::RenderOutput r = scene::executePlan(plan, workers);
+    ASSERT_TRUE(r.ok) << name << " with " << workers << " workers: " << r.error;
+    EXPECT_TRUE(r.color == withTwo.color) << name << ": colour differs between 2 and " << workers << " workers";
+    EXPECT_TRUE(std::memcmp(r.depth.data(), withTwo.depth.data(), std::min(r.depth.size(), withTwo.depth.size()) * sizeof(float)) == 0 &&
+                r.depth.size() == withTwo.depth.size())
+        << name << ": depth differs between 2 and " << workers << " workers";
+    EXPECT_TRUE(r.stencil == withTwo.stencil) << name << ": stencil differs between 2 and " << workers << " workers";
+  }
+}
+
 // Runs `plan` on both drivers, writes the images into the report folder,
-// prints the figures and attributes each mismatch to an accepted rule.
+// prints the figures and attributes each mismatch to an accepted rule. Also
+// checks that softvk's image does not depend on its worker count.
 DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
   const scene::RenderOutput ours = scene::executePlan(plan, 2);
   EXPECT_TRUE(ours.ok) << ours.error;
+  if (ours.ok) expectSameForEveryWorkerCount(plan, name, ours);
   LavapipeOptions o;
   o.validation = true;
   const LavapipeOutput theirs = renderOnLavapipe(plan, o);
