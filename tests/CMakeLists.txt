@@ -91,7 +91,8 @@ if(SOFTVK_SANITIZE STREQUAL "")
   softvk_add_test(conformance_tests SOURCES conformance/conformance_test.cpp conformance/accuracy_test.cpp LIBS softvk_conformance)
   target_compile_definitions(conformance_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
                              SOFTVK_CONFORMANCE_REPORT_DIR="${CMAKE_CURRENT_BINARY_DIR}/conformance-report"
-                             SOFTVK_EXPECTED_DIFFS="${PROJECT_SOURCE_DIR}/conformance/expected_diffs.txt")
+                             SOFTVK_EXPECTED_DIFFS="${PROJECT_SOURCE_DIR}/conformance/expected_diffs.txt"
+                             SOFTVK_CONFORMANCE_SCENES="${PROJECT_SOURCE_DIR}/conformance/scenes")
 endif()
 
 # softvk bench in smoke mode: one frame per scene on both drivers, so the

@@ -21,6 +21,7 @@
 #include "softvk/scene/image_file.hpp"
 #include "softvk/scene/mesh.hpp"
 #include "softvk/scene/plan.hpp"
+#include "softvk/scene/scene_file.hpp"
 
 namespace softvk::conformance {
 namespace {
@@ -242,6 +243,21 @@ std::vector<std::array<float, 9>> randomTriangles(uint32_t count, float range, u
     t.push_back(tri);
   }
   return t;
+}
+
+// The scene files shipped in conformance/scenes (what `softvk compare` is
+// shown with in the README), on both drivers and every worker count.
+TEST(Conformance, SceneFilesOfTheRepository) {
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(SOFTVK_CONFORMANCE_SCENES)) {
+    if (e.path().extension() != ".json") continue;
+    const scene::SceneFileResult s = scene::loadSceneFile(e.path().string());
+    ASSERT_TRUE(s.ok) << s.error;
+    const DriverPair r = runBoth(planOf(s.scene), "scene-" + e.path().stem().string());
+    EXPECT_EQ(r.c.coverageMismatches, 0u) << e.path();
+    ++files;
+  }
+  EXPECT_GE(files, 3);
 }
 
 TEST(Conformance, RasterizationRulesOnRandomTriangles) {
