@@ -7,7 +7,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
-#include <deque>
+#include <list>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -150,6 +150,18 @@ struct Submission {
   std::vector<CommandBufferHandle> commandBuffers;
   Fence fence;
   References refs;
+
+  // Empties the vectors and keeps their capacity, for reuse.
+  void clear() {
+    commandBuffers.clear();
+    fence = {};
+    refs.buffers.clear();
+    refs.images.clear();
+    refs.views.clear();
+    refs.samplers.clear();
+    refs.sets.clear();
+    refs.pipelines.clear();
+  }
 };
 
 struct DeviceCore {
@@ -192,7 +204,16 @@ struct DeviceCore {
   ObjectTable<CommandBufferTag, CommandBufferObject> commandBuffers;
   ObjectTable<FenceTag, FenceObject> fences;
 
-  std::deque<Submission> queue;  // waiting or executing (front)
+  // Waiting or executing (front). A list, so the queue thread's reference to
+  // the front survives submits, and so nodes move between `queue` and
+  // `spareSubmissions` without allocating: in steady state a submit
+  // allocates nothing (the nodes and their vectors are reused).
+  std::list<Submission> queue;
+  std::list<Submission> spareSubmissions;
+  // Submit-time layout simulation, reused across submits: the images a
+  // submission touches and their simulated layouts (SubmitCheck uses the
+  // first entries and keeps the rest for their capacity).
+  std::vector<std::pair<Image, std::vector<VkImageLayout>>> layoutScratch;
   bool stopping = false;
   uint64_t submitted = 0, retired = 0;
 

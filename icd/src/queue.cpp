@@ -9,7 +9,6 @@
 // destroyed, so execution holds plain pointers to them.
 #include <algorithm>
 #include <cstring>
-#include <unordered_map>
 
 #include "device_core.hpp"
 #include "softvk/device.hpp"
@@ -47,7 +46,7 @@ template <class H> void uniq(std::vector<H>& v) {
 // Walks one command buffer at submit time.
 class SubmitCheck {
  public:
-  SubmitCheck(DeviceCore& core, References& refs) : core_(core), refs_(refs) {}
+  SubmitCheck(DeviceCore& core, References& refs) : core_(core), refs_(refs), sim_(core.layoutScratch) {}
 
   Result run(const CommandBufferObject& cb, size_t index) {
     cbIndex_ = index;
@@ -60,7 +59,7 @@ class SubmitCheck {
   }
 
   void commitLayouts() {
-    for (auto& [handle, layouts] : sim_) core_.images.get(handle)->layouts = layouts;
+    for (size_t i = 0; i < simUsed_; ++i) core_.images.get(sim_[i].first)->layouts = sim_[i].second;
   }
 
  private:
@@ -72,9 +71,14 @@ class SubmitCheck {
   std::vector<VkImageLayout>* layouts(Image h) {
     ImageObject* im = core_.images.get(h);
     if (im == nullptr) return nullptr;
-    auto it = sim_.find(h);
-    if (it == sim_.end()) it = sim_.emplace(h, im->layouts).first;
-    return &it->second;
+    for (size_t i = 0; i < simUsed_; ++i) {
+      if (sim_[i].first == h) return &sim_[i].second;
+    }
+    if (simUsed_ == sim_.size()) sim_.emplace_back();
+    auto& [handle, layouts] = sim_[simUsed_++];
+    handle = h;
+    layouts.assign(im->layouts.begin(), im->layouts.end());  // reuses the capacity
+    return &layouts;
   }
   // Every (level, layer) in the range must be in `expected` (UNDEFINED accepts any when `anyIfUndefined`).
   Result expect(Image h, uint32_t level0, uint32_t levels, uint32_t layer0, uint32_t layers, VkImageLayout expected,
@@ -227,7 +231,8 @@ class SubmitCheck {
 
   DeviceCore& core_;
   References& refs_;
-  std::unordered_map<Image, std::vector<VkImageLayout>> sim_;
+  std::vector<std::pair<Image, std::vector<VkImageLayout>>>& sim_;  // DeviceCore::layoutScratch
+  size_t simUsed_ = 0;
   const PipelineObject* pipeline_ = nullptr;
   std::array<const DescriptorSetObject*, kMaxDescriptorSets> sets_{};
   size_t cbIndex_ = 0, cmdIndex_ = 0;
@@ -259,20 +264,31 @@ Result DeviceCore::submit(std::span<const CommandBuffer> cbs, Fence fence) {
     if (f == nullptr) return fail(ValidationId::InvalidHandle, "submit", "fence");
     if (f->signaled || f->pendingSubmissions != 0) return fail(ValidationId::FenceNotUnsignaled, "submit", "");
   }
-  Submission s;
+  // The submission is built in a node taken from the spares (or a new one),
+  // which goes back to the spares if validation fails.
+  std::list<Submission> node;
+  if (spareSubmissions.empty()) node.emplace_back();
+  else node.splice(node.begin(), spareSubmissions, spareSubmissions.begin());
+  Submission& s = node.front();
   s.fence = fence;
+  const auto reject = [&](Result r) {
+    s.clear();
+    spareSubmissions.splice(spareSubmissions.begin(), node);
+    return r;
+  };
   SubmitCheck check(*this, s.refs);
   for (size_t i = 0; i < cbs.size(); ++i) {
     const CommandBufferObject* cb = commandBuffers.get(cbs[i].handle());
-    const std::string which = "commandBuffers[" + std::to_string(i) + "]";
-    if (cb == nullptr) return fail(ValidationId::InvalidHandle, "submit", which);
+    const auto which = [i] { return "commandBuffers[" + std::to_string(i) + "]"; };
+    if (cb == nullptr) return reject(fail(ValidationId::InvalidHandle, "submit", which()));
     const bool repeated = std::any_of(cbs.begin(), cbs.begin() + static_cast<ptrdiff_t>(i),
                                       [&](const CommandBuffer& o) { return o.handle() == cbs[i].handle(); });
-    if (cb->state == CommandBufferState::Pending || repeated) return fail(ValidationId::SubmitAlreadyPending, "submit", which);
+    if (cb->state == CommandBufferState::Pending || repeated) return reject(fail(ValidationId::SubmitAlreadyPending, "submit", which()));
     if (cb->state != CommandBufferState::Executable) {
-      return fail(ValidationId::SubmitNotExecutable, "submit", which + " is in state " + std::to_string(static_cast<int>(cb->state)));
+      return reject(fail(ValidationId::SubmitNotExecutable, "submit",
+                         which() + " is in state " + std::to_string(static_cast<int>(cb->state))));
     }
-    if (Result r = check.run(*cb, i); r != Result::Success) return r;
+    if (Result r = check.run(*cb, i); r != Result::Success) return reject(r);
     s.commandBuffers.push_back(cbs[i].handle());
   }
   check.commitLayouts();
@@ -285,7 +301,7 @@ Result DeviceCore::submit(std::span<const CommandBuffer> cbs, Fence fence) {
   adjustUses(*this, s.refs, +1);
   for (CommandBufferHandle h : s.commandBuffers) commandBuffers.get(h)->state = CommandBufferState::Pending;
   if (f != nullptr) ++f->pendingSubmissions;
-  queue.push_back(std::move(s));
+  queue.splice(queue.end(), node);
   ++submitted;
   lock.unlock();
   queueWake.notify_one();
@@ -317,7 +333,7 @@ void DeviceCore::queueLoop() {
   for (;;) {
     queueWake.wait(lock, [&] { return stopping || !queue.empty(); });
     if (queue.empty()) return;  // stopping, and everything has run
-    Submission& s = queue.front();  // deque references survive push_back
+    Submission& s = queue.front();  // list references survive submits
     lock.unlock();
     bool failed = false;
     try {
@@ -328,7 +344,10 @@ void DeviceCore::queueLoop() {
     lock.lock();
     if (failed) deviceLost = true;
     retire(s);
-    queue.pop_front();
+    s.clear();
+    spareSubmissions.splice(spareSubmissions.begin(), queue, queue.begin());
+    // Keep a few spare nodes for reuse, not every node a burst of submits made.
+    if (spareSubmissions.size() > 16) spareSubmissions.pop_back();
     queueDone.notify_all();
   }
 }
