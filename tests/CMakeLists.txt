@@ -31,6 +31,10 @@ softvk_add_test(scene_tests SOURCES
 target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
                            SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
 
+# Its own executable: it replaces the global operator new to count allocations.
+softvk_add_test(allocation_tests SOURCES scene/allocation_test.cpp)
+target_compile_definitions(allocation_tests PRIVATE SOFTVK_BENCH_SCENES="${PROJECT_SOURCE_DIR}/bench/scenes")
+
 softvk_add_test(shaders_tests SOURCES
   shaders/basic_test.cpp
   shaders/shading_test.cpp)

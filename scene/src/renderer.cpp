@@ -37,7 +37,8 @@ class Executor {
     if (!device_) throw Failed("cannot create the device");
   }
 
-  RenderOutput run(uint32_t warmupFrames, uint32_t frames) {
+  RenderOutput run(uint32_t warmupFrames, uint32_t frames, const std::function<void()>& timedBegin = {},
+                   const std::function<void()>& timedEnd = {}) {
     RenderOutput out;
     Device& d = *device_;
     createLayouts();
@@ -50,7 +51,9 @@ class Executor {
     Fence fence;
     check(d, d.createFence(false, &fence), "createFence");
     out.frameMs.reserve(std::max(frames, 1u));
-    for (uint32_t f = 0; f < warmupFrames + std::max(frames, 1u); ++f) {
+    const uint32_t total = warmupFrames + std::max(frames, 1u);
+    for (uint32_t f = 0; f < total; ++f) {
+      if (f == warmupFrames && timedBegin) timedBegin();
       const auto t0 = std::chrono::steady_clock::now();
       check(d, d.getQueue().submit(cb_, fence), "submit");
       check(d, d.waitForFence(fence), "waitForFence");
@@ -58,6 +61,7 @@ class Executor {
       if (f >= warmupFrames) out.frameMs.push_back(out.renderMs);
       check(d, d.resetFence(fence), "resetFence");
     }
+    if (timedEnd) timedEnd();
     check(d, d.destroyFence(fence), "destroyFence");
     const ImageSettings& im = plan_.image;
     out.width = im.width;
@@ -368,7 +372,7 @@ RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options) {
     return out;
   }
   try {
-    return Executor(plan, options.workers).run(options.warmupFrames, options.frames);
+    return Executor(plan, options.workers).run(options.warmupFrames, options.frames, options.timedFramesBegin, options.timedFramesEnd);
   } catch (const std::exception& e) {
     RenderOutput out;
     out.error = e.what();

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -118,6 +119,9 @@ struct ExecuteOptions {
   uint32_t workers = 2;
   uint32_t warmupFrames = 0;
   uint32_t frames = 1;
+  // Called just before the first timed submit and just after the last
+  // timed fence wait (e.g. to count allocations in steady state).
+  std::function<void()> timedFramesBegin, timedFramesEnd;
 };
 RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options);
 
