@@ -16,7 +16,7 @@ namespace {
 constexpr uint32_t kVertexChunk = 1024;     // vertices per vertex-stage task
 constexpr uint32_t kElementBlock = 65536;   // elements per index-fetch task
 constexpr uint32_t kMinPrimitiveChunk = 256;
-constexpr size_t kFlushPrimitives = 1u << 18;  // set-up primitives buffered before the back end runs
+constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered before the back end runs (bounds the binned memory)
 
 // One front-end task's output: set-up primitives, their planes, and bins.
 struct Chunk {
@@ -350,6 +350,14 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   sc.slotStream.resize(call.count);
   sc.slotVertex.clear();
   const bool restart = call.indexed && st.inputAssembly.primitiveRestartEnable;
+  const bool list = topology == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST || topology == VK_PRIMITIVE_TOPOLOGY_LINE_LIST ||
+                    topology == VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+  // Non-indexed lists are shaded batch by batch (the slots of a batch of
+  // primitives are its own elements), so their vertex records stay small
+  // and in cache between the vertex stage and set-up; a batch's slots are
+  // numbered from 0.
+  const bool batchedVertices = !call.indexed && list;
+  const uint32_t slotsPerBatch = static_cast<uint32_t>(kFlushPrimitives) * fe.primitiveVertices;
   const uint32_t blocks = (call.count + kElementBlock - 1) / kElementBlock;
   auto blockRange = [&](uint32_t b) {
     return std::pair<uint32_t, uint32_t>{b * kElementBlock, std::min(call.count, (b + 1) * kElementBlock)};
@@ -359,7 +367,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
     pool_.parallelFor(blocks, [&](uint32_t b) {
       const auto [begin, end] = blockRange(b);
       for (uint32_t i = begin; i < end; ++i) {
-        sc.slotStream[i] = i;
+        sc.slotStream[i] = batchedVertices ? i % slotsPerBatch : i;
         sc.slotVertex[i] = call.first + i;
       }
     });
@@ -431,8 +439,6 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   // only); everything else goes through primitive assembly.
   const uint32_t* primitiveSlots;
   uint32_t primitiveCount;
-  const bool list = topology == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST || topology == VK_PRIMITIVE_TOPOLOGY_LINE_LIST ||
-                    topology == VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
   if (list && !restart) {
     primitiveSlots = sc.slotStream.data();
     primitiveCount = call.count / fe.primitiveVertices;
@@ -443,56 +449,76 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
     primitiveCount = static_cast<uint32_t>(sc.primitives.size() / fe.primitiveVertices);
   }
   const uint32_t slotCount = static_cast<uint32_t>(sc.slotVertex.size());
-  sc.records.resize(static_cast<size_t>(slotCount) * fe.stride);
+  sc.records.resize(static_cast<size_t>(batchedVertices ? std::min(slotCount, slotsPerBatch) : slotCount) * fe.stride);
 
   const uint32_t workers = std::max(1u, pool_.workerCount());
-  const uint32_t primitiveChunk = std::max(kMinPrimitiveChunk, (primitiveCount + 4 * workers - 1) / (4 * workers));
-  const uint32_t chunksPerInstance = (primitiveCount + primitiveChunk - 1) / primitiveChunk;
   const size_t tileCount = size_t{fe.tilesX} * fe.tilesY;
   pd->chunkBegin = pd->chunkEnd = sc.chunksUsed;
 
   for (uint32_t instance = 0; instance < call.instanceCount; ++instance) {
     const uint32_t instanceIndex = call.firstInstance + instance;
-    // Vertex stage.
-    pool_.parallelFor((slotCount + kVertexChunk - 1) / kVertexChunk, [&](uint32_t task) {
-      VertexInput<float> in;
-      const uint32_t end = std::min(slotCount, (task + 1) * kVertexChunk);
-      for (uint32_t s = task * kVertexChunk; s < end; ++s) {
-        float* rec = sc.records.data() + static_cast<size_t>(s) * fe.stride;
-        fetchVertex(st.vertexInput, call.vertexBuffers, sc.slotVertex[s], instanceIndex, in);
-        prog.vertex(prog.vertexShader.get(), in, *call.resources, rec);
-        fe.clip.viewport.applyFused(rec);
+    // Vertex stage: slots [begin, end) into records from slot `recordBase`.
+    const auto shadeVertices = [&](uint32_t begin, uint32_t end, uint32_t recordBase) {
+      pool_.parallelFor((end - begin + kVertexChunk - 1) / kVertexChunk, [&](uint32_t task) {
+        VertexInput<float> in;
+        const uint32_t taskEnd = std::min(end, begin + (task + 1) * kVertexChunk);
+        for (uint32_t s = begin + task * kVertexChunk; s < taskEnd; ++s) {
+          float* rec = sc.records.data() + static_cast<size_t>(s - recordBase) * fe.stride;
+          fetchVertex(st.vertexInput, call.vertexBuffers, sc.slotVertex[s], instanceIndex, in);
+          prog.vertex(prog.vertexShader.get(), in, *call.resources, rec);
+          fe.clip.viewport.applyFused(rec);
+        }
+      });
+      stats_.verticesShaded += end - begin;
+    };
+    if (st.rasterization.rasterizerDiscardEnable || primitiveCount == 0) {
+      // Nothing to rasterize; the vertex stage still runs (as on a GPU).
+      for (uint32_t b = 0; b < slotCount; b += slotsPerBatch) {
+        const uint32_t e = std::min(slotCount, b + slotsPerBatch);
+        shadeVertices(b, e, batchedVertices ? b : 0);
       }
-    });
-    stats_.verticesShaded += slotCount;
-    if (st.rasterization.rasterizerDiscardEnable || primitiveCount == 0) continue;
+      continue;
+    }
+    if (!batchedVertices) shadeVertices(0, slotCount, 0);
     stats_.primitivesAssembled += primitiveCount;
 
-    // Primitive processing into chunks.
-    if (sc.chunks.size() < sc.chunksUsed + chunksPerInstance) sc.chunks.resize(sc.chunksUsed + chunksPerInstance);
-    const size_t base = sc.chunksUsed;
-    pool_.parallelFor(chunksPerInstance, [&](uint32_t task) {
-      Chunk& chunk = sc.chunks[base + task];
-      chunk.reset(tileCount);
-      const uint32_t end = std::min(primitiveCount, (task + 1) * primitiveChunk);
-      for (uint32_t p = task * primitiveChunk; p < end; ++p) {
-        processPrimitive(fe, chunk, sc.records.data(), primitiveSlots + static_cast<size_t>(p) * fe.primitiveVertices);
+    // Primitive processing into chunks, at most kFlushPrimitives at a time so
+    // that the binned set-ups and planes of a huge draw stay bounded.
+    for (uint32_t batchBegin = 0; batchBegin < primitiveCount; batchBegin += static_cast<uint32_t>(kFlushPrimitives)) {
+      const uint32_t batchEnd = static_cast<uint32_t>(std::min<size_t>(primitiveCount, batchBegin + kFlushPrimitives));
+      const uint32_t batchCount = batchEnd - batchBegin;
+      const uint32_t primitiveChunk = std::max(kMinPrimitiveChunk, (batchCount + 4 * workers - 1) / (4 * workers));
+      const uint32_t chunkCount = (batchCount + primitiveChunk - 1) / primitiveChunk;
+      if (batchedVertices) {
+        const uint32_t slotBegin = batchBegin * fe.primitiveVertices;
+        shadeVertices(slotBegin, batchEnd * fe.primitiveVertices, slotBegin);
       }
-    });
-    sc.chunksUsed += chunksPerInstance;
-    for (size_t c = base; c < sc.chunksUsed; ++c) sc.bufferedPrimitives += sc.chunks[c].setups.size();
-    pd->chunkEnd = sc.chunksUsed;
-    if (sc.bufferedPrimitives >= kFlushPrimitives && instance + 1 < call.instanceCount) {
-      // Too much binned: rasterize what there is, then go on with this draw
-      // in a fresh record (the pool keeps the old one valid to copy from).
-      flush();
-      PendingDraw* next = &sc.nextPending();
-      if (next != pd) {
-        *next = *pd;
-        next->pointIntoSelf();
-        pd = next;
+      if (sc.chunks.size() < sc.chunksUsed + chunkCount) sc.chunks.resize(sc.chunksUsed + chunkCount);
+      const size_t base = sc.chunksUsed;
+      pool_.parallelFor(chunkCount, [&](uint32_t task) {
+        Chunk& chunk = sc.chunks[base + task];
+        chunk.reset(tileCount);
+        const uint32_t end = std::min(batchEnd, batchBegin + (task + 1) * primitiveChunk);
+        for (uint32_t p = batchBegin + task * primitiveChunk; p < end; ++p) {
+          processPrimitive(fe, chunk, sc.records.data(), primitiveSlots + static_cast<size_t>(p) * fe.primitiveVertices);
+        }
+      });
+      sc.chunksUsed += chunkCount;
+      for (size_t c = base; c < sc.chunksUsed; ++c) sc.bufferedPrimitives += sc.chunks[c].setups.size();
+      pd->chunkEnd = sc.chunksUsed;
+      const bool more = batchEnd < primitiveCount || instance + 1 < call.instanceCount;
+      if (sc.bufferedPrimitives >= kFlushPrimitives && more) {
+        // Too much binned: rasterize what there is, then go on with this draw
+        // in a fresh record (the pool keeps the old one valid to copy from).
+        flush();
+        PendingDraw* next = &sc.nextPending();
+        if (next != pd) {
+          *next = *pd;
+          next->pointIntoSelf();
+          pd = next;
+        }
+        pd->chunkBegin = pd->chunkEnd = 0;
       }
-      pd->chunkBegin = pd->chunkEnd = 0;
     }
   }
 }
