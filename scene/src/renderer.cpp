@@ -226,6 +226,14 @@ class Executor {
     }
   }
 
+  bool anyShadowingLight() const {
+    const auto count = static_cast<uint32_t>(plan_.frame.params.x);
+    for (uint32_t i = 0; i < count && i < shaders::kMaxLights; ++i) {
+      if (plan_.frame.lights[i].attenuation.w != 0.0f) return true;
+    }
+    return false;
+  }
+
   void createPipelines() {
     Device& d = *device_;
     for (const PlanPipeline& pp : plan_.pipelines) {
@@ -237,7 +245,11 @@ class Executor {
         case ShaderPair::Unlit: r = d.createGraphicsPipeline(info, shaders::SurfaceVS{}, shaders::UnlitFS{}, &p); break;
         case ShaderPair::Constant: r = d.createGraphicsPipeline(info, shaders::ConstantVS{}, shaders::FlatFS{}, &p); break;
         case ShaderPair::Flat: r = d.createGraphicsPipeline(info, shaders::FlatVS{pp.shadows}, shaders::FlatFS{}, &p); break;
-        case ShaderPair::Gouraud: r = d.createGraphicsPipeline(info, shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows}, &p); break;
+        case ShaderPair::Gouraud:
+          // Without shadowing lights the compact varyings give the same image, faster.
+          r = anyShadowingLight() ? d.createGraphicsPipeline(info, shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows}, &p)
+                                  : d.createGraphicsPipeline(info, shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows}, &p);
+          break;
         case ShaderPair::Phong: r = d.createGraphicsPipeline(info, shaders::SurfaceVS{}, shaders::PhongFS{pp.shadows}, &p); break;
         case ShaderPair::Cel: r = d.createGraphicsPipeline(info, shaders::SurfaceVS{}, shaders::CelFS{pp.shadows}, &p); break;
         case ShaderPair::Shadow: r = d.createGraphicsPipeline(info, shaders::ShadowVS{}, shaders::ShadowFS{}, &p); break;

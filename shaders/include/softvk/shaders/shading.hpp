@@ -4,6 +4,8 @@
 // shaders/glsl/ do the same arithmetic.
 #pragma once
 
+#include <type_traits>
+
 #include "softvk/shaders/basic.hpp"
 #include "softvk/shaders/lighting.hpp"
 
@@ -34,6 +36,17 @@ struct GouraudVaryings {
   Vec3<T> specular;  // specular of lights without shadows
   std::array<Vec3<T>, kMaxLights> direct;  // per shadowing light: diffuse + specular
   Vec3<T> position;
+  Vec2<T> uv;
+  T alpha;
+};
+
+// The same when no light of the frame casts shadows (every direct term would
+// be zero): 9 floats instead of 36, so set-up and interpolation do a
+// quarter of the work, with bit-identical results.
+template <class T>
+struct GouraudUnshadowedVaryings {
+  Vec3<T> base;
+  Vec3<T> specular;
   Vec2<T> uv;
   T alpha;
 };
@@ -107,8 +120,11 @@ struct ConstantVS {
 };
 
 // Gouraud: lighting per vertex; shadowing lights kept separate.
-struct GouraudVS {
-  template <class T> using Varyings = GouraudVaryings<T>;
+// kShadowing false: GouraudUnshadowedVaryings, for frames where no light
+// casts shadows (a shadowing light's terms then go into base and specular).
+template <bool kShadowing>
+struct GouraudVertexStage {
+  template <class T> using Varyings = std::conditional_t<kShadowing, GouraudVaryings<T>, GouraudUnshadowedVaryings<T>>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
     const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
@@ -122,25 +138,30 @@ struct GouraudVS {
     Varyings<T>& v = out.varyings;
     v.base = s.emission + s.ambient * rgb<T>(f.ambient);
     v.specular = Vec3<T>(T(0));
-    v.direct.fill(Vec3<T>(T(0)));
+    if constexpr (kShadowing) v.direct.fill(Vec3<T>(T(0)));
     const auto count = static_cast<uint32_t>(f.params.x);
     for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
       const LightTerm<T> t = lightTerm(f.lights[i], P, N, V, s);
-      if (f.lights[i].attenuation.w != 0.0f) {
-        v.direct[i] = t.diffuse + t.specular;
-      } else {
-        v.base += t.diffuse;
-        v.specular += t.specular;
+      if constexpr (kShadowing) {
+        if (f.lights[i].attenuation.w != 0.0f) {
+          v.direct[i] = t.diffuse + t.specular;
+          continue;
+        }
       }
+      v.base += t.diffuse;
+      v.specular += t.specular;
     }
     out.position = f.viewProj * world;
-    v.position = P;
+    if constexpr (kShadowing) v.position = P;
     const Vec4<T> uv = in.attribute(kUvLocation);
     v.uv = {uv.x, uv.y};
     v.alpha = s.alpha;
     return out;
   }
 };
+
+using GouraudVS = GouraudVertexStage<true>;
+using GouraudUnshadowedVS = GouraudVertexStage<false>;
 
 // Depth-only pass from a light (shadow maps).
 struct ShadowVS {
@@ -203,6 +224,13 @@ struct GouraudFS {
       sum += v.direct[i] * vis;
     }
     const Vec3<T> clamped = saturate(sum);  // per vertex lighting is clamped (SHADING.md §3)
+    const Vec4<T> c = applyTextures(ctx.resources(), o, clamped, v.alpha, v.uv);
+    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+  }
+  template <class T>
+  Vec4<T> operator()(const GouraudUnshadowedVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
+    const Vec3<T> clamped = saturate(v.base + v.specular);
     const Vec4<T> c = applyTextures(ctx.resources(), o, clamped, v.alpha, v.uv);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
