@@ -2,6 +2,8 @@
 // formulas evaluated here in double.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 #include <cstring>
 
@@ -173,6 +175,34 @@ TEST(Shading, GouraudSplitsShadowingLights) {
   const auto split = GouraudVS{}(in, s.res);
   EXPECT_GT(split.varyings.direct[0].x, 0.0);
   EXPECT_NEAR(split.varyings.base.x, 0.05 + 0.3 * 0.2, 1e-6);
+}
+
+TEST(Shading, UnshadowedGouraudIsBitIdenticalWithoutShadowingLights) {
+  // The compact varyings (used when no light casts shadows) give exactly the
+  // colour of the full ones, vertex stage and fragment stage, in float.
+  LightRig s;
+  s.frame.params.x = 3;
+  s.frame.lights[1] = s.frame.lights[0];
+  s.frame.lights[1].position = {-3, 1, 2, 1};
+  s.frame.lights[2] = s.frame.lights[0];
+  s.frame.lights[2].position = {0, -4, 3, 0};  // directional
+  s.bind();
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 2000; ++i) {
+    VertexInput<float> in;
+    in.attributes[kPositionLocation] = {u(rng), u(rng), u(rng), 1};
+    in.attributes[kNormalLocation] = {u(rng), u(rng), u(rng), 0};
+    in.attributes[kColorLocation] = {0.5f + 0.5f * u(rng), 0.5f + 0.5f * u(rng), 0.5f + 0.5f * u(rng), 1};
+    const auto full = GouraudVS{}(in, s.res);
+    const auto compact = GouraudUnshadowedVS{}(in, s.res);
+    FragmentContext<float> ctx(s.res, {}, true);
+    const Vec4<float> a = GouraudFS{}(full.varyings, ctx);
+    const Vec4<float> b = GouraudFS{}(compact.varyings, ctx);
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(a[k], b[k]) << "vertex " << i << " channel " << k;
+    for (int k = 0; k < 4; ++k) ASSERT_EQ(full.position[k], compact.position[k]);
+  }
+  static_assert(sizeof(GouraudUnshadowedVaryings<float>) == 9 * sizeof(float));
 }
 
 TEST(Shading, FlatLightsTheCentroidWithTheFaceNormal) {
