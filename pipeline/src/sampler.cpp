@@ -3,6 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
 
 #include "softvk/pipeline/depth_stencil.hpp"
 #include "softvk/pipeline/format.hpp"
@@ -176,11 +181,108 @@ float fastLog2(float x) {
   return static_cast<float>(e - 1) + (2.0f * f - 1.0f);
 }
 
+#if defined(__AVX2__)
+namespace {
+
+// The fast path of sampleQuadLod: 8-bit RGBA (UNORM or sRGB) textures,
+// bilinear filtering, REPEAT on both axes, power-of-two level sizes. The four
+// lanes go through the same operations in the same order as filterLevel and
+// sampleChosen (texelCoordinate, floor, the mask that positiveMod uses for
+// powers of two, unormToFloat's division, the sRGB table, the bilinear sum
+// left to right, the mip mix), so the result is bit-identical to the
+// per-lane path; Sampler.QuadFastPathEqualsLaneSampling checks it.
+struct Rgba4 {
+  __m128 c[4];
+};
+
+bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
+  if (view.depth || c.filter != VK_FILTER_LINEAR) return false;
+  if (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB) return false;
+  if (smp.addressModeU != VK_SAMPLER_ADDRESS_MODE_REPEAT || smp.addressModeV != VK_SAMPLER_ADDRESS_MODE_REPEAT) return false;
+  for (const uint32_t l : {c.hi, c.lo}) {
+    const TextureLevel& lv = view.levels[l];
+    const bool pow2 = lv.width != 0 && lv.height != 0 && (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
+    if (!pow2 || lv.rowPitch * lv.height > size_t{INT32_MAX}) return false;  // 32-bit gather offsets
+  }
+  return true;
+}
+
+__m128 texelCoordinate4(__m128 normalized, uint32_t size) {
+  __m128 u = _mm_mul_ps(normalized, _mm_set1_ps(static_cast<float>(size)));
+  u = _mm_and_ps(u, _mm_cmp_ps(u, u, _CMP_ORD_Q));  // NaN -> +0
+  return _mm_min_ps(_mm_max_ps(u, _mm_set1_ps(-kCoordLimit)), _mm_set1_ps(kCoordLimit));
+}
+
+Rgba4 decode4(__m128i texels, bool srgb) {
+  Rgba4 r;
+  const __m128 scale = _mm_set1_ps(255.0f);
+  const __m128i lowByte = _mm_set1_epi32(0xff);
+  for (int ch = 0; ch < 4; ++ch) {
+    const __m128i b = _mm_and_si128(_mm_srli_epi32(texels, 8 * ch), lowByte);
+    r.c[ch] = (srgb && ch < 3) ? _mm_i32gather_ps(srgb8DecodeTable(), b, 4) : _mm_div_ps(_mm_cvtepi32_ps(b), scale);
+  }
+  return r;
+}
+
+Rgba4 bilinear4(const TextureLevel& lv, bool srgb, __m128 s, __m128 t) {
+  const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f);
+  const __m128 u = _mm_sub_ps(texelCoordinate4(s, lv.width), half);
+  const __m128 v = _mm_sub_ps(texelCoordinate4(t, lv.height), half);
+  const __m128 fu = _mm_floor_ps(u), fv = _mm_floor_ps(v);
+  const __m128 a = _mm_sub_ps(u, fu), b = _mm_sub_ps(v, fv);
+  const __m128i i0 = _mm_cvttps_epi32(fu), j0 = _mm_cvttps_epi32(fv);
+  const __m128i maskU = _mm_set1_epi32(static_cast<int32_t>(lv.width - 1));
+  const __m128i maskV = _mm_set1_epi32(static_cast<int32_t>(lv.height - 1));
+  const __m128i oneI = _mm_set1_epi32(1);
+  const __m128i x0 = _mm_slli_epi32(_mm_and_si128(i0, maskU), 2);
+  const __m128i x1 = _mm_slli_epi32(_mm_and_si128(_mm_add_epi32(i0, oneI), maskU), 2);
+  const __m128i pitch = _mm_set1_epi32(static_cast<int32_t>(lv.rowPitch));
+  const __m128i y0 = _mm_mullo_epi32(_mm_and_si128(j0, maskV), pitch);
+  const __m128i y1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(j0, oneI), maskV), pitch);
+  const auto* base = reinterpret_cast<const int*>(lv.data);
+  const Rgba4 t00 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y0, x0), 1), srgb);
+  const Rgba4 t10 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y0, x1), 1), srgb);
+  const Rgba4 t01 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y1, x0), 1), srgb);
+  const Rgba4 t11 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y1, x1), 1), srgb);
+  const __m128 oma = _mm_sub_ps(one, a), omb = _mm_sub_ps(one, b);
+  const __m128 w00 = _mm_mul_ps(oma, omb), w10 = _mm_mul_ps(a, omb), w01 = _mm_mul_ps(oma, b), w11 = _mm_mul_ps(a, b);
+  Rgba4 r;
+  for (int ch = 0; ch < 4; ++ch) {
+    __m128 sum = _mm_add_ps(_mm_mul_ps(w00, t00.c[ch]), _mm_mul_ps(w10, t10.c[ch]));
+    sum = _mm_add_ps(sum, _mm_mul_ps(w01, t01.c[ch]));
+    r.c[ch] = _mm_add_ps(sum, _mm_mul_ps(w11, t11.c[ch]));
+  }
+  return r;
+}
+
+Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Quad& s, const Quad& t) {
+  const bool srgb = view.format == VK_FORMAT_R8G8B8A8_SRGB;
+  const __m128 s4 = _mm_loadu_ps(s.v.data()), t4 = _mm_loadu_ps(t.v.data());
+  Rgba4 hi = bilinear4(view.levels[c.hi], srgb, s4, t4);
+  if (c.delta != 0.0f && c.lo != c.hi) {
+    const Rgba4 lo = bilinear4(view.levels[c.lo], srgb, s4, t4);
+    const __m128 wHi = _mm_set1_ps(1.0f - c.delta), wLo = _mm_set1_ps(c.delta);
+    for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm_add_ps(_mm_mul_ps(hi.c[ch], wHi), _mm_mul_ps(lo.c[ch], wLo));
+  }
+  Vec4<Quad> r;
+  _mm_storeu_ps(r.x.v.data(), hi.c[0]);
+  _mm_storeu_ps(r.y.v.data(), hi.c[1]);
+  _mm_storeu_ps(r.z.v.data(), hi.c[2]);
+  _mm_storeu_ps(r.w.v.data(), hi.c[3]);
+  return r;
+}
+
+}  // namespace
+#endif
+
 [[gnu::flatten]] Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& smp, const Quad& s, const Quad& t, float lambda) {
   Vec4<Quad> r{Quad(0.0f), Quad(0.0f), Quad(0.0f), Quad(0.0f)};
   if (view.levelCount == 0 || view.layerCount == 0) return r;
   // As sampleLod on each lane (layer 0), with the level choice made once.
   const LevelChoice c = chooseLevels(view, smp, lambda);
+#if defined(__AVX2__)
+  if (quadFastPathApplies(view, smp, c)) return sampleQuadFast(view, c, s, t);
+#endif
   auto texelAt = [&](const TextureLevel& lv, int32_t i, int32_t j) { return fetchTexel(view, lv, 0, i, j, smp); };
   for (int l = 0; l < 4; ++l) {
     const Vec4<float> v = sampleChosen(view, c, smp, s[l], t[l], texelAt);

@@ -1,6 +1,10 @@
 // Texture sampling: address modes, filters, mip selection, compare.
 #include <gtest/gtest.h>
 
+#include <limits>
+
+#include <bit>
+
 #include <random>
 #include <vector>
 
@@ -168,6 +172,65 @@ TEST(Sampler, QuadSamplingEqualsLaneSampling) {
             for (int l = 0; l < 4; ++l) {
               const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, lambda);
               for (int c = 0; c < 4; ++c) ASSERT_EQ(q[c][l], one[c]) << "format " << format << " filter " << filter << " lane " << l;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+// The vectorized path (8-bit RGBA, bilinear, REPEAT, power-of-two levels)
+// against the per-lane path, bit for bit, on non-square levels, every mip
+// mode, and coordinates that include negative, huge, infinite and NaN values.
+TEST(Sampler, QuadFastPathEqualsLaneSampling) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<float> coord(-3.0f, 4.0f), lod(-2.0f, 6.0f);
+  std::uniform_int_distribution<int> byte(0, 255), pick(0, 19);
+  const uint32_t widths[5] = {16, 8, 4, 2, 1}, heights[5] = {4, 2, 1, 1, 1};
+  std::vector<std::vector<uint8_t>> bytes;
+  for (int l = 0; l < 5; ++l) {
+    bytes.emplace_back(size_t(widths[l]) * heights[l] * 4);
+    for (uint8_t& b : bytes.back()) b = uint8_t(byte(rng));
+  }
+  auto special = [&](float x) {
+    switch (pick(rng)) {
+      case 0: return std::numeric_limits<float>::quiet_NaN();
+      case 1: return std::numeric_limits<float>::infinity();
+      case 2: return -std::numeric_limits<float>::infinity();
+      case 3: return 3e9f;
+      case 4: return -7e8f;
+      case 5: return -0.0f;
+      default: return x;
+    }
+  };
+  for (VkFormat format : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB}) {
+    TextureView view;
+    view.format = format;
+    view.levelCount = 5;
+    view.layerCount = 1;
+    for (uint32_t l = 0; l < 5; ++l) {
+      view.levels[l] = {reinterpret_cast<const std::byte*>(bytes[l].data()), widths[l], heights[l], widths[l] * 4u,
+                        size_t(widths[l]) * heights[l] * 4};
+    }
+    for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
+      for (VkSamplerMipmapMode mip : {VK_SAMPLER_MIPMAP_MODE_NEAREST, VK_SAMPLER_MIPMAP_MODE_LINEAR}) {
+        SamplerState smp;
+        smp.magFilter = smp.minFilter = filter;
+        smp.mipmapMode = mip;
+        for (int trial = 0; trial < 2000; ++trial) {
+          Quad s, t;
+          for (int l = 0; l < 4; ++l) {
+            s[l] = special(coord(rng));
+            t[l] = special(coord(rng));
+          }
+          const float lambda = lod(rng);
+          const Vec4<Quad> q = sampleQuadLod(view, smp, s, t, lambda);
+          for (int l = 0; l < 4; ++l) {
+            const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, lambda);
+            for (int c = 0; c < 4; ++c) {
+              ASSERT_EQ(std::bit_cast<uint32_t>(q[c][l]), std::bit_cast<uint32_t>(one[c]))
+                  << "format " << format << " filter " << filter << " mip " << mip << " s " << s[l] << " t " << t[l] << " lambda " << lambda;
             }
           }
         }
