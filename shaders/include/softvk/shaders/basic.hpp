@@ -34,6 +34,10 @@ struct NoPerspectiveColorVaryings {
       Interpolation::NoPerspective};
 };
 
+// No varyings at all (depth-only passes): nothing to set up or interpolate.
+template <class T>
+struct NoVaryings {};
+
 template <class T>
 struct UvVaryings {
   Vec2<T> uv;

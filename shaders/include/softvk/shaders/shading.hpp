@@ -165,7 +165,7 @@ using GouraudUnshadowedVS = GouraudVertexStage<false>;
 
 // Depth-only pass from a light (shadow maps).
 struct ShadowVS {
-  template <class T> using Varyings = ColorVaryings<T>;
+  template <class T> using Varyings = NoVaryings<T>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
     const auto lightViewProj = res.pushConstants<Mat4<float>>();
@@ -281,7 +281,7 @@ struct CelFS {
 // Depth pass: no colour attachment; the value is ignored.
 struct ShadowFS {
   template <class T>
-  Vec4<T> operator()(const ColorVaryings<T>&, FragmentContext<T>&) const { return {}; }
+  Vec4<T> operator()(const NoVaryings<T>&, FragmentContext<T>&) const { return {}; }
 };
 
 }  // namespace softvk::shaders
