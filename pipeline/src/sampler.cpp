@@ -272,8 +272,84 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
   return r;
 }
 
+// The fast path of sampleCompareQuad: D32 depth, CLAMP_TO_EDGE on both
+// axes, one level; NEAREST or LINEAR (PCF). The same operations as
+// sampleCompareLod's per-lane path (the compare ops keep C++'s NaN
+// semantics: ordered, except != which is unordered), bit-identical;
+// Sampler.CompareQuadEqualsLaneSampling checks it.
+bool compareFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
+  if (!view.depth || view.format != VK_FORMAT_D32_SFLOAT) return false;
+  if (smp.addressModeU != VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE || smp.addressModeV != VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE) return false;
+  if (c.filter != VK_FILTER_NEAREST && c.filter != VK_FILTER_LINEAR) return false;
+  if (c.delta != 0.0f && c.lo != c.hi) return false;
+  const TextureLevel& lv = view.levels[c.hi];
+  return lv.width != 0 && lv.height != 0 && lv.rowPitch * lv.height <= size_t{INT32_MAX};
+}
+
+__m128 comparePass4(const SamplerState& smp, __m128 dref, __m128 d) {
+  const __m128 one = _mm_set1_ps(1.0f);
+  if (!smp.compareEnable) return one;
+  __m128 m;
+  switch (smp.compareOp) {
+    case VK_COMPARE_OP_LESS: m = _mm_cmp_ps(dref, d, _CMP_LT_OQ); break;
+    case VK_COMPARE_OP_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_EQ_OQ); break;
+    case VK_COMPARE_OP_LESS_OR_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_LE_OQ); break;
+    case VK_COMPARE_OP_GREATER: m = _mm_cmp_ps(dref, d, _CMP_GT_OQ); break;
+    case VK_COMPARE_OP_NOT_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_NEQ_UQ); break;
+    case VK_COMPARE_OP_GREATER_OR_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_GE_OQ); break;
+    case VK_COMPARE_OP_ALWAYS: return one;
+    default: return _mm_setzero_ps();
+  }
+  return _mm_and_ps(m, one);
+}
+
+__m128 sampleCompareFast(const TextureLevel& lv, VkFilter filter, const SamplerState& smp, __m128 s, __m128 t, __m128 dref) {
+  const auto* base = reinterpret_cast<const float*>(lv.data);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i maxI = _mm_set1_epi32(static_cast<int32_t>(lv.width - 1)), maxJ = _mm_set1_epi32(static_cast<int32_t>(lv.height - 1));
+  const __m128i pitch = _mm_set1_epi32(static_cast<int32_t>(lv.rowPitch));
+  auto at = [&](__m128i i, __m128i j) {  // CLAMP_TO_EDGE, then the texel's pass value
+    i = _mm_max_epi32(_mm_min_epi32(i, maxI), zero);
+    j = _mm_max_epi32(_mm_min_epi32(j, maxJ), zero);
+    const __m128i offset = _mm_add_epi32(_mm_mullo_epi32(j, pitch), _mm_slli_epi32(i, 2));
+    return comparePass4(smp, dref, _mm_i32gather_ps(base, offset, 1));
+  };
+  if (filter == VK_FILTER_NEAREST) {
+    return at(_mm_cvttps_epi32(_mm_floor_ps(texelCoordinate4(s, lv.width))),
+              _mm_cvttps_epi32(_mm_floor_ps(texelCoordinate4(t, lv.height))));
+  }
+  const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f);
+  const __m128 u = _mm_sub_ps(texelCoordinate4(s, lv.width), half);
+  const __m128 v = _mm_sub_ps(texelCoordinate4(t, lv.height), half);
+  const __m128 fu = _mm_floor_ps(u), fv = _mm_floor_ps(v);
+  const __m128 a = _mm_sub_ps(u, fu), b = _mm_sub_ps(v, fv);
+  const __m128i i0 = _mm_cvttps_epi32(fu), j0 = _mm_cvttps_epi32(fv);
+  const __m128i i1 = _mm_add_epi32(i0, _mm_set1_epi32(1)), j1 = _mm_add_epi32(j0, _mm_set1_epi32(1));
+  const __m128 p00 = at(i0, j0), p10 = at(i1, j0), p01 = at(i0, j1), p11 = at(i1, j1);
+  const __m128 oma = _mm_sub_ps(one, a), omb = _mm_sub_ps(one, b);
+  __m128 sum = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(oma, omb), p00), _mm_mul_ps(_mm_mul_ps(a, omb), p10));
+  sum = _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(oma, b), p01));
+  return _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(a, b), p11));
+}
+
 }  // namespace
 #endif
+
+Quad sampleCompareQuad(const TextureView& view, const SamplerState& smp, const Quad& s, const Quad& t, const Quad& dref) {
+  Quad r;
+#if defined(__AVX2__)
+  if (view.layerCount != 0 && view.levelCount != 0) {
+    const LevelChoice c = chooseLevels(view, smp, 0.0f);
+    if (compareFastPathApplies(view, smp, c)) {
+      _mm_storeu_ps(r.v.data(), sampleCompareFast(view.levels[c.hi], c.filter, smp, _mm_loadu_ps(s.v.data()),
+                                                  _mm_loadu_ps(t.v.data()), _mm_loadu_ps(dref.v.data())));
+      return r;
+    }
+  }
+#endif
+  for (int l = 0; l < 4; ++l) r[l] = sampleCompareLod(view, smp, s[l], t[l], dref[l], 0.0f);
+  return r;
+}
 
 [[gnu::flatten]] Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& smp, const Quad& s, const Quad& t, float lambda) {
   Vec4<Quad> r{Quad(0.0f), Quad(0.0f), Quad(0.0f), Quad(0.0f)};

@@ -239,6 +239,58 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
   }
 }
 
+// The vectorized depth-compare path (D32, CLAMP_TO_EDGE, one level) against
+// the per-lane path, bit for bit: every compare op, NEAREST and LINEAR (PCF),
+// an odd-sized map, NaN and infinite coordinates and references.
+TEST(Sampler, CompareQuadEqualsLaneSampling) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> coord(-0.5f, 1.5f), depth(0.0f, 1.0f);
+  std::uniform_int_distribution<int> pick(0, 15);
+  const uint32_t w = 13, h = 9;
+  std::vector<float> texels(size_t(w) * h);
+  for (float& d : texels) d = pick(rng) == 0 ? std::numeric_limits<float>::quiet_NaN() : depth(rng);
+  TextureView view;
+  view.format = VK_FORMAT_D32_SFLOAT;
+  view.depth = true;
+  view.levelCount = view.layerCount = 1;
+  view.levels[0] = {reinterpret_cast<const std::byte*>(texels.data()), w, h, w * 4u, size_t(w) * h * 4};
+  auto special = [&](float x) {
+    switch (pick(rng)) {
+      case 0: return std::numeric_limits<float>::quiet_NaN();
+      case 1: return std::numeric_limits<float>::infinity();
+      case 2: return -2e9f;
+      default: return x;
+    }
+  };
+  for (VkSamplerAddressMode address : {VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_REPEAT}) {
+    for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
+      for (int op = 0; op <= VK_COMPARE_OP_ALWAYS; ++op) {
+        for (bool enable : {true, false}) {
+          SamplerState smp;
+          smp.magFilter = smp.minFilter = filter;
+          smp.addressModeU = smp.addressModeV = address;
+          smp.compareEnable = enable;
+          smp.compareOp = static_cast<VkCompareOp>(op);
+          for (int trial = 0; trial < 300; ++trial) {
+            Quad s, t, dref;
+            for (int l = 0; l < 4; ++l) {
+              s[l] = special(coord(rng));
+              t[l] = special(coord(rng));
+              dref[l] = special(depth(rng));
+            }
+            const Quad q = sampleCompareQuad(view, smp, s, t, dref);
+            for (int l = 0; l < 4; ++l) {
+              const float one = sampleCompareLod(view, smp, s[l], t[l], dref[l], 0.0f);
+              ASSERT_EQ(std::bit_cast<uint32_t>(q[l]), std::bit_cast<uint32_t>(one))
+                  << "op " << op << " filter " << filter << " s " << s[l] << " t " << t[l] << " dref " << dref[l];
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 TEST(Sampler, DepthCompare) {
   std::vector<float> depth = {0.25f, 0.75f, 0.25f, 0.75f};
   TextureView view;

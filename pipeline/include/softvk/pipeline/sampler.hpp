@@ -55,6 +55,9 @@ struct SamplerState {
 Vec4<float> sampleLod(const TextureView& view, const SamplerState& sampler, float s, float t, float layer, float lambda);
 // Depth-compare sample: the filtered result of (dref op texel) ? 1 : 0.
 float sampleCompareLod(const TextureView& view, const SamplerState& sampler, float s, float t, float dref, float lambda);
+// sampleCompareLod on the four lanes of a quad with λ = 0 (shadow maps):
+// each lane's value is the one sampleCompareLod gives.
+Quad sampleCompareQuad(const TextureView& view, const SamplerState& sampler, const Quad& s, const Quad& t, const Quad& dref);
 // sampleLod on the four lanes of a quad (layer 0) with one λ: the level
 // choice is made once; each lane's value is the one sampleLod gives.
 Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& sampler, const Quad& s, const Quad& t, float lambda);

@@ -87,7 +87,9 @@ class ShaderResources {
   T textureCompare(uint32_t set, uint32_t binding, const Vec2<T>& uv, const T& dref) const {
     const DescriptorBinding* b = find(set, binding);
     if (b == nullptr || b->kind != DescriptorBinding::Kind::CombinedImageSampler) return T(1);
-    if constexpr (is_lanes_v<T>) {
+    if constexpr (std::is_same_v<T, Quad>) {
+      return sampleCompareQuad(*b->image.view, *b->image.sampler, uv.x, uv.y, dref);
+    } else if constexpr (is_lanes_v<T>) {
       T r;
       for (int i = 0; i < T::kWidth; ++i) {
         r[i] = sampleCompareLod(*b->image.view, *b->image.sampler, float(uv.x[i]), float(uv.y[i]), float(dref[i]), 0.0f);
