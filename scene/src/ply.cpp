@@ -429,13 +429,23 @@ double colorScaleOf(Type t) {
 }
 
 std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, PlyInfo& info) {
+  const bool vertex = e.kind == ElementKind::Vertex && !b.haveVertices;
+  const bool face = e.kind == ElementKind::Face || e.kind == ElementKind::TriStrips;
+  if (e.properties.empty()) {
+    // Items without properties take no bytes, so the file's size does not
+    // bound their count: nothing to read, and vertices or faces without
+    // properties are an error (found by the PLY fuzzer: a vertex element of
+    // 6.9e18 such items made the reader allocate without bound).
+    if (e.count > 0 && (vertex || face)) {
+      return Failure{c.where() + "element '" + e.name + "' declares " + std::to_string(e.count) + " items but no properties"};
+    }
+    return std::nullopt;
+  }
   const size_t minBytes = minimumItemBytes(e, c.ascii());
   if (minBytes > 0 && e.count > c.remaining() / minBytes) {
     return Failure{c.where() + "element '" + e.name + "' declares " + std::to_string(e.count) + " items, more than the " +
                    std::to_string(c.remaining()) + " bytes left can hold"};
   }
-  const bool vertex = e.kind == ElementKind::Vertex && !b.haveVertices;
-  const bool face = e.kind == ElementKind::Face || e.kind == ElementKind::TriStrips;
   if (vertex) {
     b.haveVertices = true;
     b.vertexCount = e.count;

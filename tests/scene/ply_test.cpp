@@ -223,6 +223,16 @@ TEST(Ply, CountsAreCheckedBeforeAllocating) {
   EXPECT_FALSE(q.ok);
   EXPECT_NE(q.error.find("impossible"), std::string::npos) << q.error;
   EXPECT_NE(q.error.find("byte"), std::string::npos) << q.error;
+  // Items without properties take no bytes: a vertex element of 6.9e18 of
+  // them is an error, not an allocation (found by the PLY fuzzer).
+  const PlyResult e = parse("ply\nformat ascii 1.0\nelement vertex 6904088597503148032\nend_header\n");
+  EXPECT_FALSE(e.ok);
+  EXPECT_NE(e.error.find("declares 6904088597503148032 items but no properties"), std::string::npos) << e.error;
+  // Other elements without properties are read as nothing.
+  const PlyResult o = parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                            "element note 1000000000000\nelement face 1\nproperty list uchar int vertex_indices\nend_header\n"
+                            "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_TRUE(o.ok) << o.error;
 }
 
 TEST(Ply, AsciiErrorsNameTheLine) {
