@@ -224,13 +224,33 @@ Rgba4 decode4(__m128i texels, bool srgb) {
   return r;
 }
 
-Rgba4 bilinear4(const TextureLevel& lv, bool srgb, __m128 s, __m128 t) {
-  const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f);
+// The bilinear footprint of filterLevel: the weights (a, b) and the
+// top-left texel (i0, j0), before wrapping.
+struct Footprint4 {
+  __m128 a, b;
+  __m128i i0, j0;
+};
+
+Footprint4 footprint4(const TextureLevel& lv, __m128 s, __m128 t) {
+  const __m128 half = _mm_set1_ps(0.5f);
   const __m128 u = _mm_sub_ps(texelCoordinate4(s, lv.width), half);
   const __m128 v = _mm_sub_ps(texelCoordinate4(t, lv.height), half);
   const __m128 fu = _mm_floor_ps(u), fv = _mm_floor_ps(v);
-  const __m128 a = _mm_sub_ps(u, fu), b = _mm_sub_ps(v, fv);
-  const __m128i i0 = _mm_cvttps_epi32(fu), j0 = _mm_cvttps_epi32(fv);
+  return {_mm_sub_ps(u, fu), _mm_sub_ps(v, fv), _mm_cvttps_epi32(fu), _mm_cvttps_epi32(fv)};
+}
+
+// filterLevel's sum, left to right: (1-a)(1-b)·t00 + a(1-b)·t10 + (1-a)b·t01 + ab·t11.
+__m128 bilinearSum4(const Footprint4& f, __m128 t00, __m128 t10, __m128 t01, __m128 t11) {
+  const __m128 one = _mm_set1_ps(1.0f);
+  const __m128 oma = _mm_sub_ps(one, f.a), omb = _mm_sub_ps(one, f.b);
+  __m128 sum = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(oma, omb), t00), _mm_mul_ps(_mm_mul_ps(f.a, omb), t10));
+  sum = _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(oma, f.b), t01));
+  return _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(f.a, f.b), t11));
+}
+
+Rgba4 bilinear4(const TextureLevel& lv, bool srgb, __m128 s, __m128 t) {
+  const Footprint4 f = footprint4(lv, s, t);
+  const __m128i i0 = f.i0, j0 = f.j0;
   const __m128i maskU = _mm_set1_epi32(static_cast<int32_t>(lv.width - 1));
   const __m128i maskV = _mm_set1_epi32(static_cast<int32_t>(lv.height - 1));
   const __m128i oneI = _mm_set1_epi32(1);
@@ -244,14 +264,8 @@ Rgba4 bilinear4(const TextureLevel& lv, bool srgb, __m128 s, __m128 t) {
   const Rgba4 t10 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y0, x1), 1), srgb);
   const Rgba4 t01 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y1, x0), 1), srgb);
   const Rgba4 t11 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y1, x1), 1), srgb);
-  const __m128 oma = _mm_sub_ps(one, a), omb = _mm_sub_ps(one, b);
-  const __m128 w00 = _mm_mul_ps(oma, omb), w10 = _mm_mul_ps(a, omb), w01 = _mm_mul_ps(oma, b), w11 = _mm_mul_ps(a, b);
   Rgba4 r;
-  for (int ch = 0; ch < 4; ++ch) {
-    __m128 sum = _mm_add_ps(_mm_mul_ps(w00, t00.c[ch]), _mm_mul_ps(w10, t10.c[ch]));
-    sum = _mm_add_ps(sum, _mm_mul_ps(w01, t01.c[ch]));
-    r.c[ch] = _mm_add_ps(sum, _mm_mul_ps(w11, t11.c[ch]));
-  }
+  for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum4(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
   return r;
 }
 
@@ -318,18 +332,9 @@ __m128 sampleCompareFast(const TextureLevel& lv, VkFilter filter, const SamplerS
     return at(_mm_cvttps_epi32(_mm_floor_ps(texelCoordinate4(s, lv.width))),
               _mm_cvttps_epi32(_mm_floor_ps(texelCoordinate4(t, lv.height))));
   }
-  const __m128 half = _mm_set1_ps(0.5f), one = _mm_set1_ps(1.0f);
-  const __m128 u = _mm_sub_ps(texelCoordinate4(s, lv.width), half);
-  const __m128 v = _mm_sub_ps(texelCoordinate4(t, lv.height), half);
-  const __m128 fu = _mm_floor_ps(u), fv = _mm_floor_ps(v);
-  const __m128 a = _mm_sub_ps(u, fu), b = _mm_sub_ps(v, fv);
-  const __m128i i0 = _mm_cvttps_epi32(fu), j0 = _mm_cvttps_epi32(fv);
-  const __m128i i1 = _mm_add_epi32(i0, _mm_set1_epi32(1)), j1 = _mm_add_epi32(j0, _mm_set1_epi32(1));
-  const __m128 p00 = at(i0, j0), p10 = at(i1, j0), p01 = at(i0, j1), p11 = at(i1, j1);
-  const __m128 oma = _mm_sub_ps(one, a), omb = _mm_sub_ps(one, b);
-  __m128 sum = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(oma, omb), p00), _mm_mul_ps(_mm_mul_ps(a, omb), p10));
-  sum = _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(oma, b), p01));
-  return _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(a, b), p11));
+  const Footprint4 f = footprint4(lv, s, t);
+  const __m128i i1 = _mm_add_epi32(f.i0, _mm_set1_epi32(1)), j1 = _mm_add_epi32(f.j0, _mm_set1_epi32(1));
+  return bilinearSum4(f, at(f.i0, f.j0), at(i1, f.j0), at(f.i0, j1), at(i1, j1));
 }
 
 }  // namespace
