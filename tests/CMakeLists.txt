@@ -31,9 +31,13 @@ softvk_add_test(scene_tests SOURCES
 target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
                            SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
 
-# Its own executable: it replaces the global operator new to count allocations.
-softvk_add_test(allocation_tests SOURCES scene/allocation_test.cpp)
-target_compile_definitions(allocation_tests PRIVATE SOFTVK_BENCH_SCENES="${PROJECT_SOURCE_DIR}/bench/scenes")
+# Its own executable: it replaces the global operator new to count
+# allocations. Not in the sanitizer builds: their runtimes replace operator
+# new themselves (ASan then reports the mix as alloc-dealloc mismatches).
+if(SOFTVK_SANITIZE STREQUAL "")
+  softvk_add_test(allocation_tests SOURCES scene/allocation_test.cpp)
+  target_compile_definitions(allocation_tests PRIVATE SOFTVK_BENCH_SCENES="${PROJECT_SOURCE_DIR}/bench/scenes")
+endif()
 
 softvk_add_test(shaders_tests SOURCES
   shaders/basic_test.cpp

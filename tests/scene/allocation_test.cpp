@@ -2,7 +2,8 @@
 // demo) is built and recorded once, submitted a few times to warm up, and
 // then every heap allocation made during the timed frames, by any thread
 // (the application's, the queue thread, the workers), is counted. The count
-// must be zero. This executable replaces the global operator new to count.
+// must be zero. This executable replaces the global operator new to count
+// (release builds only: the sanitizers replace it themselves).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -51,12 +52,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-
 class SteadyState : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(SteadyState, FramesAllocateNothing) {
@@ -81,8 +76,6 @@ TEST_P(SteadyState, FramesAllocateNothing) {
 }
 
 std::vector<std::string> scenes() {
-  // Under the sanitizers, the smaller scenes only (the big ones take minutes there).
-  if (kSanitized) return {"demo", "bunny-flat", "floor-trilinear"};
   std::vector<std::string> out = {"demo"};
   for (const auto& e : fs::directory_iterator(SOFTVK_BENCH_SCENES)) {
     if (e.path().extension() == ".json") out.push_back(e.path().stem().string());
