@@ -543,6 +543,12 @@ class Interpreter {
     const auto known = bufferSizes_.find(b);
     if (p == nullptr || known == bufferSizes_.end()) return fail("mapBuffer succeeded on a buffer never created, or with a null pointer");
     const VkDeviceSize size = known->second;
+    // Host writes to memory a pending submission reads are the application's
+    // data race, in Vulkan as here (the memory is host-coherent and mapped
+    // persistently, so the driver cannot see them); like a correct
+    // application, wait for the queue first. (TSan found the interpreter
+    // doing this.)
+    if (check(queue_.waitIdle(), "Queue::waitIdle") != Result::Success) return;
     auto* bytes = static_cast<uint8_t*>(p);
     const VkDeviceSize at = in_.u16() % size;
     const uint32_t mode = in_.u8() % 3u;
