@@ -209,11 +209,7 @@ class Interpreter {
         }
         break;
       }
-      case 1: {
-        const Buffer b = buffers_.pick(in_);
-        if (check(d.destroyBuffer(b), "destroyBuffer") == Result::Success) buffers_.destroyed(b);
-        break;
-      }
+      case 1: destroyFrom(buffers_, &Device::destroyBuffer, "destroyBuffer"); break;
       case 2: writeBuffer(); break;
       case 3: {
         ImageCreateInfo ci;
@@ -227,11 +223,7 @@ class Interpreter {
         if (check(d.createImage(ci, &im), "createImage") == Result::Success) images_.add(im);
         break;
       }
-      case 4: {
-        const Image im = images_.pick(in_);
-        if (check(d.destroyImage(im), "destroyImage") == Result::Success) images_.destroyed(im);
-        break;
-      }
+      case 4: destroyFrom(images_, &Device::destroyImage, "destroyImage"); break;
       case 5: {
         ImageViewCreateInfo ci;
         ci.image = images_.pick(in_);
@@ -242,11 +234,7 @@ class Interpreter {
         if (check(d.createImageView(ci, &v), "createImageView") == Result::Success) views_.add(v);
         break;
       }
-      case 6: {
-        const ImageView v = views_.pick(in_);
-        if (check(d.destroyImageView(v), "destroyImageView") == Result::Success) views_.destroyed(v);
-        break;
-      }
+      case 6: destroyFrom(views_, &Device::destroyImageView, "destroyImageView"); break;
       case 7: {
         SamplerCreateInfo ci;
         ci.magFilter = static_cast<VkFilter>(in_.u8() % 3);
@@ -265,11 +253,7 @@ class Interpreter {
         if (check(d.createSampler(ci, &s), "createSampler") == Result::Success) samplers_.add(s);
         break;
       }
-      case 8: {
-        const Sampler s = samplers_.pick(in_);
-        if (check(d.destroySampler(s), "destroySampler") == Result::Success) samplers_.destroyed(s);
-        break;
-      }
+      case 8: destroyFrom(samplers_, &Device::destroySampler, "destroySampler"); break;
       case 9: {
         DescriptorSetLayoutCreateInfo ci;
         for (uint32_t i = 0, n = in_.u8() % 4u; i < n; ++i) {
@@ -284,21 +268,13 @@ class Interpreter {
         if (check(d.createDescriptorSetLayout(ci, &l), "createDescriptorSetLayout") == Result::Success) setLayouts_.add(l);
         break;
       }
-      case 10: {
-        const DescriptorSetLayout l = setLayouts_.pick(in_);
-        if (check(d.destroyDescriptorSetLayout(l), "destroyDescriptorSetLayout") == Result::Success) setLayouts_.destroyed(l);
-        break;
-      }
+      case 10: destroyFrom(setLayouts_, &Device::destroyDescriptorSetLayout, "destroyDescriptorSetLayout"); break;
       case 11: {
         DescriptorSet s;
         if (check(d.allocateDescriptorSet(setLayouts_.pick(in_), &s), "allocateDescriptorSet") == Result::Success) sets_.add(s);
         break;
       }
-      case 12: {
-        const DescriptorSet s = sets_.pick(in_);
-        if (check(d.freeDescriptorSet(s), "freeDescriptorSet") == Result::Success) sets_.destroyed(s);
-        break;
-      }
+      case 12: destroyFrom(sets_, &Device::freeDescriptorSet, "freeDescriptorSet"); break;
       case 13: {
         std::vector<WriteDescriptorSet> writes(in_.u8() % 3u);
         for (WriteDescriptorSet& w : writes) {
@@ -319,27 +295,15 @@ class Interpreter {
         if (check(d.createPipelineLayout(ci, &l), "createPipelineLayout") == Result::Success) pipelineLayouts_.add(l);
         break;
       }
-      case 15: {
-        const PipelineLayout l = pipelineLayouts_.pick(in_);
-        if (check(d.destroyPipelineLayout(l), "destroyPipelineLayout") == Result::Success) pipelineLayouts_.destroyed(l);
-        break;
-      }
+      case 15: destroyFrom(pipelineLayouts_, &Device::destroyPipelineLayout, "destroyPipelineLayout"); break;
       case 16: createPipeline(); break;
-      case 17: {
-        const Pipeline p = pipelines_.pick(in_);
-        if (check(d.destroyPipeline(p), "destroyPipeline") == Result::Success) pipelines_.destroyed(p);
-        break;
-      }
+      case 17: destroyFrom(pipelines_, &Device::destroyPipeline, "destroyPipeline"); break;
       case 18: {
         CommandPool p;
         if (check(d.createCommandPool(&p), "createCommandPool") == Result::Success) pools_.add(p);
         break;
       }
-      case 19: {
-        const CommandPool p = pools_.pick(in_);
-        if (check(d.destroyCommandPool(p), "destroyCommandPool") == Result::Success) pools_.destroyed(p);
-        break;
-      }
+      case 19: destroyFrom(pools_, &Device::destroyCommandPool, "destroyCommandPool"); break;
       case 20: {
         CommandBuffer cb;
         if (check(d.allocateCommandBuffer(pools_.pick(in_), &cb), "allocateCommandBuffer") == Result::Success &&
@@ -534,6 +498,13 @@ class Interpreter {
       case 46: check(queue_.waitIdle(), "Queue::waitIdle"); break;
       default: check(d.waitIdle(), "Device::waitIdle"); break;
     }
+  }
+
+  // Destroys a handle picked from `pool` (live, destroyed, null or made up).
+  template <class H>
+  void destroyFrom(Pool<H>& pool, Result (Device::*destroy)(H), const char* name) {
+    const H h = pool.pick(in_);
+    if (check(((*device_).*destroy)(h), name) == Result::Success) pool.destroyed(h);
   }
 
   void writeBuffer() {

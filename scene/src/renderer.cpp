@@ -37,8 +37,8 @@ class Executor {
     if (!device_) throw Failed("cannot create the device");
   }
 
-  RenderOutput run(uint32_t warmupFrames, uint32_t frames, const std::function<void()>& timedBegin = {},
-                   const std::function<void()>& timedEnd = {}) {
+  RenderOutput run(const ExecuteOptions& options) {
+    const uint32_t warmupFrames = options.warmupFrames, frames = options.frames;
     RenderOutput out;
     Device& d = *device_;
     createLayouts();
@@ -53,7 +53,7 @@ class Executor {
     out.frameMs.reserve(std::max(frames, 1u));
     const uint32_t total = warmupFrames + std::max(frames, 1u);
     for (uint32_t f = 0; f < total; ++f) {
-      if (f == warmupFrames && timedBegin) timedBegin();
+      if (f == warmupFrames && options.timedFramesBegin) options.timedFramesBegin();
       const auto t0 = std::chrono::steady_clock::now();
       check(d, d.getQueue().submit(cb_, fence), "submit");
       check(d, d.waitForFence(fence), "waitForFence");
@@ -61,7 +61,7 @@ class Executor {
       if (f >= warmupFrames) out.frameMs.push_back(out.renderMs);
       check(d, d.resetFence(fence), "resetFence");
     }
-    if (timedEnd) timedEnd();
+    if (options.timedFramesEnd) options.timedFramesEnd();
     check(d, d.destroyFence(fence), "destroyFence");
     const ImageSettings& im = plan_.image;
     out.width = im.width;
@@ -384,7 +384,7 @@ RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options) {
     return out;
   }
   try {
-    return Executor(plan, options.workers).run(options.warmupFrames, options.frames, options.timedFramesBegin, options.timedFramesEnd);
+    return Executor(plan, options.workers).run(options);
   } catch (const std::exception& e) {
     RenderOutput out;
     out.error = e.what();

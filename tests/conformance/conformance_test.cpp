@@ -56,8 +56,8 @@ void expectSameForEveryWorkerCount(const scene::FramePlan& plan, const std::stri
     const scene::RenderOutput r = scene::executePlan(plan, workers);
     ASSERT_TRUE(r.ok) << name << " with " << workers << " workers: " << r.error;
     EXPECT_TRUE(r.color == withTwo.color) << name << ": colour differs between 2 and " << workers << " workers";
-    EXPECT_TRUE(std::memcmp(r.depth.data(), withTwo.depth.data(), std::min(r.depth.size(), withTwo.depth.size()) * sizeof(float)) == 0 &&
-                r.depth.size() == withTwo.depth.size())
+    EXPECT_TRUE(r.depth.size() == withTwo.depth.size() &&
+                std::memcmp(r.depth.data(), withTwo.depth.data(), r.depth.size() * sizeof(float)) == 0)  // bits, NaN included
         << name << ": depth differs between 2 and " << workers << " workers";
     EXPECT_TRUE(r.stencil == withTwo.stencil) << name << ": stencil differs between 2 and " << workers << " workers";
   }
