@@ -5,6 +5,7 @@
 
 #include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/blend.hpp"
+#include "softvk/pipeline/fast_paths.hpp"
 #include "softvk/pipeline/output_merger.hpp"
 
 #include <cstring>
@@ -126,6 +127,65 @@ TEST(OutputMerger, FastPathIsBitIdenticalToTheReference) {
   }
   EXPECT_EQ(compared, 2u * (15 * 15 * 5 + 1) * 4);
 }
+
+// The "over" blends have their own fast path (factors written out, not
+// chosen per quad): against the reference with every coverage mask, both
+// alpha source factors, NaN and out-of-range colours, both formats.
+TEST(OutputMerger, OverBlendFastPathIsBitIdenticalToTheReference) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-0.2f, 1.2f);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  ColorBlendState blendState;
+  blendState.attachmentCount = 1;
+  DynamicValues dyn;
+  for (VkFormat format : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_B8G8R8A8_UNORM}) {
+    for (VkBlendFactor alphaSource : {VK_BLEND_FACTOR_ONE, VK_BLEND_FACTOR_SRC_ALPHA}) {
+      VkPipelineColorBlendAttachmentState& st = blendState.attachments[0];
+      st = {};
+      st.colorWriteMask = 0xf;
+      st.blendEnable = VK_TRUE;
+      st.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+      st.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      st.srcAlphaBlendFactor = alphaSource;
+      st.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      for (int trial = 0; trial < 2000; ++trial) {
+        std::vector<std::byte> a(4 * 4 * 4), b;
+        for (std::byte& x : a) x = std::byte(byte(rng));
+        b = a;
+        Vec4<Quad> c;
+        for (int ch = 0; ch < 4; ++ch) {
+          for (int l = 0; l < 4; ++l) c[ch][l] = (trial % 50 == 0 && l == ch) ? nan : u(rng);
+        }
+        const uint32_t m = uint32_t(trial % 15 + 1);
+        OutputMergerOps ops;
+        ops.blend = &blendState;
+        ops.dynamic = &dyn;
+        ops.colorCount = 1;
+        ops.color[0] = {a.data(), 16, format, 4};
+#if defined(__AVX2__)
+        ASSERT_EQ(outputFastPath(ops), format == VK_FORMAT_R8G8B8A8_UNORM ? OutputFastPath::Rgba8Over : OutputFastPath::Bgra8Over);
+#endif
+        writeQuad(ops, 1, 1, m, &c);
+        ops.color[0].data = b.data();
+        writeQuadReference(ops, 1, 1, m, &c);
+        ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size()), 0) << "trial " << trial << " format " << format;
+      }
+    }
+  }
+}
+
+#if defined(__AVX2__)
+// The fast path reads destination bytes as v · (1/255) in double rounded to
+// float; that must be the quotient v / 255.0f for every byte.
+TEST(OutputMerger, Unorm8ToFloatIsTheQuotientForEveryByte) {
+  for (int v = 0; v < 256; v += 4) {
+    alignas(16) float got[4];
+    _mm_store_ps(got, unorm8ToFloat(_mm_setr_epi32(v, v + 1, v + 2, v + 3)));
+    for (int l = 0; l < 4; ++l) ASSERT_EQ(got[l], static_cast<float>(v + l) / 255.0f) << v + l;
+  }
+}
+#endif
 
 }  // namespace
 }  // namespace softvk

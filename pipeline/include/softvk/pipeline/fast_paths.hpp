@@ -3,9 +3,11 @@
 // Each is chosen once per fragment job and is bit-identical to the general
 // path it stands in for (depthStencilQuadReference, writeQuadReference);
 // tests/pipeline compares them on random inputs.
-//   - D32_SFLOAT depth, test on, no stencil, an ordering compare op;
+//   - D32_SFLOAT depth, test on, no stencil, an ordering compare op (a
+//     fully covered quad on one register in AVX2 builds);
 //   - one 8-bit UNORM RGBA/BGRA colour attachment, all channels written,
-//     blended or not (AVX2 builds; SOFTVK_ARCH=x86-64-v3 is the default).
+//     blended or not, with the "over" blend and blending off specialized
+//     (AVX2 builds; SOFTVK_ARCH=x86-64-v3 is the default).
 #pragma once
 
 #include <algorithm>
@@ -43,6 +45,36 @@ template <DepthFastPath kOp>
 inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z) {
   const DepthStencilTarget& t = ops.target;
   const bool write = ops.state->depthWriteEnable;
+#if defined(__AVX2__)
+  if (mask == 0xf) {  // the whole quad on one register: the same clamps and compares, lane for lane
+    std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
+    std::byte* row1 = row0 + t.rowPitch;
+    __m128 zq = _mm_loadu_ps(z);
+    auto clamp = [](__m128 v, __m128 lo, __m128 hi) {  // std::clamp(v, lo, hi): v < lo ? lo : hi < v ? hi : v
+      v = _mm_blendv_ps(v, lo, _mm_cmp_ps(v, lo, _CMP_LT_OQ));
+      return _mm_blendv_ps(v, hi, _mm_cmp_ps(hi, v, _CMP_LT_OQ));
+    };
+    zq = clamp(zq, _mm_setzero_ps(), _mm_set1_ps(1.0f));
+    if (ops.depthClamp) {
+      zq = clamp(zq, _mm_set1_ps(std::min(ops.viewportMinDepth, ops.viewportMaxDepth)),
+                 _mm_set1_ps(std::max(ops.viewportMinDepth, ops.viewportMaxDepth)));
+    }
+    const __m128 stored = _mm_castsi128_ps(_mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0)),
+                                                              _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row1))));
+    __m128 ok;
+    if constexpr (kOp == DepthFastPath::Less) ok = _mm_cmp_ps(zq, stored, _CMP_LT_OQ);
+    else if constexpr (kOp == DepthFastPath::LessOrEqual) ok = _mm_cmp_ps(zq, stored, _CMP_LE_OQ);
+    else if constexpr (kOp == DepthFastPath::Greater) ok = _mm_cmp_ps(zq, stored, _CMP_GT_OQ);
+    else ok = _mm_cmp_ps(zq, stored, _CMP_GE_OQ);
+    const uint32_t pass = static_cast<uint32_t>(_mm_movemask_ps(ok));
+    if (write && pass != 0) {
+      const __m128i merged = _mm_castps_si128(_mm_blendv_ps(stored, zq, ok));
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(row0), merged);
+      _mm_storel_epi64(reinterpret_cast<__m128i*>(row1), _mm_unpackhi_epi64(merged, merged));
+    }
+    return pass;
+  }
+#endif
   uint32_t pass = 0;
   for (uint32_t lane = 0; lane < 4; ++lane) {
     if (!(mask & (1u << lane))) continue;
@@ -79,15 +111,32 @@ inline uint32_t depthTestQuad(DepthFastPath path, const DepthStencilOps& ops, in
 
 // ----------------------------------------------------------------- colour --
 
-enum class OutputFastPath : uint8_t { None, Rgba8, Bgra8 };
+// Rgba8/Bgra8: one 8-bit UNORM attachment, blended with any factors and ops
+// (chosen per quad) or not blended; the *Over paths are the usual "over"
+// blend (colour SRC_ALPHA, ONE_MINUS_SRC_ALPHA, ADD; alpha ONE or SRC_ALPHA,
+// ONE_MINUS_SRC_ALPHA, ADD) written out, and *Opaque is blending off.
+enum class OutputFastPath : uint8_t { None, Rgba8, Bgra8, Rgba8Opaque, Bgra8Opaque, Rgba8Over, Bgra8Over };
+
+inline bool isOverBlend(const VkPipelineColorBlendAttachmentState& a) {
+  return a.srcColorBlendFactor == VK_BLEND_FACTOR_SRC_ALPHA && a.dstColorBlendFactor == VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA &&
+         a.colorBlendOp == VK_BLEND_OP_ADD &&
+         (a.srcAlphaBlendFactor == VK_BLEND_FACTOR_ONE || a.srcAlphaBlendFactor == VK_BLEND_FACTOR_SRC_ALPHA) &&
+         a.dstAlphaBlendFactor == VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA && a.alphaBlendOp == VK_BLEND_OP_ADD;
+}
 
 inline OutputFastPath outputFastPath(const OutputMergerOps& ops) {
 #if defined(__AVX2__)
   if (ops.colorCount != 1 || ops.color[0].data == nullptr || ops.blend->attachments[0].colorWriteMask != 0xf) {
     return OutputFastPath::None;
   }
-  if (ops.color[0].format == VK_FORMAT_R8G8B8A8_UNORM) return OutputFastPath::Rgba8;
-  if (ops.color[0].format == VK_FORMAT_B8G8R8A8_UNORM) return OutputFastPath::Bgra8;
+  const VkPipelineColorBlendAttachmentState& a = ops.blend->attachments[0];
+  const int kind = !a.blendEnable ? 1 : isOverBlend(a) ? 2 : 0;
+  if (ops.color[0].format == VK_FORMAT_R8G8B8A8_UNORM) {
+    return kind == 1 ? OutputFastPath::Rgba8Opaque : kind == 2 ? OutputFastPath::Rgba8Over : OutputFastPath::Rgba8;
+  }
+  if (ops.color[0].format == VK_FORMAT_B8G8R8A8_UNORM) {
+    return kind == 1 ? OutputFastPath::Bgra8Opaque : kind == 2 ? OutputFastPath::Bgra8Over : OutputFastPath::Bgra8;
+  }
 #else
   (void)ops;
 #endif
@@ -150,7 +199,17 @@ inline __m128i toUnorm8(__m128 v) {
   return _mm256_cvtpd_epi32(_mm256_round_pd(d, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
 }
 
-template <bool kBgra>
+// unormToFloat(v, 8) = v / 255.0f on four lanes: v · (1/255) in double
+// rounded to float is the correctly rounded quotient for every v in
+// [0, 255] (tests/pipeline/blend_test.cpp checks all 256), and cheaper than
+// the division.
+inline __m128 unorm8ToFloat(__m128i v) {
+  return _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtepi32_pd(v), _mm256_set1_pd(1.0 / 255.0)));
+}
+
+enum class BlendKind : uint8_t { Opaque, Over, General };
+
+template <bool kBgra, BlendKind kKind>
 inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>& src) {
   const ColorTarget& t = ops.color[0];
   const VkPipelineColorBlendAttachmentState& st = ops.blend->attachments[0];
@@ -159,7 +218,7 @@ inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, ui
   constexpr int kShift[4] = {kBgra ? 16 : 0, 8, kBgra ? 0 : 16, 24};  // bit position of channel c in a pixel word
   Channels s{{_mm_loadu_ps(src.x.v.data()), _mm_loadu_ps(src.y.v.data()), _mm_loadu_ps(src.z.v.data()), _mm_loadu_ps(src.w.v.data())}};
   Channels out = s;
-  if (st.blendEnable) {
+  if (kKind != BlendKind::Opaque && st.blendEnable) {
     __m128i pixels;
     if (mask == 0xf) {
       pixels = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(0))),
@@ -173,20 +232,29 @@ inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, ui
     }
     Channels d;
     const __m128i byteMask = _mm_set1_epi32(0xff);
-    const __m128 max8 = _mm_set1_ps(255.0f);
-    d.c[0] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[0]), byteMask)), max8);  // unormToFloat
-    d.c[1] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[1]), byteMask)), max8);
-    d.c[2] = _mm_div_ps(_mm_cvtepi32_ps(_mm_and_si128(_mm_srli_epi32(pixels, kShift[2]), byteMask)), max8);
-    d.c[3] = _mm_div_ps(_mm_cvtepi32_ps(_mm_srli_epi32(pixels, 24)), max8);
+    d.c[0] = unorm8ToFloat(_mm_and_si128(_mm_srli_epi32(pixels, kShift[0]), byteMask));
+    d.c[1] = unorm8ToFloat(_mm_and_si128(_mm_srli_epi32(pixels, kShift[1]), byteMask));
+    d.c[2] = unorm8ToFloat(_mm_and_si128(_mm_srli_epi32(pixels, kShift[2]), byteMask));
+    d.c[3] = unorm8ToFloat(_mm_srli_epi32(pixels, 24));
     for (__m128& v : s.c) v = saturate4(v);
-    std::array<float, 4> k = ops.dynamicBlendConstants ? ops.dynamic->blendConstants : ops.blend->blendConstants;
-    for (float& v : k) v = std::clamp(v, 0.0f, 1.0f);
-    for (int c = 0; c < 3; ++c) {
-      out.c[c] = blendOp(st.colorBlendOp, s.c[c], factor(st.srcColorBlendFactor, c, s, d, k), d.c[c],
-                         factor(st.dstColorBlendFactor, c, s, d, k));
+    if constexpr (kKind == BlendKind::Over) {
+      // blendOp(ADD, s, SRC_ALPHA, d, ONE_MINUS_SRC_ALPHA) and, for alpha,
+      // the source factor ONE (s·1 = s exactly) or SRC_ALPHA.
+      const __m128 one = _mm_set1_ps(1.0f);
+      const __m128 invA = _mm_sub_ps(one, s.c[3]);
+      for (int c = 0; c < 3; ++c) out.c[c] = _mm_add_ps(_mm_mul_ps(s.c[c], s.c[3]), _mm_mul_ps(d.c[c], invA));
+      const __m128 srcAlpha = st.srcAlphaBlendFactor == VK_BLEND_FACTOR_ONE ? s.c[3] : _mm_mul_ps(s.c[3], s.c[3]);
+      out.c[3] = _mm_add_ps(srcAlpha, _mm_mul_ps(d.c[3], invA));
+    } else {
+      std::array<float, 4> k = ops.dynamicBlendConstants ? ops.dynamic->blendConstants : ops.blend->blendConstants;
+      for (float& v : k) v = std::clamp(v, 0.0f, 1.0f);
+      for (int c = 0; c < 3; ++c) {
+        out.c[c] = blendOp(st.colorBlendOp, s.c[c], factor(st.srcColorBlendFactor, c, s, d, k), d.c[c],
+                           factor(st.dstColorBlendFactor, c, s, d, k));
+      }
+      out.c[3] = blendOp(st.alphaBlendOp, s.c[3], factor(st.srcAlphaBlendFactor, 3, s, d, k), d.c[3],
+                         factor(st.dstAlphaBlendFactor, 3, s, d, k));
     }
-    out.c[3] = blendOp(st.alphaBlendOp, s.c[3], factor(st.srcAlphaBlendFactor, 3, s, d, k), d.c[3],
-                       factor(st.dstAlphaBlendFactor, 3, s, d, k));
   }
   __m128i words = _mm_slli_epi32(toUnorm8(out.c[0]), kShift[0]);
   words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[1]), kShift[1]));
@@ -208,8 +276,15 @@ inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, ui
 // writeQuad with the fast path already chosen.
 inline void writeQuadWith(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors) {
 #if defined(__AVX2__)
-  if (path == OutputFastPath::Rgba8) return writeQuadUnorm8<false>(ops, x, y, mask, colors[0]);
-  if (path == OutputFastPath::Bgra8) return writeQuadUnorm8<true>(ops, x, y, mask, colors[0]);
+  switch (path) {
+    case OutputFastPath::Rgba8: return writeQuadUnorm8<false, BlendKind::General>(ops, x, y, mask, colors[0]);
+    case OutputFastPath::Bgra8: return writeQuadUnorm8<true, BlendKind::General>(ops, x, y, mask, colors[0]);
+    case OutputFastPath::Rgba8Opaque: return writeQuadUnorm8<false, BlendKind::Opaque>(ops, x, y, mask, colors[0]);
+    case OutputFastPath::Bgra8Opaque: return writeQuadUnorm8<true, BlendKind::Opaque>(ops, x, y, mask, colors[0]);
+    case OutputFastPath::Rgba8Over: return writeQuadUnorm8<false, BlendKind::Over>(ops, x, y, mask, colors[0]);
+    case OutputFastPath::Bgra8Over: return writeQuadUnorm8<true, BlendKind::Over>(ops, x, y, mask, colors[0]);
+    case OutputFastPath::None: break;
+  }
 #else
   (void)path;
 #endif
