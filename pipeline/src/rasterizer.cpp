@@ -72,6 +72,12 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
         base[i] = edgeAt(i, bx, by);
       }
       if (outside) continue;
+      if (inside && cx0 == bx && cy0 == by && xEnd == bx + kBlock && yEnd == by + kBlock) {  // all 16 quads, whole
+        for (int32_t qy = by; qy < yEnd; qy += 2) {
+          for (int32_t qx = bx; qx < xEnd; qx += 2) out.push_back({qx, qy, 0xfu});
+        }
+        continue;
+      }
       for (int32_t qy = by; qy < yEnd; qy += 2) {
         for (int32_t qx = bx; qx < xEnd; qx += 2) {
           uint32_t mask = 0;
