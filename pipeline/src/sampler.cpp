@@ -271,7 +271,7 @@ Rgba4 bilinear4(const TextureLevel& lv, bool srgb, __m128 s, __m128 t) {
 
 Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Quad& s, const Quad& t) {
   const bool srgb = view.format == VK_FORMAT_R8G8B8A8_SRGB;
-  const __m128 s4 = _mm_loadu_ps(s.v.data()), t4 = _mm_loadu_ps(t.v.data());
+  const __m128 s4 = __m128(s.v), t4 = __m128(t.v);
   Rgba4 hi = bilinear4(view.levels[c.hi], srgb, s4, t4);
   if (c.delta != 0.0f && c.lo != c.hi) {
     const Rgba4 lo = bilinear4(view.levels[c.lo], srgb, s4, t4);
@@ -279,10 +279,10 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
     for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm_add_ps(_mm_mul_ps(hi.c[ch], wHi), _mm_mul_ps(lo.c[ch], wLo));
   }
   Vec4<Quad> r;
-  _mm_storeu_ps(r.x.v.data(), hi.c[0]);
-  _mm_storeu_ps(r.y.v.data(), hi.c[1]);
-  _mm_storeu_ps(r.z.v.data(), hi.c[2]);
-  _mm_storeu_ps(r.w.v.data(), hi.c[3]);
+  r.x.v = hi.c[0];
+  r.y.v = hi.c[1];
+  r.z.v = hi.c[2];
+  r.w.v = hi.c[3];
   return r;
 }
 
@@ -346,8 +346,7 @@ Quad sampleCompareQuad(const TextureView& view, const SamplerState& smp, const Q
   if (view.layerCount != 0 && view.levelCount != 0) {
     const LevelChoice c = chooseLevels(view, smp, 0.0f);
     if (compareFastPathApplies(view, smp, c)) {
-      _mm_storeu_ps(r.v.data(), sampleCompareFast(view.levels[c.hi], c.filter, smp, _mm_loadu_ps(s.v.data()),
-                                                  _mm_loadu_ps(t.v.data()), _mm_loadu_ps(dref.v.data())));
+      r.v = sampleCompareFast(view.levels[c.hi], c.filter, smp, __m128(s.v), __m128(t.v), __m128(dref.v));
       return r;
     }
   }

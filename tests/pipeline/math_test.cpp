@@ -4,6 +4,8 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <random>
+#include <type_traits>
 #include <vector>
 
 #include "softvk/pipeline/math.hpp"
@@ -44,6 +46,69 @@ TEST(Math, MinMaxEqualTheCLibraryBitForBit) {
       }
     }
   }
+}
+
+// Lanes are vector types with their own min/max/abs/sqrt/fma/select and
+// compares; each lane must be bit for bit what the scalar function gives
+// (float quads, 8 floats and double quads), on special values and random
+// ones.
+template <class E, int N>
+void expectLanesMatchScalars() {
+  using L = Lanes<E, N>;
+  const E nan = std::numeric_limits<E>::quiet_NaN(), inf = std::numeric_limits<E>::infinity();
+  std::vector<E> values = {E(0), -E(0), E(1), E(-1), E(0.5), E(1e-40), E(-1e-40), inf, -inf, nan, E(3.0e38), E(2), E(0.3)};
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-4.0, 4.0);
+  for (int i = 0; i < 64; ++i) values.push_back(E(u(rng)));
+  auto same = [](E x, E y) { return (std::isnan(x) && std::isnan(y)) || std::bit_cast<std::conditional_t<sizeof(E) == 8, uint64_t, uint32_t>>(x) == std::bit_cast<std::conditional_t<sizeof(E) == 8, uint64_t, uint32_t>>(y); };
+  uint64_t checked = 0;
+  for (size_t start = 0; start < values.size(); ++start) {
+    L a, b, c;
+    for (int l = 0; l < N; ++l) {
+      a[l] = values[(start + size_t(l)) % values.size()];
+      b[l] = values[(start * 7 + size_t(l) * 3 + 1) % values.size()];
+      c[l] = values[(start * 5 + size_t(l) * 11 + 2) % values.size()];
+    }
+    const L mn = min(a, b), mx = max(a, b), ab = abs(a), sq = sqrt(a), f = fma(a, b, c);
+    const L sum = a + b, diff = a - b, prod = a * b, quot = a / b, neg = -a;
+    const L sel = select(a < b, a, c);
+    const LaneMask<N> le = a <= b, ne = a != b, both = (a < b) && (b > c), either = (a < b) || !(b >= c);
+    for (int l = 0; l < N; ++l) {
+      const E x = a[l], y = b[l], z = c[l];
+      ASSERT_TRUE(same(mn[l], min(x, y))) << "min " << x << " " << y;
+      ASSERT_TRUE(same(mx[l], max(x, y))) << "max " << x << " " << y;
+      ASSERT_TRUE(same(ab[l], std::fabs(x))) << "abs " << x;
+      ASSERT_TRUE(same(sq[l], std::sqrt(x))) << "sqrt " << x;
+      ASSERT_TRUE(same(f[l], std::fma(x, y, z))) << "fma " << x << " " << y << " " << z;
+      ASSERT_TRUE(same(sum[l], x + y) && same(diff[l], x - y) && same(prod[l], x * y) && same(quot[l], x / y) && same(neg[l], -x));
+      ASSERT_TRUE(same(sel[l], x < y ? x : z));
+      ASSERT_EQ(le[l], x <= y);
+      ASSERT_EQ(ne[l], x != y);
+      ASSERT_EQ(both[l], x < y && y > z);
+      ASSERT_EQ(either[l], x < y || !(y >= z));
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, values.size() * N);
+}
+
+TEST(Math, FloatQuadLanesMatchTheScalarFunctions) { expectLanesMatchScalars<float, 4>(); }
+TEST(Math, EightFloatLanesMatchTheScalarFunctions) { expectLanesMatchScalars<float, 8>(); }
+TEST(Math, DoubleQuadLanesMatchTheScalarFunctions) { expectLanesMatchScalars<double, 4>(); }
+
+// A lane written through operator[] changes that lane only.
+TEST(Math, LaneAssignmentWritesOneLane) {
+  Quad q(1.0f);
+  q[2] = 5.0f;
+  q[1] += 2.0f;
+  EXPECT_EQ(q[0], 1.0f);
+  EXPECT_EQ(q[1], 3.0f);
+  EXPECT_EQ(q[2], 5.0f);
+  EXPECT_EQ(q[3], 1.0f);
+  LaneMask<4> m;
+  m.set(3, true);
+  EXPECT_TRUE(m[3]);
+  EXPECT_FALSE(m[0]);
 }
 
 }  // namespace

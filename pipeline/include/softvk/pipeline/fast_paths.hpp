@@ -216,7 +216,7 @@ inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, ui
   std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
   auto texel = [&](int l) { return row0 + static_cast<size_t>(l >> 1) * t.rowPitch + static_cast<size_t>(l & 1) * 4; };
   constexpr int kShift[4] = {kBgra ? 16 : 0, 8, kBgra ? 0 : 16, 24};  // bit position of channel c in a pixel word
-  Channels s{{_mm_loadu_ps(src.x.v.data()), _mm_loadu_ps(src.y.v.data()), _mm_loadu_ps(src.z.v.data()), _mm_loadu_ps(src.w.v.data())}};
+  Channels s{{__m128(src.x.v), __m128(src.y.v), __m128(src.z.v), __m128(src.w.v)}};
   Channels out = s;
   if (kKind != BlendKind::Opaque && st.blendEnable) {
     __m128i pixels;

@@ -13,37 +13,75 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <type_traits>
+
+#if defined(__AVX__)
+#include <immintrin.h>
+#endif
 
 namespace softvk {
 
 // ---------------------------------------------------------------- lanes ----
+// Lanes and masks are GCC vector types, so every lane-wise operation is one
+// SIMD instruction (a quad's float lanes fill one 128-bit register) instead
+// of four scalar ones that the compiler may or may not put back together.
+// IEEE arithmetic is the same per lane either way (and -ffp-contract=off
+// keeps products and sums unfused), so the results do not change.
 
+namespace detail {
+// The GCC vector type of N values of E (E must be a template parameter
+// where the attribute is applied, or GCC drops it).
+template <class E, int N> struct VectorOf { typedef E type __attribute__((vector_size(sizeof(E) * N))); };
+}  // namespace detail
+
+// N lane flags, each all ones (true) or zero, as SIMD compares produce them.
 template <int N>
 struct LaneMask {
-  std::array<bool, N> m{};
-  constexpr bool operator[](int i) const { return m[i]; }
-  friend constexpr LaneMask operator&&(LaneMask a, LaneMask b) { for (int i = 0; i < N; ++i) a.m[i] = a.m[i] && b.m[i]; return a; }
-  friend constexpr LaneMask operator||(LaneMask a, LaneMask b) { for (int i = 0; i < N; ++i) a.m[i] = a.m[i] || b.m[i]; return a; }
-  friend constexpr LaneMask operator!(LaneMask a) { for (int i = 0; i < N; ++i) a.m[i] = !a.m[i]; return a; }
+  using Vector = typename detail::VectorOf<int32_t, N>::type;
+  Vector m{};
+  constexpr bool operator[](int i) const { return m[i] != 0; }
+  constexpr void set(int i, bool b) { m[i] = b ? -1 : 0; }
+  friend constexpr LaneMask operator&&(LaneMask a, LaneMask b) { a.m &= b.m; return a; }
+  friend constexpr LaneMask operator||(LaneMask a, LaneMask b) { a.m |= b.m; return a; }
+  friend constexpr LaneMask operator!(LaneMask a) { a.m = ~a.m; return a; }
 };
 
 // N values of E processed together; every operation is lane-wise.
 template <class E, int N>
 struct Lanes {
   static_assert(std::is_floating_point_v<E>);
+  static_assert(N > 0 && (N & (N - 1)) == 0, "a power-of-two lane count (a vector type)");
   static constexpr int kWidth = N;
   using Element = E;
-  std::array<E, N> v{};
+  using Vector = typename detail::VectorOf<E, N>::type;
+  Vector v{};
 
   constexpr Lanes() = default;
-  constexpr Lanes(E s) { v.fill(s); }  // NOLINT: implicit broadcast, like GLSL scalars
-  constexpr E& operator[](int i) { return v[i]; }
+  constexpr Lanes(E s) { for (int i = 0; i < N; ++i) v[i] = s; }  // NOLINT: implicit broadcast, like GLSL scalars
+
+  // One lane as an assignable value (a vector element cannot be bound to a
+  // reference in every compiler).
+  class LaneRef {
+   public:
+    constexpr LaneRef(Vector& v, int i) : v_(&v), i_(i) {}
+    constexpr operator E() const { return (*v_)[i_]; }  // NOLINT: reads like the lane it names
+    constexpr LaneRef& operator=(E x) { (*v_)[i_] = x; return *this; }
+    constexpr LaneRef& operator=(const LaneRef& o) { return *this = E(o); }
+    constexpr LaneRef& operator+=(E x) { return *this = E(*this) + x; }
+    constexpr LaneRef& operator-=(E x) { return *this = E(*this) - x; }
+    constexpr LaneRef& operator*=(E x) { return *this = E(*this) * x; }
+    constexpr LaneRef& operator/=(E x) { return *this = E(*this) / x; }
+   private:
+    Vector* v_;
+    int i_;
+  };
+  constexpr LaneRef operator[](int i) { return LaneRef(v, i); }
   constexpr E operator[](int i) const { return v[i]; }
 
 #define SOFTVK_LANE_OP(op)                                                              \
   friend constexpr Lanes operator op(Lanes a, const Lanes& b) {                          \
-    for (int i = 0; i < N; ++i) a.v[i] = a.v[i] op b.v[i];                               \
+    a.v = a.v op b.v;                                                                   \
     return a;                                                                           \
   }                                                                                     \
   constexpr Lanes& operator op##=(const Lanes& b) { return *this = *this op b; }
@@ -52,14 +90,16 @@ struct Lanes {
   SOFTVK_LANE_OP(*)
   SOFTVK_LANE_OP(/)
 #undef SOFTVK_LANE_OP
-  friend constexpr Lanes operator-(Lanes a) { for (auto& x : a.v) x = -x; return a; }
+  friend constexpr Lanes operator-(Lanes a) { a.v = -a.v; return a; }
 
-#define SOFTVK_LANE_CMP(op)                                                             \
-  friend constexpr LaneMask<N> operator op(const Lanes& a, const Lanes& b) {             \
-    LaneMask<N> r;                                                                      \
-    for (int i = 0; i < N; ++i) r.m[i] = a.v[i] op b.v[i];                              \
-    return r;                                                                           \
+  // A compare's lanes (all ones or zero, as wide as E) as a LaneMask.
+  template <class C> static constexpr LaneMask<N> toMask(C c) {
+    LaneMask<N> r;
+    r.m = __builtin_convertvector(c, typename LaneMask<N>::Vector);
+    return r;
   }
+#define SOFTVK_LANE_CMP(op)                                                             \
+  friend constexpr LaneMask<N> operator op(const Lanes& a, const Lanes& b) { return toMask(a.v op b.v); }
   SOFTVK_LANE_CMP(<)
   SOFTVK_LANE_CMP(<=)
   SOFTVK_LANE_CMP(>)
@@ -94,8 +134,10 @@ template <class T> requires std::is_floating_point_v<T>
 constexpr T select(bool m, T a, T b) { return m ? a : b; }
 template <class E, int N>
 constexpr Lanes<E, N> select(const LaneMask<N>& m, const Lanes<E, N>& a, const Lanes<E, N>& b) {
+  using Int = std::conditional_t<sizeof(E) == 8, int64_t, int32_t>;
+  using Condition = typename detail::VectorOf<Int, N>::type;
   Lanes<E, N> r;
-  for (int i = 0; i < N; ++i) r.v[i] = m.m[i] ? a.v[i] : b.v[i];
+  r.v = __builtin_convertvector(m.m, Condition) ? a.v : b.v;
   return r;
 }
 
@@ -152,10 +194,6 @@ inline double asin(double a) { return std::asin(a); }
   Lanes<E, N> name(const Lanes<E, N>& a, const Lanes<E, N>& b) {                    \
     return detail::map2(a, b, [](E x, E y) { return softvk::name(x, y); });         \
   }
-SOFTVK_LANE_FN2(min)
-SOFTVK_LANE_FN2(max)
-SOFTVK_LANE_FN1(sqrt)
-SOFTVK_LANE_FN1(abs)
 SOFTVK_LANE_FN1(floor)
 SOFTVK_LANE_FN2(pow)
 SOFTVK_LANE_FN1(exp2)
@@ -165,6 +203,67 @@ SOFTVK_LANE_FN1(asin)
 #undef SOFTVK_LANE_FN1
 #undef SOFTVK_LANE_FN2
 
+// min, max and abs on lanes: the scalar definitions above, as vector
+// operations (a compare and a blend, a sign-bit clear).
+template <class E, int N>
+Lanes<E, N> min(const Lanes<E, N>& a, const Lanes<E, N>& b) {
+  Lanes<E, N> r;
+  r.v = ((a.v < b.v) | (b.v != b.v)) ? a.v : b.v;
+  return r;
+}
+template <class E, int N>
+Lanes<E, N> max(const Lanes<E, N>& a, const Lanes<E, N>& b) {
+  Lanes<E, N> r;
+  r.v = ((a.v > b.v) | (b.v != b.v)) ? a.v : b.v;
+  return r;
+}
+// fma(a, b, c) = a·b + c rounded once, as std::fma (one instruction with FMA).
+inline float fma(float a, float b, float c) { return std::fma(a, b, c); }
+inline double fma(double a, double b, double c) { return std::fma(a, b, c); }
+template <class E, int N>
+Lanes<E, N> fma(const Lanes<E, N>& a, const Lanes<E, N>& b, const Lanes<E, N>& c) {
+  Lanes<E, N> r;
+#if defined(__FMA__)
+  if constexpr (std::is_same_v<E, float> && N == 4) {
+    r.v = _mm_fmadd_ps(a.v, b.v, c.v);
+    return r;
+  } else if constexpr (N * sizeof(E) == 32) {
+    if constexpr (std::is_same_v<E, float>) r.v = _mm256_fmadd_ps(a.v, b.v, c.v);
+    else r.v = _mm256_fmadd_pd(a.v, b.v, c.v);
+    return r;
+  }
+#endif
+  for (int i = 0; i < N; ++i) r.v[i] = std::fma(a.v[i], b.v[i], c.v[i]);
+  return r;
+}
+
+// sqrt is correctly rounded in the instruction set as in libm.
+template <class E, int N>
+Lanes<E, N> sqrt(const Lanes<E, N>& a) {
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<E, float> && N == 4) {
+    Lanes<E, N> r;
+    r.v = _mm_sqrt_ps(a.v);
+    return r;
+  } else if constexpr (N * sizeof(E) == 32) {
+    Lanes<E, N> r;
+    if constexpr (std::is_same_v<E, float>) r.v = _mm256_sqrt_ps(a.v);
+    else r.v = _mm256_sqrt_pd(a.v);
+    return r;
+  }
+#endif
+  return detail::map(a, [](E x) { return softvk::sqrt(x); });
+}
+template <class E, int N>
+Lanes<E, N> abs(const Lanes<E, N>& a) {
+  using Int = std::conditional_t<sizeof(E) == 8, int64_t, int32_t>;
+  using Bits = typename detail::VectorOf<Int, N>::type;
+  const Int magnitude = std::numeric_limits<Int>::max();
+  Lanes<E, N> r;
+  r.v = reinterpret_cast<typename Lanes<E, N>::Vector>(reinterpret_cast<Bits>(a.v) & magnitude);
+  return r;
+}
+
 template <class T> T clamp(T x, T lo, T hi) { return min(max(x, lo), hi); }
 template <class T> T saturate(T x) { return clamp(x, T(0), T(1)); }
 template <class T> T mix(T a, T b, T t) { return a + (b - a) * t; }
@@ -173,7 +272,7 @@ template <class T> T mix(T a, T b, T t) { return a + (b - a) * t; }
 inline bool all_finite(float x) { return std::isfinite(x); }
 inline bool all_finite(double x) { return std::isfinite(x); }
 template <class E, int N> bool all_finite(const Lanes<E, N>& a) {
-  for (E x : a.v) if (!std::isfinite(x)) return false;
+  for (int i = 0; i < N; ++i) if (!std::isfinite(a.v[i])) return false;
   return true;
 }
 

@@ -85,28 +85,27 @@ template <class VS, class FS>
       px[l] = static_cast<float>(q.x + (l & 1));
       py[l] = static_cast<float>(q.y + (l >> 1));
     }
-    float z[4];
-    for (int l = 0; l < 4; ++l) z[l] = evalPlane(p.z, px[l], py[l]) + p.depthOffset;
+    alignas(16) float z[4];
+    {
+      const Quad zl = evalPlane(p.z, px, py) + Quad(p.depthOffset);
+      std::memcpy(z, &zl, sizeof(z));
+    }
     uint32_t mask = q.mask;
     if constexpr (!kMayDiscard) {
       mask = depthTest(q, mask, z);
       if (mask == 0) continue;
     }
-    Quad w;
-    for (int l = 0; l < 4; ++l) w[l] = evalPlane(p.w, px[l], py[l]);
-    Quad invW;
-    for (int l = 0; l < 4; ++l) invW[l] = 1.0f / w[l];
-    VQ v{};
+    const Quad w = evalPlane(p.w, px, py);
+    const Quad invW = Quad(1.0f) / w;
+    VQ v;  // every float is written below (zeroing it showed in profiles as rep stos)
     if constexpr (kN > 0) {
-      std::array<Quad, kN> values;
+      typename Quad::Vector values[kN];  // a vector type: not zeroed either
       for (uint32_t k = 0; k < kN; ++k) {
-        for (int l = 0; l < 4; ++l) {
-          const float a = evalPlane(job.planes[k], px[l], py[l]);
-          values[k][l] = kInterp[k] == Interpolation::Smooth ? a * invW[l] : a;
-        }
+        const Quad a = evalPlane(job.planes[k], px, py);
+        values[k] = (kInterp[k] == Interpolation::Smooth ? a * invW : a).v;
       }
       static_assert(sizeof(VQ) == sizeof(values));
-      std::memcpy(static_cast<void*>(&v), values.data(), sizeof(VQ));
+      std::memcpy(static_cast<void*>(&v), values, sizeof(VQ));
     }
     Quad zq;
     for (int l = 0; l < 4; ++l) zq[l] = z[l];

@@ -101,5 +101,9 @@ inline bool covers(const PrimitiveSetup& p, int32_t px, int32_t py) {
 inline float evalPlane(const Plane& p, float px, float py) {
   return std::fma(p.dady, py, std::fma(p.dadx, px, p.a0));
 }
+// The same on a quad's four lanes (one fused multiply-add per step, as above).
+inline Quad evalPlane(const Plane& p, const Quad& px, const Quad& py) {
+  return fma(Quad(p.dady), py, fma(Quad(p.dadx), px, Quad(p.a0)));
+}
 
 }  // namespace softvk
