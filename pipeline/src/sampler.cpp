@@ -10,6 +10,7 @@
 #endif
 
 #include "softvk/pipeline/depth_stencil.hpp"
+#include "softvk/pipeline/fast_paths.hpp"
 #include "softvk/pipeline/format.hpp"
 
 namespace softvk {
@@ -188,7 +189,7 @@ namespace {
 // bilinear filtering, REPEAT on both axes, power-of-two level sizes. The four
 // lanes go through the same operations in the same order as filterLevel and
 // sampleChosen (texelCoordinate, floor, the mask that positiveMod uses for
-// powers of two, unormToFloat's division, the sRGB table, the bilinear sum
+// powers of two, unormToFloat's quotient (unorm8ToFloat), the sRGB table, the bilinear sum
 // left to right, the mip mix), so the result is bit-identical to the
 // per-lane path; Sampler.QuadFastPathEqualsLaneSampling checks it.
 struct Rgba4 {
@@ -215,11 +216,10 @@ __m128 texelCoordinate4(__m128 normalized, uint32_t size) {
 
 Rgba4 decode4(__m128i texels, bool srgb) {
   Rgba4 r;
-  const __m128 scale = _mm_set1_ps(255.0f);
   const __m128i lowByte = _mm_set1_epi32(0xff);
   for (int ch = 0; ch < 4; ++ch) {
     const __m128i b = _mm_and_si128(_mm_srli_epi32(texels, 8 * ch), lowByte);
-    r.c[ch] = (srgb && ch < 3) ? _mm_i32gather_ps(srgb8DecodeTable(), b, 4) : _mm_div_ps(_mm_cvtepi32_ps(b), scale);
+    r.c[ch] = (srgb && ch < 3) ? _mm_i32gather_ps(srgb8DecodeTable(), b, 4) : unorm8ToFloat(b);
   }
   return r;
 }

@@ -193,10 +193,10 @@ inline __m128 blendOp(VkBlendOp op, __m128 s, __m128 sf, __m128 d, __m128 df) {
 }
 
 // floatToUnorm(v, 8) on four lanes: saturate, then the exact product v·255
-// (in double) rounded to nearest even.
+// (in double) rounded to nearest even by the conversion itself (the
+// default rounding mode, which all of softvk's float arithmetic assumes).
 inline __m128i toUnorm8(__m128 v) {
-  const __m256d d = _mm256_mul_pd(_mm256_cvtps_pd(saturate4(v)), _mm256_set1_pd(255.0));
-  return _mm256_cvtpd_epi32(_mm256_round_pd(d, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC));
+  return _mm256_cvtpd_epi32(_mm256_mul_pd(_mm256_cvtps_pd(saturate4(v)), _mm256_set1_pd(255.0)));
 }
 
 // unormToFloat(v, 8) = v / 255.0f on four lanes: v · (1/255) in double
