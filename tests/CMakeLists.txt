@@ -21,7 +21,8 @@ softvk_add_test(pipeline_tests SOURCES
   pipeline/math_test.cpp
   pipeline/primitive_assembly_test.cpp
   pipeline/rasterizer_test.cpp
-  pipeline/sampler_test.cpp)
+  pipeline/sampler_test.cpp
+  pipeline/vertex_fetch_test.cpp)
 
 softvk_add_test(scene_tests SOURCES
   scene/ply_test.cpp

@@ -455,16 +455,18 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   const size_t tileCount = size_t{fe.tilesX} * fe.tilesY;
   pd->chunkBegin = pd->chunkEnd = sc.chunksUsed;
 
+  const VertexFetchPlan fetchPlan = planVertexFetch(st.vertexInput, call.vertexBuffers);
   for (uint32_t instance = 0; instance < call.instanceCount; ++instance) {
     const uint32_t instanceIndex = call.firstInstance + instance;
     // Vertex stage: slots [begin, end) into records from slot `recordBase`.
     const auto shadeVertices = [&](uint32_t begin, uint32_t end, uint32_t recordBase) {
       pool_.parallelFor((end - begin + kVertexChunk - 1) / kVertexChunk, [&](uint32_t task) {
         VertexInput<float> in;
+        resetVertexInput(in);
         const uint32_t taskEnd = std::min(end, begin + (task + 1) * kVertexChunk);
         for (uint32_t s = begin + task * kVertexChunk; s < taskEnd; ++s) {
           float* rec = sc.records.data() + static_cast<size_t>(s - recordBase) * fe.stride;
-          fetchVertex(st.vertexInput, call.vertexBuffers, sc.slotVertex[s], instanceIndex, in);
+          fetchVertexPlanned(fetchPlan, sc.slotVertex[s], instanceIndex, in);
           prog.vertex(prog.vertexShader.get(), in, *call.resources, rec);
           fe.clip.viewport.applyFused(rec);
         }

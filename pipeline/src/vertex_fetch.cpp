@@ -41,6 +41,68 @@ void fetchVertex(const VertexInputState& state, const VertexBuffersView& buffers
   }
 }
 
+VertexFetchPlan planVertexFetch(const VertexInputState& state, const VertexBuffersView& buffers) {
+  VertexFetchPlan plan;
+  for (uint32_t i = 0; i < state.attributeCount; ++i) {
+    const VkVertexInputAttributeDescription& attr = state.attributes[i];
+    const VkVertexInputBindingDescription* binding = nullptr;
+    for (uint32_t b = 0; b < state.bindingCount; ++b) {
+      if (state.bindings[b].binding == attr.binding) binding = &state.bindings[b];
+    }
+    if (binding == nullptr || attr.location >= kMaxAttributeLocations || attr.binding >= kMaxVertexBindings) continue;
+    const BufferView& buf = buffers.bindings[attr.binding];
+    VertexFetchPlan::Attribute& a = plan.attributes[plan.count++];
+    a.data = buf.data;
+    a.size = buf.data != nullptr ? buf.size : 0;
+    a.stride = binding->stride;
+    a.offset = attr.offset;
+    a.location = attr.location;
+    a.bytes = vertexFormatSize(attr.format);
+    a.format = attr.format;
+    a.perInstance = binding->inputRate == VK_VERTEX_INPUT_RATE_INSTANCE;
+  }
+  return plan;
+}
+
+void resetVertexInput(VertexInput<float>& out) {
+  for (auto& a : out.attributes) a = {0.0f, 0.0f, 0.0f, 1.0f};
+}
+
+void fetchVertexPlanned(const VertexFetchPlan& plan, uint32_t vertexIndex, uint32_t instanceIndex, VertexInput<float>& out) {
+  out.vertexIndex = vertexIndex;
+  out.instanceIndex = instanceIndex;
+  for (uint32_t i = 0; i < plan.count; ++i) {
+    const VertexFetchPlan::Attribute& a = plan.attributes[i];
+    const uint64_t offset = uint64_t{a.perInstance ? instanceIndex : vertexIndex} * a.stride + a.offset;
+    Vec4<float>& dst = out.attributes[a.location];
+    if (a.data == nullptr || offset + a.bytes > a.size) {  // zeros, then the missing components
+      dst = loadAttribute(a.format, std::array<std::byte, 16>{}.data());
+      continue;
+    }
+    const std::byte* src = a.data + offset;
+    switch (a.format) {  // the float formats read directly; loadAttribute for the rest
+      case VK_FORMAT_R32G32B32_SFLOAT: {
+        float f[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+        std::memcpy(f, src, 12);
+        dst = {f[0], f[1], f[2], f[3]};
+        break;
+      }
+      case VK_FORMAT_R32G32B32A32_SFLOAT: std::memcpy(&dst, src, 16); break;
+      case VK_FORMAT_R32G32_SFLOAT: {
+        float f[4] = {0.0f, 0.0f, 0.0f, 1.0f};
+        std::memcpy(f, src, 8);
+        dst = {f[0], f[1], f[2], f[3]};
+        break;
+      }
+      default: {
+        std::array<std::byte, 16> texel{};
+        std::memcpy(texel.data(), src, a.bytes);
+        dst = loadAttribute(a.format, texel.data());
+      }
+    }
+  }
+}
+
 uint32_t fetchIndex(const BufferView& ib, VkIndexType type, uint64_t element) {
   const uint64_t size = type == VK_INDEX_TYPE_UINT16 ? 2 : 4;
   const uint64_t offset = element * size;

@@ -8,6 +8,7 @@
 // outside the index buffer is 0.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -30,8 +31,30 @@ struct VertexBuffersView {
 // Bytes one attribute of `format` occupies, or 0 if it is not a vertex format.
 uint32_t vertexFormatSize(VkFormat format);
 
+// The reference fetch: resolves bindings per attribute per vertex.
 void fetchVertex(const VertexInputState& state, const VertexBuffersView& buffers, uint32_t vertexIndex,
                  uint32_t instanceIndex, VertexInput<float>& out);
+
+// The same fetch resolved once per draw: each attribute's buffer, stride,
+// offset and format, in the state's order (a later attribute at the same
+// location wins, as above). fetchVertexPlanned writes only the planned
+// locations; the others keep what `out` had, so `out` starts from
+// resetVertexInput (all (0,0,0,1)) and is then reused from vertex to vertex.
+// The result equals fetchVertex's (tests/pipeline/vertex_fetch_test.cpp).
+struct VertexFetchPlan {
+  struct Attribute {
+    const std::byte* data = nullptr;
+    uint64_t size = 0, stride = 0, offset = 0;
+    uint32_t location = 0, bytes = 0;
+    VkFormat format = VK_FORMAT_UNDEFINED;
+    bool perInstance = false;
+  };
+  std::array<Attribute, kMaxVertexAttributes> attributes{};
+  uint32_t count = 0;
+};
+VertexFetchPlan planVertexFetch(const VertexInputState& state, const VertexBuffersView& buffers);
+void resetVertexInput(VertexInput<float>& out);
+void fetchVertexPlanned(const VertexFetchPlan& plan, uint32_t vertexIndex, uint32_t instanceIndex, VertexInput<float>& out);
 
 uint32_t fetchIndex(const BufferView& indexBuffer, VkIndexType type, uint64_t element);
 
