@@ -2,6 +2,10 @@
 
 #include <algorithm>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 namespace softvk {
 
 void rasterizePrimitiveReference(const PrimitiveSetup& prim, const PixelRect& region, std::vector<QuadCoverage>& out) {
@@ -78,6 +82,39 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
         }
         continue;
       }
+#if defined(__AVX2__)
+      // The block's quads with the four lanes' edge values on one register
+      // per edge (64-bit, as the scalar walk below), stepped per quad.
+      {
+        const bool clipped = cx0 != bx || cy0 != by || xEnd != bx + kBlock || yEnd != by + kBlock;
+        auto regionMask = [&](int32_t qx, int32_t qy) {
+          const uint32_t cols = (qx >= r.x0 && qx < r.x1 ? 0x5u : 0u) | (qx + 1 >= r.x0 && qx + 1 < r.x1 ? 0xau : 0u);
+          const uint32_t rows = (qy >= r.y0 && qy < r.y1 ? 0x3u : 0u) | (qy + 1 >= r.y0 && qy + 1 < r.y1 ? 0xcu : 0u);
+          return cols & rows;
+        };
+        __m256i laneOffset[4], quadStep[4];
+        for (uint32_t k = 0; k < n; ++k) {
+          laneOffset[k] = _mm256_setr_epi64x(0, dx[k], dy[k], dx[k] + dy[k]);
+          quadStep[k] = _mm256_set1_epi64x(2 * dx[k]);
+        }
+        const __m256i zero = _mm256_setzero_si256();
+        for (int32_t qy = by; qy < yEnd; qy += 2) {
+          __m256i e[4];
+          for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(_mm256_set1_epi64x(base[k] + dy[k] * (qy - by)), laneOffset[k]);
+          for (int32_t qx = bx; qx < xEnd; qx += 2) {
+            uint32_t mask = clipped ? regionMask(qx, qy) : 0xfu;
+            if (!inside) {
+              __m256i covered = _mm256_cmpgt_epi64(e[0], zero);
+              for (uint32_t k = 1; k < n; ++k) covered = _mm256_and_si256(covered, _mm256_cmpgt_epi64(e[k], zero));
+              mask &= static_cast<uint32_t>(_mm256_movemask_pd(_mm256_castsi256_pd(covered)));
+              for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(e[k], quadStep[k]);
+            }
+            if (mask != 0) out.push_back({qx, qy, mask});
+          }
+        }
+        continue;
+      }
+#endif
       for (int32_t qy = by; qy < yEnd; qy += 2) {
         for (int32_t qx = bx; qx < xEnd; qx += 2) {
           uint32_t mask = 0;
