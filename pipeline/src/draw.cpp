@@ -461,13 +461,26 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
     // Vertex stage: slots [begin, end) into records from slot `recordBase`.
     const auto shadeVertices = [&](uint32_t begin, uint32_t end, uint32_t recordBase) {
       pool_.parallelFor((end - begin + kVertexChunk - 1) / kVertexChunk, [&](uint32_t task) {
-        VertexInput<float> in;
-        resetVertexInput(in);
+        VertexInput<float> in[4];
+        for (VertexInput<float>& i : in) resetVertexInput(i);
         const uint32_t taskEnd = std::min(end, begin + (task + 1) * kVertexChunk);
-        for (uint32_t s = begin + task * kVertexChunk; s < taskEnd; ++s) {
-          float* rec = sc.records.data() + static_cast<size_t>(s - recordBase) * fe.stride;
-          fetchVertexPlanned(fetchPlan, sc.slotVertex[s], instanceIndex, in);
-          prog.vertex(prog.vertexShader.get(), in, *call.resources, rec);
+        uint32_t s = begin + task * kVertexChunk;
+        auto record = [&](uint32_t slot) { return sc.records.data() + static_cast<size_t>(slot - recordBase) * fe.stride; };
+        if (prog.vertex4 != nullptr) {  // four vertices per call, one per lane
+          for (; s + 4 <= taskEnd; s += 4) {
+            float* recs[4];
+            for (uint32_t l = 0; l < 4; ++l) {
+              fetchVertexPlanned(fetchPlan, sc.slotVertex[s + l], instanceIndex, in[l]);
+              recs[l] = record(s + l);
+            }
+            prog.vertex4(prog.vertexShader.get(), in, *call.resources, recs);
+            for (float* rec : recs) fe.clip.viewport.applyFused(rec);
+          }
+        }
+        for (; s < taskEnd; ++s) {
+          float* rec = record(s);
+          fetchVertexPlanned(fetchPlan, sc.slotVertex[s], instanceIndex, in[0]);
+          prog.vertex(prog.vertexShader.get(), in[0], *call.resources, rec);
           fe.clip.viewport.applyFused(rec);
         }
       });

@@ -2,11 +2,16 @@
 // formulas evaluated here in double.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <limits>
 #include <random>
+#include <vector>
 
 #include <cmath>
 #include <cstring>
 
+#include "softvk/pipeline/program.hpp"
+#include "softvk/pipeline/vertex_record.hpp"
 #include "softvk/shaders/shading.hpp"
 
 namespace softvk::shaders {
@@ -232,6 +237,66 @@ TEST(Shading, VertexColoursModulateAmbientDiffuseAndAlpha) {
   const Vec4<float> c = PhongFS{}(v, ctx);
   EXPECT_NEAR(c.x, 0.05f + 0.3f * 0.5f * 0.2f, 1e-6f);
   EXPECT_NEAR(c.w, 0.25f, 1e-6f);
+}
+
+// Vertex stages that offer four vertices at once (kQuadVertices) give, lane
+// by lane, the records of one-by-one shading: every built-in stage, several
+// lights (a shadowing one, a directional one), random attributes with zero
+// vectors, huge and NaN values among them.
+struct AnyVaryingsFS {  // the program needs a fragment stage; only the vertex stage runs
+  template <class T, class V>
+  Vec4<T> operator()(const V&, FragmentContext<T>&) const { return {}; }
+};
+
+template <class VS>
+void expectFourAtOnceEqualsOneByOne(const LightRig& s, uint32_t seed) {
+  const ShaderProgram prog = makeShaderProgram(VS{}, AnyVaryingsFS{});
+  ASSERT_NE(prog.vertex4, nullptr);
+  const uint32_t stride = vertexStride(prog.varyingCount);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  std::uniform_int_distribution<int> special(0, 30);
+  auto value = [&]() {
+    switch (special(rng)) {
+      case 0: return 0.0f;
+      case 1: return std::numeric_limits<float>::quiet_NaN();
+      case 2: return 1e30f;
+      default: return u(rng);
+    }
+  };
+  for (int trial = 0; trial < 500; ++trial) {
+    std::array<VertexInput<float>, 4> in;
+    for (VertexInput<float>& v : in) {
+      for (auto& a : v.attributes) a = {value(), value(), value(), trial % 3 == 0 ? value() : 1.0f};
+      if (trial % 5 == 0) v.attributes[kNormalLocation] = {0, 0, 0, 0};
+    }
+    std::vector<float> one(4 * stride), four(4 * stride);
+    for (int l = 0; l < 4; ++l) prog.vertex(prog.vertexShader.get(), in[l], s.res, one.data() + l * stride);
+    float* recs[4] = {four.data(), four.data() + stride, four.data() + 2 * stride, four.data() + 3 * stride};
+    prog.vertex4(prog.vertexShader.get(), in.data(), s.res, recs);
+    for (size_t i = 0; i < one.size(); ++i) {
+      ASSERT_EQ(std::bit_cast<uint32_t>(one[i]), std::bit_cast<uint32_t>(four[i])) << "trial " << trial << " float " << i;
+    }
+  }
+}
+
+TEST(Shading, VertexStagesGiveTheSameRecordsFourAtOnce) {
+  LightRig s;
+  s.frame.params.x = 3;
+  s.frame.lights[1] = s.frame.lights[0];
+  s.frame.lights[1].position = {-3, 1, 2, 1};
+  s.frame.lights[1].attenuation.w = 1.0f;  // casts shadows
+  s.frame.lights[2] = s.frame.lights[0];
+  s.frame.lights[2].position = {0, -4, 3, 0};  // directional
+  s.object.specular = {0.5f, 0.5f, 0.5f, 20};
+  s.object.params.x = 1.0f;  // vertex colours
+  s.bind();
+  expectFourAtOnceEqualsOneByOne<SurfaceVS>(s, 1);
+  expectFourAtOnceEqualsOneByOne<FlatVS>(s, 2);
+  expectFourAtOnceEqualsOneByOne<ConstantVS>(s, 3);
+  expectFourAtOnceEqualsOneByOne<GouraudVS>(s, 4);
+  expectFourAtOnceEqualsOneByOne<GouraudUnshadowedVS>(s, 5);
+  expectFourAtOnceEqualsOneByOne<ShadowVS>(s, 6);
 }
 
 }  // namespace

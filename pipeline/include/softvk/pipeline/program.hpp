@@ -42,6 +42,9 @@ struct ShaderProgram {
   // Runs the vertex stage on one vertex and writes its record (clip position,
   // point size, varyings; see vertex_record.hpp).
   void (*vertex)(const void* vs, const VertexInput<float>& in, const ShaderResources& res, float* record) = nullptr;
+  // The same on four vertices at once (lanes), when the stage offers it
+  // (vertexStageOnQuads); null otherwise.
+  void (*vertex4)(const void* vs, const VertexInput<float>* in, const ShaderResources& res, float* const* records) = nullptr;
   void (*fragment)(const void* fs, const FragmentJob& job) = nullptr;
   std::shared_ptr<const void> vertexShader;
   std::shared_ptr<const void> fragmentShader;
@@ -62,6 +65,29 @@ template <class VS>
   rec[3] = out.position.w;
   rec[kPointSize] = out.pointSize;
   if constexpr (floatCount<V>() > 0) std::memcpy(rec + kVaryingBase, &out.varyings, floatCount<V>() * sizeof(float));
+}
+
+template <class VS>
+[[gnu::flatten]] void runVertex4(const void* vsp, const VertexInput<float>* in, const ShaderResources& res, float* const* rec) {
+  using V = typename VS::template Varyings<Quad>;
+  constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
+  VertexInput<Quad> quad;
+  for (size_t l = 0; l < 4; ++l) quad.vertices[l] = &in[l];
+  const auto out = (*static_cast<const VS*>(vsp))(quad, res);
+  typename Quad::Vector varyings[kN > 0 ? kN : 1];
+  if constexpr (kN > 0) {
+    static_assert(sizeof(V) == kN * sizeof(Quad));
+    std::memcpy(varyings, &out.varyings, sizeof(V));
+  }
+  for (int l = 0; l < 4; ++l) {
+    float* r = rec[l];
+    r[0] = out.position.x[l];
+    r[1] = out.position.y[l];
+    r[2] = out.position.z[l];
+    r[3] = out.position.w[l];
+    r[kPointSize] = out.pointSize[l];
+    for (uint32_t k = 0; k < kN; ++k) r[kVaryingBase + k] = varyings[k][l];
+  }
 }
 
 template <class VS, class FS>
@@ -141,6 +167,7 @@ ShaderProgram makeShaderProgram(VS vs, FS fs) {
   p.interpolation = interpolationOf<V>();
   p.mayDiscard = fragmentMayDiscard<FS>();
   p.vertex = &detail::runVertex<VS>;
+  if constexpr (vertexStageOnQuads<VS>()) p.vertex4 = &detail::runVertex4<VS>;
   p.fragment = &detail::shadeFragments<VS, FS>;
   p.vertexShader = std::make_shared<const VS>(std::move(vs));
   p.fragmentShader = std::make_shared<const FS>(std::move(fs));

@@ -126,6 +126,33 @@ struct VertexInput {
   }
 };
 
+// Four vertices at once, one per lane, for vertex stages that declare
+// `static constexpr bool kQuadVertices = true` (they are then also run on
+// Quad; the results are the same as one by one, lane for lane). Such a stage
+// reads only attributes: the vertex and instance indices differ per lane and
+// are not offered.
+template <>
+struct VertexInput<Quad> {
+  std::array<const VertexInput<float>*, 4> vertices{};
+
+  Vec4<Quad> attribute(uint32_t location) const {
+    Vec4<Quad> r;
+    for (int l = 0; l < 4; ++l) {
+      const Vec4<float> a = vertices[static_cast<size_t>(l)]->attribute(location);
+      r.x[l] = a.x;
+      r.y[l] = a.y;
+      r.z[l] = a.z;
+      r.w[l] = a.w;
+    }
+    return r;
+  }
+};
+
+template <class VS> constexpr bool vertexStageOnQuads() {
+  if constexpr (requires { VS::kQuadVertices; }) return VS::kQuadVertices;
+  else return false;
+}
+
 template <class T, class V>
 struct VertexOutput {
   Vec4<T> position{};  // clip space

@@ -46,6 +46,7 @@ struct UvVaryings {
 // Position and colour straight through. `V` picks the interpolation.
 template <template <class> class V = ColorVaryings>
 struct ClipSpaceColorVS {
+  static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   template <class T> using Varyings = V<T>;
   template <class T>
   VertexOutput<T, V<T>> operator()(const VertexInput<T>& in, const ShaderResources&) const {
@@ -63,6 +64,7 @@ struct ColorFS {
 
 // Position and texture coordinates; the fragment stage samples set 0, binding 0.
 struct ClipSpaceUvVS {
+  static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   template <class T> using Varyings = UvVaryings<T>;
   template <class T>
   VertexOutput<T, UvVaryings<T>> operator()(const VertexInput<T>& in, const ShaderResources&) const {

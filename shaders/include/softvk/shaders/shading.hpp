@@ -60,6 +60,7 @@ Vec3<T> worldNormal(const ObjectUniforms& o, const Vec3<T>& n) {
 
 // Transforms to world and clip space and passes the surface attributes on.
 struct SurfaceVS {
+  static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   template <class T> using Varyings = SurfaceVaryings<T>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
@@ -79,6 +80,7 @@ struct SurfaceVS {
 
 // Flat: lighting at the world centroid with the world face normal.
 struct FlatVS {
+  static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   bool shadows = false;
   template <class T> using Varyings = FlatVaryings<T>;
   template <class T>
@@ -104,6 +106,7 @@ struct FlatVS {
 // Constant: unlit, one colour per face (material diffuse, times the
 // provoking vertex's colour, which carries the face colour when the mesh has one).
 struct ConstantVS {
+  static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   template <class T> using Varyings = FlatVaryings<T>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
@@ -124,6 +127,7 @@ struct ConstantVS {
 // casts shadows (a shadowing light's terms then go into base and specular).
 template <bool kShadowing>
 struct GouraudVertexStage {
+  static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   template <class T> using Varyings = std::conditional_t<kShadowing, GouraudVaryings<T>, GouraudUnshadowedVaryings<T>>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
@@ -165,6 +169,7 @@ using GouraudUnshadowedVS = GouraudVertexStage<false>;
 
 // Depth-only pass from a light (shadow maps).
 struct ShadowVS {
+  static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   template <class T> using Varyings = NoVaryings<T>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
