@@ -103,9 +103,9 @@ void emitUnfilled(const FrontEnd& fe, Chunk& chunk, float* poly, uint32_t count)
   }
 }
 
-void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const float* v1, const float* v2) {
+void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const float* v1, const float* v2, uint32_t c0, uint32_t c1,
+                     uint32_t c2) {
   const uint32_t stride = fe.stride;
-  const uint32_t c0 = clipCode(v0, fe.clip), c1 = clipCode(v1, fe.clip), c2 = clipCode(v2, fe.clip);
   if (c0 & c1 & c2) return;  // entirely outside one plane
   float poly[(kMaxClipVertices)*vertexStride(kMaxVaryingFloats)];
   uint32_t count = 3;
@@ -138,17 +138,19 @@ void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const fl
   emitUnfilled(fe, chunk, poly, count);
 }
 
-void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, const uint32_t* vertexSlots) {
+// records: the vertex records by slot; codes: their clip codes (clipCode,
+// computed once per vertex by the vertex stage).
+void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, const uint32_t* codes, const uint32_t* vertexSlots) {
   const uint32_t stride = fe.stride;
   const float* v0 = records + static_cast<size_t>(vertexSlots[0]) * stride;
   if (fe.primitiveVertices == 1) {
-    if (clipCode(v0, fe.clip) != 0) return;  // points outside the view volume are discarded
+    if (codes[vertexSlots[0]] != 0) return;  // points outside the view volume are discarded
     emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupPoint(v0, fe.setup, s, planes); });
     return;
   }
   const float* v1 = records + static_cast<size_t>(vertexSlots[1]) * stride;
   if (fe.primitiveVertices == 2) {
-    const uint32_t c0 = clipCode(v0, fe.clip), c1 = clipCode(v1, fe.clip);
+    const uint32_t c0 = codes[vertexSlots[0]], c1 = codes[vertexSlots[1]];
     if (c0 & c1) return;
     if ((c0 | c1) == 0) {
       emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupLine(v0, v1, fe.setup, s, planes); });
@@ -160,7 +162,7 @@ void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, co
     return;
   }
   const float* v2 = records + static_cast<size_t>(vertexSlots[2]) * stride;
-  processTriangle(fe, chunk, v0, v1, v2);
+  processTriangle(fe, chunk, v0, v1, v2, codes[vertexSlots[0]], codes[vertexSlots[1]], codes[vertexSlots[2]]);
 }
 
 // A draw whose front end has run and whose back end waits for the flush:
@@ -188,6 +190,7 @@ struct Renderer::Scratch {
   std::vector<uint32_t> slotStream;      // per element: vertex slot, or kRestart
   std::vector<uint32_t> slotVertex;      // per slot: the vertex index it shades
   std::vector<float> records;            // per slot: the vertex record
+  std::vector<uint32_t> clipCodes;       // per slot: clipCode of its record
   std::vector<uint32_t> primitives;      // assembled primitives (slots)
   std::vector<uint32_t> blockLo, blockHi;  // per element block: index range
   std::vector<uint64_t> quadCounts;        // per tile, for the statistics
@@ -450,6 +453,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   }
   const uint32_t slotCount = static_cast<uint32_t>(sc.slotVertex.size());
   sc.records.resize(static_cast<size_t>(batchedVertices ? std::min(slotCount, slotsPerBatch) : slotCount) * fe.stride);
+  sc.clipCodes.resize(sc.records.size() / fe.stride);
 
   const uint32_t workers = std::max(1u, pool_.workerCount());
   const size_t tileCount = size_t{fe.tilesX} * fe.tilesY;
@@ -474,7 +478,10 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
               recs[l] = record(s + l);
             }
             prog.vertex4(prog.vertexShader.get(), in, *call.resources, recs);
-            for (float* rec : recs) fe.clip.viewport.applyFused(rec);
+            for (uint32_t l = 0; l < 4; ++l) {
+              fe.clip.viewport.applyFused(recs[l]);
+              sc.clipCodes[s + l - recordBase] = clipCode(recs[l], fe.clip);
+            }
           }
         }
         for (; s < taskEnd; ++s) {
@@ -482,6 +489,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
           fetchVertexPlanned(fetchPlan, sc.slotVertex[s], instanceIndex, in[0]);
           prog.vertex(prog.vertexShader.get(), in[0], *call.resources, rec);
           fe.clip.viewport.applyFused(rec);
+          sc.clipCodes[s - recordBase] = clipCode(rec, fe.clip);
         }
       });
       stats_.verticesShaded += end - begin;
@@ -515,7 +523,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         chunk.reset(tileCount);
         const uint32_t end = std::min(batchEnd, batchBegin + (task + 1) * primitiveChunk);
         for (uint32_t p = batchBegin + task * primitiveChunk; p < end; ++p) {
-          processPrimitive(fe, chunk, sc.records.data(), primitiveSlots + static_cast<size_t>(p) * fe.primitiveVertices);
+          processPrimitive(fe, chunk, sc.records.data(), sc.clipCodes.data(), primitiveSlots + static_cast<size_t>(p) * fe.primitiveVertices);
         }
       });
       sc.chunksUsed += chunkCount;
