@@ -104,7 +104,7 @@ TEST(DepthStencil, D32FastPathIsBitIdenticalToTheReference) {
   std::uniform_real_distribution<float> u(-0.25f, 1.25f);
   std::uniform_int_distribution<int> mask(0, 15);
   for (int op = VK_COMPARE_OP_NEVER; op <= VK_COMPARE_OP_ALWAYS; ++op) {
-    for (int variant = 0; variant < 4; ++variant) {
+    for (int variant = 0; variant < 8; ++variant) {
       for (int trial = 0; trial < 200; ++trial) {
         std::vector<std::byte> a(16), b;
         for (int i = 0; i < 4; ++i) {
@@ -116,7 +116,7 @@ TEST(DepthStencil, D32FastPathIsBitIdenticalToTheReference) {
         for (float& v : z) v = u(rng);
         if (trial % 17 == 0) z[trial % 4] = std::numeric_limits<float>::quiet_NaN();
         DepthStencilState st;
-        st.depthTestEnable = true;
+        st.depthTestEnable = variant < 4;  // 4..7: the test off (the Off path)
         st.depthWriteEnable = (variant & 1) != 0;
         st.depthCompareOp = VkCompareOp(op);
         DynamicValues dyn;

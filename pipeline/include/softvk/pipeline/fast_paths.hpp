@@ -3,6 +3,7 @@
 // Each is chosen once per fragment job and is bit-identical to the general
 // path it stands in for (depthStencilQuadReference, writeQuadReference);
 // tests/pipeline compares them on random inputs.
+//   - depth and stencil tests both off: every covered lane passes;
 //   - D32_SFLOAT depth, test on, no stencil, an ordering compare op (a
 //     fully covered quad on one register in AVX2 builds);
 //   - one 8-bit UNORM RGBA/BGRA colour attachment, all channels written,
@@ -25,10 +26,13 @@ namespace softvk {
 
 // ------------------------------------------------------------------ depth --
 
-enum class DepthFastPath : uint8_t { None, Less, LessOrEqual, Greater, GreaterOrEqual };
+// Off: neither the depth nor the stencil test is enabled, so every covered
+// lane passes and nothing is written.
+enum class DepthFastPath : uint8_t { None, Off, Less, LessOrEqual, Greater, GreaterOrEqual };
 
 inline DepthFastPath depthFastPath(const DepthStencilOps& ops) {
   const DepthStencilTarget& t = ops.target;
+  if (!ops.state->depthTestEnable && !ops.state->stencilTestEnable) return DepthFastPath::Off;
   if (t.data == nullptr || t.format != VK_FORMAT_D32_SFLOAT || !t.depthAttached || !ops.state->depthTestEnable) {
     return DepthFastPath::None;
   }
@@ -100,6 +104,7 @@ inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, u
 inline uint32_t depthTestQuad(DepthFastPath path, const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z,
                               bool frontFacing) {
   switch (path) {
+    case DepthFastPath::Off: return mask;
     case DepthFastPath::Less: return depthQuadD32<DepthFastPath::Less>(ops, x, y, mask, z);
     case DepthFastPath::LessOrEqual: return depthQuadD32<DepthFastPath::LessOrEqual>(ops, x, y, mask, z);
     case DepthFastPath::Greater: return depthQuadD32<DepthFastPath::Greater>(ops, x, y, mask, z);
