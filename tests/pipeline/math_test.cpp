@@ -96,6 +96,29 @@ TEST(Math, FloatQuadLanesMatchTheScalarFunctions) { expectLanesMatchScalars<floa
 TEST(Math, EightFloatLanesMatchTheScalarFunctions) { expectLanesMatchScalars<float, 8>(); }
 TEST(Math, DoubleQuadLanesMatchTheScalarFunctions) { expectLanesMatchScalars<double, 4>(); }
 
+// powWhere skips pow on the lanes the mask drops: it must equal
+// select(m, pow(b, e), 0) on every lane, NaN, zeros and negatives included.
+TEST(Math, PowWhereEqualsSelectOfPow) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> bases = {0.0f, -0.0f, 0.5f, 1.0f, 2.0f, -1.5f, nan, 1e-30f, 0.999f};
+  const std::vector<float> exponents = {0.0f, 1.0f, 20.0f, 0.5f, 128.0f, nan};
+  int checked = 0;
+  for (size_t i = 0; i < bases.size(); ++i) {
+    for (float e : exponents) {
+      Quad b, ex(e);
+      for (int l = 0; l < 4; ++l) b[l] = bases[(i + size_t(l)) % bases.size()];
+      const LaneMask<4> m = b > Quad(0.0f) || b != b;
+      const Quad got = powWhere(m, b, ex), want = select(m, pow(b, ex), Quad(0.0f));
+      for (int l = 0; l < 4; ++l) {
+        ASSERT_EQ(std::bit_cast<uint32_t>(got[l]), std::bit_cast<uint32_t>(want[l])) << b[l] << "^" << e;
+        ASSERT_EQ(std::bit_cast<uint32_t>(powWhere(m[l], float(b[l]), e)), std::bit_cast<uint32_t>(want[l]));
+        ++checked;
+      }
+    }
+  }
+  EXPECT_EQ(checked, int(bases.size() * exponents.size() * 4));
+}
+
 // A lane written through operator[] changes that lane only.
 TEST(Math, LaneAssignmentWritesOneLane) {
   Quad q(1.0f);

@@ -217,6 +217,19 @@ Lanes<E, N> max(const Lanes<E, N>& a, const Lanes<E, N>& b) {
   r.v = ((a.v > b.v) | (b.v != b.v)) ? a.v : b.v;
   return r;
 }
+// pow(b, e) where m holds and 0 elsewhere, i.e. select(m, pow(b, e), T(0)),
+// without calling pow for the lanes it would throw away.
+template <class T> requires std::is_floating_point_v<T>
+T powWhere(bool m, T b, T e) { return m ? softvk::pow(b, e) : T(0); }
+template <class E, int N>
+Lanes<E, N> powWhere(const LaneMask<N>& m, const Lanes<E, N>& b, const Lanes<E, N>& e) {
+  Lanes<E, N> r(E(0));
+  for (int i = 0; i < N; ++i) {
+    if (m[i]) r.v[i] = softvk::pow(b.v[i], e.v[i]);
+  }
+  return r;
+}
+
 // fma(a, b, c) = a·b + c rounded once, as std::fma (one instruction with FMA).
 inline float fma(float a, float b, float c) { return std::fma(a, b, c); }
 inline double fma(double a, double b, double c) { return std::fma(a, b, c); }

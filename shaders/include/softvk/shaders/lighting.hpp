@@ -109,7 +109,7 @@ LightTerm<T> lightTerm(const LightData& light, const Vec3<T>& P, const Vec3<T>& 
   const T diff = max(nl, T(0));
   const Vec3<T> R = N * (T(2) * nl) - L;
   const T rv = dot(R, V);
-  const T spec = select(rv > T(0), pow(max(rv, T(0)), s.shininess), T(0));
+  const T spec = powWhere(rv > T(0), rv, s.shininess);  // max(rv, 0)^ns where rv > 0, else 0
   const Vec3<T> c = rgb<T>(light.color) * att;
   return {c * s.diffuse * diff, c * s.specular * spec};
 }

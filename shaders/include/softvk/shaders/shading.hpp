@@ -273,7 +273,7 @@ struct CelFS {
       const T difBand = select(dif < T(0.5), T(0.3f), T(0.7f));
       const Vec3<T> R = N * (T(2) * dot(N, L)) - L;
       const T rv = dot(R, V);
-      const T spec = select(dif <= T(0) || rv <= T(0), T(0), pow(max(rv, T(0)), s.shininess));
+      const T spec = powWhere(!(dif <= T(0) || rv <= T(0)), max(rv, T(0)), s.shininess);
       const T specBand = select(spec < T(0.7f), T(0), T(1));
       const T vis = shadows ? shadowVisibility(ctx.resources(), f, i, v.position) : T(1);
       sum += rgb<T>(light.color) * (s.diffuse * difBand + s.specular * specBand) * vis;
