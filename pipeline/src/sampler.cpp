@@ -214,12 +214,22 @@ __m128 texelCoordinate4(__m128 normalized, uint32_t size) {
   return _mm_min_ps(_mm_max_ps(u, _mm_set1_ps(-kCoordLimit)), _mm_set1_ps(kCoordLimit));
 }
 
-Rgba4 decode4(__m128i texels, bool srgb) {
-  Rgba4 r;
-  const __m128i lowByte = _mm_set1_epi32(0xff);
+// Eight texels (two rows of a quad's footprint) decoded at once: the sRGB
+// table looked up with 8-lane gathers, UNORM bytes through unorm8ToFloat.
+struct Rgba8x2 {
+  __m256 c[4];
+};
+
+Rgba8x2 decode8(__m256i texels, const float* srgbTable) {
+  Rgba8x2 r;
+  const __m256i lowByte = _mm256_set1_epi32(0xff);
   for (int ch = 0; ch < 4; ++ch) {
-    const __m128i b = _mm_and_si128(_mm_srli_epi32(texels, 8 * ch), lowByte);
-    r.c[ch] = (srgb && ch < 3) ? _mm_i32gather_ps(srgb8DecodeTable(), b, 4) : unorm8ToFloat(b);
+    const __m256i b = _mm256_and_si256(_mm256_srli_epi32(texels, 8 * ch), lowByte);
+    if (srgbTable != nullptr && ch < 3) {
+      r.c[ch] = _mm256_i32gather_ps(srgbTable, b, 4);
+    } else {
+      r.c[ch] = _mm256_set_m128(unorm8ToFloat(_mm256_extracti128_si256(b, 1)), unorm8ToFloat(_mm256_castsi256_si128(b)));
+    }
   }
   return r;
 }
@@ -248,7 +258,7 @@ __m128 bilinearSum4(const Footprint4& f, __m128 t00, __m128 t10, __m128 t01, __m
   return _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(f.a, f.b), t11));
 }
 
-Rgba4 bilinear4(const TextureLevel& lv, bool srgb, __m128 s, __m128 t) {
+Rgba4 bilinear4(const TextureLevel& lv, const float* srgbTable, __m128 s, __m128 t) {
   const Footprint4 f = footprint4(lv, s, t);
   const __m128i i0 = f.i0, j0 = f.j0;
   const __m128i maskU = _mm_set1_epi32(static_cast<int32_t>(lv.width - 1));
@@ -260,21 +270,25 @@ Rgba4 bilinear4(const TextureLevel& lv, bool srgb, __m128 s, __m128 t) {
   const __m128i y0 = _mm_mullo_epi32(_mm_and_si128(j0, maskV), pitch);
   const __m128i y1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(j0, oneI), maskV), pitch);
   const auto* base = reinterpret_cast<const int*>(lv.data);
-  const Rgba4 t00 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y0, x0), 1), srgb);
-  const Rgba4 t10 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y0, x1), 1), srgb);
-  const Rgba4 t01 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y1, x0), 1), srgb);
-  const Rgba4 t11 = decode4(_mm_i32gather_epi32(base, _mm_add_epi32(y1, x1), 1), srgb);
+  // Lanes 0-3: the left texels (x0), 4-7: the right ones (x1), per row.
+  const __m256i row0 = _mm256_set_m128i(_mm_add_epi32(y0, x1), _mm_add_epi32(y0, x0));
+  const __m256i row1 = _mm256_set_m128i(_mm_add_epi32(y1, x1), _mm_add_epi32(y1, x0));
+  const Rgba8x2 top = decode8(_mm256_i32gather_epi32(base, row0, 1), srgbTable);
+  const Rgba8x2 bottom = decode8(_mm256_i32gather_epi32(base, row1, 1), srgbTable);
   Rgba4 r;
-  for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum4(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
+  for (int ch = 0; ch < 4; ++ch) {
+    r.c[ch] = bilinearSum4(f, _mm256_castps256_ps128(top.c[ch]), _mm256_extractf128_ps(top.c[ch], 1),
+                           _mm256_castps256_ps128(bottom.c[ch]), _mm256_extractf128_ps(bottom.c[ch], 1));
+  }
   return r;
 }
 
 Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Quad& s, const Quad& t) {
-  const bool srgb = view.format == VK_FORMAT_R8G8B8A8_SRGB;
+  const float* srgbTable = view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
   const __m128 s4 = __m128(s.v), t4 = __m128(t.v);
-  Rgba4 hi = bilinear4(view.levels[c.hi], srgb, s4, t4);
+  Rgba4 hi = bilinear4(view.levels[c.hi], srgbTable, s4, t4);
   if (c.delta != 0.0f && c.lo != c.hi) {
-    const Rgba4 lo = bilinear4(view.levels[c.lo], srgb, s4, t4);
+    const Rgba4 lo = bilinear4(view.levels[c.lo], srgbTable, s4, t4);
     const __m128 wHi = _mm_set1_ps(1.0f - c.delta), wLo = _mm_set1_ps(c.delta);
     for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm_add_ps(_mm_mul_ps(hi.c[ch], wHi), _mm_mul_ps(lo.c[ch], wLo));
   }
