@@ -278,6 +278,17 @@ inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, ui
 }
 #endif  // __AVX2__
 
+// True when the output merger writes nothing for any fragment: no colour
+// attachment with memory and a non-zero write mask (depth-only passes,
+// depth pre-passes). Fragment shading can then be skipped: a softvk fragment
+// stage has no effect beyond its outputs and discard.
+inline bool writesNoColor(const OutputMergerOps& ops) {
+  for (uint32_t i = 0; i < ops.colorCount; ++i) {
+    if (ops.color[i].data != nullptr && ops.blend->attachments[i].colorWriteMask != 0) return false;
+  }
+  return true;
+}
+
 // writeQuad with the fast path already chosen.
 inline void writeQuadWith(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors) {
 #if defined(__AVX2__)

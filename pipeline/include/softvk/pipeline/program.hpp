@@ -8,7 +8,8 @@
 // 1/(interpolated 1/w), LAVAPIPE-RULES.md §3.6), runs the depth/stencil test
 // before the shader unless the shader may discard, runs the shader on the
 // whole quad (helper lanes included), and hands covered lanes to the output
-// merger.
+// merger. When nothing would be written (no colour writes, no discard) it
+// stops after the depth/stencil test.
 #pragma once
 
 #include <array>
@@ -100,6 +101,8 @@ template <class VS, class FS>
   const PrimitiveSetup& p = *job.primitive;
   const DepthFastPath depthPath = job.depthStencil->target.data != nullptr ? depthFastPath(*job.depthStencil) : DepthFastPath::None;
   const OutputFastPath outputPath = outputFastPath(*job.output);
+  // Depth only: after the depth/stencil test there is nothing left to do.
+  const bool depthOnly = !kMayDiscard && writesNoColor(*job.output);
   auto depthTest = [&](const QuadCoverage& q, uint32_t m, const float* z) {
     if (job.depthStencil->target.data == nullptr) return m;
     return depthTestQuad(depthPath, *job.depthStencil, q.x, q.y, m, z, p.frontFacing);
@@ -119,7 +122,7 @@ template <class VS, class FS>
     uint32_t mask = q.mask;
     if constexpr (!kMayDiscard) {
       mask = depthTest(q, mask, z);
-      if (mask == 0) continue;
+      if (mask == 0 || depthOnly) continue;
     }
     const Quad w = evalPlane(p.w, px, py);
     const Quad invW = Quad(1.0f) / w;
