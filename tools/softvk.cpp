@@ -329,6 +329,8 @@ int main(int argc, char** argv) {
   b->add_option("--threads", bo.threads, "worker threads for both drivers")->capture_default_str()->check(CLI::Range(1u, 64u));
   b->add_option("--warmup", bo.warmup, "untimed frames per driver")->capture_default_str()->check(CLI::Range(0u, 1000u));
   b->add_option("--frames", bo.frames, "timed frames per driver (median, min, max)")->capture_default_str()->check(CLI::Range(1u, 10000u));
+  b->add_option("--rounds", bo.rounds, "runs per driver, the drivers taking turns; statistics over all rounds' frames")
+      ->capture_default_str()->check(CLI::Range(1u, 100u));
   b->add_option("--out", bo.outDir, "folder for results.json, table.md and speed-vs-error.svg")->capture_default_str();
   b->add_flag("--smoke", smoke, "one frame per driver, no warm-up, no thread scaling (CI: keeps the command working)");
   b->add_flag("--no-reference", noReference, "skip the error against the double reference");
@@ -361,6 +363,7 @@ int main(int argc, char** argv) {
     if (smoke) {
       bo.warmup = 0;
       bo.frames = 1;
+      bo.rounds = 1;
       bo.scaling = false;
     }
     bo.reference = !noReference;

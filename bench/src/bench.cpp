@@ -110,6 +110,22 @@ void summarize(Timing& t) {
   t.median = v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
+// Pools a further round's frames into `into` (the first round's image is kept).
+void pool(Timing& into, Timing&& round) {
+  if (!into.ok && into.error.empty() && into.frameMs.empty()) {
+    into = std::move(round);
+    return;
+  }
+  if (!round.ok) {
+    if (into.error.empty()) into.error = round.error.empty() ? "a later round failed" : round.error;
+    into.ok = false;
+    return;
+  }
+  into.frameMs.insert(into.frameMs.end(), round.frameMs.begin(), round.frameMs.end());
+  into.peakRssKb = std::max(into.peakRssKb, round.peakRssKb);
+  summarize(into);
+}
+
 // ---------------------------------------------------------------- children --
 struct Config {
   std::string driver;
@@ -382,8 +398,8 @@ int run(const Options& o) {
   }
   const std::vector<std::string> scenes = o.scenes.empty() ? defaultScenes() : o.scenes;
   const Machine m = probeMachine();
-  std::printf("softvk bench: %zu scenes, %u threads, %u warm-up + %u timed frames per driver (submit to fence wait)\n", scenes.size(),
-              o.threads, o.warmup, o.frames);
+  std::printf("softvk bench: %zu scenes, %u threads, %u rounds of %u warm-up + %u timed frames per driver, the drivers taking turns (submit to fence wait)\n",
+              scenes.size(), o.threads, std::max(1u, o.rounds), o.warmup, o.frames);
   std::printf("machine: %s, %u logical CPUs at %.0f MHz, AVX2 %s, AVX-512 %s, memcpy bandwidth %.1f GB/s (read + write)\n", m.cpu.c_str(),
               m.cores, m.mhz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs);
   if (o.mallocTunables) {
@@ -407,10 +423,12 @@ int run(const Options& o) {
       const std::string stem = (fs::path(o.outDir) / ("scene" + std::to_string(i))).string();
       const std::vector<std::string> features = conformance::planFeatures(plan.plan);
       r.hasFastLod = std::find(features.begin(), features.end(), "[mipmaps]") != features.end();
-      r.softvk = runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::Exact}, stem);
-      r.lavapipe = runConfig(o, r.scene, {"lavapipe", o.threads, LodPrecision::Exact}, stem);
-      if (o.scaling && o.threads > 1) r.softvk1 = runConfig(o, r.scene, {"softvk", 1, LodPrecision::Exact}, stem);
-      if (r.hasFastLod) r.fastLod = runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::FastLog2}, stem);
+      for (uint32_t round = 0; round < std::max(1u, o.rounds); ++round) {
+        pool(r.softvk, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::Exact}, stem));
+        pool(r.lavapipe, runConfig(o, r.scene, {"lavapipe", o.threads, LodPrecision::Exact}, stem));
+        if (o.scaling && o.threads > 1) pool(r.softvk1, runConfig(o, r.scene, {"softvk", 1, LodPrecision::Exact}, stem));
+        if (r.hasFastLod) pool(r.fastLod, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::FastLog2}, stem));
+      }
       for (const Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod}) {
         if (!t->error.empty() && r.error.empty()) r.error = t->error;
       }
@@ -444,7 +462,7 @@ int run(const Options& o) {
   std::printf("\n%s", md.c_str());
   nlohmann::json j;
   j["machine"] = {{"cpu", m.cpu}, {"mhz", m.mhz}, {"logicalCpus", m.cores}, {"avx2", m.avx2}, {"avx512", m.avx512}, {"memcpyGBs", m.bandwidthGBs}};
-  j["settings"] = {{"threads", o.threads}, {"warmup", o.warmup}, {"frames", o.frames}, {"mallocTunables", o.mallocTunables ? kMallocTunables : ""}};
+  j["settings"] = {{"threads", o.threads}, {"warmup", o.warmup}, {"frames", o.frames}, {"rounds", std::max(1u, o.rounds)}, {"mallocTunables", o.mallocTunables ? kMallocTunables : ""}};
   j["scenes"] = nlohmann::json::array();
   for (const Row& r : rows) {
     j["scenes"].push_back({{"scene", r.scene}, {"error", r.error}, {"width", r.width}, {"height", r.height}, {"triangles", r.triangles},

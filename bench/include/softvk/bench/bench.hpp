@@ -22,6 +22,11 @@ struct Options {
   std::vector<std::string> scenes;  // scene files, PLY files or "demo"
   uint32_t threads = 2;
   uint32_t warmup = 3, frames = 15;
+  // Each driver runs this many times, the drivers taking turns (softvk,
+  // lavapipe, softvk at 1 thread, ...), and the statistics pool every
+  // round's frames: a machine whose speed drifts over minutes then slows
+  // both drivers alike instead of whichever ran during the slow spell.
+  uint32_t rounds = 3;
   bool reference = true;      // error against the double reference (slow on big scenes)
   bool scaling = true;        // softvk at 1 thread as well, for the 1 -> N speedup
   bool mallocTunables = true; // GLIBC_TUNABLES for both drivers' processes (see bench.cpp)
