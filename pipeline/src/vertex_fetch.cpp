@@ -19,6 +19,20 @@ uint32_t vertexFormatSize(VkFormat format) {
   }
 }
 
+namespace {
+// The binding an attribute reads (the last description with its number), or
+// null when there is none or the attribute's location or binding is out of
+// range: such an attribute is skipped.
+const VkVertexInputBindingDescription* bindingOf(const VertexInputState& state, const VkVertexInputAttributeDescription& attr) {
+  if (attr.location >= kMaxAttributeLocations || attr.binding >= kMaxVertexBindings) return nullptr;
+  const VkVertexInputBindingDescription* binding = nullptr;
+  for (uint32_t b = 0; b < state.bindingCount; ++b) {
+    if (state.bindings[b].binding == attr.binding) binding = &state.bindings[b];
+  }
+  return binding;
+}
+}  // namespace
+
 void fetchVertex(const VertexInputState& state, const VertexBuffersView& buffers, uint32_t vertexIndex,
                  uint32_t instanceIndex, VertexInput<float>& out) {
   out.vertexIndex = vertexIndex;
@@ -26,11 +40,8 @@ void fetchVertex(const VertexInputState& state, const VertexBuffersView& buffers
   for (auto& a : out.attributes) a = {0.0f, 0.0f, 0.0f, 1.0f};
   for (uint32_t i = 0; i < state.attributeCount; ++i) {
     const VkVertexInputAttributeDescription& attr = state.attributes[i];
-    const VkVertexInputBindingDescription* binding = nullptr;
-    for (uint32_t b = 0; b < state.bindingCount; ++b) {
-      if (state.bindings[b].binding == attr.binding) binding = &state.bindings[b];
-    }
-    if (binding == nullptr || attr.location >= kMaxAttributeLocations || attr.binding >= kMaxVertexBindings) continue;
+    const VkVertexInputBindingDescription* binding = bindingOf(state, attr);
+    if (binding == nullptr) continue;
     const BufferView& buf = buffers.bindings[attr.binding];
     const uint64_t element = binding->inputRate == VK_VERTEX_INPUT_RATE_INSTANCE ? instanceIndex : vertexIndex;
     const uint64_t offset = element * binding->stride + attr.offset;
@@ -45,11 +56,8 @@ VertexFetchPlan planVertexFetch(const VertexInputState& state, const VertexBuffe
   VertexFetchPlan plan;
   for (uint32_t i = 0; i < state.attributeCount; ++i) {
     const VkVertexInputAttributeDescription& attr = state.attributes[i];
-    const VkVertexInputBindingDescription* binding = nullptr;
-    for (uint32_t b = 0; b < state.bindingCount; ++b) {
-      if (state.bindings[b].binding == attr.binding) binding = &state.bindings[b];
-    }
-    if (binding == nullptr || attr.location >= kMaxAttributeLocations || attr.binding >= kMaxVertexBindings) continue;
+    const VkVertexInputBindingDescription* binding = bindingOf(state, attr);
+    if (binding == nullptr) continue;
     const BufferView& buf = buffers.bindings[attr.binding];
     VertexFetchPlan::Attribute& a = plan.attributes[plan.count++];
     a.data = buf.data;
