@@ -24,6 +24,25 @@
 
 namespace softvk {
 
+#if defined(__AVX2__)
+// A quad's four 32-bit texels (lanes TL, TR, BL, BR) from two rows, touching
+// only the lanes in `mask`: masked loads and stores never access the other
+// lanes' memory (which may lie past the image at its right or bottom edge).
+inline __m128i quadLaneMask(uint32_t mask) {
+  const __m128i bits = _mm_setr_epi32(1, 2, 4, 8);
+  return _mm_cmpeq_epi32(_mm_and_si128(_mm_set1_epi32(static_cast<int32_t>(mask)), bits), bits);
+}
+inline __m128i loadQuad32(const std::byte* row0, const std::byte* row1, __m128i lanes) {
+  const __m128i top = _mm_maskload_epi32(reinterpret_cast<const int*>(row0), _mm_unpacklo_epi64(lanes, _mm_setzero_si128()));
+  const __m128i bottom = _mm_maskload_epi32(reinterpret_cast<const int*>(row1), _mm_unpackhi_epi64(lanes, _mm_setzero_si128()));
+  return _mm_unpacklo_epi64(top, bottom);
+}
+inline void storeQuad32(std::byte* row0, std::byte* row1, __m128i lanes, __m128i value) {
+  _mm_maskstore_epi32(reinterpret_cast<int*>(row0), _mm_unpacklo_epi64(lanes, _mm_setzero_si128()), value);
+  _mm_maskstore_epi32(reinterpret_cast<int*>(row1), _mm_unpackhi_epi64(lanes, _mm_setzero_si128()), _mm_unpackhi_epi64(value, value));
+}
+#endif
+
 // ------------------------------------------------------------------ depth --
 
 // Off: neither the depth nor the stencil test is enabled, so every covered
@@ -76,6 +95,31 @@ inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, u
       _mm_storel_epi64(reinterpret_cast<__m128i*>(row0), merged);
       _mm_storel_epi64(reinterpret_cast<__m128i*>(row1), _mm_unpackhi_epi64(merged, merged));
     }
+    return pass;
+  }
+  {  // a partly covered quad: the same on the covered lanes, through masked loads and stores
+    std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
+    std::byte* row1 = row0 + t.rowPitch;
+    const __m128i lanes = quadLaneMask(mask);
+    __m128 zq = _mm_loadu_ps(z);
+    auto clamp = [](__m128 v, __m128 lo, __m128 hi) {
+      v = _mm_blendv_ps(v, lo, _mm_cmp_ps(v, lo, _CMP_LT_OQ));
+      return _mm_blendv_ps(v, hi, _mm_cmp_ps(hi, v, _CMP_LT_OQ));
+    };
+    zq = clamp(zq, _mm_setzero_ps(), _mm_set1_ps(1.0f));
+    if (ops.depthClamp) {
+      zq = clamp(zq, _mm_set1_ps(std::min(ops.viewportMinDepth, ops.viewportMaxDepth)),
+                 _mm_set1_ps(std::max(ops.viewportMinDepth, ops.viewportMaxDepth)));
+    }
+    const __m128 stored = _mm_castsi128_ps(loadQuad32(row0, row1, lanes));
+    __m128 ok;
+    if constexpr (kOp == DepthFastPath::Less) ok = _mm_cmp_ps(zq, stored, _CMP_LT_OQ);
+    else if constexpr (kOp == DepthFastPath::LessOrEqual) ok = _mm_cmp_ps(zq, stored, _CMP_LE_OQ);
+    else if constexpr (kOp == DepthFastPath::Greater) ok = _mm_cmp_ps(zq, stored, _CMP_GT_OQ);
+    else ok = _mm_cmp_ps(zq, stored, _CMP_GE_OQ);
+    const __m128i passLanes = _mm_and_si128(_mm_castps_si128(ok), lanes);
+    const uint32_t pass = static_cast<uint32_t>(_mm_movemask_ps(_mm_castsi128_ps(passLanes)));
+    if (write && pass != 0) storeQuad32(row0, row1, passLanes, _mm_castps_si128(zq));
     return pass;
   }
 #endif
@@ -229,11 +273,7 @@ inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, ui
       pixels = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(0))),
                                   _mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(2))));
     } else {
-      alignas(16) uint32_t words[4] = {0, 0, 0, 0};
-      for (int l = 0; l < 4; ++l) {
-        if (mask & (1u << l)) std::memcpy(words + l, texel(l), 4);
-      }
-      pixels = _mm_load_si128(reinterpret_cast<const __m128i*>(words));
+      pixels = loadQuad32(texel(0), texel(2), quadLaneMask(mask));
     }
     Channels d;
     const __m128i byteMask = _mm_set1_epi32(0xff);
@@ -270,11 +310,7 @@ inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, ui
     _mm_storel_epi64(reinterpret_cast<__m128i*>(texel(2)), _mm_unpackhi_epi64(words, words));
     return;
   }
-  alignas(16) uint32_t w[4];
-  _mm_store_si128(reinterpret_cast<__m128i*>(w), words);
-  for (int l = 0; l < 4; ++l) {
-    if (mask & (1u << l)) std::memcpy(texel(l), w + l, 4);
-  }
+  storeQuad32(texel(0), texel(2), quadLaneMask(mask), words);
 }
 #endif  // __AVX2__
 
