@@ -4,8 +4,9 @@
 // path it stands in for (depthStencilQuadReference, writeQuadReference);
 // tests/pipeline compares them on random inputs.
 //   - depth and stencil tests both off: every covered lane passes;
-//   - D32_SFLOAT depth, test on, no stencil, an ordering compare op (a
-//     fully covered quad on one register in AVX2 builds);
+//   - D32_SFLOAT depth, test on, no stencil, an ordering compare op (the
+//     quad on one register in AVX2 builds, masked loads and stores for a
+//     partly covered one);
 //   - one 8-bit UNORM RGBA/BGRA colour attachment, all channels written,
 //     blended or not, with the "over" blend and blending off specialized
 //     (AVX2 builds; SOFTVK_ARCH=x86-64-v3 is the default).
@@ -69,9 +70,11 @@ inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, u
   const DepthStencilTarget& t = ops.target;
   const bool write = ops.state->depthWriteEnable;
 #if defined(__AVX2__)
-  if (mask == 0xf) {  // the whole quad on one register: the same clamps and compares, lane for lane
+  {  // the quad on one register: the same clamps and compares, lane for lane
     std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
     std::byte* row1 = row0 + t.rowPitch;
+    const bool whole = mask == 0xf;  // else only the covered lanes' texels are touched (masked loads and stores)
+    const __m128i lanes = quadLaneMask(mask);
     __m128 zq = _mm_loadu_ps(z);
     auto clamp = [](__m128 v, __m128 lo, __m128 hi) {  // std::clamp(v, lo, hi): v < lo ? lo : hi < v ? hi : v
       v = _mm_blendv_ps(v, lo, _mm_cmp_ps(v, lo, _CMP_LT_OQ));
@@ -82,36 +85,9 @@ inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, u
       zq = clamp(zq, _mm_set1_ps(std::min(ops.viewportMinDepth, ops.viewportMaxDepth)),
                  _mm_set1_ps(std::max(ops.viewportMinDepth, ops.viewportMaxDepth)));
     }
-    const __m128 stored = _mm_castsi128_ps(_mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0)),
-                                                              _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row1))));
-    __m128 ok;
-    if constexpr (kOp == DepthFastPath::Less) ok = _mm_cmp_ps(zq, stored, _CMP_LT_OQ);
-    else if constexpr (kOp == DepthFastPath::LessOrEqual) ok = _mm_cmp_ps(zq, stored, _CMP_LE_OQ);
-    else if constexpr (kOp == DepthFastPath::Greater) ok = _mm_cmp_ps(zq, stored, _CMP_GT_OQ);
-    else ok = _mm_cmp_ps(zq, stored, _CMP_GE_OQ);
-    const uint32_t pass = static_cast<uint32_t>(_mm_movemask_ps(ok));
-    if (write && pass != 0) {
-      const __m128i merged = _mm_castps_si128(_mm_blendv_ps(stored, zq, ok));
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(row0), merged);
-      _mm_storel_epi64(reinterpret_cast<__m128i*>(row1), _mm_unpackhi_epi64(merged, merged));
-    }
-    return pass;
-  }
-  {  // a partly covered quad: the same on the covered lanes, through masked loads and stores
-    std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
-    std::byte* row1 = row0 + t.rowPitch;
-    const __m128i lanes = quadLaneMask(mask);
-    __m128 zq = _mm_loadu_ps(z);
-    auto clamp = [](__m128 v, __m128 lo, __m128 hi) {
-      v = _mm_blendv_ps(v, lo, _mm_cmp_ps(v, lo, _CMP_LT_OQ));
-      return _mm_blendv_ps(v, hi, _mm_cmp_ps(hi, v, _CMP_LT_OQ));
-    };
-    zq = clamp(zq, _mm_setzero_ps(), _mm_set1_ps(1.0f));
-    if (ops.depthClamp) {
-      zq = clamp(zq, _mm_set1_ps(std::min(ops.viewportMinDepth, ops.viewportMaxDepth)),
-                 _mm_set1_ps(std::max(ops.viewportMinDepth, ops.viewportMaxDepth)));
-    }
-    const __m128 stored = _mm_castsi128_ps(loadQuad32(row0, row1, lanes));
+    const __m128 stored = _mm_castsi128_ps(
+        whole ? _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0)), _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row1)))
+              : loadQuad32(row0, row1, lanes));
     __m128 ok;
     if constexpr (kOp == DepthFastPath::Less) ok = _mm_cmp_ps(zq, stored, _CMP_LT_OQ);
     else if constexpr (kOp == DepthFastPath::LessOrEqual) ok = _mm_cmp_ps(zq, stored, _CMP_LE_OQ);
@@ -119,7 +95,15 @@ inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, u
     else ok = _mm_cmp_ps(zq, stored, _CMP_GE_OQ);
     const __m128i passLanes = _mm_and_si128(_mm_castps_si128(ok), lanes);
     const uint32_t pass = static_cast<uint32_t>(_mm_movemask_ps(_mm_castsi128_ps(passLanes)));
-    if (write && pass != 0) storeQuad32(row0, row1, passLanes, _mm_castps_si128(zq));
+    if (write && pass != 0) {
+      if (whole) {
+        const __m128i merged = _mm_castps_si128(_mm_blendv_ps(stored, zq, ok));
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(row0), merged);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(row1), _mm_unpackhi_epi64(merged, merged));
+      } else {
+        storeQuad32(row0, row1, passLanes, _mm_castps_si128(zq));
+      }
+    }
     return pass;
   }
 #endif
