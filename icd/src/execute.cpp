@@ -301,6 +301,7 @@ class Executor {
         }
       }
     }
+    core_.renderer.flush();  // the commands after this one see the cleared texels
   }
 
   DeviceCore& core_;

@@ -165,10 +165,36 @@ void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, co
   processTriangle(fe, chunk, v0, v1, v2, codes[vertexSlots[0]], codes[vertexSlots[1]], codes[vertexSlots[2]]);
 }
 
-// A draw whose front end has run and whose back end waits for the flush:
-// its own copies of the call and its resources, so the command stream can
-// move on. The pointers inside point into the record itself.
+// Applies the part of a clear inside `tile`.
+void applyClear(const QueuedClear& c, const PixelRect& tile) {
+  const int32_t x0 = std::max(tile.x0, c.rect.offset.x), y0 = std::max(tile.y0, c.rect.offset.y);
+  const auto x1 = static_cast<int32_t>(std::min<int64_t>(tile.x1, int64_t{c.rect.offset.x} + c.rect.extent.width));
+  const auto y1 = static_cast<int32_t>(std::min<int64_t>(tile.y1, int64_t{c.rect.offset.y} + c.rect.extent.height));
+  if (x0 >= x1 || y0 >= y1) return;
+  const size_t width = static_cast<size_t>(x1 - x0);
+  for (int32_t y = y0; y < y1; ++y) {
+    std::byte* p = c.data + static_cast<size_t>(y) * c.rowPitch + static_cast<size_t>(x0) * c.texelBytes;
+    if (!c.wholeTexel) {
+      for (size_t x = 0; x < width; ++x, p += c.texelBytes) {
+        if (c.depth) storeDepth(c.format, p, c.depthValue);
+        if (c.stencil) storeStencil(c.format, p, c.stencilValue);
+      }
+    } else if (c.texelBytes == 4) {
+      uint32_t v;
+      std::memcpy(&v, c.texel.data(), 4);
+      for (size_t x = 0; x < width; ++x) std::memcpy(p + x * 4, &v, 4);
+    } else {
+      for (size_t x = 0; x < width; ++x, p += c.texelBytes) std::memcpy(p, c.texel.data(), c.texelBytes);
+    }
+  }
+}
+
+// A draw (or a clear) whose front end has run and whose back end waits for
+// the flush: its own copies of the call and its resources, so the command
+// stream can move on. The pointers inside point into the record itself.
 struct PendingDraw {
+  bool isClear = false;
+  QueuedClear clear;  // when isClear
   DrawCall call;
   ShaderResources resources;
   FrontEnd fe;
@@ -234,6 +260,10 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
     uint64_t tileQuads = 0;  // written once per tile: no false sharing between workers
     for (size_t d = 0; d < pendingCount; ++d) {
       const PendingDraw& pd = *pending[d];
+      if (pd.isClear) {
+        applyClear(pd.clear, rect);
+        continue;
+      }
       const DrawCall& call = pd.call;
       for (size_t c = pd.chunkBegin; c < pd.chunkEnd; ++c) {
         const Chunk& chunk = chunks[c];
@@ -288,6 +318,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   if (fb.width == 0 || fb.height == 0 || drawCall.count == 0 || drawCall.instanceCount == 0) return;
   sc.framebuffer = fb;
   PendingDraw* pd = &sc.nextPending();
+  pd->isClear = false;
   pd->call = drawCall;
   pd->resources = *drawCall.resources;
   pd->pointIntoSelf();
@@ -546,58 +577,54 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   }
 }
 
-namespace {
-// Fills `rect` of an image with one texel value (clears): rows in parallel,
-// 4-byte texels as 32-bit stores.
-void fillRows(WorkerPool& pool, std::byte* data, size_t rowPitch, uint32_t texelBytes, const VkRect2D& rect, const std::byte* texel) {
-  pool.parallelFor(rect.extent.height, [&](uint32_t row) {
-    std::byte* p = data + static_cast<size_t>(rect.offset.y + static_cast<int32_t>(row)) * rowPitch +
-                   static_cast<size_t>(rect.offset.x) * texelBytes;
-    if (texelBytes == 4) {
-      uint32_t v;
-      std::memcpy(&v, texel, 4);
-      for (uint32_t x = 0; x < rect.extent.width; ++x) std::memcpy(p + size_t{x} * 4, &v, 4);
-      return;
-    }
-    for (uint32_t x = 0; x < rect.extent.width; ++x, p += texelBytes) std::memcpy(p, texel, texelBytes);
-  });
+void Renderer::queueClear(const Framebuffer& fb, const QueuedClear& clear) {
+  Scratch& sc = *scratch_;
+  if (sc.pendingCount > 0 && !sameTargets(sc.framebuffer, fb)) flush();
+  if (sc.pendingCount == 0) stats_ = {};
+  if (fb.width == 0 || fb.height == 0 || clear.rect.extent.width == 0 || clear.rect.extent.height == 0) return;
+  sc.framebuffer = fb;
+  PendingDraw& pd = sc.nextPending();
+  pd.isClear = true;
+  pd.clear = clear;
+  pd.chunkBegin = pd.chunkEnd = sc.chunksUsed;
 }
-}  // namespace
 
 void Renderer::clearColor(const Framebuffer& fb, uint32_t attachment, const VkClearColorValue& value,
                           const VkRect2D& rect) {
-  flush();
   const ColorTarget& t = fb.color[attachment];
   if (t.data == nullptr) return;
-  std::array<std::byte, 16> texel{};
-  storeColor(t.format, texel.data(), {value.float32[0], value.float32[1], value.float32[2], value.float32[3]});
-  fillRows(pool_, t.data, t.rowPitch, t.texelBytes, rect, texel.data());
+  QueuedClear c;
+  c.data = t.data;
+  c.rowPitch = t.rowPitch;
+  c.texelBytes = t.texelBytes;
+  c.rect = rect;
+  storeColor(t.format, c.texel.data(), {value.float32[0], value.float32[1], value.float32[2], value.float32[3]});
+  queueClear(fb, c);
 }
 
 void Renderer::clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspects, const VkClearDepthStencilValue& value,
                                  const VkRect2D& rect) {
-  flush();
   const DepthStencilTarget& t = fb.depthStencil;
   if (t.data == nullptr) return;
   const FormatInfo& info = formatInfo(t.format);
-  const bool depth = (aspects & VK_IMAGE_ASPECT_DEPTH_BIT) && info.hasDepth;
-  const bool stencil = (aspects & VK_IMAGE_ASPECT_STENCIL_BIT) && info.hasStencil;
-  if (depth && (stencil || !info.hasStencil)) {
-    // Every byte of the texel is replaced: fill with one encoded texel.
-    std::array<std::byte, 16> texel{};
-    storeDepth(t.format, texel.data(), std::clamp(value.depth, 0.0f, 1.0f));
-    if (stencil) storeStencil(t.format, texel.data(), static_cast<uint8_t>(value.stencil));
-    fillRows(pool_, t.data, t.rowPitch, t.texelBytes, rect, texel.data());
-    return;
+  QueuedClear c;
+  c.data = t.data;
+  c.rowPitch = t.rowPitch;
+  c.texelBytes = t.texelBytes;
+  c.rect = rect;
+  c.format = t.format;
+  c.depth = (aspects & VK_IMAGE_ASPECT_DEPTH_BIT) && info.hasDepth;
+  c.stencil = (aspects & VK_IMAGE_ASPECT_STENCIL_BIT) && info.hasStencil;
+  if (!c.depth && !c.stencil) return;
+  c.depthValue = std::clamp(value.depth, 0.0f, 1.0f);
+  c.stencilValue = static_cast<uint8_t>(value.stencil);
+  // When every byte of the texel is replaced, fill with one encoded texel.
+  c.wholeTexel = (c.depth || !info.hasDepth) && (c.stencil || !info.hasStencil);
+  if (c.wholeTexel) {
+    if (c.depth) storeDepth(t.format, c.texel.data(), c.depthValue);
+    if (c.stencil) storeStencil(t.format, c.texel.data(), c.stencilValue);
   }
-  pool_.parallelFor(rect.extent.height, [&](uint32_t row) {
-    std::byte* p = t.data + static_cast<size_t>(rect.offset.y + static_cast<int32_t>(row)) * t.rowPitch +
-                   static_cast<size_t>(rect.offset.x) * t.texelBytes;
-    for (uint32_t x = 0; x < rect.extent.width; ++x, p += t.texelBytes) {
-      if ((aspects & VK_IMAGE_ASPECT_DEPTH_BIT) && info.hasDepth) storeDepth(t.format, p, std::clamp(value.depth, 0.0f, 1.0f));
-      if ((aspects & VK_IMAGE_ASPECT_STENCIL_BIT) && info.hasStencil) storeStencil(t.format, p, static_cast<uint8_t>(value.stencil));
-    }
-  });
+  queueClear(fb, c);
 }
 
 }  // namespace softvk

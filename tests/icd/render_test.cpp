@@ -331,6 +331,74 @@ TEST(Render, StencilMasksASecondDraw) {
   }
 }
 
+// Load-op clears are applied by the back end tile by tile, before the
+// pass's draws: a render area across tile boundaries clears exactly its
+// pixels, the draws land on top, and clearing only the depth aspect of a
+// combined depth-stencil target keeps the stencil.
+TEST(Render, LoadOpClearsCoverTheRenderAreaAcrossTiles) {
+  Harness h;
+  constexpr uint32_t kW = 150, kH = 100;
+  auto t = h.target(kW, kH, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D24_UNORM_S8_UINT);
+  GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
+  info.depthStencil.depthTestEnable = true;
+  info.depthStencil.depthWriteEnable = true;
+  info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+  // Pass 1: everything cleared (colour 0.2, depth 0.25, stencil 7), no draws.
+  Harness::Clear first;
+  first.color = {0.2f, 0.2f, 0.2f, 1.0f};
+  first.depth = 0.25f;
+  first.stencil = 7;
+  h.render(t, [](CommandBuffer&) {}, first);
+  // Pass 2: area x 37..126, y 5..94 (crosses the tile edge at 64 both ways);
+  // colour 0.6 and depth 0.75 cleared, stencil loaded; a triangle at depth
+  // 0.5 drawn over the clear inside the area.
+  const VkRect2D area{{37, 5}, {90, 90}};
+  const std::vector<ColorVertex> tri{pixelVertex(40, 10, kW, kH, 0.5f, {1, 0, 0, 1}), pixelVertex(40, 90, kW, kH, 0.5f, {1, 0, 0, 1}),
+                                     pixelVertex(120, 10, kW, kH, 0.5f, {1, 0, 0, 1})};
+  Buffer vb = h.buffer(tri);
+  Harness::Clear second;
+  second.color = {0.6f, 0.6f, 0.6f, 1.0f};
+  second.depth = 0.75f;
+  second.stencil = 3;
+  second.keepStencil = true;
+  second.area = area;
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bindPipeline");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "bindVertexBuffers");
+    h.check(cb.draw(3), "draw");
+  }, second);
+  const auto px = h.readRgba8(t);
+  const auto depth = h.readDepth(t);
+  const auto stencil = h.readStencil(t);
+  const uint8_t dark = static_cast<uint8_t>(std::lround(0.2 * 255)), light = static_cast<uint8_t>(std::lround(0.6 * 255));
+  uint32_t drawn = 0;
+  for (uint32_t y = 0; y < kH; ++y) {
+    for (uint32_t x = 0; x < kW; ++x) {
+      const bool inArea = x >= 37 && x < 127 && y >= 5 && y < 95;
+      const double cx = x + 0.5, cy = y + 0.5;
+      const bool inTriangle = cx >= 40 && cy >= 10 && (cx - 40) / 80 + (cy - 10) / 80 < 1;
+      const uint8_t* c = pixel(px, kW, x, y);
+      const float d = depth[size_t{y} * kW + x];
+      ASSERT_EQ(stencil[size_t{y} * kW + x], 7) << x << "," << y;
+      if (!inArea) {
+        ASSERT_EQ(c[1], dark) << x << "," << y;
+        ASSERT_FLOAT_EQ(d, 0.25f) << x << "," << y;
+      } else if (inTriangle) {
+        ASSERT_EQ(c[0], 255) << x << "," << y;
+        ASSERT_EQ(c[1], 0) << x << "," << y;
+        ASSERT_NEAR(d, 0.5f, 1e-6) << x << "," << y;
+        ++drawn;
+      } else {
+        ASSERT_EQ(c[1], light) << x << "," << y;
+        ASSERT_NEAR(d, 0.75f, 1e-6) << x << "," << y;
+      }
+    }
+  }
+  EXPECT_GT(drawn, 3000u);
+}
+
 struct OffsetVS {
   template <class T> using Varyings = shaders::ColorVaryings<T>;
   template <class T>

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -104,6 +105,8 @@ class Harness {
     float depth = 1.0f;
     uint32_t stencil = 0;
     bool load = false;  // keep the previous contents instead of clearing
+    bool keepStencil = false;  // load the stencil aspect even when clearing depth
+    std::optional<VkRect2D> area;  // the render area (default: the whole target)
   };
 
   // Records one rendering pass over the whole target, with `draws` recorded
@@ -126,7 +129,7 @@ class Harness {
     }
     check(cb.pipelineBarrier(toAttachment), "pipelineBarrier");
     RenderingInfo ri;
-    ri.renderArea = {{0, 0}, {t.width, t.height}};
+    ri.renderArea = clear.area.value_or(VkRect2D{{0, 0}, {t.width, t.height}});
     for (ImageView v : t.colorViews) {
       RenderingAttachmentInfo a;
       a.imageView = v;
@@ -141,7 +144,10 @@ class Harness {
       a.loadOp = clear.load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
       a.clearValue.depthStencil = {clear.depth, clear.stencil};
       ri.depthAttachment = a;
-      if (formatInfo(t.depthFormat).hasStencil) ri.stencilAttachment = a;
+      if (formatInfo(t.depthFormat).hasStencil) {
+        ri.stencilAttachment = a;
+        if (clear.keepStencil) ri.stencilAttachment.loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
+      }
     }
     check(cb.beginRendering(ri), "beginRendering");
     check(cb.setViewport({0, 0, static_cast<float>(t.width), static_cast<float>(t.height), 0, 1}), "setViewport");

@@ -5,12 +5,13 @@
 // primitive assembly, clipping, setup; each chunk bins its primitives into
 // 64x64-pixel tiles. Back end, deferred to flush() so that consecutive draws
 // into the same targets share it, in parallel over tiles: each tile visits
-// the queued draws in order, their chunks in order and their primitives in
-// order, so every pixel sees primitives in API order and the image does not
-// depend on the number of workers. A tile is written by one worker only; no lock guards the
+// the queued draws and clears in order, their chunks in order and their
+// primitives in order, so every pixel sees clears and primitives in API order
+// and the image does not depend on the number of workers. A tile is written by one worker only; no lock guards the
 // framebuffer.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -79,6 +80,24 @@ struct DrawStats {
   uint64_t quadsShaded = 0;
 };
 
+// A clear queued with the draws: the back end applies it to each tile's
+// part of `rect`, in order with the draws, while the tile is in cache (one
+// pass over the targets' memory instead of a clear pass and a shading pass).
+struct QueuedClear {
+  std::byte* data = nullptr;
+  size_t rowPitch = 0;
+  uint32_t texelBytes = 0;
+  VkRect2D rect{};
+  // Either every byte of the texel is replaced by `texel`, or only the depth
+  // and/or stencil aspect of a combined depth-stencil texel.
+  bool wholeTexel = true;
+  std::array<std::byte, 16> texel{};
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  bool depth = false, stencil = false;
+  float depthValue = 0.0f;
+  uint8_t stencilValue = 0;
+};
+
 class Renderer {
  public:
   explicit Renderer(uint32_t workerCount);
@@ -93,11 +112,14 @@ class Renderer {
   // the targets, buffers, images and the program must stay alive until the
   // flush. Too much binned work flushes by itself.
   void draw(const DrawCall& call, const Framebuffer& fb);
-  // Rasterizes and shades every queued draw. Called at the end of a render
-  // pass, before clears, and by the command executor at the end of each
-  // command buffer.
+  // Rasterizes and shades every queued draw and applies the queued clears.
+  // Called at the end of a render pass, after clearing an image outside one,
+  // and by the command executor at the end of each command buffer: the
+  // targets' memory holds the results only after a flush.
   void flush();
-  // Fills `rect` of every colour target / the depth-stencil target (clears).
+  // Queue a fill of `rect` (clipped to the framebuffer) of a colour target /
+  // the depth-stencil target with one value, in order with the draws: the
+  // back end clears each tile just before shading it, while it is in cache.
   void clearColor(const Framebuffer& fb, uint32_t attachment, const VkClearColorValue& value, const VkRect2D& rect);
   void clearDepthStencil(const Framebuffer& fb, VkImageAspectFlags aspects, const VkClearDepthStencilValue& value,
                          const VkRect2D& rect);
@@ -107,6 +129,7 @@ class Renderer {
   const DrawStats& lastStats() const { return stats_; }
 
  private:
+  void queueClear(const Framebuffer& fb, const QueuedClear& clear);
   struct Scratch;
   WorkerPool pool_;
   std::unique_ptr<Scratch> scratch_;  // reused between draws: no allocation in steady state
