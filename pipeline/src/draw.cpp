@@ -23,6 +23,12 @@ struct Chunk {
   std::vector<PrimitiveSetup> setups;
   std::vector<Plane> planes;
   std::vector<std::vector<uint32_t>> bins;  // per tile: indices into setups
+  // What setup writes into before the primitive is kept: built once, so a
+  // rejected primitive (culled, or covering no pixel centre) costs no
+  // initialization of a set-up or of its planes. Setup writes every field
+  // the rasterizer and the fragment stage read (edges up to edgeCount).
+  PrimitiveSetup scratch;
+  std::array<Plane, kMaxVaryingFloats> scratchPlanes;
   void reset(size_t tileCount) {
     setups.clear();
     planes.clear();
@@ -63,15 +69,10 @@ void binPrimitive(const FrontEnd& fe, Chunk& chunk, const PrimitiveSetup& s) {
 // Adds one set-up primitive to the chunk (planes first, so setup can fill them).
 template <class SetupFn>
 void emit(const FrontEnd& fe, Chunk& chunk, SetupFn setupFn) {
-  const uint32_t n = fe.clip.varyingCount;
-  const size_t planeOffset = chunk.planes.size();
-  chunk.planes.resize(planeOffset + n);
-  PrimitiveSetup s;
-  if (!setupFn(s, chunk.planes.data() + planeOffset)) {
-    chunk.planes.resize(planeOffset);
-    return;
-  }
-  s.planeOffset = static_cast<uint32_t>(planeOffset);
+  PrimitiveSetup& s = chunk.scratch;
+  if (!setupFn(s, chunk.scratchPlanes.data())) return;
+  s.planeOffset = static_cast<uint32_t>(chunk.planes.size());
+  chunk.planes.insert(chunk.planes.end(), chunk.scratchPlanes.begin(), chunk.scratchPlanes.begin() + fe.clip.varyingCount);
   chunk.setups.push_back(s);
   binPrimitive(fe, chunk, s);
 }
