@@ -110,10 +110,6 @@ PixelRect viewportRect(const VkViewport& vp) {
           static_cast<int32_t>(2.0f * sx + vp.x - 0.501f) + 1, static_cast<int32_t>(spanY + loY - 0.501f) + 1};
 }
 
-int32_t snapCoordinate(float windowCoord) {
-  return static_cast<int32_t>(std::lrintf((windowCoord - 0.5f) * static_cast<float>(kSubpixelOne)));
-}
-
 bool setupTriangle(const float* v0, const float* v1, const float* v2, const SetupContext& ctx, PrimitiveSetup& out,
                    Plane* planes) {
   if (!usableWindowPosition(v0) || !usableWindowPosition(v1) || !usableWindowPosition(v2)) return false;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <tuple>
 #include <vector>
@@ -222,6 +223,23 @@ TEST(Rasterizer, SnappingRoundsTiesToEven) {
   EXPECT_EQ(m[1 * 16 + 2], 1);
   const auto n = rasterize(2.5f + 3.0f / 512, 0.0f, 2.5f + 3.0f / 512, 8.0f, 8.0f, 0.0f, 16, 16);
   EXPECT_EQ(n[1 * 16 + 2], 0);
+}
+
+TEST(Rasterizer, SnappingEqualsRoundToNearestEvenOverTheWindowRange) {
+  // Every tie in [-8, 8) (x·256 - 128 = k + 0.5), negative and positive.
+  for (int k = -4096; k < 4096; ++k) {
+    const float x = (static_cast<float>(k) + 0.5f) / 256.0f + 0.5f;
+    ASSERT_EQ(snapCoordinate(x), static_cast<int32_t>(std::lrint((static_cast<double>(x) - 0.5) * 256.0))) << x;
+  }
+  // Random coordinates up to the setup limit 2^22, and the limit's neighbours.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> any(-4194304.0f, 4194304.0f);
+  for (int i = 0; i < 100000; ++i) {
+    const float x = any(rng);
+    ASSERT_EQ(snapCoordinate(x), static_cast<int32_t>(std::lrintf((x - 0.5f) * 256.0f))) << x;
+  }
+  EXPECT_EQ(snapCoordinate(std::nextafter(4194304.0f, 0.0f)), static_cast<int32_t>(std::lrintf((std::nextafter(4194304.0f, 0.0f) - 0.5f) * 256.0f)));
+  EXPECT_EQ(snapCoordinate(-4194303.5f), -1073741824 + 0);  // (-2^22 + 0.5 - 0.5)·256 = -2^30
 }
 
 TEST(Rasterizer, DegenerateTrianglesProduceNothing) {

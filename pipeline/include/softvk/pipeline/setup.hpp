@@ -12,7 +12,12 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstdint>
+
+#if defined(__SSE__)
+#include <immintrin.h>
+#endif
 
 #include <vulkan/vulkan_core.h>
 
@@ -71,8 +76,16 @@ struct SetupContext {
 // The pixel rectangle lavapipe allows for viewport 0 (LAVAPIPE-RULES.md §3.3).
 PixelRect viewportRect(const VkViewport& vp);
 
-// Snap one window coordinate: RNE((x_f - 0.5)·256).
-int32_t snapCoordinate(float windowCoord);
+// Snap one window coordinate: RNE((x_f - 0.5)·256), for |x_f| < 2^22 (the
+// window positions setup accepts). Inline: setup snaps six per triangle.
+inline int32_t snapCoordinate(float windowCoord) {
+  const float scaled = (windowCoord - 0.5f) * static_cast<float>(kSubpixelOne);
+#if defined(__SSE__)
+  return _mm_cvtss_si32(_mm_set_ss(scaled));  // the current rounding mode (RNE), as lrintf
+#else
+  return static_cast<int32_t>(std::lrintf(scaled));
+#endif
+}
 
 // Each returns false when the primitive produces no fragments; on success
 // `planes` receives varyingCount planes.
