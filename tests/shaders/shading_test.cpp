@@ -299,5 +299,131 @@ TEST(Shading, VertexStagesGiveTheSameRecordsFourAtOnce) {
   expectFourAtOnceEqualsOneByOne<ShadowVS>(s, 6);
 }
 
+// The fragment stages run on two quads at once in the rasterizer (QuadPair);
+// every lane must be what the stage gives on its quad alone: every built-in
+// stage, with textures (sRGB with mips, UNORM), a shadow map with PCF,
+// several lights, random varyings with zero, huge and NaN values among them.
+struct PairRig {
+  LightRig s;
+  std::vector<uint32_t> texels0, texels1;
+  std::vector<float> depths;
+  TextureView tex0, tex1, shadowMap;
+  SamplerState linearRepeat, nearestClamp, compare;
+  PairRig() {
+    std::mt19937 rng(11);
+    for (int i = 0; i < 32 * 32 + 16 * 16; ++i) texels0.push_back(static_cast<uint32_t>(rng()));
+    for (int i = 0; i < 8 * 8; ++i) texels1.push_back(static_cast<uint32_t>(rng()));
+    std::uniform_real_distribution<float> d(0.0f, 1.0f);
+    for (int i = 0; i < 16 * 16; ++i) depths.push_back(d(rng));
+    tex0.format = VK_FORMAT_R8G8B8A8_SRGB;
+    tex0.levelCount = 2;
+    tex0.layerCount = 1;
+    tex0.levels[0] = {reinterpret_cast<const std::byte*>(texels0.data()), 32, 32, 128, 4096};
+    tex0.levels[1] = {reinterpret_cast<const std::byte*>(texels0.data() + 1024), 16, 16, 64, 1024};
+    tex1.format = VK_FORMAT_R8G8B8A8_UNORM;
+    tex1.levelCount = tex1.layerCount = 1;
+    tex1.levels[0] = {reinterpret_cast<const std::byte*>(texels1.data()), 8, 8, 32, 256};
+    shadowMap.format = VK_FORMAT_D32_SFLOAT;
+    shadowMap.depth = true;
+    shadowMap.levelCount = shadowMap.layerCount = 1;
+    shadowMap.levels[0] = {reinterpret_cast<const std::byte*>(depths.data()), 16, 16, 64, 1024};
+    linearRepeat.magFilter = linearRepeat.minFilter = VK_FILTER_LINEAR;
+    linearRepeat.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+    linearRepeat.addressModeU = linearRepeat.addressModeV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    nearestClamp.addressModeU = nearestClamp.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    compare = nearestClamp;
+    compare.magFilter = compare.minFilter = VK_FILTER_LINEAR;
+    compare.compareEnable = true;
+    compare.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+    s.frame.params = {3, 1, 0, 0};  // three lights, 2x2 PCF
+    s.frame.lights[1] = s.frame.lights[0];
+    s.frame.lights[1].position = {-3, 1, 2, 1};
+    s.frame.lights[1].attenuation.w = 1.0f;  // casts shadows
+    s.frame.lights[1].shadowViewProj = Mat4<float>::identity();
+    s.frame.lights[2] = s.frame.lights[0];
+    s.frame.lights[2].position = {0, -4, 3, 0};  // directional
+    s.object.params = {1, static_cast<float>(TextureMode::Modulate), static_cast<float>(TextureMode::Decal), 0};
+    s.bind();
+    using Kind = DescriptorBinding::Kind;
+    s.res.sets[kObjectSet][kTextureBinding] = {Kind::CombinedImageSampler, {}, {&tex0, &linearRepeat}};
+    s.res.sets[kObjectSet][kTextureBinding + 1] = {Kind::CombinedImageSampler, {}, {&tex1, &nearestClamp}};
+    s.res.sets[kFrameSet][kShadowMapBinding + 1] = {Kind::CombinedImageSampler, {}, {&shadowMap, &compare}};
+  }
+};
+
+template <template <class> class V, class FS>
+void expectPairEqualsQuads(const PairRig& rig, const FS& fs, uint32_t seed) {
+  constexpr uint32_t kN = detail::floatCount<V<float>>();
+  static_assert(kN > 0);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  std::uniform_int_distribution<int> special(0, 40);
+  auto value = [&]() {
+    switch (special(rng)) {
+      case 0: return 0.0f;
+      case 1: return std::numeric_limits<float>::quiet_NaN();
+      case 2: return 1e30f;
+      default: return u(rng);
+    }
+  };
+  auto random4 = [&]() { return Quad{}.v + Quad::Vector{value(), value(), value(), value()}; };
+  for (int trial = 0; trial < 400; ++trial) {
+    Quad lanes[2][kN];
+    Vec4<Quad> coord[2];
+    for (int h = 0; h < 2; ++h) {
+      for (uint32_t k = 0; k < kN; ++k) lanes[h][k].v = random4();
+      // Neighbouring lanes close together, as in a real quad (textures then
+      // pick a level); some quads far apart.
+      if (trial % 2 == 0) {
+        for (uint32_t k = 0; k < kN; ++k) {
+          for (int l = 1; l < 4; ++l) lanes[h][k][l] = lanes[h][k][0] + 0.01f * static_cast<float>(l);
+        }
+      }
+      coord[h] = {Quad(10.5f), Quad(20.5f), Quad(0.5f), Quad(1.0f)};
+    }
+    V<Quad> q[2];
+    V<QuadPair> pair;
+    QuadPair pairLanes[kN];
+    for (uint32_t k = 0; k < kN; ++k) pairLanes[k] = pairOf(lanes[0][k], lanes[1][k]);
+    std::memcpy(static_cast<void*>(&q[0]), lanes[0], sizeof(q[0]));
+    std::memcpy(static_cast<void*>(&q[1]), lanes[1], sizeof(q[1]));
+    std::memcpy(static_cast<void*>(&pair), pairLanes, sizeof(pair));
+    if constexpr (std::is_same_v<V<Quad>, SurfaceVaryings<Quad>>) {
+      if (trial % 4 == 1) {  // no interpolated normal: the face normal from the derivatives
+        q[0].normal = q[1].normal = Vec3<Quad>(Quad(0.0f), Quad(0.0f), Quad(0.0f));
+        pair.normal = Vec3<QuadPair>(QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f));
+      }
+    }
+    Vec4<Quad> one[2];
+    for (int h = 0; h < 2; ++h) {
+      FragmentContext<Quad> ctx(rig.s.res, coord[h], true);
+      one[h] = fs(q[h], ctx);
+    }
+    const Vec4<QuadPair> pc{pairOf(coord[0].x, coord[1].x), pairOf(coord[0].y, coord[1].y), pairOf(coord[0].z, coord[1].z),
+                            pairOf(coord[0].w, coord[1].w)};
+    FragmentContext<QuadPair> ctx(rig.s.res, pc, true);
+    const Vec4<QuadPair> two = fs(pair, ctx);
+    for (int c = 0; c < 4; ++c) {
+      for (int l = 0; l < 8; ++l) {
+        const float pairLane = two[c].v[l], quadLane = one[l / 4][c].v[l % 4];
+        ASSERT_EQ(std::bit_cast<uint32_t>(pairLane), std::bit_cast<uint32_t>(quadLane))
+            << "trial " << trial << " channel " << c << " lane " << l;
+      }
+    }
+  }
+}
+
+TEST(Shading, FragmentStagesGiveTheSameColoursOnTwoQuadsAtOnce) {
+  const PairRig rig;
+  expectPairEqualsQuads<SurfaceVaryings>(rig, PhongFS{}, 1);
+  expectPairEqualsQuads<SurfaceVaryings>(rig, PhongFS{true}, 2);
+  expectPairEqualsQuads<SurfaceVaryings>(rig, CelFS{}, 3);
+  expectPairEqualsQuads<SurfaceVaryings>(rig, CelFS{true}, 4);
+  expectPairEqualsQuads<SurfaceVaryings>(rig, UnlitFS{}, 5);
+  expectPairEqualsQuads<FlatVaryings>(rig, FlatFS{}, 6);
+  expectPairEqualsQuads<GouraudVaryings>(rig, GouraudFS{true}, 7);
+  expectPairEqualsQuads<GouraudUnshadowedVaryings>(rig, GouraudFS{}, 8);
+}
+
 }  // namespace
 }  // namespace softvk::shaders

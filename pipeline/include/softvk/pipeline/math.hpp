@@ -4,7 +4,9 @@
 //   - float            one invocation (unit tests, the vertex stage),
 //   - double           the accuracy reference,
 //   - Lanes<float, 4>  one 2x2 quad of fragments (lane order TL, TR, BL, BR),
-//                      which is what the rasterizer feeds the fragment stage.
+//   - Lanes<float, 8>  two quads side by side (QuadPair: lanes 0-3 one quad,
+//                      4-7 the other), which is what the rasterizer feeds the
+//                      fragment stage: one 256-bit register per value.
 // Branches on per-lane values are written with select(mask, a, b), exactly as
 // GPU code is: a comparison of T yields Mask<T> (bool for scalars).
 // Vectors act as column vectors; Mat4 is column-major like GLSL.
@@ -58,7 +60,16 @@ struct Lanes {
   Vector v{};
 
   constexpr Lanes() = default;
-  constexpr Lanes(E s) { for (int i = 0; i < N; ++i) v[i] = s; }  // NOLINT: implicit broadcast, like GLSL scalars
+  // NOLINTNEXTLINE: implicit broadcast, like GLSL scalars. s - 0 is s for
+  // every value (-0 and NaN included) and is what GCC turns into one
+  // broadcast; a per-lane loop became a chain of lane inserts for 8 lanes.
+  constexpr Lanes(E s) {
+    if (std::is_constant_evaluated()) {
+      for (int i = 0; i < N; ++i) v[i] = s;
+    } else {
+      v = s - Vector{};
+    }
+  }
 
   // One lane as an assignable value (a vector element cannot be bound to a
   // reference in every compiler).
@@ -110,6 +121,7 @@ struct Lanes {
 };
 
 using Quad = Lanes<float, 4>;        // one 2x2 quad
+using QuadPair = Lanes<float, 8>;    // two quads: lanes 0-3 and 4-7
 using QuadD = Lanes<double, 4>;      // the same in double (reference path)
 
 template <class T> struct is_lanes : std::false_type {};
@@ -296,6 +308,26 @@ template <class T> T dFdx(const T&) requires std::is_floating_point_v<T> { retur
 template <class T> T dFdy(const T&) requires std::is_floating_point_v<T> { return T(0); }
 template <class E> Lanes<E, 4> dFdx(const Lanes<E, 4>& a) { return Lanes<E, 4>(a.v[1] - a.v[0]); }
 template <class E> Lanes<E, 4> dFdy(const Lanes<E, 4>& a) { return Lanes<E, 4>(a.v[2] - a.v[0]); }
+
+// Quad h (0 or 1) of a pair, and a pair from two quads.
+// (Shuffles: lane loops became chains of lane inserts.)
+template <class E> Lanes<E, 4> quadOf(const Lanes<E, 8>& a, int h) {
+  Lanes<E, 4> r;
+  r.v = h == 0 ? __builtin_shufflevector(a.v, a.v, 0, 1, 2, 3) : __builtin_shufflevector(a.v, a.v, 4, 5, 6, 7);
+  return r;
+}
+template <class E> Lanes<E, 8> pairOf(const Lanes<E, 4>& a, const Lanes<E, 4>& b) {
+  Lanes<E, 8> r;
+  r.v = __builtin_shufflevector(a.v, b.v, 0, 1, 2, 3, 4, 5, 6, 7);
+  return r;
+}
+// The derivatives of each quad of a pair, as for one quad.
+template <class E> Lanes<E, 8> dFdx(const Lanes<E, 8>& a) {
+  return pairOf(Lanes<E, 4>(a.v[1] - a.v[0]), Lanes<E, 4>(a.v[5] - a.v[4]));
+}
+template <class E> Lanes<E, 8> dFdy(const Lanes<E, 8>& a) {
+  return pairOf(Lanes<E, 4>(a.v[2] - a.v[0]), Lanes<E, 4>(a.v[6] - a.v[4]));
+}
 
 // -------------------------------------------------------------- vectors ---
 

@@ -1,17 +1,20 @@
 // Shader programs: a vertex/fragment functor pair compiled into the two
 // entry points the draw executor calls. This is where the functors' call
-// operators are instantiated and inlined (on float for vertices, on Quad for
-// fragments); everything around them is ordinary compiled code.
+// operators are instantiated and inlined (on float and Quad for vertices, on
+// QuadPair for fragments); everything around them is ordinary compiled code.
 //
 // Per quad the fragment entry point interpolates z, 1/w and the varyings
 // (a = fma(dady, py, fma(dadx, px, A0)); smooth values multiplied by
 // 1/(interpolated 1/w), LAVAPIPE-RULES.md §3.6), runs the depth/stencil test
 // before the shader unless the shader may discard, runs the shader on the
 // whole quad (helper lanes included), and hands covered lanes to the output
-// merger. When nothing would be written (no colour writes, no discard) it
+// merger. The shader runs on two quads at once (QuadPair: 8 lanes, one
+// 256-bit register per value); every lane's result is the one a quad on its
+// own gives. When nothing would be written (no colour writes, no discard) it
 // stops after the depth/stencil test.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <memory>
@@ -91,9 +94,13 @@ template <class VS>
   }
 }
 
+// Offsets of a quad's lanes from its top-left pixel, for both quads of a pair.
+inline constexpr QuadPair::Vector kLaneX = {0, 1, 0, 1, 0, 1, 0, 1};
+inline constexpr QuadPair::Vector kLaneY = {0, 0, 1, 1, 0, 0, 1, 1};
+
 template <class VS, class FS>
 [[gnu::flatten]] void shadeFragments(const void* fsp, const FragmentJob& job) {
-  using VQ = typename VS::template Varyings<Quad>;
+  using VP = typename VS::template Varyings<QuadPair>;
   constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
   constexpr bool kMayDiscard = fragmentMayDiscard<FS>();
   static constexpr auto kInterp = interpolationOf<typename VS::template Varyings<float>>();
@@ -107,54 +114,70 @@ template <class VS, class FS>
     if (job.depthStencil->target.data == nullptr) return m;
     return depthTestQuad(depthPath, *job.depthStencil, q.x, q.y, m, z, p.frontFacing);
   };
-  for (uint32_t qi = 0; qi < job.quadCount; ++qi) {
-    const QuadCoverage& q = job.quads[qi];
-    Quad px, py;
-    for (int l = 0; l < 4; ++l) {
-      px[l] = static_cast<float>(q.x + (l & 1));
-      py[l] = static_cast<float>(q.y + (l >> 1));
-    }
-    alignas(16) float z[4];
+  // Two quads at a time (a primitive's quads are distinct pixels, so their
+  // order does not matter); a lone last quad fills both halves, the second
+  // with nothing to write.
+  for (uint32_t qi = 0; qi < job.quadCount; qi += 2) {
+    const uint32_t count = std::min<uint32_t>(2, job.quadCount - qi);
+    const QuadCoverage* qs[2] = {&job.quads[qi], &job.quads[qi + count - 1]};
+    // Pixel coordinates (exact: integers below 2^24), lanes TL, TR, BL, BR.
+    QuadPair pxs = pairOf(Quad(static_cast<float>(qs[0]->x)), Quad(static_cast<float>(qs[1]->x)));
+    QuadPair pys = pairOf(Quad(static_cast<float>(qs[0]->y)), Quad(static_cast<float>(qs[1]->y)));
+    pxs.v += kLaneX;
+    pys.v += kLaneY;
+    alignas(32) float z[8];  // quad h's depths at z + 4h
     {
-      const Quad zl = evalPlane(p.z, px, py) + Quad(p.depthOffset);
+      const QuadPair zl = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
       std::memcpy(z, &zl, sizeof(z));
     }
-    uint32_t mask = q.mask;
-    if constexpr (!kMayDiscard) {
-      mask = depthTest(q, mask, z);
-      if (mask == 0 || depthOnly) continue;
+    uint32_t mask[2] = {0, 0};
+    for (uint32_t h = 0; h < count; ++h) {
+      mask[h] = qs[h]->mask;
+      if constexpr (!kMayDiscard) mask[h] = depthTest(*qs[h], mask[h], z + 4 * h);
     }
-    const Quad w = evalPlane(p.w, px, py);
-    const Quad invW = Quad(1.0f) / w;
-    VQ v;  // every float is written below (zeroing it showed in profiles as rep stos)
+    if constexpr (!kMayDiscard) {
+      if ((mask[0] | mask[1]) == 0 || depthOnly) continue;
+    }
+    const uint32_t live = (mask[0] != 0 ? 1u : 0u) | (mask[1] != 0 ? 2u : 0u);
+    const QuadPair w = evalPlane(p.w, pxs, pys);
+    const QuadPair invW = QuadPair(1.0f) / w;
+    VP v;  // every float is written below (zeroing it showed in profiles as rep stos)
     if constexpr (kN > 0) {
-      typename Quad::Vector values[kN];  // a vector type: not zeroed either
+      typename QuadPair::Vector values[kN];  // a vector type: not zeroed either
       for (uint32_t k = 0; k < kN; ++k) {
-        const Quad a = evalPlane(job.planes[k], px, py);
+        const QuadPair a = evalPlane(job.planes[k], pxs, pys);
         values[k] = (kInterp[k] == Interpolation::Smooth ? a * invW : a).v;
       }
-      static_assert(sizeof(VQ) == sizeof(values));
-      std::memcpy(static_cast<void*>(&v), values, sizeof(VQ));
+      static_assert(sizeof(VP) == sizeof(values));
+      std::memcpy(static_cast<void*>(&v), values, sizeof(VP));
     }
-    Quad zq;
-    for (int l = 0; l < 4; ++l) zq[l] = z[l];
-    const Vec4<Quad> fragCoord{px + Quad(0.5f), py + Quad(0.5f), zq, w};
-    FragmentContext<Quad> ctx(*job.resources, fragCoord, p.frontFacing);
-    const Vec4<Quad> color0 = fs(v, ctx);
-    if constexpr (kMayDiscard) {
-      for (int l = 0; l < 4; ++l) {
-        if (ctx.discarded()[l]) mask &= ~(1u << l);
+    QuadPair zq;
+    std::memcpy(&zq, z, sizeof(z));
+    const Vec4<QuadPair> fragCoord{pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
+    FragmentContext<QuadPair> ctx(*job.resources, fragCoord, p.frontFacing, live);
+    const Vec4<QuadPair> color0 = fs(v, ctx);
+    auto quadOf4 = [](const Vec4<QuadPair>& c, int h) {
+      return Vec4<Quad>{quadOf(c.x, h), quadOf(c.y, h), quadOf(c.z, h), quadOf(c.w, h)};
+    };
+    for (uint32_t h = 0; h < count; ++h) {
+      const QuadCoverage& q = *qs[h];
+      uint32_t m = mask[h];
+      if constexpr (kMayDiscard) {
+        for (int l = 0; l < 4; ++l) {
+          if (ctx.discarded()[4 * static_cast<int>(h) + l]) m &= ~(1u << l);
+        }
+        m = depthTest(q, m, z + 4 * h);
       }
-      mask = depthTest(q, mask, z);
-      if (mask == 0) continue;
-    }
-    if (job.output->colorCount <= 1) {
-      writeQuadWith(outputPath, *job.output, q.x, q.y, mask, &color0);
-    } else {
-      std::array<Vec4<Quad>, kMaxColorAttachments> colors;
-      colors[0] = color0;
-      for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = ctx.extraOutput(i);
-      writeQuad(*job.output, q.x, q.y, mask, colors.data());
+      if (m == 0) continue;
+      const Vec4<Quad> c = quadOf4(color0, static_cast<int>(h));
+      if (job.output->colorCount <= 1) {
+        writeQuadWith(outputPath, *job.output, q.x, q.y, m, &c);
+      } else {
+        std::array<Vec4<Quad>, kMaxColorAttachments> colors;
+        colors[0] = c;
+        for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = quadOf4(ctx.extraOutput(i), static_cast<int>(h));
+        writeQuad(*job.output, q.x, q.y, m, colors.data());
+      }
     }
   }
 }

@@ -118,5 +118,8 @@ inline float evalPlane(const Plane& p, float px, float py) {
 inline Quad evalPlane(const Plane& p, const Quad& px, const Quad& py) {
   return fma(Quad(p.dady), py, fma(Quad(p.dadx), px, Quad(p.a0)));
 }
+inline QuadPair evalPlane(const Plane& p, const QuadPair& px, const QuadPair& py) {
+  return fma(QuadPair(p.dady), py, fma(QuadPair(p.dadx), px, QuadPair(p.a0)));
+}
 
 }  // namespace softvk

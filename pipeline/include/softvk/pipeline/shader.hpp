@@ -13,9 +13,10 @@
 // Varyings are structs whose members are all T (or Vec2/3/4<T>). Each float
 // is interpolated "smooth" (perspective-correct) unless the struct declares
 //   static constexpr std::array<Interpolation, N> interpolation = {...};
-// with one entry per float. The fragment stage runs on Quad (one 2x2 quad,
-// lanes TL, TR, BL, BR) in the rasterizer, on float in unit tests and on
-// double in the accuracy reference.
+// with one entry per float. The fragment stage runs on QuadPair (two 2x2
+// quads, lanes TL, TR, BL, BR of each) in the rasterizer, on Quad, on float
+// in unit tests and on double in the accuracy reference; lanes never see
+// each other except through dFdx/dFdy, which stay within a quad.
 #pragma once
 
 #include <array>
@@ -89,6 +90,9 @@ class ShaderResources {
     if (b == nullptr || b->kind != DescriptorBinding::Kind::CombinedImageSampler) return T(1);
     if constexpr (std::is_same_v<T, Quad>) {
       return sampleCompareQuad(*b->image.view, *b->image.sampler, uv.x, uv.y, dref);
+    } else if constexpr (std::is_same_v<T, QuadPair>) {
+      return pairOf(sampleCompareQuad(*b->image.view, *b->image.sampler, quadOf(uv.x, 0), quadOf(uv.y, 0), quadOf(dref, 0)),
+                    sampleCompareQuad(*b->image.view, *b->image.sampler, quadOf(uv.x, 1), quadOf(uv.y, 1), quadOf(dref, 1)));
     } else if constexpr (is_lanes_v<T>) {
       T r;
       for (int i = 0; i < T::kWidth; ++i) {
@@ -165,8 +169,11 @@ struct VertexOutput {
 template <class T>
 class FragmentContext {
  public:
-  FragmentContext(const ShaderResources& r, const Vec4<T>& fragCoord, bool frontFacing)
-      : resources_(&r), fragCoord_(fragCoord), frontFacing_(frontFacing) {}
+  // liveQuads (QuadPair only): bit h set when quad h of the pair has
+  // fragments to write; the texture lookups of the other quad are skipped
+  // (they read as zero), since nothing of it is kept.
+  FragmentContext(const ShaderResources& r, const Vec4<T>& fragCoord, bool frontFacing, uint32_t liveQuads = 0x3)
+      : resources_(&r), fragCoord_(fragCoord), frontFacing_(frontFacing), liveQuads_(liveQuads) {}
 
   const ShaderResources& resources() const { return *resources_; }
   // gl_FragCoord: pixel centre (x+0.5, y+0.5), window depth z, and 1/w_clip.
@@ -202,16 +209,35 @@ class FragmentContext {
   template <class U> const U& uniform(uint32_t set, uint32_t binding) const { return resources_->uniform<U>(set, binding); }
   template <class P> P pushConstants() const { return resources_->pushConstants<P>(); }
   Vec4<T> texture(uint32_t set, uint32_t binding, const Vec2<T>& uv, Element<T> bias = 0) const {
-    return resources_->texture(set, binding, uv, bias);
+    if constexpr (std::is_same_v<T, QuadPair>) {
+      Vec4<Quad> q[2]{};
+      for (int h = 0; h < 2; ++h) {
+        if (liveQuads_ & (1u << h)) q[h] = resources_->texture(set, binding, Vec2<Quad>{quadOf(uv.x, h), quadOf(uv.y, h)}, bias);
+      }
+      return {pairOf(q[0].x, q[1].x), pairOf(q[0].y, q[1].y), pairOf(q[0].z, q[1].z), pairOf(q[0].w, q[1].w)};
+    } else {
+      return resources_->texture(set, binding, uv, bias);
+    }
   }
   T textureCompare(uint32_t set, uint32_t binding, const Vec2<T>& uv, const T& dref) const {
-    return resources_->textureCompare(set, binding, uv, dref);
+    if constexpr (std::is_same_v<T, QuadPair>) {
+      Quad q[2]{};
+      for (int h = 0; h < 2; ++h) {
+        if (liveQuads_ & (1u << h)) {
+          q[h] = resources_->textureCompare(set, binding, Vec2<Quad>{quadOf(uv.x, h), quadOf(uv.y, h)}, quadOf(dref, h));
+        }
+      }
+      return pairOf(q[0], q[1]);
+    } else {
+      return resources_->textureCompare(set, binding, uv, dref);
+    }
   }
 
  private:
   const ShaderResources* resources_;
   Vec4<T> fragCoord_;
   bool frontFacing_;
+  uint32_t liveQuads_;
   Mask<T> discarded_{};
   static_assert(std::is_trivially_copyable_v<Vec4<T>>);
   alignas(Vec4<T>) unsigned char extra_[sizeof(Vec4<T>) * kMaxColorAttachments];
@@ -235,7 +261,8 @@ concept VaryingsTemplate =
     std::is_trivially_copyable_v<V<float>> && std::is_standard_layout_v<V<float>> &&
     (std::is_empty_v<V<float>> ||
      (sizeof(V<float>) % sizeof(float) == 0 && sizeof(V<double>) == detail::floatCount<V<float>>() * sizeof(double) &&
-      sizeof(V<Quad>) == detail::floatCount<V<float>>() * sizeof(Quad))) &&
+      sizeof(V<Quad>) == detail::floatCount<V<float>>() * sizeof(Quad) &&
+      sizeof(V<QuadPair>) == detail::floatCount<V<float>>() * sizeof(QuadPair))) &&
     detail::floatCount<V<float>>() <= kMaxVaryingFloats;
 
 template <class VS>
@@ -246,8 +273,10 @@ concept VertexShader = requires { typename VS::template Varyings<float>; } &&
 
 template <class FS, class VS>
 concept FragmentShaderFor = VertexShader<VS> &&
-    requires(const FS& fs, const typename VS::template Varyings<Quad>& v, FragmentContext<Quad>& ctx) {
+    requires(const FS& fs, const typename VS::template Varyings<Quad>& v, FragmentContext<Quad>& ctx,
+             const typename VS::template Varyings<QuadPair>& v2, FragmentContext<QuadPair>& ctx2) {
       { fs(v, ctx) } -> std::same_as<Vec4<Quad>>;
+      { fs(v2, ctx2) } -> std::same_as<Vec4<QuadPair>>;
     };
 
 template <class FS> constexpr bool fragmentMayDiscard() {
