@@ -114,9 +114,11 @@ LightTerm<T> lightTerm(const LightData& light, const Vec3<T>& P, const Vec3<T>& 
   return {c * s.diffuse * diff, c * s.specular * spec};
 }
 
-// Shadow visibility of light i at world position P (SHADING.md §5).
-template <class T>
-T shadowVisibility(const ShaderResources& res, const FrameUniforms& f, uint32_t i, const Vec3<T>& P) {
+// Shadow visibility of light i at world position P (SHADING.md §5). `res`
+// (here and below) is the ShaderResources, or a fragment stage's
+// FragmentContext, which skips the lookups of a quad with nothing to write.
+template <class T, class R>
+T shadowVisibility(const R& res, const FrameUniforms& f, uint32_t i, const Vec3<T>& P) {
   const LightData& light = f.lights[i];
   if (light.attenuation.w == 0.0f) return T(1);
   const Vec4<T> q = transformPoint(light.shadowViewProj, P);
@@ -136,8 +138,8 @@ struct LitColor {
   Vec3<T> base, specular;
 };
 
-template <class T>
-LitColor<T> litColor(const ShaderResources& res, const FrameUniforms& f, const Vec3<T>& P, const Vec3<T>& N,
+template <class T, class R>
+LitColor<T> litColor(const R& res, const FrameUniforms& f, const Vec3<T>& P, const Vec3<T>& N,
                      const SurfaceColors<T>& s, bool shadows) {
   const Vec3<T> V = normalize_or(toVec3<T>(f.eye.xyz()) - P, N);
   LitColor<T> c{s.emission + s.ambient * rgb<T>(f.ambient), Vec3<T>(T(0))};
@@ -155,8 +157,8 @@ LitColor<T> litColor(const ShaderResources& res, const FrameUniforms& f, const V
 // coordinates have a bottom-left origin: sampled at (u, 1 - v). Replace and
 // modulate multiply the alpha by the texture's (SHADING.md §4); decal uses
 // the texture's alpha as its mix factor and add leaves alpha alone.
-template <class T>
-Vec4<T> applyTextures(const ShaderResources& res, const ObjectUniforms& o, Vec3<T> base, T alpha, const Vec2<T>& uv) {
+template <class T, class R>
+Vec4<T> applyTextures(const R& res, const ObjectUniforms& o, Vec3<T> base, T alpha, const Vec2<T>& uv) {
   const Vec2<T> st{uv.x, T(1) - uv.y};
   for (uint32_t stage = 0; stage < 2; ++stage) {
     const auto mode = static_cast<TextureMode>(static_cast<int>(stage == 0 ? o.params.y : o.params.z));

@@ -201,7 +201,7 @@ struct UnlitFS {
   Vec4<T> operator()(const SurfaceVaryings<T>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
-    const Vec4<T> c = applyTextures(ctx.resources(), o, s.diffuse, s.alpha, v.uv);
+    const Vec4<T> c = applyTextures(ctx, o, s.diffuse, s.alpha, v.uv);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
 };
@@ -210,7 +210,7 @@ struct FlatFS {
   template <class T>
   Vec4<T> operator()(const FlatVaryings<T>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
-    const Vec4<T> c = applyTextures(ctx.resources(), o, Vec3<T>{v.color.x, v.color.y, v.color.z}, v.color.w, v.uv);
+    const Vec4<T> c = applyTextures(ctx, o, Vec3<T>{v.color.x, v.color.y, v.color.z}, v.color.w, v.uv);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
 };
@@ -225,18 +225,18 @@ struct GouraudFS {
     const auto count = static_cast<uint32_t>(f.params.x);
     for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
       if (f.lights[i].attenuation.w == 0.0f) continue;
-      const T vis = shadows ? shadowVisibility(ctx.resources(), f, i, v.position) : T(1);
+      const T vis = shadows ? shadowVisibility(ctx, f, i, v.position) : T(1);
       sum += v.direct[i] * vis;
     }
     const Vec3<T> clamped = saturate(sum);  // per vertex lighting is clamped (SHADING.md §3)
-    const Vec4<T> c = applyTextures(ctx.resources(), o, clamped, v.alpha, v.uv);
+    const Vec4<T> c = applyTextures(ctx, o, clamped, v.alpha, v.uv);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
   template <class T>
   Vec4<T> operator()(const GouraudUnshadowedVaryings<T>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const Vec3<T> clamped = saturate(v.base + v.specular);
-    const Vec4<T> c = applyTextures(ctx.resources(), o, clamped, v.alpha, v.uv);
+    const Vec4<T> c = applyTextures(ctx, o, clamped, v.alpha, v.uv);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
 };
@@ -248,8 +248,8 @@ struct PhongFS {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
-    const LitColor<T> lit = litColor(ctx.resources(), f, v.position, shadingNormal(v, f), s, shadows);
-    const Vec4<T> b = applyTextures(ctx.resources(), o, lit.base, s.alpha, v.uv);
+    const LitColor<T> lit = litColor(ctx, f, v.position, shadingNormal(v, f), s, shadows);
+    const Vec4<T> b = applyTextures(ctx, o, lit.base, s.alpha, v.uv);
     return clampColor(Vec3<T>{b.x, b.y, b.z} + lit.specular, b.w);
   }
 };
@@ -275,7 +275,7 @@ struct CelFS {
       const T rv = dot(R, V);
       const T spec = powWhere(!(dif <= T(0) || rv <= T(0)), max(rv, T(0)), s.shininess);
       const T specBand = select(spec < T(0.7f), T(0), T(1));
-      const T vis = shadows ? shadowVisibility(ctx.resources(), f, i, v.position) : T(1);
+      const T vis = shadows ? shadowVisibility(ctx, f, i, v.position) : T(1);
       sum += rgb<T>(light.color) * (s.diffuse * difBand + s.specular * specBand) * vis;
     }
     const T edge = select(max(dot(V, N), T(0)) < T(0.3f), T(0), T(1));
