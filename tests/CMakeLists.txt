@@ -22,6 +22,7 @@ softvk_add_test(pipeline_tests SOURCES
   pipeline/primitive_assembly_test.cpp
   pipeline/rasterizer_test.cpp
   pipeline/sampler_test.cpp
+  pipeline/threads_test.cpp
   pipeline/vertex_fetch_test.cpp)
 
 softvk_add_test(scene_tests SOURCES

@@ -496,7 +496,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
     const uint32_t instanceIndex = call.firstInstance + instance;
     // Vertex stage: slots [begin, end) into records from slot `recordBase`.
     const auto shadeVertices = [&](uint32_t begin, uint32_t end, uint32_t recordBase) {
-      pool_.parallelFor((end - begin + kVertexChunk - 1) / kVertexChunk, [&](uint32_t task) {
+      pool_.parallelForAffine((end - begin + kVertexChunk - 1) / kVertexChunk, [&](uint32_t task) {
         VertexInput<float> in[4];
         for (VertexInput<float>& i : in) resetVertexInput(i);
         const uint32_t taskEnd = std::min(end, begin + (task + 1) * kVertexChunk);
@@ -550,7 +550,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
       }
       if (sc.chunks.size() < sc.chunksUsed + chunkCount) sc.chunks.resize(sc.chunksUsed + chunkCount);
       const size_t base = sc.chunksUsed;
-      pool_.parallelFor(chunkCount, [&](uint32_t task) {
+      pool_.parallelForAffine(chunkCount, [&](uint32_t task) {
         Chunk& chunk = sc.chunks[base + task];
         chunk.reset(tileCount);
         const uint32_t end = std::min(batchEnd, batchBegin + (task + 1) * primitiveChunk);

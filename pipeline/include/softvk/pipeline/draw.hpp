@@ -3,7 +3,9 @@
 // Front end, in parallel over chunks of work: vertex fetch and the vertex
 // stage (each vertex shaded once per instance), viewport transform,
 // primitive assembly, clipping, setup; each chunk bins its primitives into
-// 64x64-pixel tiles. Back end, deferred to flush() so that consecutive draws
+// 64x64-pixel tiles. Vertex tasks and primitive chunks are handed out with
+// affinity (WorkerPool::parallelForAffine), so a worker mostly sets up the
+// primitives whose vertices it shaded, from its own cache. Back end, deferred to flush() so that consecutive draws
 // into the same targets share it, in parallel over tiles: each tile visits
 // the queued draws and clears in order, their chunks in order and their
 // primitives in order, so every pixel sees clears and primitives in API order

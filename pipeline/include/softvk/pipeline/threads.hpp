@@ -32,12 +32,22 @@ class WorkerPool {
   // Calls fn(i) for every i in [0, count); returns when all calls are done.
   template <class F>
   void parallelFor(uint32_t count, F&& fn) {
-    run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn);
+    run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, false);
+  }
+  // The same, but worker w takes the indices of the w-th contiguous share of
+  // [0, count) first, and only then helps with the others. Two calls with the
+  // same count thus mostly run index i on the same worker: a stage that
+  // reads what the previous one wrote at nearby indices (the primitives of a
+  // mesh read the vertices shaded just before) finds it in its own cache.
+  template <class F>
+  void parallelForAffine(uint32_t count, F&& fn) {
+    run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, true);
   }
 
  private:
-  void run(uint32_t count, void (*fn)(void*, uint32_t), void* ctx);
-  void workerLoop();
+  void run(uint32_t count, void (*fn)(void*, uint32_t), void* ctx, bool affine);
+  void workerLoop(uint32_t self);
+  bool takeIndex(uint32_t self, uint32_t* index);  // under mutex_
 
   std::vector<std::thread> threads_;
   std::mutex runMutex_;  // one parallelFor at a time
@@ -50,6 +60,8 @@ class WorkerPool {
   uint32_t count_ = 0;
   uint32_t next_ = 0;     // next index to hand out (under mutex_)
   uint32_t busy_ = 0;     // workers still inside the current job
+  bool affine_ = false;
+  std::vector<uint32_t> shareNext_, shareEnd_;  // per worker: its share's next index and end (affine runs)
 };
 
 }  // namespace softvk

@@ -1,0 +1,63 @@
+// The worker pool: every index runs exactly once, for any worker count, with
+// dynamic and with affine hand-out, also when calls follow each other.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <thread>
+#include <vector>
+
+#include "softvk/pipeline/threads.hpp"
+
+namespace softvk {
+namespace {
+
+template <class Run>
+void expectEveryIndexOnce(Run run, uint32_t count) {
+  std::vector<std::atomic<int>> calls(count);
+  run(count, [&](uint32_t i) { calls[i].fetch_add(1); });
+  for (uint32_t i = 0; i < count; ++i) ASSERT_EQ(calls[i].load(), 1) << "index " << i << " of " << count;
+}
+
+TEST(WorkerPool, EveryIndexRunsOnceForAnyWorkerCount) {
+  for (uint32_t workers : {0u, 1u, 2u, 5u}) {
+    WorkerPool pool(workers);
+    for (uint32_t count : {0u, 1u, 2u, 7u, 1000u}) {
+      expectEveryIndexOnce([&](uint32_t n, auto&& fn) { pool.parallelFor(n, fn); }, count);
+      expectEveryIndexOnce([&](uint32_t n, auto&& fn) { pool.parallelForAffine(n, fn); }, count);
+    }
+  }
+}
+
+// Affine hand-out: each worker starts on its own contiguous share; a worker
+// that finishes early takes the rest of the others' shares, so a slow share
+// does not hold the others back.
+TEST(WorkerPool, AffineSharesAreContiguousAndShared) {
+  WorkerPool pool(2);
+  std::vector<std::thread::id> who(200);
+  std::vector<uint32_t> order(200);
+  std::atomic<uint32_t> sequence{0}, started{0};
+  pool.parallelForAffine(200, [&](uint32_t i) {
+    order[i] = sequence.fetch_add(1);
+    who[i] = std::this_thread::get_id();
+    if (i == 0 || i == 100) {
+      // The two shares' first indices wait for each other: they can only both
+      // start when two workers each took one (bounded wait: no hang).
+      started.fetch_add(1);
+      const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+      while (started.load() < 2u && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    } else if (i < 100) {
+      std::this_thread::sleep_for(std::chrono::microseconds(100));  // the first share is slow
+    }
+  });
+  EXPECT_EQ(started.load(), 2u);
+  EXPECT_NE(who[0], who[100]);
+  EXPECT_LT(order[100], order[1]);  // the second share started at its beginning, before index 1
+  // The worker of the fast share finished it and helped with the slow one.
+  uint32_t helped = 0;
+  for (uint32_t i = 1; i < 100; ++i) helped += who[i] == who[100] ? 1 : 0;
+  EXPECT_GT(helped, 0u);
+}
+
+}  // namespace
+}  // namespace softvk
