@@ -248,22 +248,32 @@ struct AnyVaryingsFS {  // the program needs a fragment stage; only the vertex s
   Vec4<T> operator()(const V&, FragmentContext<T>&) const { return {}; }
 };
 
+// Random shader inputs in [-2, 2], with zero, NaN and 1e30 each one time in
+// `oneIn`.
+class RandomInputs {
+ public:
+  RandomInputs(uint32_t seed, int oneIn) : rng_(seed), special_(0, oneIn) {}
+  float operator()() {
+    switch (special_(rng_)) {
+      case 0: return 0.0f;
+      case 1: return std::numeric_limits<float>::quiet_NaN();
+      case 2: return 1e30f;
+      default: return u_(rng_);
+    }
+  }
+
+ private:
+  std::mt19937 rng_;
+  std::uniform_real_distribution<float> u_{-2.0f, 2.0f};
+  std::uniform_int_distribution<int> special_;
+};
+
 template <class VS>
 void expectFourAtOnceEqualsOneByOne(const LightRig& s, uint32_t seed) {
   const ShaderProgram prog = makeShaderProgram(VS{}, AnyVaryingsFS{});
   ASSERT_NE(prog.vertex4, nullptr);
   const uint32_t stride = vertexStride(prog.varyingCount);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
-  std::uniform_int_distribution<int> special(0, 30);
-  auto value = [&]() {
-    switch (special(rng)) {
-      case 0: return 0.0f;
-      case 1: return std::numeric_limits<float>::quiet_NaN();
-      case 2: return 1e30f;
-      default: return u(rng);
-    }
-  };
+  RandomInputs value(seed, 30);
   for (int trial = 0; trial < 500; ++trial) {
     std::array<VertexInput<float>, 4> in;
     for (VertexInput<float>& v : in) {
@@ -355,17 +365,7 @@ template <template <class> class V, class FS>
 void expectPairEqualsQuads(const PairRig& rig, const FS& fs, uint32_t seed) {
   constexpr uint32_t kN = detail::floatCount<V<float>>();
   static_assert(kN > 0);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
-  std::uniform_int_distribution<int> special(0, 40);
-  auto value = [&]() {
-    switch (special(rng)) {
-      case 0: return 0.0f;
-      case 1: return std::numeric_limits<float>::quiet_NaN();
-      case 2: return 1e30f;
-      default: return u(rng);
-    }
-  };
+  RandomInputs value(seed, 40);
   auto random4 = [&]() { return Quad{}.v + Quad::Vector{value(), value(), value(), value()}; };
   for (int trial = 0; trial < 400; ++trial) {
     Quad lanes[2][kN];
