@@ -212,13 +212,16 @@ std::string describe(const Attribution& a) {
   };
   for (const RuleCount& r : a.rules) {
     if (!(r.coverage || r.colour || r.depth || r.stencil)) continue;
-    s += (s.empty() ? "" : ";") + std::string(s.empty() ? "" : " ") + r.rule + ":";
+    if (!s.empty()) s += "; ";
+    s += r.rule;
+    s += ":";
     add("coverage", r.coverage);
     add("colour", r.colour);
     add("depth", r.depth);
     add("stencil", r.stencil);
   }
-  s += (s.empty() ? "" : "; ") + std::string("unexplained:");
+  if (!s.empty()) s += "; ";
+  s += "unexplained:";
   const size_t before = s.size();
   add("coverage", a.unexplainedCoverage);
   add("colour 1 LSB", a.unexplainedColourOneLsb);
