@@ -399,8 +399,7 @@ void expectPairEqualsQuads(const PairRig& rig, const FS& fs, uint32_t seed) {
       FragmentContext<Quad> ctx(rig.s.res, coord[h], true);
       one[h] = fs(q[h], ctx);
     }
-    const Vec4<QuadPair> pc{pairOf(coord[0].x, coord[1].x), pairOf(coord[0].y, coord[1].y), pairOf(coord[0].z, coord[1].z),
-                            pairOf(coord[0].w, coord[1].w)};
+    const Vec4<QuadPair> pc = pairOf(coord[0], coord[1]);
     FragmentContext<QuadPair> ctx(rig.s.res, pc, true);
     const Vec4<QuadPair> two = fs(pair, ctx);
     for (int c = 0; c < 4; ++c) {

@@ -378,6 +378,16 @@ struct Vec4 {
   friend constexpr Vec4 operator*(const T& s, const Vec4& a) { return {s * a.x, s * a.y, s * a.z, s * a.w}; }
 };
 
+// Quad h of a pair of vectors, and a pair from two quads' vectors (the lane
+// helpers above, component by component).
+template <class E> Vec2<Lanes<E, 4>> quadOf(const Vec2<Lanes<E, 8>>& a, int h) { return {quadOf(a.x, h), quadOf(a.y, h)}; }
+template <class E> Vec4<Lanes<E, 4>> quadOf(const Vec4<Lanes<E, 8>>& a, int h) {
+  return {quadOf(a.x, h), quadOf(a.y, h), quadOf(a.z, h), quadOf(a.w, h)};
+}
+template <class E> Vec4<Lanes<E, 8>> pairOf(const Vec4<Lanes<E, 4>>& a, const Vec4<Lanes<E, 4>>& b) {
+  return {pairOf(a.x, b.x), pairOf(a.y, b.y), pairOf(a.z, b.z), pairOf(a.w, b.w)};
+}
+
 template <class T> constexpr T dot(const Vec2<T>& a, const Vec2<T>& b) { return a.x * b.x + a.y * b.y; }
 template <class T> constexpr T dot(const Vec3<T>& a, const Vec3<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 template <class T> constexpr T dot(const Vec4<T>& a, const Vec4<T>& b) { return a.x * b.x + a.y * b.y + a.z * b.z + a.w * b.w; }

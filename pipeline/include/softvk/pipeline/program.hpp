@@ -125,11 +125,9 @@ template <class VS, class FS>
     QuadPair pys = pairOf(Quad(static_cast<float>(qs[0]->y)), Quad(static_cast<float>(qs[1]->y)));
     pxs.v += kLaneX;
     pys.v += kLaneY;
-    alignas(32) float z[8];  // quad h's depths at z + 4h
-    {
-      const QuadPair zl = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
-      std::memcpy(z, &zl, sizeof(z));
-    }
+    const QuadPair zq = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
+    alignas(32) float z[8];  // quad h's depths at z + 4h, for the depth tests
+    std::memcpy(z, &zq, sizeof(z));
     uint32_t mask[2] = {0, 0};
     for (uint32_t h = 0; h < count; ++h) {
       mask[h] = qs[h]->mask;
@@ -151,14 +149,9 @@ template <class VS, class FS>
       static_assert(sizeof(VP) == sizeof(values));
       std::memcpy(static_cast<void*>(&v), values, sizeof(VP));
     }
-    QuadPair zq;
-    std::memcpy(&zq, z, sizeof(z));
     const Vec4<QuadPair> fragCoord{pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
     FragmentContext<QuadPair> ctx(*job.resources, fragCoord, p.frontFacing, live);
     const Vec4<QuadPair> color0 = fs(v, ctx);
-    auto quadOf4 = [](const Vec4<QuadPair>& c, int h) {
-      return Vec4<Quad>{quadOf(c.x, h), quadOf(c.y, h), quadOf(c.z, h), quadOf(c.w, h)};
-    };
     for (uint32_t h = 0; h < count; ++h) {
       const QuadCoverage& q = *qs[h];
       uint32_t m = mask[h];
@@ -169,13 +162,13 @@ template <class VS, class FS>
         m = depthTest(q, m, z + 4 * h);
       }
       if (m == 0) continue;
-      const Vec4<Quad> c = quadOf4(color0, static_cast<int>(h));
+      const Vec4<Quad> c = quadOf(color0, static_cast<int>(h));
       if (job.output->colorCount <= 1) {
         writeQuadWith(outputPath, *job.output, q.x, q.y, m, &c);
       } else {
         std::array<Vec4<Quad>, kMaxColorAttachments> colors;
         colors[0] = c;
-        for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = quadOf4(ctx.extraOutput(i), static_cast<int>(h));
+        for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = quadOf(ctx.extraOutput(i), static_cast<int>(h));
         writeQuad(*job.output, q.x, q.y, m, colors.data());
       }
     }

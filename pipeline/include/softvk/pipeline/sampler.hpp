@@ -93,9 +93,7 @@ Vec4<Lanes<E, 4>> sampleTexture(const TextureView& v, const SamplerState& smp, c
 // Two quads (QuadPair lanes): each quad sampled as above, with its own λ.
 template <class E>
 Vec4<Lanes<E, 8>> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<Lanes<E, 8>>& uv, E bias = E(0)) {
-  const Vec4<Lanes<E, 4>> a = sampleTexture(v, smp, Vec2<Lanes<E, 4>>{quadOf(uv.x, 0), quadOf(uv.y, 0)}, bias);
-  const Vec4<Lanes<E, 4>> b = sampleTexture(v, smp, Vec2<Lanes<E, 4>>{quadOf(uv.x, 1), quadOf(uv.y, 1)}, bias);
-  return {pairOf(a.x, b.x), pairOf(a.y, b.y), pairOf(a.z, b.z), pairOf(a.w, b.w)};
+  return pairOf(sampleTexture(v, smp, quadOf(uv, 0), bias), sampleTexture(v, smp, quadOf(uv, 1), bias));
 }
 
 }  // namespace softvk

@@ -91,8 +91,7 @@ class ShaderResources {
     if constexpr (std::is_same_v<T, Quad>) {
       return sampleCompareQuad(*b->image.view, *b->image.sampler, uv.x, uv.y, dref);
     } else if constexpr (std::is_same_v<T, QuadPair>) {
-      return pairOf(sampleCompareQuad(*b->image.view, *b->image.sampler, quadOf(uv.x, 0), quadOf(uv.y, 0), quadOf(dref, 0)),
-                    sampleCompareQuad(*b->image.view, *b->image.sampler, quadOf(uv.x, 1), quadOf(uv.y, 1), quadOf(dref, 1)));
+      return pairOf(textureCompare(set, binding, quadOf(uv, 0), quadOf(dref, 0)), textureCompare(set, binding, quadOf(uv, 1), quadOf(dref, 1)));
     } else if constexpr (is_lanes_v<T>) {
       T r;
       for (int i = 0; i < T::kWidth; ++i) {
@@ -212,9 +211,9 @@ class FragmentContext {
     if constexpr (std::is_same_v<T, QuadPair>) {
       Vec4<Quad> q[2]{};
       for (int h = 0; h < 2; ++h) {
-        if (liveQuads_ & (1u << h)) q[h] = resources_->texture(set, binding, Vec2<Quad>{quadOf(uv.x, h), quadOf(uv.y, h)}, bias);
+        if (liveQuads_ & (1u << h)) q[h] = resources_->texture(set, binding, quadOf(uv, h), bias);
       }
-      return {pairOf(q[0].x, q[1].x), pairOf(q[0].y, q[1].y), pairOf(q[0].z, q[1].z), pairOf(q[0].w, q[1].w)};
+      return pairOf(q[0], q[1]);
     } else {
       return resources_->texture(set, binding, uv, bias);
     }
@@ -224,7 +223,7 @@ class FragmentContext {
       Quad q[2]{};
       for (int h = 0; h < 2; ++h) {
         if (liveQuads_ & (1u << h)) {
-          q[h] = resources_->textureCompare(set, binding, Vec2<Quad>{quadOf(uv.x, h), quadOf(uv.y, h)}, quadOf(dref, h));
+          q[h] = resources_->textureCompare(set, binding, quadOf(uv, h), quadOf(dref, h));
         }
       }
       return pairOf(q[0], q[1]);
