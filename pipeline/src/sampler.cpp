@@ -228,7 +228,7 @@ Rgba8x2 decode8(__m256i texels, const float* srgbTable) {
     if (srgbTable != nullptr && ch < 3) {
       r.c[ch] = _mm256_i32gather_ps(srgbTable, b, 4);
     } else {
-      r.c[ch] = _mm256_set_m128(unorm8ToFloat(_mm256_extracti128_si256(b, 1)), unorm8ToFloat(_mm256_castsi256_si128(b)));
+      r.c[ch] = unorm8ToFloat(b);
     }
   }
   return r;

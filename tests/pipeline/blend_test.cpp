@@ -175,14 +175,83 @@ TEST(OutputMerger, OverBlendFastPathIsBitIdenticalToTheReference) {
   }
 }
 
+// Two horizontally adjacent quads written at once (the pair form of the fast
+// paths) against the reference on each quad: general blends, "over" and no
+// blending, every 8-lane coverage mask including one empty half, NaN and
+// out-of-range colours, both formats. The pair sits at x = 1 in rows 1-2 of
+// a 6×4 target, so a pixel it must not touch is on every side.
+TEST(OutputMerger, PairFastPathIsBitIdenticalToTheReferenceOnEachQuad) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> u(-0.2f, 1.2f);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  ColorBlendState blendState;
+  blendState.attachmentCount = 1;
+  DynamicValues dyn;
+  uint64_t compared = 0;
+  for (VkFormat format : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_B8G8R8A8_UNORM}) {
+    for (int caseIndex = 0; caseIndex < 15 * 15 + 2; ++caseIndex) {
+      VkPipelineColorBlendAttachmentState& st = blendState.attachments[0];
+      st = {};
+      st.colorWriteMask = 0xf;
+      if (caseIndex < 15 * 15 + 1) {
+        st.blendEnable = VK_TRUE;
+        st.srcColorBlendFactor = kFactors[caseIndex % 15];
+        st.dstColorBlendFactor = kFactors[(caseIndex / 15) % 15];
+        st.srcAlphaBlendFactor = kFactors[(caseIndex / 15) % 15];
+        st.dstAlphaBlendFactor = kFactors[caseIndex % 15];
+        st.colorBlendOp = kOps[caseIndex % 5];
+        st.alphaBlendOp = kOps[(caseIndex + 2) % 5];
+      }
+      if (caseIndex == 15 * 15) {  // the "over" path
+        st.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+        st.dstColorBlendFactor = st.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+        st.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+        st.colorBlendOp = st.alphaBlendOp = VK_BLEND_OP_ADD;
+      }
+      blendState.blendConstants = {u(rng), u(rng), u(rng), u(rng)};
+      for (uint32_t m = 1; m < 256; m += caseIndex >= 15 * 15 ? 1 : 37) {
+        std::vector<std::byte> a(6 * 4 * 4), b;
+        for (std::byte& x : a) x = std::byte(byte(rng));
+        b = a;
+        Vec4<QuadPair> c;
+        for (int ch = 0; ch < 4; ++ch) {
+          for (int l = 0; l < 8; ++l) c[ch][l] = (m % 7 == 0 && l == 2 * ch) ? nan : u(rng);
+        }
+        OutputMergerOps ops;
+        ops.blend = &blendState;
+        ops.dynamic = &dyn;
+        ops.colorCount = 1;
+        ops.color[0] = {a.data(), 24, format, 4};
+        writePairWith(outputFastPath(ops), ops, 1, 1, m, c);
+        ops.color[0].data = b.data();
+        for (int h = 0; h < 2; ++h) {
+          const Vec4<Quad> q = quadOf(c, h);
+          writeQuadReference(ops, 1 + 2 * h, 1, (m >> (4 * h)) & 0xf, &q);
+        }
+        ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size()), 0) << "case " << caseIndex << " mask " << m << " format " << format;
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2u * (225 * 7 + 2 * 255));
+}
+
 #if defined(__AVX2__)
-// The fast path reads destination bytes as v · (1/255) in double rounded to
-// float; that must be the quotient v / 255.0f for every byte.
+// The fast paths read bytes as v · (1/255) in float corrected by one FMA on
+// the residual; that must be the quotient v / 255.0f for every byte, on
+// quads and on pairs.
 TEST(OutputMerger, Unorm8ToFloatIsTheQuotientForEveryByte) {
-  for (int v = 0; v < 256; v += 4) {
-    alignas(16) float got[4];
-    _mm_store_ps(got, unorm8ToFloat(_mm_setr_epi32(v, v + 1, v + 2, v + 3)));
-    for (int l = 0; l < 4; ++l) ASSERT_EQ(got[l], static_cast<float>(v + l) / 255.0f) << v + l;
+  for (int v = 0; v < 256; v += 8) {
+    alignas(32) float quad[4], pair[8];
+    _mm_store_ps(quad, unorm8ToFloat(_mm_setr_epi32(v, v + 1, v + 2, v + 3)));
+    _mm256_store_ps(pair, unorm8ToFloat(_mm256_setr_epi32(v, v + 1, v + 2, v + 3, v + 4, v + 5, v + 6, v + 7)));
+    for (int l = 0; l < 8; ++l) {
+      if (l < 4) {
+        ASSERT_EQ(quad[l], static_cast<float>(v + l) / 255.0f) << v + l;
+      }
+      ASSERT_EQ(pair[l], static_cast<float>(v + l) / 255.0f) << v + l;
+    }
   }
 }
 #endif

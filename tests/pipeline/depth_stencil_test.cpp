@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "softvk/pipeline/depth_stencil.hpp"
+#include "softvk/pipeline/fast_paths.hpp"
 #include "softvk/pipeline/format.hpp"
 
 namespace softvk {
@@ -133,6 +134,48 @@ TEST(DepthStencil, D32FastPathIsBitIdenticalToTheReference) {
         const uint32_t reference = depthStencilQuadReference(o, 0, 0, m, z, true);
         ASSERT_EQ(fast, reference) << "op " << op << " variant " << variant << " trial " << trial;
         ASSERT_EQ(std::memcmp(a.data(), b.data(), 16), 0) << "op " << op << " variant " << variant << " trial " << trial;
+      }
+    }
+  }
+}
+
+// Two horizontally adjacent quads tested at once (depthTestPair) against the
+// reference on each quad: every compare op, writes on and off, depth clamp,
+// every 8-lane mask, NaN and out-of-range depths. The pair sits at x = 1 in
+// rows 1-2 of a 6×4 D32 target, so untouched texels surround it.
+TEST(DepthStencil, PairTestIsBitIdenticalToTheReferenceOnEachQuad) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-0.25f, 1.25f);
+  for (int op = VK_COMPARE_OP_NEVER; op <= VK_COMPARE_OP_ALWAYS; ++op) {
+    for (int variant = 0; variant < 8; ++variant) {
+      for (uint32_t m = 0; m < 256; ++m) {
+        std::vector<std::byte> a(6 * 4 * 4), b;
+        for (size_t i = 0; i < a.size() / 4; ++i) {
+          const float v = std::clamp(u(rng), 0.0f, 1.0f);
+          std::memcpy(a.data() + i * 4, &v, 4);
+        }
+        b = a;
+        float z[8];
+        for (float& v : z) v = u(rng);
+        if (m % 13 == 0) z[m % 8] = std::numeric_limits<float>::quiet_NaN();
+        DepthStencilState st;
+        st.depthTestEnable = variant < 6;
+        st.depthWriteEnable = (variant & 1) != 0;
+        st.depthCompareOp = VkCompareOp(op);
+        DynamicValues dyn;
+        DepthStencilOps o;
+        o.state = &st;
+        o.dynamic = &dyn;
+        o.depthClamp = (variant & 2) != 0;
+        o.viewportMinDepth = 0.2f;
+        o.viewportMaxDepth = 0.8f;
+        o.target = {a.data(), 24, VK_FORMAT_D32_SFLOAT, 4, true, false};
+        const uint32_t pair = depthTestPair(depthFastPath(o), o, 1, 1, m, z, true);
+        o.target.data = b.data();
+        const uint32_t left = depthStencilQuadReference(o, 1, 1, m & 0xf, z, true);
+        const uint32_t right = depthStencilQuadReference(o, 3, 1, m >> 4, z + 4, true);
+        ASSERT_EQ(pair, left | right << 4) << "op " << op << " variant " << variant << " mask " << m;
+        ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size()), 0) << "op " << op << " variant " << variant << " mask " << m;
       }
     }
   }

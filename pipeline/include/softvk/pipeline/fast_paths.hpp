@@ -10,6 +10,9 @@
 //   - one 8-bit UNORM RGBA/BGRA colour attachment, all channels written,
 //     blended or not, with the "over" blend and blending off specialized
 //     (AVX2 builds; SOFTVK_ARCH=x86-64-v3 is the default).
+// The depth and colour paths also take two horizontally adjacent quads at
+// once on 256-bit registers (depthTestPair, writePairWith), which the
+// fragment entry uses for the pairs of quads it shades side by side in a row.
 #pragma once
 
 #include <algorithm>
@@ -18,6 +21,9 @@
 
 #if defined(__AVX2__)
 #include <immintrin.h>
+#if !defined(__FMA__)
+#error "softvk's AVX2 paths also use FMA: build for x86-64-v3 or later (SOFTVK_ARCH)"
+#endif
 #endif
 
 #include "softvk/pipeline/depth_stencil.hpp"
@@ -42,6 +48,97 @@ inline void storeQuad32(std::byte* row0, std::byte* row1, __m128i lanes, __m128i
   _mm_maskstore_epi32(reinterpret_cast<int*>(row0), _mm_unpacklo_epi64(lanes, _mm_setzero_si128()), value);
   _mm_maskstore_epi32(reinterpret_cast<int*>(row1), _mm_unpackhi_epi64(lanes, _mm_setzero_si128()), _mm_unpackhi_epi64(value, value));
 }
+
+// The same operations on a quad (__m128, lanes TL, TR, BL, BR) or on two
+// horizontally adjacent quads (__m256: the left quad's four lanes, then the
+// right one's, whose top-left pixel is at x + 2). Float +, -, * are the
+// vector extensions' (addps, subps, mulps); min/max keep SSE's operand order.
+inline __m128 vmin(__m128 a, __m128 b) { return _mm_min_ps(a, b); }
+inline __m256 vmin(__m256 a, __m256 b) { return _mm256_min_ps(a, b); }
+inline __m128 vmax(__m128 a, __m128 b) { return _mm_max_ps(a, b); }
+inline __m256 vmax(__m256 a, __m256 b) { return _mm256_max_ps(a, b); }
+template <int kPredicate> __m128 vcmp(__m128 a, __m128 b) { return _mm_cmp_ps(a, b, kPredicate); }
+template <int kPredicate> __m256 vcmp(__m256 a, __m256 b) { return _mm256_cmp_ps(a, b, kPredicate); }
+inline __m128 vblend(__m128 a, __m128 b, __m128 m) { return _mm_blendv_ps(a, b, m); }
+inline __m256 vblend(__m256 a, __m256 b, __m256 m) { return _mm256_blendv_ps(a, b, m); }
+inline uint32_t laneBits(__m128 m) { return static_cast<uint32_t>(_mm_movemask_ps(m)); }
+inline uint32_t laneBits(__m256 m) { return static_cast<uint32_t>(_mm256_movemask_ps(m)); }
+inline __m128i asInt(__m128 a) { return _mm_castps_si128(a); }
+inline __m256i asInt(__m256 a) { return _mm256_castps_si256(a); }
+inline __m128 asFloat(__m128i a) { return _mm_castsi128_ps(a); }
+inline __m256 asFloat(__m256i a) { return _mm256_castsi256_ps(a); }
+inline __m128i vand(__m128i a, __m128i b) { return _mm_and_si128(a, b); }
+inline __m256i vand(__m256i a, __m256i b) { return _mm256_and_si256(a, b); }
+inline __m128i vor(__m128i a, __m128i b) { return _mm_or_si128(a, b); }
+inline __m256i vor(__m256i a, __m256i b) { return _mm256_or_si256(a, b); }
+inline __m128i shiftLeft(__m128i a, int n) { return _mm_slli_epi32(a, n); }
+inline __m256i shiftLeft(__m256i a, int n) { return _mm256_slli_epi32(a, n); }
+inline __m128i shiftRight(__m128i a, int n) { return _mm_srli_epi32(a, n); }
+inline __m256i shiftRight(__m256i a, int n) { return _mm256_srli_epi32(a, n); }
+
+// Where the lanes are in memory: rows y and y + 1 of a 32-bit-per-texel
+// target. Unless `whole`, only the lanes set in `lanes` are read or written.
+struct QuadRows {
+  using F = __m128;
+  using I = __m128i;
+  struct Channels {
+    F c[4];
+  };
+  static constexpr uint32_t kWhole = 0xf;
+  static F splat(float s) { return _mm_set1_ps(s); }
+  static I splatInt(int32_t s) { return _mm_set1_epi32(s); }
+  static I lanes(uint32_t mask) { return quadLaneMask(mask); }
+  static F loadDepths(const float* z) { return _mm_loadu_ps(z); }
+  static I load(const std::byte* row0, const std::byte* row1, bool whole, I lanes) {
+    if (!whole) return loadQuad32(row0, row1, lanes);
+    return _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0)), _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row1)));
+  }
+  static void store(std::byte* row0, std::byte* row1, bool whole, I lanes, I v) {
+    if (!whole) return storeQuad32(row0, row1, lanes, v);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(row0), v);
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(row1), _mm_unpackhi_epi64(v, v));
+  }
+};
+
+struct PairRows {
+  using F = __m256;
+  using I = __m256i;
+  struct Channels {
+    F c[4];
+  };
+  static constexpr uint32_t kWhole = 0xff;
+  static F splat(float s) { return _mm256_set1_ps(s); }
+  static I splatInt(int32_t s) { return _mm256_set1_epi32(s); }
+  static I lanes(uint32_t mask) {
+    const __m256i bits = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    return _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(static_cast<int32_t>(mask)), bits), bits);
+  }
+  static F loadDepths(const float* z) { return _mm256_loadu_ps(z); }
+  // A row holds the left quad's two lanes, then the right one's.
+  static I fromRows(__m128i row0, __m128i row1) {
+    return _mm256_set_m128i(_mm_unpackhi_epi64(row0, row1), _mm_unpacklo_epi64(row0, row1));
+  }
+  static __m128i row(I v, int r) {
+    const __m128i left = _mm256_castsi256_si128(v), right = _mm256_extracti128_si256(v, 1);
+    return r == 0 ? _mm_unpacklo_epi64(left, right) : _mm_unpackhi_epi64(left, right);
+  }
+  static I load(const std::byte* row0, const std::byte* row1, bool whole, I lanes) {
+    if (!whole) {
+      return fromRows(_mm_maskload_epi32(reinterpret_cast<const int*>(row0), row(lanes, 0)),
+                      _mm_maskload_epi32(reinterpret_cast<const int*>(row1), row(lanes, 1)));
+    }
+    return fromRows(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row0)), _mm_loadu_si128(reinterpret_cast<const __m128i*>(row1)));
+  }
+  static void store(std::byte* row0, std::byte* row1, bool whole, I lanes, I v) {
+    if (!whole) {
+      _mm_maskstore_epi32(reinterpret_cast<int*>(row0), row(lanes, 0), row(v, 0));
+      _mm_maskstore_epi32(reinterpret_cast<int*>(row1), row(lanes, 1), row(v, 1));
+      return;
+    }
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row0), row(v, 0));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(row1), row(v, 1));
+  }
+};
 #endif
 
 // ------------------------------------------------------------------ depth --
@@ -65,48 +162,49 @@ inline DepthFastPath depthFastPath(const DepthStencilOps& ops) {
   }
 }
 
+#if defined(__AVX2__)
+// The lanes of Rows on registers: the same clamps and compares as the
+// per-lane loop below, lane for lane.
+template <DepthFastPath kOp, class Rows>
+inline uint32_t depthLanesD32(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z) {
+  using F = typename Rows::F;
+  const DepthStencilTarget& t = ops.target;
+  std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
+  std::byte* row1 = row0 + t.rowPitch;
+  const bool whole = mask == Rows::kWhole;
+  const auto lanes = Rows::lanes(mask);
+  auto clamp = [](F v, F lo, F hi) {  // std::clamp(v, lo, hi): v < lo ? lo : hi < v ? hi : v
+    v = vblend(v, lo, vcmp<_CMP_LT_OQ>(v, lo));
+    return vblend(v, hi, vcmp<_CMP_LT_OQ>(hi, v));
+  };
+  F zq = clamp(Rows::loadDepths(z), Rows::splat(0.0f), Rows::splat(1.0f));
+  if (ops.depthClamp) {
+    zq = clamp(zq, Rows::splat(std::min(ops.viewportMinDepth, ops.viewportMaxDepth)), Rows::splat(std::max(ops.viewportMinDepth, ops.viewportMaxDepth)));
+  }
+  const F stored = asFloat(Rows::load(row0, row1, whole, lanes));
+  F ok;
+  if constexpr (kOp == DepthFastPath::Less) ok = vcmp<_CMP_LT_OQ>(zq, stored);
+  else if constexpr (kOp == DepthFastPath::LessOrEqual) ok = vcmp<_CMP_LE_OQ>(zq, stored);
+  else if constexpr (kOp == DepthFastPath::Greater) ok = vcmp<_CMP_GT_OQ>(zq, stored);
+  else ok = vcmp<_CMP_GE_OQ>(zq, stored);
+  const auto passLanes = vand(asInt(ok), lanes);
+  const uint32_t pass = laneBits(asFloat(passLanes));
+  if (ops.state->depthWriteEnable && pass != 0) {
+    // Whole: every texel rewritten, the failing lanes with what they held;
+    // else the passing lanes only.
+    Rows::store(row0, row1, whole, passLanes, asInt(whole ? vblend(stored, zq, ok) : zq));
+  }
+  return pass;
+}
+#endif
+
 template <DepthFastPath kOp>
 inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z) {
+#if defined(__AVX2__)
+  return depthLanesD32<kOp, QuadRows>(ops, x, y, mask, z);
+#else
   const DepthStencilTarget& t = ops.target;
   const bool write = ops.state->depthWriteEnable;
-#if defined(__AVX2__)
-  {  // the quad on one register: the same clamps and compares, lane for lane
-    std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
-    std::byte* row1 = row0 + t.rowPitch;
-    const bool whole = mask == 0xf;  // else only the covered lanes' texels are touched (masked loads and stores)
-    const __m128i lanes = quadLaneMask(mask);
-    __m128 zq = _mm_loadu_ps(z);
-    auto clamp = [](__m128 v, __m128 lo, __m128 hi) {  // std::clamp(v, lo, hi): v < lo ? lo : hi < v ? hi : v
-      v = _mm_blendv_ps(v, lo, _mm_cmp_ps(v, lo, _CMP_LT_OQ));
-      return _mm_blendv_ps(v, hi, _mm_cmp_ps(hi, v, _CMP_LT_OQ));
-    };
-    zq = clamp(zq, _mm_setzero_ps(), _mm_set1_ps(1.0f));
-    if (ops.depthClamp) {
-      zq = clamp(zq, _mm_set1_ps(std::min(ops.viewportMinDepth, ops.viewportMaxDepth)),
-                 _mm_set1_ps(std::max(ops.viewportMinDepth, ops.viewportMaxDepth)));
-    }
-    const __m128 stored = _mm_castsi128_ps(
-        whole ? _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(row0)), _mm_loadl_epi64(reinterpret_cast<const __m128i*>(row1)))
-              : loadQuad32(row0, row1, lanes));
-    __m128 ok;
-    if constexpr (kOp == DepthFastPath::Less) ok = _mm_cmp_ps(zq, stored, _CMP_LT_OQ);
-    else if constexpr (kOp == DepthFastPath::LessOrEqual) ok = _mm_cmp_ps(zq, stored, _CMP_LE_OQ);
-    else if constexpr (kOp == DepthFastPath::Greater) ok = _mm_cmp_ps(zq, stored, _CMP_GT_OQ);
-    else ok = _mm_cmp_ps(zq, stored, _CMP_GE_OQ);
-    const __m128i passLanes = _mm_and_si128(_mm_castps_si128(ok), lanes);
-    const uint32_t pass = static_cast<uint32_t>(_mm_movemask_ps(_mm_castsi128_ps(passLanes)));
-    if (write && pass != 0) {
-      if (whole) {
-        const __m128i merged = _mm_castps_si128(_mm_blendv_ps(stored, zq, ok));
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(row0), merged);
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(row1), _mm_unpackhi_epi64(merged, merged));
-      } else {
-        storeQuad32(row0, row1, passLanes, _mm_castps_si128(zq));
-      }
-    }
-    return pass;
-  }
-#endif
   uint32_t pass = 0;
   for (uint32_t lane = 0; lane < 4; ++lane) {
     if (!(mask & (1u << lane))) continue;
@@ -126,6 +224,7 @@ inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, u
     }
   }
   return pass;
+#endif
 }
 
 // depthStencilQuad with the fast path already chosen.
@@ -140,6 +239,27 @@ inline uint32_t depthTestQuad(DepthFastPath path, const DepthStencilOps& ops, in
     case DepthFastPath::None: break;
   }
   return depthStencilQuadReference(ops, x, y, mask, z, frontFacing);
+}
+
+// The same on two horizontally adjacent quads (the second's top-left pixel at
+// x + 2): `mask` and the result hold the left quad's lanes in bits 0-3 and the
+// right one's in bits 4-7, `z` their eight depths in that order. They are
+// distinct pixels, so testing them together gives what two quad tests give.
+inline uint32_t depthTestPair(DepthFastPath path, const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z,
+                              bool frontFacing) {
+#if defined(__AVX2__)
+  switch (path) {
+    case DepthFastPath::Off: return mask;
+    case DepthFastPath::Less: return depthLanesD32<DepthFastPath::Less, PairRows>(ops, x, y, mask, z);
+    case DepthFastPath::LessOrEqual: return depthLanesD32<DepthFastPath::LessOrEqual, PairRows>(ops, x, y, mask, z);
+    case DepthFastPath::Greater: return depthLanesD32<DepthFastPath::Greater, PairRows>(ops, x, y, mask, z);
+    case DepthFastPath::GreaterOrEqual: return depthLanesD32<DepthFastPath::GreaterOrEqual, PairRows>(ops, x, y, mask, z);
+    case DepthFastPath::None: break;
+  }
+#endif
+  const uint32_t left = (mask & 0xf) != 0 ? depthTestQuad(path, ops, x, y, mask & 0xf, z, frontFacing) : 0;
+  const uint32_t right = (mask >> 4) != 0 ? depthTestQuad(path, ops, x + 2, y, mask >> 4, z + 4, frontFacing) : 0;
+  return left | right << 4;
 }
 
 // ----------------------------------------------------------------- colour --
@@ -177,124 +297,145 @@ inline OutputFastPath outputFastPath(const OutputMergerOps& ops) {
 }
 
 #if defined(__AVX2__)
-// One 128-bit register per channel holds the quad's four lanes; the blend
-// factors are chosen once per quad. The arithmetic is the reference's
-// (writeColor → blend → storeColor) operation for operation, with min/max
-// operands ordered to match std::min/std::max, so the bytes are identical
-// (tests/pipeline/blend_test.cpp: every factor pair and op, NaN included).
-struct Channels {
-  __m128 c[4];
-};
+// One register per channel holds the lanes (QuadRows or PairRows); the
+// blend factors are chosen once per quad or pair. The arithmetic is the
+// reference's (writeColor → blend → storeColor) operation for operation,
+// with min/max operands ordered to match std::min/std::max, so the bytes are
+// identical (tests/pipeline/blend_test.cpp: every factor pair and op, NaN
+// included).
+// clamp(x, 0, 1), NaN -> 0 (maxps returns the second operand on NaN)
+inline __m128 clamp01(__m128 x) { return vmin(vmax(x, _mm_setzero_ps()), _mm_set1_ps(1.0f)); }
+inline __m256 clamp01(__m256 x) { return vmin(vmax(x, _mm256_setzero_ps()), _mm256_set1_ps(1.0f)); }
+// std::min(a, b) = b < a ? b : a; std::max(a, b) = a < b ? b : a
+inline __m128 stdMin(__m128 a, __m128 b) { return vmin(b, a); }
+inline __m256 stdMin(__m256 a, __m256 b) { return vmin(b, a); }
+inline __m128 stdMax(__m128 a, __m128 b) { return vmax(b, a); }
+inline __m256 stdMax(__m256 a, __m256 b) { return vmax(b, a); }
 
-inline __m128 saturate4(__m128 x) {  // clamp(x, 0, 1), NaN -> 0 (maxps returns the second operand on NaN)
-  return _mm_min_ps(_mm_max_ps(x, _mm_setzero_ps()), _mm_set1_ps(1.0f));
-}
-inline __m128 stdMin(__m128 a, __m128 b) { return _mm_min_ps(b, a); }  // std::min(a, b) = b < a ? b : a
-inline __m128 stdMax(__m128 a, __m128 b) { return _mm_max_ps(b, a); }  // std::max(a, b) = a < b ? b : a
-
-inline __m128 factor(VkBlendFactor f, int c, const Channels& s, const Channels& d, const std::array<float, 4>& k) {
-  const __m128 one = _mm_set1_ps(1.0f);
+template <class Rows>
+inline typename Rows::F factor(VkBlendFactor f, int c, const typename Rows::Channels& s, const typename Rows::Channels& d,
+                               const std::array<float, 4>& k) {
+  const typename Rows::F one = Rows::splat(1.0f);
   switch (f) {
-    case VK_BLEND_FACTOR_ZERO: return _mm_setzero_ps();
+    case VK_BLEND_FACTOR_ZERO: return Rows::splat(0.0f);
     case VK_BLEND_FACTOR_ONE: return one;
     case VK_BLEND_FACTOR_SRC_COLOR: return s.c[c];
-    case VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR: return _mm_sub_ps(one, s.c[c]);
+    case VK_BLEND_FACTOR_ONE_MINUS_SRC_COLOR: return one - s.c[c];
     case VK_BLEND_FACTOR_DST_COLOR: return d.c[c];
-    case VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR: return _mm_sub_ps(one, d.c[c]);
+    case VK_BLEND_FACTOR_ONE_MINUS_DST_COLOR: return one - d.c[c];
     case VK_BLEND_FACTOR_SRC_ALPHA: return s.c[3];
-    case VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA: return _mm_sub_ps(one, s.c[3]);
+    case VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA: return one - s.c[3];
     case VK_BLEND_FACTOR_DST_ALPHA: return d.c[3];
-    case VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA: return _mm_sub_ps(one, d.c[3]);
-    case VK_BLEND_FACTOR_CONSTANT_COLOR: return _mm_set1_ps(k[static_cast<size_t>(c)]);
-    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR: return _mm_set1_ps(1.0f - k[static_cast<size_t>(c)]);
-    case VK_BLEND_FACTOR_CONSTANT_ALPHA: return _mm_set1_ps(k[3]);
-    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA: return _mm_set1_ps(1.0f - k[3]);
-    case VK_BLEND_FACTOR_SRC_ALPHA_SATURATE: return c == 3 ? one : stdMin(s.c[3], _mm_sub_ps(one, d.c[3]));
-    default: return _mm_setzero_ps();
+    case VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA: return one - d.c[3];
+    case VK_BLEND_FACTOR_CONSTANT_COLOR: return Rows::splat(k[static_cast<size_t>(c)]);
+    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_COLOR: return Rows::splat(1.0f - k[static_cast<size_t>(c)]);
+    case VK_BLEND_FACTOR_CONSTANT_ALPHA: return Rows::splat(k[3]);
+    case VK_BLEND_FACTOR_ONE_MINUS_CONSTANT_ALPHA: return Rows::splat(1.0f - k[3]);
+    case VK_BLEND_FACTOR_SRC_ALPHA_SATURATE: return c == 3 ? one : stdMin(s.c[3], one - d.c[3]);
+    default: return Rows::splat(0.0f);
   }
 }
 
-inline __m128 blendOp(VkBlendOp op, __m128 s, __m128 sf, __m128 d, __m128 df) {
+template <class Rows>
+inline typename Rows::F blendOp(VkBlendOp op, typename Rows::F s, typename Rows::F sf, typename Rows::F d, typename Rows::F df) {
   switch (op) {
-    case VK_BLEND_OP_ADD: return _mm_add_ps(_mm_mul_ps(s, sf), _mm_mul_ps(d, df));
-    case VK_BLEND_OP_SUBTRACT: return _mm_sub_ps(_mm_mul_ps(s, sf), _mm_mul_ps(d, df));
-    case VK_BLEND_OP_REVERSE_SUBTRACT: return _mm_sub_ps(_mm_mul_ps(d, df), _mm_mul_ps(s, sf));
+    case VK_BLEND_OP_ADD: return s * sf + d * df;
+    case VK_BLEND_OP_SUBTRACT: return s * sf - d * df;
+    case VK_BLEND_OP_REVERSE_SUBTRACT: return d * df - s * sf;
     case VK_BLEND_OP_MIN: return stdMin(s, d);
     case VK_BLEND_OP_MAX: return stdMax(s, d);
     default: return s;
   }
 }
 
-// floatToUnorm(v, 8) on four lanes: saturate, then the exact product v·255
-// (in double) rounded to nearest even by the conversion itself (the
-// default rounding mode, which all of softvk's float arithmetic assumes).
+// floatToUnorm(v, 8): saturate, then the exact product v·255 (in double)
+// rounded to nearest even by the conversion itself (the default rounding
+// mode, which all of softvk's float arithmetic assumes).
 inline __m128i toUnorm8(__m128 v) {
-  return _mm256_cvtpd_epi32(_mm256_mul_pd(_mm256_cvtps_pd(saturate4(v)), _mm256_set1_pd(255.0)));
+  return _mm256_cvtpd_epi32(_mm256_mul_pd(_mm256_cvtps_pd(clamp01(v)), _mm256_set1_pd(255.0)));
+}
+inline __m256i toUnorm8(__m256 v) {
+  return _mm256_set_m128i(toUnorm8(_mm256_extractf128_ps(v, 1)), toUnorm8(_mm256_castps256_ps128(v)));
 }
 
-// unormToFloat(v, 8) = v / 255.0f on four lanes: v · (1/255) in double
-// rounded to float is the correctly rounded quotient for every v in
-// [0, 255] (tests/pipeline/blend_test.cpp checks all 256), and cheaper than
-// the division.
+// unormToFloat(v, 8) = v / 255.0f: q = v·(1/255) in float, then one
+// correction by the exact residual v − 255q (an FMA): the correctly rounded
+// quotient for every v in [0, 255] (tests/pipeline/blend_test.cpp checks all
+// 256; q alone is wrong for 126 of them), and cheaper than the division.
 inline __m128 unorm8ToFloat(__m128i v) {
-  return _mm256_cvtpd_ps(_mm256_mul_pd(_mm256_cvtepi32_pd(v), _mm256_set1_pd(1.0 / 255.0)));
+  const __m128 f = _mm_cvtepi32_ps(v), r = _mm_set1_ps(1.0f / 255.0f), q = f * r;
+  return _mm_fmadd_ps(_mm_fnmadd_ps(q, _mm_set1_ps(255.0f), f), r, q);
+}
+inline __m256 unorm8ToFloat(__m256i v) {
+  const __m256 f = _mm256_cvtepi32_ps(v), r = _mm256_set1_ps(1.0f / 255.0f), q = f * r;
+  return _mm256_fmadd_ps(_mm256_fnmadd_ps(q, _mm256_set1_ps(255.0f), f), r, q);
 }
 
 enum class BlendKind : uint8_t { Opaque, Over, General };
 
-template <bool kBgra, BlendKind kKind>
-inline void writeQuadUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>& src) {
+template <bool kBgra, BlendKind kKind, class Rows>
+inline void writeUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const typename Rows::Channels& src) {
+  using F = typename Rows::F;
+  using I = typename Rows::I;
   const ColorTarget& t = ops.color[0];
   const VkPipelineColorBlendAttachmentState& st = ops.blend->attachments[0];
   std::byte* row0 = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * 4;
-  auto texel = [&](int l) { return row0 + static_cast<size_t>(l >> 1) * t.rowPitch + static_cast<size_t>(l & 1) * 4; };
+  std::byte* row1 = row0 + t.rowPitch;
+  const bool whole = mask == Rows::kWhole;
+  const I lanes = whole ? I{} : Rows::lanes(mask);
   constexpr int kShift[4] = {kBgra ? 16 : 0, 8, kBgra ? 0 : 16, 24};  // bit position of channel c in a pixel word
-  Channels s{{__m128(src.x.v), __m128(src.y.v), __m128(src.z.v), __m128(src.w.v)}};
-  Channels out = s;
+  typename Rows::Channels s = src;
+  typename Rows::Channels out = s;
   if (kKind != BlendKind::Opaque && st.blendEnable) {
-    __m128i pixels;
-    if (mask == 0xf) {
-      pixels = _mm_unpacklo_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(0))),
-                                  _mm_loadl_epi64(reinterpret_cast<const __m128i*>(texel(2))));
-    } else {
-      pixels = loadQuad32(texel(0), texel(2), quadLaneMask(mask));
-    }
-    Channels d;
-    const __m128i byteMask = _mm_set1_epi32(0xff);
-    d.c[0] = unorm8ToFloat(_mm_and_si128(_mm_srli_epi32(pixels, kShift[0]), byteMask));
-    d.c[1] = unorm8ToFloat(_mm_and_si128(_mm_srli_epi32(pixels, kShift[1]), byteMask));
-    d.c[2] = unorm8ToFloat(_mm_and_si128(_mm_srli_epi32(pixels, kShift[2]), byteMask));
-    d.c[3] = unorm8ToFloat(_mm_srli_epi32(pixels, 24));
-    for (__m128& v : s.c) v = saturate4(v);
+    const I pixels = Rows::load(row0, row1, whole, lanes);
+    typename Rows::Channels d;
+    const I byteMask = Rows::splatInt(0xff);
+    d.c[0] = unorm8ToFloat(vand(shiftRight(pixels, kShift[0]), byteMask));
+    d.c[1] = unorm8ToFloat(vand(shiftRight(pixels, kShift[1]), byteMask));
+    d.c[2] = unorm8ToFloat(vand(shiftRight(pixels, kShift[2]), byteMask));
+    d.c[3] = unorm8ToFloat(shiftRight(pixels, 24));
+    for (F& v : s.c) v = clamp01(v);
     if constexpr (kKind == BlendKind::Over) {
       // blendOp(ADD, s, SRC_ALPHA, d, ONE_MINUS_SRC_ALPHA) and, for alpha,
       // the source factor ONE (s·1 = s exactly) or SRC_ALPHA.
-      const __m128 one = _mm_set1_ps(1.0f);
-      const __m128 invA = _mm_sub_ps(one, s.c[3]);
-      for (int c = 0; c < 3; ++c) out.c[c] = _mm_add_ps(_mm_mul_ps(s.c[c], s.c[3]), _mm_mul_ps(d.c[c], invA));
-      const __m128 srcAlpha = st.srcAlphaBlendFactor == VK_BLEND_FACTOR_ONE ? s.c[3] : _mm_mul_ps(s.c[3], s.c[3]);
-      out.c[3] = _mm_add_ps(srcAlpha, _mm_mul_ps(d.c[3], invA));
+      const F invA = Rows::splat(1.0f) - s.c[3];
+      for (int c = 0; c < 3; ++c) out.c[c] = s.c[c] * s.c[3] + d.c[c] * invA;
+      const F srcAlpha = st.srcAlphaBlendFactor == VK_BLEND_FACTOR_ONE ? s.c[3] : s.c[3] * s.c[3];
+      out.c[3] = srcAlpha + d.c[3] * invA;
     } else {
       std::array<float, 4> k = ops.dynamicBlendConstants ? ops.dynamic->blendConstants : ops.blend->blendConstants;
       for (float& v : k) v = std::clamp(v, 0.0f, 1.0f);
       for (int c = 0; c < 3; ++c) {
-        out.c[c] = blendOp(st.colorBlendOp, s.c[c], factor(st.srcColorBlendFactor, c, s, d, k), d.c[c],
-                           factor(st.dstColorBlendFactor, c, s, d, k));
+        out.c[c] = blendOp<Rows>(st.colorBlendOp, s.c[c], factor<Rows>(st.srcColorBlendFactor, c, s, d, k), d.c[c],
+                                 factor<Rows>(st.dstColorBlendFactor, c, s, d, k));
       }
-      out.c[3] = blendOp(st.alphaBlendOp, s.c[3], factor(st.srcAlphaBlendFactor, 3, s, d, k), d.c[3],
-                         factor(st.dstAlphaBlendFactor, 3, s, d, k));
+      out.c[3] = blendOp<Rows>(st.alphaBlendOp, s.c[3], factor<Rows>(st.srcAlphaBlendFactor, 3, s, d, k), d.c[3],
+                               factor<Rows>(st.dstAlphaBlendFactor, 3, s, d, k));
     }
   }
-  __m128i words = _mm_slli_epi32(toUnorm8(out.c[0]), kShift[0]);
-  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[1]), kShift[1]));
-  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[2]), kShift[2]));
-  words = _mm_or_si128(words, _mm_slli_epi32(toUnorm8(out.c[3]), kShift[3]));
-  if (mask == 0xf) {
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(texel(0)), words);
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(texel(2)), _mm_unpackhi_epi64(words, words));
-    return;
+  I words = shiftLeft(toUnorm8(out.c[0]), kShift[0]);
+  words = vor(words, shiftLeft(toUnorm8(out.c[1]), kShift[1]));
+  words = vor(words, shiftLeft(toUnorm8(out.c[2]), kShift[2]));
+  words = vor(words, shiftLeft(toUnorm8(out.c[3]), kShift[3]));
+  Rows::store(row0, row1, whole, lanes, words);
+}
+
+inline QuadRows::Channels channelsOf(const Vec4<Quad>& c) { return {{__m128(c.x.v), __m128(c.y.v), __m128(c.z.v), __m128(c.w.v)}}; }
+inline PairRows::Channels channelsOf(const Vec4<QuadPair>& c) { return {{__m256(c.x.v), __m256(c.y.v), __m256(c.z.v), __m256(c.w.v)}}; }
+
+// The fast paths on Rows' lanes; false for OutputFastPath::None.
+template <class Rows, class Color>
+inline bool writeFast(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Color& color) {
+  switch (path) {
+    case OutputFastPath::Rgba8: writeUnorm8<false, BlendKind::General, Rows>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Bgra8: writeUnorm8<true, BlendKind::General, Rows>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Rgba8Opaque: writeUnorm8<false, BlendKind::Opaque, Rows>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Bgra8Opaque: writeUnorm8<true, BlendKind::Opaque, Rows>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Rgba8Over: writeUnorm8<false, BlendKind::Over, Rows>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Bgra8Over: writeUnorm8<true, BlendKind::Over, Rows>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::None: break;
   }
-  storeQuad32(texel(0), texel(2), quadLaneMask(mask), words);
+  return false;
 }
 #endif  // __AVX2__
 
@@ -312,19 +453,25 @@ inline bool writesNoColor(const OutputMergerOps& ops) {
 // writeQuad with the fast path already chosen.
 inline void writeQuadWith(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<Quad>* colors) {
 #if defined(__AVX2__)
-  switch (path) {
-    case OutputFastPath::Rgba8: return writeQuadUnorm8<false, BlendKind::General>(ops, x, y, mask, colors[0]);
-    case OutputFastPath::Bgra8: return writeQuadUnorm8<true, BlendKind::General>(ops, x, y, mask, colors[0]);
-    case OutputFastPath::Rgba8Opaque: return writeQuadUnorm8<false, BlendKind::Opaque>(ops, x, y, mask, colors[0]);
-    case OutputFastPath::Bgra8Opaque: return writeQuadUnorm8<true, BlendKind::Opaque>(ops, x, y, mask, colors[0]);
-    case OutputFastPath::Rgba8Over: return writeQuadUnorm8<false, BlendKind::Over>(ops, x, y, mask, colors[0]);
-    case OutputFastPath::Bgra8Over: return writeQuadUnorm8<true, BlendKind::Over>(ops, x, y, mask, colors[0]);
-    case OutputFastPath::None: break;
-  }
+  if (writeFast<QuadRows>(path, ops, x, y, mask, colors[0])) return;
 #else
   (void)path;
 #endif
   writeQuadReference(ops, x, y, mask, colors);
+}
+
+// The same for one colour attachment on two horizontally adjacent quads (the
+// second's top-left pixel at x + 2; `mask` as depthTestPair's): distinct
+// pixels, so writing them together gives what two quad writes give.
+inline void writePairWith(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<QuadPair>& color) {
+#if defined(__AVX2__)
+  if (writeFast<PairRows>(path, ops, x, y, mask, color)) return;
+#endif
+  for (int h = 0; h < 2; ++h) {
+    const uint32_t m = (mask >> (4 * h)) & 0xf;
+    const Vec4<Quad> c = quadOf(color, h);
+    if (m != 0) writeQuadWith(path, ops, x + 2 * h, y, m, &c);
+  }
 }
 
 }  // namespace softvk

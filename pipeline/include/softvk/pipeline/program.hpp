@@ -110,9 +110,20 @@ template <class VS, class FS>
   const OutputFastPath outputPath = outputFastPath(*job.output);
   // Depth only: after the depth/stencil test there is nothing left to do.
   const bool depthOnly = !kMayDiscard && writesNoColor(*job.output);
-  auto depthTest = [&](const QuadCoverage& q, uint32_t m, const float* z) {
-    if (job.depthStencil->target.data == nullptr) return m;
-    return depthTestQuad(depthPath, *job.depthStencil, q.x, q.y, m, z, p.frontFacing);
+  const bool depthTarget = job.depthStencil->target.data != nullptr;
+  // Two quads at a time; side by side in a row (most pairs of a larger
+  // primitive) the depth test and the colour write also take both at once.
+  auto depthTest = [&](const QuadCoverage* const* qs, bool adjacent, uint32_t* m, const float* z) {
+    if (!depthTarget) return;
+    if (adjacent) {
+      const uint32_t pass = depthTestPair(depthPath, *job.depthStencil, qs[0]->x, qs[0]->y, m[0] | m[1] << 4, z, p.frontFacing);
+      m[0] = pass & 0xf;
+      m[1] = pass >> 4;
+      return;
+    }
+    for (int h = 0; h < 2; ++h) {
+      if (m[h] != 0) m[h] = depthTestQuad(depthPath, *job.depthStencil, qs[h]->x, qs[h]->y, m[h], z + 4 * h, p.frontFacing);
+    }
   };
   // Two quads at a time (a primitive's quads are distinct pixels, so their
   // order does not matter); a lone last quad fills both halves, the second
@@ -128,11 +139,9 @@ template <class VS, class FS>
     const QuadPair zq = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
     alignas(32) float z[8];  // quad h's depths at z + 4h, for the depth tests
     std::memcpy(z, &zq, sizeof(z));
-    uint32_t mask[2] = {0, 0};
-    for (uint32_t h = 0; h < count; ++h) {
-      mask[h] = qs[h]->mask;
-      if constexpr (!kMayDiscard) mask[h] = depthTest(*qs[h], mask[h], z + 4 * h);
-    }
+    const bool adjacent = count == 2 && qs[1]->y == qs[0]->y && qs[1]->x == qs[0]->x + 2;
+    uint32_t mask[2] = {qs[0]->mask, count == 2 ? qs[1]->mask : 0u};
+    if constexpr (!kMayDiscard) depthTest(qs, adjacent, mask, z);
     if constexpr (!kMayDiscard) {
       if ((mask[0] | mask[1]) == 0 || depthOnly) continue;
     }
@@ -152,15 +161,19 @@ template <class VS, class FS>
     const Vec4<QuadPair> fragCoord{pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
     FragmentContext<QuadPair> ctx(*job.resources, fragCoord, p.frontFacing, live);
     const Vec4<QuadPair> color0 = fs(v, ctx);
+    if constexpr (kMayDiscard) {
+      for (int l = 0; l < 8; ++l) {
+        if (ctx.discarded()[l]) mask[l >> 2] &= ~(1u << (l & 3));
+      }
+      depthTest(qs, adjacent, mask, z);
+    }
+    if (adjacent && job.output->colorCount <= 1) {
+      if ((mask[0] | mask[1]) != 0) writePairWith(outputPath, *job.output, qs[0]->x, qs[0]->y, mask[0] | mask[1] << 4, color0);
+      continue;
+    }
     for (uint32_t h = 0; h < count; ++h) {
       const QuadCoverage& q = *qs[h];
-      uint32_t m = mask[h];
-      if constexpr (kMayDiscard) {
-        for (int l = 0; l < 4; ++l) {
-          if (ctx.discarded()[4 * static_cast<int>(h) + l]) m &= ~(1u << l);
-        }
-        m = depthTest(q, m, z + 4 * h);
-      }
+      const uint32_t m = mask[h];
       if (m == 0) continue;
       const Vec4<Quad> c = quadOf(color0, static_cast<int>(h));
       if (job.output->colorCount <= 1) {
