@@ -413,11 +413,12 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
     sc.blockHi.assign(blocks, 0);
     pool_.parallelFor(blocks, [&](uint32_t b) {
       const auto [begin, end] = blockRange(b);
+      uint32_t* stream = sc.slotStream.data();
+      fetchIndices(call.indexBuffer, call.indexType, uint64_t{call.first} + begin, end - begin, stream + begin);
       uint32_t lo = UINT32_MAX, hi = 0;
       for (uint32_t i = begin; i < end; ++i) {
-        const uint32_t vertex = fetchIndex(call.indexBuffer, call.indexType, uint64_t{call.first} + i) +
-                                static_cast<uint32_t>(call.vertexOffset);  // wraps like Vulkan's uint32
-        sc.slotStream[i] = vertex;
+        const uint32_t vertex = stream[i] + static_cast<uint32_t>(call.vertexOffset);  // wraps like Vulkan's uint32
+        stream[i] = vertex;
         lo = std::min(lo, vertex);
         hi = std::max(hi, vertex);
       }

@@ -1,5 +1,6 @@
 #include "softvk/pipeline/vertex_fetch.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 
@@ -123,6 +124,24 @@ uint32_t fetchIndex(const BufferView& ib, VkIndexType type, uint64_t element) {
   uint32_t v;
   std::memcpy(&v, ib.data + offset, 4);
   return v;
+}
+
+void fetchIndices(const BufferView& ib, VkIndexType type, uint64_t first, uint32_t count, uint32_t* out) {
+  const uint64_t size = type == VK_INDEX_TYPE_UINT16 ? 2 : 4;
+  // Elements wholly inside the buffer; the rest read as 0, as in fetchIndex.
+  const uint64_t inside = ib.data == nullptr ? 0 : ib.size / size;
+  const uint32_t valid = first >= inside ? 0 : static_cast<uint32_t>(std::min<uint64_t>(count, inside - first));
+  if (valid > 0 && size == 2) {
+    const std::byte* p = ib.data + first * 2;
+    for (uint32_t i = 0; i < valid; ++i) {
+      uint16_t v;
+      std::memcpy(&v, p + 2 * size_t{i}, 2);
+      out[i] = v;
+    }
+  } else if (valid > 0) {
+    std::memcpy(out, ib.data + first * 4, size_t{valid} * 4);
+  }
+  std::fill(out + valid, out + count, 0u);
 }
 
 }  // namespace softvk

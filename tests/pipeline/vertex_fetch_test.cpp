@@ -66,5 +66,31 @@ TEST(VertexFetch, PlannedFetchEqualsTheReference) {
   EXPECT_EQ(compared, 300u * 20u);
 }
 
+// A block of indices equals fetchIndex element by element: both index
+// types, blocks inside, straddling and past the end of the buffer (an odd
+// byte size too, whose last partial element reads as 0), and no buffer.
+TEST(VertexFetch, BlockOfIndicesEqualsOneAtATime) {
+  std::mt19937 rng(11);
+  std::vector<std::byte> bytes(1001);
+  for (std::byte& b : bytes) b = std::byte(rng() & 0xff);
+  uint64_t compared = 0;
+  for (VkIndexType type : {VK_INDEX_TYPE_UINT16, VK_INDEX_TYPE_UINT32}) {
+    for (const BufferView ib : {BufferView{bytes.data(), bytes.size()}, BufferView{bytes.data(), 0}, BufferView{nullptr, 64}}) {
+      for (uint64_t first : {uint64_t{0}, uint64_t{7}, uint64_t{240}, uint64_t{499}, uint64_t{500}, uint64_t{1} << 33}) {
+        for (uint32_t count : {0u, 1u, 13u, 300u}) {
+          std::vector<uint32_t> block(count + 1, 0xdeadbeef);
+          fetchIndices(ib, type, first, count, block.data());
+          for (uint32_t i = 0; i < count; ++i) {
+            ASSERT_EQ(block[i], fetchIndex(ib, type, first + i)) << "type " << type << " first " << first << " i " << i;
+            ++compared;
+          }
+          ASSERT_EQ(block[count], 0xdeadbeefu);  // nothing written past the block
+        }
+      }
+    }
+  }
+  EXPECT_EQ(compared, 2u * 3u * 6u * (1u + 13u + 300u));
+}
+
 }  // namespace
 }  // namespace softvk

@@ -57,5 +57,8 @@ void resetVertexInput(VertexInput<float>& out);
 void fetchVertexPlanned(const VertexFetchPlan& plan, uint32_t vertexIndex, uint32_t instanceIndex, VertexInput<float>& out);
 
 uint32_t fetchIndex(const BufferView& indexBuffer, VkIndexType type, uint64_t element);
+// fetchIndex for elements [first, first + count) into out[0, count): one
+// bounds check for the block, then a plain (vectorizable) copy.
+void fetchIndices(const BufferView& indexBuffer, VkIndexType type, uint64_t first, uint32_t count, uint32_t* out);
 
 }  // namespace softvk
