@@ -61,6 +61,48 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
     return e.c + e.dcdy * (static_cast<int64_t>(py) << kSubpixelBits) - e.dcdx * (static_cast<int64_t>(px) << kSubpixelBits);
   };
   const int32_t bx0 = r.x0 & ~1, by0 = r.y0 & ~1;  // quads stay on even pixels
+#if defined(__AVX2__)
+  // The quads of the block [bx, xEnd) × [by, yEnd) (base: edge values at
+  // (bx, by)) with the four lanes' edge values on one register per edge
+  // (64-bit, as the scalar walk below), stepped per quad; `clipped` when the
+  // block reaches outside r, `inside` when every edge passes everywhere.
+  auto walkQuads = [&](int32_t bx, int32_t by, int32_t xEnd, int32_t yEnd, const int64_t* base, bool inside, bool clipped) {
+    auto regionMask = [&](int32_t qx, int32_t qy) {
+      const uint32_t cols = (qx >= r.x0 && qx < r.x1 ? 0x5u : 0u) | (qx + 1 >= r.x0 && qx + 1 < r.x1 ? 0xau : 0u);
+      const uint32_t rows = (qy >= r.y0 && qy < r.y1 ? 0x3u : 0u) | (qy + 1 >= r.y0 && qy + 1 < r.y1 ? 0xcu : 0u);
+      return cols & rows;
+    };
+    __m256i laneOffset[4], quadStep[4];
+    for (uint32_t k = 0; k < n; ++k) {
+      laneOffset[k] = _mm256_setr_epi64x(0, dx[k], dy[k], dx[k] + dy[k]);
+      quadStep[k] = _mm256_set1_epi64x(2 * dx[k]);
+    }
+    const __m256i zero = _mm256_setzero_si256();
+    for (int32_t qy = by; qy < yEnd; qy += 2) {
+      __m256i e[4];
+      for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(_mm256_set1_epi64x(base[k] + dy[k] * (qy - by)), laneOffset[k]);
+      for (int32_t qx = bx; qx < xEnd; qx += 2) {
+        uint32_t mask = clipped ? regionMask(qx, qy) : 0xfu;
+        if (!inside) {
+          __m256i covered = _mm256_cmpgt_epi64(e[0], zero);
+          for (uint32_t k = 1; k < n; ++k) covered = _mm256_and_si256(covered, _mm256_cmpgt_epi64(e[k], zero));
+          mask &= static_cast<uint32_t>(_mm256_movemask_pd(_mm256_castsi256_pd(covered)));
+          for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(e[k], quadStep[k]);
+        }
+        if (mask != 0) out.push_back({qx, qy, mask});
+      }
+    }
+  };
+  if (r.x1 - bx0 <= kBlock && r.y1 - by0 <= kBlock) {
+    // Within one block (most primitives of a dense mesh): the block loop
+    // below would visit just this one, and its corner tests only decide what
+    // the per-quad masks decide anyway (nothing, or every lane).
+    int64_t base[4];
+    for (uint32_t i = 0; i < n; ++i) base[i] = edgeAt(i, bx0, by0);
+    walkQuads(bx0, by0, r.x1, r.y1, base, false, true);
+    return;
+  }
+#endif
   for (int32_t by = by0; by < r.y1; by += kBlock) {
     const int32_t yEnd = std::min(by + kBlock, r.y1);
     for (int32_t bx = bx0; bx < r.x1; bx += kBlock) {
@@ -83,37 +125,8 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
         continue;
       }
 #if defined(__AVX2__)
-      // The block's quads with the four lanes' edge values on one register
-      // per edge (64-bit, as the scalar walk below), stepped per quad.
-      {
-        const bool clipped = cx0 != bx || cy0 != by || xEnd != bx + kBlock || yEnd != by + kBlock;
-        auto regionMask = [&](int32_t qx, int32_t qy) {
-          const uint32_t cols = (qx >= r.x0 && qx < r.x1 ? 0x5u : 0u) | (qx + 1 >= r.x0 && qx + 1 < r.x1 ? 0xau : 0u);
-          const uint32_t rows = (qy >= r.y0 && qy < r.y1 ? 0x3u : 0u) | (qy + 1 >= r.y0 && qy + 1 < r.y1 ? 0xcu : 0u);
-          return cols & rows;
-        };
-        __m256i laneOffset[4], quadStep[4];
-        for (uint32_t k = 0; k < n; ++k) {
-          laneOffset[k] = _mm256_setr_epi64x(0, dx[k], dy[k], dx[k] + dy[k]);
-          quadStep[k] = _mm256_set1_epi64x(2 * dx[k]);
-        }
-        const __m256i zero = _mm256_setzero_si256();
-        for (int32_t qy = by; qy < yEnd; qy += 2) {
-          __m256i e[4];
-          for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(_mm256_set1_epi64x(base[k] + dy[k] * (qy - by)), laneOffset[k]);
-          for (int32_t qx = bx; qx < xEnd; qx += 2) {
-            uint32_t mask = clipped ? regionMask(qx, qy) : 0xfu;
-            if (!inside) {
-              __m256i covered = _mm256_cmpgt_epi64(e[0], zero);
-              for (uint32_t k = 1; k < n; ++k) covered = _mm256_and_si256(covered, _mm256_cmpgt_epi64(e[k], zero));
-              mask &= static_cast<uint32_t>(_mm256_movemask_pd(_mm256_castsi256_pd(covered)));
-              for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(e[k], quadStep[k]);
-            }
-            if (mask != 0) out.push_back({qx, qy, mask});
-          }
-        }
-        continue;
-      }
+      walkQuads(bx, by, xEnd, yEnd, base, inside, cx0 != bx || cy0 != by || xEnd != bx + kBlock || yEnd != by + kBlock);
+      continue;
 #endif
       for (int32_t qy = by; qy < yEnd; qy += 2) {
         for (int32_t qx = bx; qx < xEnd; qx += 2) {

@@ -95,11 +95,12 @@ TEST(Rasterizer, ThousandRandomTrianglesMatchTheReference) {
 // scissor do).
 TEST(Rasterizer, BlockWalkMatchesThePlainWalk) {
   std::mt19937 rng(4242);
-  std::uniform_real_distribution<float> coord(-40.0f, 300.0f), size(0.3f, 120.0f), unit(-1.0f, 1.0f);
+  std::uniform_real_distribution<float> coord(-40.0f, 300.0f), size(0.3f, 120.0f), small(0.3f, 5.0f), unit(-1.0f, 1.0f);
   std::uniform_int_distribution<int> edge(0, 255);
   uint64_t quadsCompared = 0;
   for (int i = 0; i < 3000; ++i) {
-    const float cx = coord(rng), cy = coord(rng), sz = size(rng);
+    // Every fourth triangle fits one 8×8 block (the walk without block tests).
+    const float cx = coord(rng), cy = coord(rng), sz = i % 4 == 1 ? small(rng) : size(rng);
     const Record a = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
     const Record b = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
     const Record c = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
