@@ -6,8 +6,10 @@
 #include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/blend.hpp"
 #include "softvk/pipeline/fast_paths.hpp"
+#include "softvk/pipeline/format.hpp"
 #include "softvk/pipeline/output_merger.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 #include <vector>
@@ -251,6 +253,38 @@ TEST(OutputMerger, Unorm8ToFloatIsTheQuotientForEveryByte) {
         ASSERT_EQ(quad[l], static_cast<float>(v + l) / 255.0f) << v + l;
       }
       ASSERT_EQ(pair[l], static_cast<float>(v + l) / 255.0f) << v + l;
+    }
+  }
+}
+
+// The fast paths' conversion to bytes must equal floatToUnorm(v, 8) on
+// quads and on pairs: every float within
+// 64 ulps of each halfway point (k + 0.5)/255, of each k/255, and random,
+// NaN, negative and > 1 values.
+TEST(OutputMerger, ToUnorm8EqualsFloatToUnormNearEveryHalfway) {
+  std::vector<float> values = {std::numeric_limits<float>::quiet_NaN(), -0.0f, 0.0f, 1.0f, -1.0f, 2.0f, 1e-40f,
+                               std::numeric_limits<float>::infinity(), -std::numeric_limits<float>::infinity()};
+  for (int k = 0; k <= 255; ++k) {
+    for (const double centre : {(k + 0.5) / 255.0, k / 255.0}) {
+      float v = static_cast<float>(centre);
+      for (int i = 0; i < 64; ++i) v = std::nextafter(v, 0.0f);
+      for (int i = 0; i < 129; ++i, v = std::nextafter(v, 2.0f)) values.push_back(v);
+    }
+  }
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(-0.1f, 1.1f);
+  for (int i = 0; i < 20000; ++i) values.push_back(u(rng));
+  while (values.size() % 8 != 0) values.push_back(0.5f);
+  for (size_t i = 0; i < values.size(); i += 8) {
+    alignas(32) int32_t quad[4], pair[8];
+    _mm_store_si128(reinterpret_cast<__m128i*>(quad), toUnorm8(_mm_loadu_ps(&values[i])));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(pair), toUnorm8(_mm256_loadu_ps(&values[i])));
+    for (size_t l = 0; l < 8; ++l) {
+      const uint32_t want = floatToUnorm(values[i + l], 8);
+      if (l < 4) {
+        ASSERT_EQ(static_cast<uint32_t>(quad[l]), want) << values[i + l];
+      }
+      ASSERT_EQ(static_cast<uint32_t>(pair[l]), want) << values[i + l];
     }
   }
 }
