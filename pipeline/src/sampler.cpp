@@ -208,10 +208,27 @@ bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const
   return true;
 }
 
-__m128 texelCoordinate4(__m128 normalized, uint32_t size) {
-  __m128 u = _mm_mul_ps(normalized, _mm_set1_ps(static_cast<float>(size)));
-  u = _mm_and_ps(u, _mm_cmp_ps(u, u, _CMP_ORD_Q));  // NaN -> +0
-  return _mm_min_ps(_mm_max_ps(u, _mm_set1_ps(-kCoordLimit)), _mm_set1_ps(kCoordLimit));
+// Lane helpers on a quad's (__m128) or a pair's (__m256) registers.
+inline __m128 floorOf(__m128 x) { return _mm_floor_ps(x); }
+inline __m256 floorOf(__m256 x) { return _mm256_floor_ps(x); }
+inline __m128i truncated(__m128 x) { return _mm_cvttps_epi32(x); }
+inline __m256i truncated(__m256 x) { return _mm256_cvttps_epi32(x); }
+inline __m128i imin(__m128i a, __m128i b) { return _mm_min_epi32(a, b); }
+inline __m256i imin(__m256i a, __m256i b) { return _mm256_min_epi32(a, b); }
+inline __m128i imax(__m128i a, __m128i b) { return _mm_max_epi32(a, b); }
+inline __m256i imax(__m256i a, __m256i b) { return _mm256_max_epi32(a, b); }
+inline __m128i iadd(__m128i a, __m128i b) { return _mm_add_epi32(a, b); }
+inline __m256i iadd(__m256i a, __m256i b) { return _mm256_add_epi32(a, b); }
+inline __m128i imul(__m128i a, __m128i b) { return _mm_mullo_epi32(a, b); }
+inline __m256i imul(__m256i a, __m256i b) { return _mm256_mullo_epi32(a, b); }
+inline __m128 gatherFloats(const float* base, __m128i offsets) { return _mm_i32gather_ps(base, offsets, 1); }
+inline __m256 gatherFloats(const float* base, __m256i offsets) { return _mm256_i32gather_ps(base, offsets, 1); }
+
+template <class Rows>
+typename Rows::F texelCoordinateLanes(typename Rows::F normalized, uint32_t size) {
+  typename Rows::F u = normalized * Rows::splat(static_cast<float>(size));
+  u = asFloat(vand(asInt(u), asInt(vcmp<_CMP_ORD_Q>(u, u))));  // NaN -> +0
+  return vmin(vmax(u, Rows::splat(-kCoordLimit)), Rows::splat(kCoordLimit));
 }
 
 // Eight texels (two rows of a quad's footprint) decoded at once: the sRGB
@@ -236,27 +253,33 @@ Rgba8x2 decode8(__m256i texels, const float* srgbTable) {
 
 // The bilinear footprint of filterLevel: the weights (a, b) and the
 // top-left texel (i0, j0), before wrapping.
-struct Footprint4 {
-  __m128 a, b;
-  __m128i i0, j0;
+template <class Rows>
+struct Footprint {
+  typename Rows::F a, b;
+  typename Rows::I i0, j0;
 };
+using Footprint4 = Footprint<QuadRows>;
 
-Footprint4 footprint4(const TextureLevel& lv, __m128 s, __m128 t) {
-  const __m128 half = _mm_set1_ps(0.5f);
-  const __m128 u = _mm_sub_ps(texelCoordinate4(s, lv.width), half);
-  const __m128 v = _mm_sub_ps(texelCoordinate4(t, lv.height), half);
-  const __m128 fu = _mm_floor_ps(u), fv = _mm_floor_ps(v);
-  return {_mm_sub_ps(u, fu), _mm_sub_ps(v, fv), _mm_cvttps_epi32(fu), _mm_cvttps_epi32(fv)};
+template <class Rows>
+Footprint<Rows> footprint(const TextureLevel& lv, typename Rows::F s, typename Rows::F t) {
+  const typename Rows::F half = Rows::splat(0.5f);
+  const typename Rows::F u = texelCoordinateLanes<Rows>(s, lv.width) - half;
+  const typename Rows::F v = texelCoordinateLanes<Rows>(t, lv.height) - half;
+  const typename Rows::F fu = floorOf(u), fv = floorOf(v);
+  return {u - fu, v - fv, truncated(fu), truncated(fv)};
 }
+Footprint4 footprint4(const TextureLevel& lv, __m128 s, __m128 t) { return footprint<QuadRows>(lv, s, t); }
 
 // filterLevel's sum, left to right: (1-a)(1-b)·t00 + a(1-b)·t10 + (1-a)b·t01 + ab·t11.
-__m128 bilinearSum4(const Footprint4& f, __m128 t00, __m128 t10, __m128 t01, __m128 t11) {
-  const __m128 one = _mm_set1_ps(1.0f);
-  const __m128 oma = _mm_sub_ps(one, f.a), omb = _mm_sub_ps(one, f.b);
-  __m128 sum = _mm_add_ps(_mm_mul_ps(_mm_mul_ps(oma, omb), t00), _mm_mul_ps(_mm_mul_ps(f.a, omb), t10));
-  sum = _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(oma, f.b), t01));
-  return _mm_add_ps(sum, _mm_mul_ps(_mm_mul_ps(f.a, f.b), t11));
+template <class Rows, class F>
+F bilinearSum(const Footprint<Rows>& f, F t00, F t10, F t01, F t11) {
+  const F one = Rows::splat(1.0f);
+  const F oma = one - f.a, omb = one - f.b;
+  F sum = (oma * omb) * t00 + (f.a * omb) * t10;
+  sum = sum + (oma * f.b) * t01;
+  return sum + (f.a * f.b) * t11;
 }
+__m128 bilinearSum4(const Footprint4& f, __m128 t00, __m128 t10, __m128 t01, __m128 t11) { return bilinearSum(f, t00, t10, t01, t11); }
 
 Rgba4 bilinear4(const TextureLevel& lv, const float* srgbTable, __m128 s, __m128 t) {
   const Footprint4 f = footprint4(lv, s, t);
@@ -314,41 +337,44 @@ bool compareFastPathApplies(const TextureView& view, const SamplerState& smp, co
   return lv.width != 0 && lv.height != 0 && lv.rowPitch * lv.height <= size_t{INT32_MAX};
 }
 
-__m128 comparePass4(const SamplerState& smp, __m128 dref, __m128 d) {
-  const __m128 one = _mm_set1_ps(1.0f);
+template <class F>
+F comparePass(const SamplerState& smp, F dref, F d, F one) {
   if (!smp.compareEnable) return one;
-  __m128 m;
+  F m;
   switch (smp.compareOp) {
-    case VK_COMPARE_OP_LESS: m = _mm_cmp_ps(dref, d, _CMP_LT_OQ); break;
-    case VK_COMPARE_OP_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_EQ_OQ); break;
-    case VK_COMPARE_OP_LESS_OR_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_LE_OQ); break;
-    case VK_COMPARE_OP_GREATER: m = _mm_cmp_ps(dref, d, _CMP_GT_OQ); break;
-    case VK_COMPARE_OP_NOT_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_NEQ_UQ); break;
-    case VK_COMPARE_OP_GREATER_OR_EQUAL: m = _mm_cmp_ps(dref, d, _CMP_GE_OQ); break;
+    case VK_COMPARE_OP_LESS: m = vcmp<_CMP_LT_OQ>(dref, d); break;
+    case VK_COMPARE_OP_EQUAL: m = vcmp<_CMP_EQ_OQ>(dref, d); break;
+    case VK_COMPARE_OP_LESS_OR_EQUAL: m = vcmp<_CMP_LE_OQ>(dref, d); break;
+    case VK_COMPARE_OP_GREATER: m = vcmp<_CMP_GT_OQ>(dref, d); break;
+    case VK_COMPARE_OP_NOT_EQUAL: m = vcmp<_CMP_NEQ_UQ>(dref, d); break;
+    case VK_COMPARE_OP_GREATER_OR_EQUAL: m = vcmp<_CMP_GE_OQ>(dref, d); break;
     case VK_COMPARE_OP_ALWAYS: return one;
-    default: return _mm_setzero_ps();
+    default: return one - one;  // +0 in every lane
   }
-  return _mm_and_ps(m, one);
+  return asFloat(vand(asInt(m), asInt(one)));
 }
 
-__m128 sampleCompareFast(const TextureLevel& lv, VkFilter filter, const SamplerState& smp, __m128 s, __m128 t, __m128 dref) {
+template <class Rows>
+typename Rows::F sampleCompareFast(const TextureLevel& lv, VkFilter filter, const SamplerState& smp, typename Rows::F s,
+                                   typename Rows::F t, typename Rows::F dref) {
+  using I = typename Rows::I;
   const auto* base = reinterpret_cast<const float*>(lv.data);
-  const __m128i zero = _mm_setzero_si128();
-  const __m128i maxI = _mm_set1_epi32(static_cast<int32_t>(lv.width - 1)), maxJ = _mm_set1_epi32(static_cast<int32_t>(lv.height - 1));
-  const __m128i pitch = _mm_set1_epi32(static_cast<int32_t>(lv.rowPitch));
-  auto at = [&](__m128i i, __m128i j) {  // CLAMP_TO_EDGE, then the texel's pass value
-    i = _mm_max_epi32(_mm_min_epi32(i, maxI), zero);
-    j = _mm_max_epi32(_mm_min_epi32(j, maxJ), zero);
-    const __m128i offset = _mm_add_epi32(_mm_mullo_epi32(j, pitch), _mm_slli_epi32(i, 2));
-    return comparePass4(smp, dref, _mm_i32gather_ps(base, offset, 1));
+  const I zero = Rows::splatInt(0);
+  const I maxI = Rows::splatInt(static_cast<int32_t>(lv.width - 1)), maxJ = Rows::splatInt(static_cast<int32_t>(lv.height - 1));
+  const I pitch = Rows::splatInt(static_cast<int32_t>(lv.rowPitch));
+  const typename Rows::F one = Rows::splat(1.0f);
+  auto at = [&](I i, I j) {  // CLAMP_TO_EDGE, then the texel's pass value
+    i = imax(imin(i, maxI), zero);
+    j = imax(imin(j, maxJ), zero);
+    const I offset = iadd(imul(j, pitch), shiftLeft(i, 2));
+    return comparePass(smp, dref, gatherFloats(base, offset), one);
   };
   if (filter == VK_FILTER_NEAREST) {
-    return at(_mm_cvttps_epi32(_mm_floor_ps(texelCoordinate4(s, lv.width))),
-              _mm_cvttps_epi32(_mm_floor_ps(texelCoordinate4(t, lv.height))));
+    return at(truncated(floorOf(texelCoordinateLanes<Rows>(s, lv.width))), truncated(floorOf(texelCoordinateLanes<Rows>(t, lv.height))));
   }
-  const Footprint4 f = footprint4(lv, s, t);
-  const __m128i i1 = _mm_add_epi32(f.i0, _mm_set1_epi32(1)), j1 = _mm_add_epi32(f.j0, _mm_set1_epi32(1));
-  return bilinearSum4(f, at(f.i0, f.j0), at(i1, f.j0), at(f.i0, j1), at(i1, j1));
+  const Footprint<Rows> f = footprint<Rows>(lv, s, t);
+  const I i1 = iadd(f.i0, Rows::splatInt(1)), j1 = iadd(f.j0, Rows::splatInt(1));
+  return bilinearSum(f, at(f.i0, f.j0), at(i1, f.j0), at(f.i0, j1), at(i1, j1));
 }
 
 }  // namespace
@@ -360,13 +386,28 @@ Quad sampleCompareQuad(const TextureView& view, const SamplerState& smp, const Q
   if (view.layerCount != 0 && view.levelCount != 0) {
     const LevelChoice c = chooseLevels(view, smp, 0.0f);
     if (compareFastPathApplies(view, smp, c)) {
-      r.v = sampleCompareFast(view.levels[c.hi], c.filter, smp, __m128(s.v), __m128(t.v), __m128(dref.v));
+      r.v = sampleCompareFast<QuadRows>(view.levels[c.hi], c.filter, smp, __m128(s.v), __m128(t.v), __m128(dref.v));
       return r;
     }
   }
 #endif
   for (int l = 0; l < 4; ++l) r[l] = sampleCompareLod(view, smp, s[l], t[l], dref[l], 0.0f);
   return r;
+}
+
+QuadPair sampleComparePair(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, const QuadPair& dref) {
+#if defined(__AVX2__)
+  if (view.layerCount != 0 && view.levelCount != 0) {
+    const LevelChoice c = chooseLevels(view, smp, 0.0f);  // λ = 0 for both quads: one choice
+    if (compareFastPathApplies(view, smp, c)) {
+      QuadPair r;
+      r.v = sampleCompareFast<PairRows>(view.levels[c.hi], c.filter, smp, __m256(s.v), __m256(t.v), __m256(dref.v));
+      return r;
+    }
+  }
+#endif
+  return pairOf(sampleCompareQuad(view, smp, quadOf(s, 0), quadOf(t, 0), quadOf(dref, 0)),
+                sampleCompareQuad(view, smp, quadOf(s, 1), quadOf(t, 1), quadOf(dref, 1)));
 }
 
 [[gnu::flatten]] Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& smp, const Quad& s, const Quad& t, float lambda) {

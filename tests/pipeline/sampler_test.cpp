@@ -284,6 +284,19 @@ TEST(Sampler, CompareQuadEqualsLaneSampling) {
               ASSERT_EQ(std::bit_cast<uint32_t>(q[l]), std::bit_cast<uint32_t>(one))
                   << "op " << op << " filter " << filter << " s " << s[l] << " t " << t[l] << " dref " << dref[l];
             }
+            // Both quads of a pair at once: this quad and its lanes reversed.
+            Quad rs, rt, rd;
+            for (int l = 0; l < 4; ++l) {
+              rs[l] = s[3 - l];
+              rt[l] = t[3 - l];
+              rd[l] = dref[3 - l];
+            }
+            const QuadPair ps = pairOf(s, rs), pt = pairOf(t, rt), pd = pairOf(dref, rd);
+            const QuadPair pq = sampleComparePair(view, smp, ps, pt, pd);
+            for (int l = 0; l < 8; ++l) {
+              const float one = sampleCompareLod(view, smp, ps[l], pt[l], pd[l], 0.0f);
+              ASSERT_EQ(std::bit_cast<uint32_t>(pq[l]), std::bit_cast<uint32_t>(one)) << "pair lane " << l << " op " << op;
+            }
           }
         }
       }

@@ -58,6 +58,8 @@ float sampleCompareLod(const TextureView& view, const SamplerState& sampler, flo
 // sampleCompareLod on the four lanes of a quad with λ = 0 (shadow maps):
 // each lane's value is the one sampleCompareLod gives.
 Quad sampleCompareQuad(const TextureView& view, const SamplerState& sampler, const Quad& s, const Quad& t, const Quad& dref);
+// The same on both quads of a pair at once (each lane as sampleCompareLod).
+QuadPair sampleComparePair(const TextureView& view, const SamplerState& sampler, const QuadPair& s, const QuadPair& t, const QuadPair& dref);
 // sampleLod on the four lanes of a quad (layer 0) with one λ: the level
 // choice is made once; each lane's value is the one sampleLod gives.
 Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& sampler, const Quad& s, const Quad& t, float lambda);

@@ -91,7 +91,7 @@ class ShaderResources {
     if constexpr (std::is_same_v<T, Quad>) {
       return sampleCompareQuad(*b->image.view, *b->image.sampler, uv.x, uv.y, dref);
     } else if constexpr (std::is_same_v<T, QuadPair>) {
-      return pairOf(textureCompare(set, binding, quadOf(uv, 0), quadOf(dref, 0)), textureCompare(set, binding, quadOf(uv, 1), quadOf(dref, 1)));
+      return sampleComparePair(*b->image.view, *b->image.sampler, uv.x, uv.y, dref);
     } else if constexpr (is_lanes_v<T>) {
       T r;
       for (int i = 0; i < T::kWidth; ++i) {
@@ -220,6 +220,7 @@ class FragmentContext {
   }
   T textureCompare(uint32_t set, uint32_t binding, const Vec2<T>& uv, const T& dref) const {
     if constexpr (std::is_same_v<T, QuadPair>) {
+      if (liveQuads_ == 0x3) return resources_->textureCompare(set, binding, uv, dref);  // both quads at once
       Quad q[2]{};
       for (int h = 0; h < 2; ++h) {
         if (liveQuads_ & (1u << h)) {
