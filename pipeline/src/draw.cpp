@@ -249,11 +249,15 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
   const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
   const uint32_t tileCount = tilesX * tilesY;
   quadCounts.assign(tileCount, 0);  // reused: no allocation per flush once grown
-  pool.parallelFor(tileCount, [&](uint32_t task) {
+  pool.parallelForAffine(tileCount, [&](uint32_t task) {
     thread_local std::vector<QuadCoverage> quads;
-    // Tiles are handed out column by column, so the tiles that workers run at
-    // the same time are vertically adjacent and share no cache lines of the
-    // targets (horizontal neighbours meet inside a row).
+    // Tasks run column by column, worker w starting on the w-th share of
+    // the columns (then helping with the others): each flush gives a worker
+    // mostly the same tiles, whose targets the previous frame left in its
+    // own cache (the two cores of the benchmark machine pay about twice a
+    // local access for a line the other one wrote). Tiles that run at once
+    // share no cache lines of the targets (horizontal neighbours meet only
+    // inside a row).
     const uint32_t tile = (task % tilesY) * tilesX + task / tilesY;
     const int32_t tx = static_cast<int32_t>(tile % tilesX), ty = static_cast<int32_t>(tile / tilesX);
     const PixelRect rect{tx * kTileSize, ty * kTileSize, std::min<int32_t>((tx + 1) * kTileSize, static_cast<int32_t>(fb.width)),

@@ -5,12 +5,14 @@
 // primitive assembly, clipping, setup; each chunk bins its primitives into
 // 64x64-pixel tiles. Vertex tasks and primitive chunks are handed out with
 // affinity (WorkerPool::parallelForAffine), so a worker mostly sets up the
-// primitives whose vertices it shaded, from its own cache. Back end, deferred to flush() so that consecutive draws
-// into the same targets share it, in parallel over tiles: each tile visits
+// primitives whose vertices it shaded, from its own cache. Back end,
+// deferred to flush() so that consecutive draws into the same targets share
+// it, in parallel over tiles, also with affinity (a worker mostly gets the
+// same tiles every frame, their targets in its cache): each tile visits
 // the queued draws and clears in order, their chunks in order and their
 // primitives in order, so every pixel sees clears and primitives in API order
-// and the image does not depend on the number of workers. A tile is written by one worker only; no lock guards the
-// framebuffer.
+// and the image does not depend on the number of workers. A tile is written
+// by one worker only; no lock guards the framebuffer.
 #pragma once
 
 #include <array>
