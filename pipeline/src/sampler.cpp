@@ -323,6 +323,50 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
   return r;
 }
 
+// Both quads of a pair on 8 lanes, when their level choices name the same
+// levels and filter (each keeps its own mip weight): per lane the same
+// operations as bilinear4 and sampleQuadFast, one gather per footprint
+// corner for the eight lanes.
+Rgba8x2 bilinear8(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
+  const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
+  const __m256i maskU = _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1));
+  const __m256i maskV = _mm256_set1_epi32(static_cast<int32_t>(lv.height - 1));
+  const __m256i oneI = _mm256_set1_epi32(1), pitch = _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch));
+  const __m256i x0 = _mm256_slli_epi32(_mm256_and_si256(f.i0, maskU), 2);
+  const __m256i x1 = _mm256_slli_epi32(_mm256_and_si256(_mm256_add_epi32(f.i0, oneI), maskU), 2);
+  const __m256i y0 = _mm256_mullo_epi32(_mm256_and_si256(f.j0, maskV), pitch);
+  const __m256i y1 = _mm256_mullo_epi32(_mm256_and_si256(_mm256_add_epi32(f.j0, oneI), maskV), pitch);
+  const auto* base = reinterpret_cast<const int*>(lv.data);
+  const Rgba8x2 t00 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y0, x0), 1), srgbTable);
+  const Rgba8x2 t10 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y0, x1), 1), srgbTable);
+  const Rgba8x2 t01 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y1, x0), 1), srgbTable);
+  const Rgba8x2 t11 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y1, x1), 1), srgbTable);
+  Rgba8x2 r;
+  for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
+  return r;
+}
+
+Vec4<QuadPair> samplePairFast(const TextureView& view, const LevelChoice& c0, const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
+  const float* srgbTable = view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
+  const __m256 s8 = __m256(s.v), t8 = __m256(t.v);
+  Rgba8x2 hi = bilinear8(view.levels[c0.hi], srgbTable, s8, t8);
+  const bool mix0 = c0.delta != 0.0f && c0.lo != c0.hi, mix1 = c1.delta != 0.0f && c1.lo != c1.hi;
+  if (mix0 || mix1) {
+    const Rgba8x2 lo = bilinear8(view.levels[c0.lo], srgbTable, s8, t8);
+    const __m256 wHi = _mm256_set_m128(_mm_set1_ps(1.0f - c1.delta), _mm_set1_ps(1.0f - c0.delta));
+    const __m256 wLo = _mm256_set_m128(_mm_set1_ps(c1.delta), _mm_set1_ps(c0.delta));
+    // A quad without a mix keeps its level-hi value untouched.
+    const __m256 keep = _mm256_castsi256_ps(_mm256_set_m128i(_mm_set1_epi32(mix1 ? 0 : -1), _mm_set1_epi32(mix0 ? 0 : -1)));
+    for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm256_blendv_ps(hi.c[ch] * wHi + lo.c[ch] * wLo, hi.c[ch], keep);
+  }
+  Vec4<QuadPair> r;
+  r.x.v = hi.c[0];
+  r.y.v = hi.c[1];
+  r.z.v = hi.c[2];
+  r.w.v = hi.c[3];
+  return r;
+}
+
 // The fast path of sampleCompareQuad: D32 depth, CLAMP_TO_EDGE on both
 // axes, one level; NEAREST or LINEAR (PCF). The same operations as
 // sampleCompareLod's per-lane path (the compare ops keep C++'s NaN
@@ -427,6 +471,18 @@ QuadPair sampleComparePair(const TextureView& view, const SamplerState& smp, con
     r.w[l] = v.w;
   }
   return r;
+}
+
+Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float lambda0,
+                             float lambda1) {
+  if (view.levelCount == 0 || view.layerCount == 0) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
+#if defined(__AVX2__)
+  const LevelChoice c0 = chooseLevels(view, smp, lambda0), c1 = chooseLevels(view, smp, lambda1);
+  if (c0.filter == c1.filter && c0.hi == c1.hi && c0.lo == c1.lo && quadFastPathApplies(view, smp, c0)) {
+    return samplePairFast(view, c0, c1, s, t);
+  }
+#endif
+  return pairOf(sampleQuadLod(view, smp, quadOf(s, 0), quadOf(t, 0), lambda0), sampleQuadLod(view, smp, quadOf(s, 1), quadOf(t, 1), lambda1));
 }
 
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision) {

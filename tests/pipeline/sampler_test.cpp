@@ -233,6 +233,24 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
                   << "format " << format << " filter " << filter << " mip " << mip << " s " << s[l] << " t " << t[l] << " lambda " << lambda;
             }
           }
+          // A pair: this quad beside one with its lanes reversed, whose λ is
+          // the same, in the same level, in another level, or integral.
+          Quad rs, rt;
+          for (int l = 0; l < 4; ++l) {
+            rs[l] = s[3 - l];
+            rt[l] = t[3 - l];
+          }
+          const float lambdas[4] = {lambda, lambda + 0.25f, lambda + 1.5f, std::floor(lambda)};
+          const float lambda1 = lambdas[trial % 4];
+          const Vec4<QuadPair> pair = samplePairLod(view, smp, pairOf(s, rs), pairOf(t, rt), lambda, lambda1);
+          const Vec4<Quad> other = sampleQuadLod(view, smp, rs, rt, lambda1);
+          for (int l = 0; l < 8; ++l) {
+            for (int c = 0; c < 4; ++c) {
+              const float want = l < 4 ? q[c][l] : other[c][l - 4];
+              ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(want))
+                  << "pair lane " << l << " format " << format << " filter " << filter << " mip " << mip << " lambdas " << lambda << " " << lambda1;
+            }
+          }
         }
       }
     }

@@ -63,6 +63,10 @@ QuadPair sampleComparePair(const TextureView& view, const SamplerState& sampler,
 // sampleLod on the four lanes of a quad (layer 0) with one λ: the level
 // choice is made once; each lane's value is the one sampleLod gives.
 Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& sampler, const Quad& s, const Quad& t, float lambda);
+// sampleQuadLod on both quads of a pair, quad h with λ_h: each lane's value
+// is the one sampleQuadLod gives.
+Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& sampler, const QuadPair& s, const QuadPair& t, float lambda0,
+                             float lambda1);
 // λ for one quad from its coordinates (lane order TL, TR, BL, BR).
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision = LodPrecision::Exact);
 // The piecewise-linear log2 of LodPrecision::FastLog2 (x > 0, finite).
@@ -95,7 +99,12 @@ Vec4<Lanes<E, 4>> sampleTexture(const TextureView& v, const SamplerState& smp, c
 // Two quads (QuadPair lanes): each quad sampled as above, with its own λ.
 template <class E>
 Vec4<Lanes<E, 8>> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<Lanes<E, 8>>& uv, E bias = E(0)) {
-  return pairOf(sampleTexture(v, smp, quadOf(uv, 0), bias), sampleTexture(v, smp, quadOf(uv, 1), bias));
+  if constexpr (std::is_same_v<E, float>) {
+    const Quad s0 = quadOf(uv.x, 0), t0 = quadOf(uv.y, 0), s1 = quadOf(uv.x, 1), t1 = quadOf(uv.y, 1);
+    return samplePairLod(v, smp, uv.x, uv.y, quadLod(v, s0, t0, smp.lodPrecision) + bias, quadLod(v, s1, t1, smp.lodPrecision) + bias);
+  } else {
+    return pairOf(sampleTexture(v, smp, quadOf(uv, 0), bias), sampleTexture(v, smp, quadOf(uv, 1), bias));
+  }
 }
 
 }  // namespace softvk

@@ -209,6 +209,7 @@ class FragmentContext {
   template <class P> P pushConstants() const { return resources_->pushConstants<P>(); }
   Vec4<T> texture(uint32_t set, uint32_t binding, const Vec2<T>& uv, Element<T> bias = 0) const {
     if constexpr (std::is_same_v<T, QuadPair>) {
+      if (liveQuads_ == 0x3) return resources_->texture(set, binding, uv, bias);  // both quads at once
       Vec4<Quad> q[2]{};
       for (int h = 0; h < 2; ++h) {
         if (liveQuads_ & (1u << h)) q[h] = resources_->texture(set, binding, quadOf(uv, h), bias);
