@@ -46,6 +46,7 @@ struct FrontEnd {
   uint32_t tilesX = 0, tilesY = 0;
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
   uint32_t primitiveVertices = 3;
+  bool anyFlat = false;  // some varying is flat (unclipped polygons then take the provoking vertex's values)
 };
 
 uint32_t restartValue(VkIndexType type) { return type == VK_INDEX_TYPE_UINT16 ? 0xffffu : 0xffffffffu; }
@@ -77,31 +78,43 @@ void emit(const FrontEnd& fe, Chunk& chunk, SetupFn setupFn) {
   binPrimitive(fe, chunk, s);
 }
 
-// Polygon mode LINE/POINT for one (possibly clipped) polygon of records.
-void emitUnfilled(const FrontEnd& fe, Chunk& chunk, float* poly, uint32_t count) {
+// Polygon mode LINE/POINT for one (possibly clipped) polygon: its records
+// are v[0..count), in order.
+void emitUnfilled(const FrontEnd& fe, Chunk& chunk, const float* const* v, uint32_t count) {
   const uint32_t stride = fe.stride;
   if (count < 3) return;
-  const int64_t area = snappedArea(poly, poly + stride, poly + 2 * stride);
+  const int64_t area = snappedArea(v[0], v[1], v[2]);
   if (area == 0) return;
   const bool front = (area > 0) == (fe.setup.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
   if ((fe.setup.cullMode & VK_CULL_MODE_FRONT_BIT) && front) return;
   if ((fe.setup.cullMode & VK_CULL_MODE_BACK_BIT) && !front) return;
-  if (fe.setup.depthBiasEnable) {
-    const float offset = polygonDepthOffset(poly, poly + stride, poly + 2 * stride, fe.setup);
-    for (uint32_t i = 0; i < count; ++i) poly[i * stride + kWinZ] = std::clamp(poly[i * stride + kWinZ] + offset, 0.0f, 1.0f);
-  }
   for (uint32_t i = 0; i < count; ++i) {
-    const float* a = poly + i * stride;
+    const float* a = v[i];
     if (fe.polygonMode == VK_POLYGON_MODE_POINT) {
       float point[vertexStride(kMaxVaryingFloats)];
       std::memcpy(point, a, stride * sizeof(float));
       point[kPointSize] = 1.0f;
       emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupPoint(point, fe.setup, s, planes); });
     } else {
-      const float* b = poly + ((i + 1) % count) * stride;
+      const float* b = v[(i + 1) % count];
       emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupLine(a, b, fe.setup, s, planes); });
     }
   }
+}
+
+// The same for a polygon stored contiguously in `poly` (count records),
+// which depth bias may offset in place first.
+void emitUnfilledPolygon(const FrontEnd& fe, Chunk& chunk, float* poly, uint32_t count) {
+  const uint32_t stride = fe.stride;
+  if (count < 3) return;
+  if (fe.setup.depthBiasEnable) {
+    if (snappedArea(poly, poly + stride, poly + 2 * stride) == 0) return;  // emitUnfilled drops it too; no bias to compute
+    const float offset = polygonDepthOffset(poly, poly + stride, poly + 2 * stride, fe.setup);
+    for (uint32_t i = 0; i < count; ++i) poly[i * stride + kWinZ] = std::clamp(poly[i * stride + kWinZ] + offset, 0.0f, 1.0f);
+  }
+  const float* v[kMaxClipVertices];
+  for (uint32_t i = 0; i < count; ++i) v[i] = poly + i * stride;
+  emitUnfilled(fe, chunk, v, count);
 }
 
 void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const float* v1, const float* v2, uint32_t c0, uint32_t c1,
@@ -113,6 +126,11 @@ void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const fl
   if ((c0 | c1 | c2) == 0) {
     if (fe.polygonMode == VK_POLYGON_MODE_FILL) {
       emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupTriangle(v0, v1, v2, fe.setup, s, planes); });
+      return;
+    }
+    if (!fe.setup.depthBiasEnable && !fe.anyFlat) {  // nothing to change in the records: use them where they are
+      const float* v[3] = {v0, v1, v2};
+      emitUnfilled(fe, chunk, v, 3);
       return;
     }
     std::memcpy(poly, v0, stride * sizeof(float));
@@ -136,7 +154,7 @@ void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const fl
       return;
     }
   }
-  emitUnfilled(fe, chunk, poly, count);
+  emitUnfilledPolygon(fe, chunk, poly, count);
 }
 
 // records: the vertex records by slot; codes: their clip codes (clipCode,
@@ -344,6 +362,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
 
   fe.clip.varyingCount = prog.varyingCount;
   fe.clip.interpolation = &prog.interpolation;
+  for (uint32_t j = 0; j < prog.varyingCount; ++j) fe.anyFlat = fe.anyFlat || prog.interpolation[j] == Interpolation::Flat;
   fe.clip.depthClip = !st.rasterization.depthClampEnable;
   fe.clip.guardBand = fb.colorCount == 1 && fb.depthStencil.data == nullptr &&
                       fb.color[0].format == VK_FORMAT_B8G8R8A8_UNORM;
