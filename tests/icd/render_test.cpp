@@ -630,6 +630,33 @@ TEST(Render, PolygonModeLineDrawsTriangleEdges) {
   EXPECT_LT(countCovered(px), 130u);
 }
 
+// The edges of a polygon in LINE mode come out the same whether its records
+// are used in place (no depth bias, no flat varyings) or copied first
+// (depth bias on, here with zero factors); a triangle reaching past the
+// view has its edges inside drawn.
+TEST(Render, PolygonModeLineIsTheSameWithZeroDepthBiasAndClips) {
+  Harness h;
+  auto t = h.target(32, 32);
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.rasterization.polygonMode = VK_POLYGON_MODE_LINE;
+  const std::vector<ColorVertex> tri = {pixelVertex(3, 5, 32, 32), pixelVertex(6, 29, 32, 32), pixelVertex(27, 8, 32, 32)};
+  drawColored(h, t, tri, info);
+  const auto inPlace = h.readRgba8(t);
+  info.rasterization.depthBiasEnable = true;
+  info.rasterization.depthBiasConstantFactor = 0.0f;
+  info.rasterization.depthBiasSlopeFactor = 0.0f;
+  drawColored(h, t, tri, info);
+  EXPECT_EQ(h.readRgba8(t), inPlace);
+  EXPECT_GT(countCovered(inPlace), 60u);
+  info.rasterization.depthBiasEnable = false;
+  drawColored(h, t, {pixelVertex(-16, 4, 32, 32), pixelVertex(16, 28, 32, 32), pixelVertex(16, 4, 32, 32)}, info);
+  const auto clipped = h.readRgba8(t);
+  EXPECT_EQ(pixel(clipped, 32, 15, 16)[3], 255);  // the edge along x = 16
+  EXPECT_EQ(pixel(clipped, 32, 8, 3)[3], 255);    // the top edge (y = 4.0 covers row 3), inside the view
+  EXPECT_EQ(pixel(clipped, 32, 8, 16)[3], 0);     // interior
+  EXPECT_GT(countCovered(clipped), 30u);
+}
+
 // Multiple render targets and discard.
 struct MrtFS {
   static constexpr bool kMayDiscard = true;
