@@ -208,21 +208,6 @@ bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const
   return true;
 }
 
-// Lane helpers on a quad's (__m128) or a pair's (__m256) registers.
-inline __m128 floorOf(__m128 x) { return _mm_floor_ps(x); }
-inline __m256 floorOf(__m256 x) { return _mm256_floor_ps(x); }
-inline __m128i truncated(__m128 x) { return _mm_cvttps_epi32(x); }
-inline __m256i truncated(__m256 x) { return _mm256_cvttps_epi32(x); }
-inline __m128i imin(__m128i a, __m128i b) { return _mm_min_epi32(a, b); }
-inline __m256i imin(__m256i a, __m256i b) { return _mm256_min_epi32(a, b); }
-inline __m128i imax(__m128i a, __m128i b) { return _mm_max_epi32(a, b); }
-inline __m256i imax(__m256i a, __m256i b) { return _mm256_max_epi32(a, b); }
-inline __m128i iadd(__m128i a, __m128i b) { return _mm_add_epi32(a, b); }
-inline __m256i iadd(__m256i a, __m256i b) { return _mm256_add_epi32(a, b); }
-inline __m128i imul(__m128i a, __m128i b) { return _mm_mullo_epi32(a, b); }
-inline __m256i imul(__m256i a, __m256i b) { return _mm256_mullo_epi32(a, b); }
-inline __m128 gatherFloats(const float* base, __m128i offsets) { return _mm_i32gather_ps(base, offsets, 1); }
-inline __m256 gatherFloats(const float* base, __m256i offsets) { return _mm256_i32gather_ps(base, offsets, 1); }
 
 template <class Rows>
 typename Rows::F texelCoordinateLanes(typename Rows::F normalized, uint32_t size) {

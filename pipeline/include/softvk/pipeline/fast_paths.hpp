@@ -75,6 +75,20 @@ inline __m128i shiftLeft(__m128i a, int n) { return _mm_slli_epi32(a, n); }
 inline __m256i shiftLeft(__m256i a, int n) { return _mm256_slli_epi32(a, n); }
 inline __m128i shiftRight(__m128i a, int n) { return _mm_srli_epi32(a, n); }
 inline __m256i shiftRight(__m256i a, int n) { return _mm256_srli_epi32(a, n); }
+inline __m128 floorOf(__m128 x) { return _mm_floor_ps(x); }
+inline __m256 floorOf(__m256 x) { return _mm256_floor_ps(x); }
+inline __m128i truncated(__m128 x) { return _mm_cvttps_epi32(x); }
+inline __m256i truncated(__m256 x) { return _mm256_cvttps_epi32(x); }
+inline __m128i imin(__m128i a, __m128i b) { return _mm_min_epi32(a, b); }
+inline __m256i imin(__m256i a, __m256i b) { return _mm256_min_epi32(a, b); }
+inline __m128i imax(__m128i a, __m128i b) { return _mm_max_epi32(a, b); }
+inline __m256i imax(__m256i a, __m256i b) { return _mm256_max_epi32(a, b); }
+inline __m128i iadd(__m128i a, __m128i b) { return _mm_add_epi32(a, b); }
+inline __m256i iadd(__m256i a, __m256i b) { return _mm256_add_epi32(a, b); }
+inline __m128i imul(__m128i a, __m128i b) { return _mm_mullo_epi32(a, b); }
+inline __m256i imul(__m256i a, __m256i b) { return _mm256_mullo_epi32(a, b); }
+inline __m128 gatherFloats(const float* base, __m128i offsets) { return _mm_i32gather_ps(base, offsets, 1); }
+inline __m256 gatherFloats(const float* base, __m256i offsets) { return _mm256_i32gather_ps(base, offsets, 1); }
 
 // Where the lanes are in memory: rows y and y + 1 of a 32-bit-per-texel
 // target. Unless `whole`, only the lanes set in `lanes` are read or written.
