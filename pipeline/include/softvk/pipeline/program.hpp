@@ -111,8 +111,8 @@ template <class VS, class FS>
   // Depth only: after the depth/stencil test there is nothing left to do.
   const bool depthOnly = !kMayDiscard && writesNoColor(*job.output);
   const bool depthTarget = job.depthStencil->target.data != nullptr;
-  // Two quads at a time; side by side in a row (most pairs of a larger
-  // primitive) the depth test and the colour write also take both at once.
+  // Quads side by side in a row (most pairs of a larger primitive) are
+  // depth-tested and written together, else one at a time.
   auto depthTest = [&](const QuadCoverage* const* qs, bool adjacent, uint32_t* m, const float* z) {
     if (!depthTarget) return;
     if (adjacent) {
