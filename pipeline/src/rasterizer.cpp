@@ -66,17 +66,17 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
   // (bx, by)) with the four lanes' edge values on one register per edge
   // (64-bit, as the scalar walk below), stepped per quad; `clipped` when the
   // block reaches outside r, `inside` when every edge passes everywhere.
+  __m256i laneOffset[4], quadStep[4];  // per edge: the four lanes' offsets from a quad's top-left, and one quad's step
+  for (uint32_t k = 0; k < n; ++k) {
+    laneOffset[k] = _mm256_setr_epi64x(0, dx[k], dy[k], dx[k] + dy[k]);
+    quadStep[k] = _mm256_set1_epi64x(2 * dx[k]);
+  }
   auto walkQuads = [&](int32_t bx, int32_t by, int32_t xEnd, int32_t yEnd, const int64_t* base, bool inside, bool clipped) {
     auto regionMask = [&](int32_t qx, int32_t qy) {
       const uint32_t cols = (qx >= r.x0 && qx < r.x1 ? 0x5u : 0u) | (qx + 1 >= r.x0 && qx + 1 < r.x1 ? 0xau : 0u);
       const uint32_t rows = (qy >= r.y0 && qy < r.y1 ? 0x3u : 0u) | (qy + 1 >= r.y0 && qy + 1 < r.y1 ? 0xcu : 0u);
       return cols & rows;
     };
-    __m256i laneOffset[4], quadStep[4];
-    for (uint32_t k = 0; k < n; ++k) {
-      laneOffset[k] = _mm256_setr_epi64x(0, dx[k], dy[k], dx[k] + dy[k]);
-      quadStep[k] = _mm256_set1_epi64x(2 * dx[k]);
-    }
     const __m256i zero = _mm256_setzero_si256();
     for (int32_t qy = by; qy < yEnd; qy += 2) {
       __m256i e[4];

@@ -208,7 +208,6 @@ bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const
   return true;
 }
 
-
 template <class Rows>
 typename Rows::F texelCoordinateLanes(typename Rows::F normalized, uint32_t size) {
   typename Rows::F u = normalized * Rows::splat(static_cast<float>(size));
@@ -243,7 +242,6 @@ struct Footprint {
   typename Rows::F a, b;
   typename Rows::I i0, j0;
 };
-using Footprint4 = Footprint<QuadRows>;
 
 template <class Rows>
 Footprint<Rows> footprint(const TextureLevel& lv, typename Rows::F s, typename Rows::F t) {
@@ -253,7 +251,21 @@ Footprint<Rows> footprint(const TextureLevel& lv, typename Rows::F s, typename R
   const typename Rows::F fu = floorOf(u), fv = floorOf(v);
   return {u - fu, v - fv, truncated(fu), truncated(fv)};
 }
-Footprint4 footprint4(const TextureLevel& lv, __m128 s, __m128 t) { return footprint<QuadRows>(lv, s, t); }
+
+// The byte offsets of the footprint's columns (x0, x1) and rows (y0, y1)
+// under REPEAT on power-of-two sizes (the mask positiveMod uses).
+template <class Rows>
+struct RepeatOffsets {
+  typename Rows::I x0, x1, y0, y1;
+};
+template <class Rows>
+RepeatOffsets<Rows> repeatOffsets(const TextureLevel& lv, const Footprint<Rows>& f) {
+  const typename Rows::I maskU = Rows::splatInt(static_cast<int32_t>(lv.width - 1));
+  const typename Rows::I maskV = Rows::splatInt(static_cast<int32_t>(lv.height - 1));
+  const typename Rows::I one = Rows::splatInt(1), pitch = Rows::splatInt(static_cast<int32_t>(lv.rowPitch));
+  return {shiftLeft(vand(f.i0, maskU), 2), shiftLeft(vand(iadd(f.i0, one), maskU), 2), imul(vand(f.j0, maskV), pitch),
+          imul(vand(iadd(f.j0, one), maskV), pitch)};
+}
 
 // filterLevel's sum, left to right: (1-a)(1-b)·t00 + a(1-b)·t10 + (1-a)b·t01 + ab·t11.
 template <class Rows, class F>
@@ -264,29 +276,20 @@ F bilinearSum(const Footprint<Rows>& f, F t00, F t10, F t01, F t11) {
   sum = sum + (oma * f.b) * t01;
   return sum + (f.a * f.b) * t11;
 }
-__m128 bilinearSum4(const Footprint4& f, __m128 t00, __m128 t10, __m128 t01, __m128 t11) { return bilinearSum(f, t00, t10, t01, t11); }
 
 Rgba4 bilinear4(const TextureLevel& lv, const float* srgbTable, __m128 s, __m128 t) {
-  const Footprint4 f = footprint4(lv, s, t);
-  const __m128i i0 = f.i0, j0 = f.j0;
-  const __m128i maskU = _mm_set1_epi32(static_cast<int32_t>(lv.width - 1));
-  const __m128i maskV = _mm_set1_epi32(static_cast<int32_t>(lv.height - 1));
-  const __m128i oneI = _mm_set1_epi32(1);
-  const __m128i x0 = _mm_slli_epi32(_mm_and_si128(i0, maskU), 2);
-  const __m128i x1 = _mm_slli_epi32(_mm_and_si128(_mm_add_epi32(i0, oneI), maskU), 2);
-  const __m128i pitch = _mm_set1_epi32(static_cast<int32_t>(lv.rowPitch));
-  const __m128i y0 = _mm_mullo_epi32(_mm_and_si128(j0, maskV), pitch);
-  const __m128i y1 = _mm_mullo_epi32(_mm_and_si128(_mm_add_epi32(j0, oneI), maskV), pitch);
+  const Footprint<QuadRows> f = footprint<QuadRows>(lv, s, t);
+  const RepeatOffsets<QuadRows> o = repeatOffsets(lv, f);
   const auto* base = reinterpret_cast<const int*>(lv.data);
   // Lanes 0-3: the left texels (x0), 4-7: the right ones (x1), per row.
-  const __m256i row0 = _mm256_set_m128i(_mm_add_epi32(y0, x1), _mm_add_epi32(y0, x0));
-  const __m256i row1 = _mm256_set_m128i(_mm_add_epi32(y1, x1), _mm_add_epi32(y1, x0));
+  const __m256i row0 = _mm256_set_m128i(iadd(o.y0, o.x1), iadd(o.y0, o.x0));
+  const __m256i row1 = _mm256_set_m128i(iadd(o.y1, o.x1), iadd(o.y1, o.x0));
   const Rgba8x2 top = decode8(_mm256_i32gather_epi32(base, row0, 1), srgbTable);
   const Rgba8x2 bottom = decode8(_mm256_i32gather_epi32(base, row1, 1), srgbTable);
   Rgba4 r;
   for (int ch = 0; ch < 4; ++ch) {
-    r.c[ch] = bilinearSum4(f, _mm256_castps256_ps128(top.c[ch]), _mm256_extractf128_ps(top.c[ch], 1),
-                           _mm256_castps256_ps128(bottom.c[ch]), _mm256_extractf128_ps(bottom.c[ch], 1));
+    r.c[ch] = bilinearSum(f, _mm256_castps256_ps128(top.c[ch]), _mm256_extractf128_ps(top.c[ch], 1),
+                          _mm256_castps256_ps128(bottom.c[ch]), _mm256_extractf128_ps(bottom.c[ch], 1));
   }
   return r;
 }
@@ -314,18 +317,12 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
 // corner for the eight lanes.
 Rgba8x2 bilinear8(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
   const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
-  const __m256i maskU = _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1));
-  const __m256i maskV = _mm256_set1_epi32(static_cast<int32_t>(lv.height - 1));
-  const __m256i oneI = _mm256_set1_epi32(1), pitch = _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch));
-  const __m256i x0 = _mm256_slli_epi32(_mm256_and_si256(f.i0, maskU), 2);
-  const __m256i x1 = _mm256_slli_epi32(_mm256_and_si256(_mm256_add_epi32(f.i0, oneI), maskU), 2);
-  const __m256i y0 = _mm256_mullo_epi32(_mm256_and_si256(f.j0, maskV), pitch);
-  const __m256i y1 = _mm256_mullo_epi32(_mm256_and_si256(_mm256_add_epi32(f.j0, oneI), maskV), pitch);
+  const RepeatOffsets<PairRows> o = repeatOffsets(lv, f);
   const auto* base = reinterpret_cast<const int*>(lv.data);
-  const Rgba8x2 t00 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y0, x0), 1), srgbTable);
-  const Rgba8x2 t10 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y0, x1), 1), srgbTable);
-  const Rgba8x2 t01 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y1, x0), 1), srgbTable);
-  const Rgba8x2 t11 = decode8(_mm256_i32gather_epi32(base, _mm256_add_epi32(y1, x1), 1), srgbTable);
+  const Rgba8x2 t00 = decode8(_mm256_i32gather_epi32(base, iadd(o.y0, o.x0), 1), srgbTable);
+  const Rgba8x2 t10 = decode8(_mm256_i32gather_epi32(base, iadd(o.y0, o.x1), 1), srgbTable);
+  const Rgba8x2 t01 = decode8(_mm256_i32gather_epi32(base, iadd(o.y1, o.x0), 1), srgbTable);
+  const Rgba8x2 t11 = decode8(_mm256_i32gather_epi32(base, iadd(o.y1, o.x1), 1), srgbTable);
   Rgba8x2 r;
   for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
   return r;
