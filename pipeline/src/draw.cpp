@@ -259,6 +259,16 @@ Renderer::~Renderer() = default;
 
 namespace {
 
+// Prefetch distances of the back end, in primitives of a tile's bin.
+constexpr size_t kPrefetchSetups = 4, kPrefetchPlanes = 2;
+
+// Asks for the cache lines of [p, p + bytes).
+inline void prefetchLines(const void* p, size_t bytes) {
+  const auto* first = static_cast<const char*>(p);
+  for (const char* line = first; line < first + bytes; line += 64) __builtin_prefetch(line);
+  if (bytes > 0) __builtin_prefetch(first + bytes - 1);
+}
+
 // Back end: every tile visits the pending draws in order, each draw's
 // chunks in order and their primitives in order, so each pixel sees the
 // primitives of the whole batch in API order while its tile stays in cache.
@@ -290,8 +300,18 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
       const DrawCall& call = pd.call;
       for (size_t c = pd.chunkBegin; c < pd.chunkEnd; ++c) {
         const Chunk& chunk = chunks[c];
-        for (uint32_t index : chunk.bins[tile]) {
-          const PrimitiveSetup& s = chunk.setups[index];
+        const std::vector<uint32_t>& bin = chunk.bins[tile];
+        for (size_t k = 0; k < bin.size(); ++k) {
+          // A tile's primitives are scattered over the chunk (setups are
+          // written by whichever core ran the front-end task, long before):
+          // fetch the set-ups a few primitives ahead, and their planes once
+          // those set-ups have arrived.
+          if (k + kPrefetchSetups < bin.size()) prefetchLines(&chunk.setups[bin[k + kPrefetchSetups]], sizeof(PrimitiveSetup));
+          if (k + kPrefetchPlanes < bin.size()) {
+            prefetchLines(chunk.planes.data() + chunk.setups[bin[k + kPrefetchPlanes]].planeOffset,
+                          sizeof(Plane) * pd.fe.clip.varyingCount);
+          }
+          const PrimitiveSetup& s = chunk.setups[bin[k]];
           quads.clear();
           rasterizePrimitive(s, rect, quads);
           if (quads.empty()) continue;
