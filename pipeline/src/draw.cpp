@@ -72,7 +72,7 @@ template <class SetupFn>
 void emit(const FrontEnd& fe, Chunk& chunk, SetupFn setupFn) {
   PrimitiveSetup& s = chunk.scratch;
   if (!setupFn(s, chunk.scratchPlanes.data())) return;
-  s.planeOffset = static_cast<uint32_t>(chunk.planes.size());
+  s.planeOffset = static_cast<uint32_t>(chunk.planes.size());  // = index × varyingCount (the back end's prefetch relies on it)
   chunk.planes.insert(chunk.planes.end(), chunk.scratchPlanes.begin(), chunk.scratchPlanes.begin() + fe.clip.varyingCount);
   chunk.setups.push_back(s);
   binPrimitive(fe, chunk, s);
@@ -259,14 +259,15 @@ Renderer::~Renderer() = default;
 
 namespace {
 
-// Prefetch distances of the back end, in primitives of a tile's bin.
-constexpr size_t kPrefetchSetups = 4, kPrefetchPlanes = 2;
+// Prefetch distance of the back end, in primitives of a tile's bin.
+constexpr size_t kPrefetchAhead = 4;
 
 // Asks for the cache lines of [p, p + bytes).
 inline void prefetchLines(const void* p, size_t bytes) {
-  const auto* first = static_cast<const char*>(p);
-  for (const char* line = first; line < first + bytes; line += 64) __builtin_prefetch(line);
-  if (bytes > 0) __builtin_prefetch(first + bytes - 1);
+  const auto first = reinterpret_cast<uintptr_t>(p);
+  for (uintptr_t line = first & ~uintptr_t{63}; line < first + bytes; line += 64) {
+    __builtin_prefetch(reinterpret_cast<const void*>(line));
+  }
 }
 
 // Back end: every tile visits the pending draws in order, each draw's
@@ -301,15 +302,17 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
       for (size_t c = pd.chunkBegin; c < pd.chunkEnd; ++c) {
         const Chunk& chunk = chunks[c];
         const std::vector<uint32_t>& bin = chunk.bins[tile];
+        const uint32_t varyings = pd.fe.clip.varyingCount;
         for (size_t k = 0; k < bin.size(); ++k) {
-          // A tile's primitives are scattered over the chunk (setups are
+          // A tile's primitives are scattered over the chunk (set-ups are
           // written by whichever core ran the front-end task, long before):
-          // fetch the set-ups a few primitives ahead, and their planes once
-          // those set-ups have arrived.
-          if (k + kPrefetchSetups < bin.size()) prefetchLines(&chunk.setups[bin[k + kPrefetchSetups]], sizeof(PrimitiveSetup));
-          if (k + kPrefetchPlanes < bin.size()) {
-            prefetchLines(chunk.planes.data() + chunk.setups[bin[k + kPrefetchPlanes]].planeOffset,
-                          sizeof(Plane) * pd.fe.clip.varyingCount);
+          // fetch the set-up and the planes a few primitives ahead (every
+          // set-up of a chunk has varyingCount planes, so the planes' place
+          // needs no load of the set-up).
+          if (k + kPrefetchAhead < bin.size()) {
+            const uint32_t ahead = bin[k + kPrefetchAhead];
+            prefetchLines(&chunk.setups[ahead], sizeof(PrimitiveSetup));
+            prefetchLines(chunk.planes.data() + static_cast<size_t>(ahead) * varyings, sizeof(Plane) * varyings);
           }
           const PrimitiveSetup& s = chunk.setups[bin[k]];
           quads.clear();
