@@ -17,6 +17,29 @@ constexpr uint32_t kVertexChunk = 1024;     // vertices per vertex-stage task
 constexpr uint32_t kElementBlock = 65536;   // elements per index-fetch task
 constexpr uint32_t kMinPrimitiveChunk = 256;
 constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered before the back end runs (bounds the binned memory)
+constexpr size_t kPrefetchAhead = 4;          // back end: primitives ahead in a tile's bin whose set-up it asks for
+constexpr uint32_t kPrefetchRecords = 8;      // front end: primitives ahead whose vertex records it asks for
+
+// Asks for the cache lines of [p, p + bytes).
+inline void prefetchLines(const void* p, size_t bytes) {
+  const auto first = reinterpret_cast<uintptr_t>(p);
+  for (uintptr_t line = first & ~uintptr_t{63}; line < first + bytes; line += 64) {
+    __builtin_prefetch(reinterpret_cast<const void*>(line));
+  }
+}
+
+// Whether the primitives [begin, end) jump about their vertex slots: more
+// than a quarter of the first 32 start over 64 slots from the one before.
+inline bool scatteredSlots(const uint32_t* slots, uint32_t begin, uint32_t end, uint32_t verticesPerPrimitive) {
+  const uint32_t last = std::min(end, begin + 32);
+  uint32_t jumps = 0;
+  for (uint32_t p = begin + 1; p < last; ++p) {
+    const int64_t d = int64_t{slots[static_cast<size_t>(p) * verticesPerPrimitive]} -
+                      int64_t{slots[static_cast<size_t>(p - 1) * verticesPerPrimitive]};
+    jumps += (d > 64 || d < -64) ? 1u : 0u;
+  }
+  return jumps > 8;
+}
 
 // One front-end task's output: set-up primitives, their planes, and bins.
 struct Chunk {
@@ -259,16 +282,8 @@ Renderer::~Renderer() = default;
 
 namespace {
 
-// Prefetch distance of the back end, in primitives of a tile's bin.
-constexpr size_t kPrefetchAhead = 4;
 
 // Asks for the cache lines of [p, p + bytes).
-inline void prefetchLines(const void* p, size_t bytes) {
-  const auto first = reinterpret_cast<uintptr_t>(p);
-  for (uintptr_t line = first & ~uintptr_t{63}; line < first + bytes; line += 64) {
-    __builtin_prefetch(reinterpret_cast<const void*>(line));
-  }
-}
 
 // Back end: every tile visits the pending draws in order, each draw's
 // chunks in order and their primitives in order, so each pixel sees the
@@ -601,8 +616,23 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         Chunk& chunk = sc.chunks[base + task];
         chunk.reset(tileCount);
         const uint32_t end = std::min(batchEnd, batchBegin + (task + 1) * primitiveChunk);
-        for (uint32_t p = batchBegin + task * primitiveChunk; p < end; ++p) {
-          processPrimitive(fe, chunk, sc.records.data(), sc.clipCodes.data(), primitiveSlots + static_cast<size_t>(p) * fe.primitiveVertices);
+        const uint32_t first = batchBegin + task * primitiveChunk;
+        const float* records = sc.records.data();
+        const uint32_t* codes = sc.clipCodes.data();
+        const uint32_t pv = fe.primitiveVertices;
+        // A mesh whose primitives jump about its vertices (the bunny's do,
+        // a generated grid's do not) misses the cache on its records, half
+        // of them written by the other worker: then fetch those of the
+        // primitive a few ahead. For a local order the prefetches would be
+        // pure cost (sphere-1m, +6% at one thread).
+        const bool prefetch = scatteredSlots(primitiveSlots, first, end, pv);
+        const size_t recordBytes = sizeof(float) * fe.stride;
+        for (uint32_t p = first; p < end; ++p) {
+          if (prefetch && p + kPrefetchRecords < end) {
+            const uint32_t* ahead = primitiveSlots + static_cast<size_t>(p + kPrefetchRecords) * pv;
+            for (uint32_t j = 0; j < pv; ++j) prefetchLines(records + static_cast<size_t>(ahead[j]) * fe.stride, recordBytes);
+          }
+          processPrimitive(fe, chunk, records, codes, primitiveSlots + static_cast<size_t>(p) * pv);
         }
       });
       sc.chunksUsed += chunkCount;
