@@ -78,6 +78,7 @@ struct PipelineKey {
   ShadingMode mode;
   int variant;  // 0 normal, 1 hidden-line depth pass, 2 shadow pass
   bool cull, blend, depthTest, depthWrite, shadows;
+  bool texCoords = true;  // false: the material has no texture stage on, so the shaders drop the coordinates
   auto operator<=>(const PipelineKey&) const = default;
 };
 
@@ -111,6 +112,7 @@ PlanPipeline makePipeline(const PipelineKey& key, VkFormat colorFormat) {
     blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
   }
   p.shadows = key.shadows;
+  p.texCoords = key.texCoords;
   if (key.variant == 2) {  // shadow pass: depth only, with the light's bias
     info.rasterization.depthBiasEnable = true;
     info.dynamicStates.push_back(VK_DYNAMIC_STATE_DEPTH_BIAS);
@@ -314,17 +316,21 @@ class Planner {
   void addMainDraws(PlanPass& pass, uint32_t k, bool shadows, bool transparent) {
     const Object& o = scene_.objects[k];
     const ShadingMode mode = modes_[k];
+    // Cel shading takes no textures (SHADING.md §3); otherwise the
+    // coordinates are interpolated only for a material with a stage on.
+    const bool texCoords = mode != ShadingMode::Cel && std::any_of(o.material.stages.begin(), o.material.stages.end(),
+                                                                   [](const TextureStage& t) { return t.mode != 0; });
     switch (mode) {
       case ShadingMode::Wireframe:  // every edge, no hidden-surface removal
-        pass.draws.push_back({k, pipeline({mode, 0, false, transparent, false, false, false})});
+        pass.draws.push_back({k, pipeline({mode, 0, false, transparent, false, false, false, texCoords})});
         return;
       case ShadingMode::HiddenLine:  // the surfaces' depth first, then the visible edges
-        pass.draws.push_back({k, pipeline({mode, 1, o.cull, false, true, true, false})});
-        pass.draws.push_back({k, pipeline({mode, 0, o.cull, transparent, true, false, false})});
+        pass.draws.push_back({k, pipeline({mode, 1, o.cull, false, true, true, false, false})});
+        pass.draws.push_back({k, pipeline({mode, 0, o.cull, transparent, true, false, false, texCoords})});
         return;
       default:
         pass.draws.push_back({k, pipeline({mode, 0, o.cull, transparent, o.depthTest, o.depthWrite && !transparent,
-                                           shadows && mode != ShadingMode::Constant})});
+                                           shadows && mode != ShadingMode::Constant, texCoords})});
     }
   }
 

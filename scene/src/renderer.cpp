@@ -241,17 +241,35 @@ class Executor {
       info.layout = layout_;
       Pipeline p;
       Result r = Result::ErrorValidation;
+      // Without texture stages the varyings without texture coordinates
+      // give the same image with less to interpolate.
+      auto surface = [&](auto fs) {
+        return pp.texCoords ? d.createGraphicsPipeline(info, shaders::SurfaceVS{}, fs, &p)
+                            : d.createGraphicsPipeline(info, shaders::SurfaceUntexturedVS{}, fs, &p);
+      };
       switch (pp.shaders) {
-        case ShaderPair::Unlit: r = d.createGraphicsPipeline(info, shaders::SurfaceVS{}, shaders::UnlitFS{}, &p); break;
-        case ShaderPair::Constant: r = d.createGraphicsPipeline(info, shaders::ConstantVS{}, shaders::FlatFS{}, &p); break;
-        case ShaderPair::Flat: r = d.createGraphicsPipeline(info, shaders::FlatVS{pp.shadows}, shaders::FlatFS{}, &p); break;
+        case ShaderPair::Unlit: r = surface(shaders::UnlitFS{}); break;
+        case ShaderPair::Constant:
+          r = pp.texCoords ? d.createGraphicsPipeline(info, shaders::ConstantVS{}, shaders::FlatFS{}, &p)
+                           : d.createGraphicsPipeline(info, shaders::ConstantUntexturedVS{}, shaders::FlatFS{}, &p);
+          break;
+        case ShaderPair::Flat:
+          r = pp.texCoords ? d.createGraphicsPipeline(info, shaders::FlatVS{pp.shadows}, shaders::FlatFS{}, &p)
+                           : d.createGraphicsPipeline(info, shaders::FlatUntexturedVS{pp.shadows}, shaders::FlatFS{}, &p);
+          break;
         case ShaderPair::Gouraud:
           // Without shadowing lights the compact varyings give the same image, faster.
-          r = anyShadowingLight() ? d.createGraphicsPipeline(info, shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows}, &p)
-                                  : d.createGraphicsPipeline(info, shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows}, &p);
+          if (anyShadowingLight()) {
+            r = pp.texCoords ? d.createGraphicsPipeline(info, shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows}, &p)
+                             : d.createGraphicsPipeline(info, shaders::GouraudUntexturedVS{}, shaders::GouraudFS{pp.shadows}, &p);
+          } else {
+            r = pp.texCoords
+                    ? d.createGraphicsPipeline(info, shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows}, &p)
+                    : d.createGraphicsPipeline(info, shaders::GouraudUnshadowedUntexturedVS{}, shaders::GouraudFS{pp.shadows}, &p);
+          }
           break;
-        case ShaderPair::Phong: r = d.createGraphicsPipeline(info, shaders::SurfaceVS{}, shaders::PhongFS{pp.shadows}, &p); break;
-        case ShaderPair::Cel: r = d.createGraphicsPipeline(info, shaders::SurfaceVS{}, shaders::CelFS{pp.shadows}, &p); break;
+        case ShaderPair::Phong: r = surface(shaders::PhongFS{pp.shadows}); break;
+        case ShaderPair::Cel: r = surface(shaders::CelFS{pp.shadows}); break;
         case ShaderPair::Shadow: r = d.createGraphicsPipeline(info, shaders::ShadowVS{}, shaders::ShadowFS{}, &p); break;
       }
       check(d, r, "createGraphicsPipeline");

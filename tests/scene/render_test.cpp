@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "reference/coverage_reference.hpp"
+#include "softvk/scene/plan.hpp"
 #include "softvk/scene/ply.hpp"
 #include "softvk/scene/scene.hpp"
 #include "softvk/scene/scene_file.hpp"
@@ -267,6 +268,71 @@ TEST(SceneRender, TransparencyBlendsOverWhatIsBehind) {
   const float* c = texel(out, 32, 32);
   EXPECT_NEAR(c[0], 0.75f, 1e-5f);  // (1 - α)·red
   EXPECT_NEAR(c[2], 0.25f, 1e-5f);  // α·blue
+}
+
+// Materials without a texture stage get pipelines whose shaders drop the
+// texture coordinates (cel never samples); the image is the one the
+// coordinates-carrying shaders give, byte for byte, in every mode that has
+// the two variants.
+TEST(ScenePlan, UntexturedMaterialsDropTextureCoordinatesWithTheSameImage) {
+  Scene s;
+  s.image = {96, 96, VK_FORMAT_R8G8B8A8_UNORM, {0.1f, 0.1f, 0.12f, 1}};
+  s.camera.eye = {0, 0.5f, 4};
+  s.lights.resize(1);
+  s.lights[0].position = {1.5f, 2.5f, 2.0f};
+  const ShadingMode modes[] = {ShadingMode::Constant, ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong,
+                               ShadingMode::Cel, ShadingMode::Wireframe};
+  const auto untextured = static_cast<uint32_t>(std::size(modes));
+  for (ShadingMode mode : modes) {
+    Object o;
+    o.mesh.generator = "sphere";
+    o.mode = mode;
+    o.material.specular = {0.5f, 0.5f, 0.5f};
+    o.material.alpha = 0.6f;  // blended: the output merger sees every channel
+    o.transform.translate = {-1.5f + 0.6f * static_cast<float>(s.objects.size()), 0, 0};
+    s.objects.push_back(o);
+  }
+  Object textured = s.objects[3];  // Phong with a texture stage keeps its coordinates
+  TextureStage t;
+  t.procedural = "checker";
+  textured.material.stages = {t};
+  textured.transform.translate = {0, 1.2f, 0};
+  s.objects.push_back(textured);
+  Object celTextured = s.objects[4];  // cel ignores textures
+  celTextured.material.stages = {t};
+  celTextured.transform.translate = {0, -1.2f, 0};
+  s.objects.push_back(celTextured);
+
+  for (bool shadows : {false, true}) {  // Gouraud has its shadowing and unshadowed varyings
+    SCOPED_TRACE(shadows ? "with a shadowing light" : "without shadows");
+    s.lights[0].shadows = shadows;
+    PlanResult planned = buildPlan(s);
+    ASSERT_TRUE(planned.ok) << planned.error;
+    const FramePlan& plan = planned.plan;
+    auto texCoordsOf = [&](uint32_t object) {
+      for (const PlanDraw& d : plan.passes.back().draws) {
+        if (d.object == object) return plan.pipelines[d.pipeline].texCoords;
+      }
+      ADD_FAILURE() << "no draw of object " << object;
+      return true;
+    };
+    for (uint32_t k = 0; k < untextured; ++k) EXPECT_FALSE(texCoordsOf(k)) << shadingModeName(modes[k]);
+    EXPECT_TRUE(texCoordsOf(untextured));
+    EXPECT_FALSE(texCoordsOf(untextured + 1));
+
+    FramePlan withCoords = plan;
+    for (PlanPipeline& p : withCoords.pipelines) p.texCoords = true;
+    const RenderOutput a = executePlan(plan, 2), b = executePlan(withCoords, 2);
+    ASSERT_TRUE(a.ok) << a.error;
+    ASSERT_TRUE(b.ok) << b.error;
+    ASSERT_EQ(a.color.size(), b.color.size());
+    EXPECT_TRUE(a.color == b.color);
+    EXPECT_TRUE(a.depth == b.depth);
+    // Not a blank image: the spheres cover a good part of it.
+    size_t lit = 0;
+    for (size_t i = 0; i < a.color.size(); i += 4) lit += std::to_integer<int>(a.color[i]) > 40 ? 1 : 0;
+    EXPECT_GT(lit, a.color.size() / 4 / 10);
+  }
 }
 
 TEST(SceneFile, ErrorsNameTheFieldPath) {

@@ -208,6 +208,9 @@ TEST(Shading, UnshadowedGouraudIsBitIdenticalWithoutShadowingLights) {
     for (int k = 0; k < 4; ++k) ASSERT_EQ(full.position[k], compact.position[k]);
   }
   static_assert(sizeof(GouraudUnshadowedVaryings<float>) == 9 * sizeof(float));
+  static_assert(sizeof(GouraudUnshadowedVaryings<float, false>) == 7 * sizeof(float));  // without texture coordinates
+  static_assert(sizeof(SurfaceVaryings<float, false>) == 10 * sizeof(float));
+  static_assert(sizeof(FlatVaryings<float, false>) == 4 * sizeof(float));
 }
 
 TEST(Shading, FlatLightsTheCentroidWithTheFaceNormal) {

@@ -57,6 +57,7 @@ struct PlanPipeline {
   GraphicsPipelineCreateInfo info;  // layout left null: the executor supplies its own
   ShaderPair shaders = ShaderPair::Phong;
   bool shadows = false;             // the shader pair's shadow lookups on
+  bool texCoords = true;            // false: no texture stage is on, the shaders' untextured varyings serve
 };
 
 struct PlanDraw {

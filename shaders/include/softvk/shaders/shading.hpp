@@ -13,24 +13,49 @@ namespace softvk::shaders {
 
 // ----------------------------------------------------------- varyings --
 
-template <class T>
+// kTexCoords false: the same varyings without texture coordinates, for
+// materials without texture stages (every stage Off), where the fragment
+// stage would interpolate them for nothing. The image is the same.
+template <class T, bool kTexCoords = true>
 struct SurfaceVaryings {  // world position, world normal, vertex colour, texture coordinates
   Vec3<T> position, normal;
   Vec4<T> color;
   Vec2<T> uv;
 };
-
 template <class T>
+struct SurfaceVaryings<T, false> {
+  Vec3<T> position, normal;
+  Vec4<T> color;
+};
+
+template <class T, bool kTexCoords = true>
 struct FlatVaryings {  // lit once per triangle at the provoking vertex
   Vec4<T> color;
   Vec2<T> uv;
   static constexpr std::array<Interpolation, 6> interpolation = {Interpolation::Flat, Interpolation::Flat, Interpolation::Flat,
                                                                  Interpolation::Flat, Interpolation::Smooth, Interpolation::Smooth};
 };
+template <class T>
+struct FlatVaryings<T, false> {
+  Vec4<T> color;
+  static constexpr std::array<Interpolation, 4> interpolation = {Interpolation::Flat, Interpolation::Flat, Interpolation::Flat,
+                                                                 Interpolation::Flat};
+};
+
+// The texture stages on the base colour when the varyings carry texture
+// coordinates; without them every stage is Off (the pipelines' contract).
+template <class T, class R, class V>
+Vec4<T> texturedColor(const R& res, const ObjectUniforms& o, const Vec3<T>& base, T alpha, const V& v) {
+  if constexpr (requires { v.uv; }) {
+    return applyTextures(res, o, base, alpha, v.uv);
+  } else {
+    return {base.x, base.y, base.z, alpha};
+  }
+}
 
 // Gouraud keeps the unshadowed part and each light's direct term apart, so
 // shadows can be applied per fragment (SHADING.md §3).
-template <class T>
+template <class T, bool kTexCoords = true>
 struct GouraudVaryings {
   Vec3<T> base;      // Le + Ca∘La + the terms of lights without shadows
   Vec3<T> specular;  // specular of lights without shadows
@@ -39,15 +64,29 @@ struct GouraudVaryings {
   Vec2<T> uv;
   T alpha;
 };
+template <class T>
+struct GouraudVaryings<T, false> {
+  Vec3<T> base;
+  Vec3<T> specular;
+  std::array<Vec3<T>, kMaxLights> direct;
+  Vec3<T> position;
+  T alpha;
+};
 
 // The same when no light of the frame casts shadows (every direct term would
 // be zero): 9 floats instead of 36, so set-up and interpolation do a
 // quarter of the work, with bit-identical results.
-template <class T>
+template <class T, bool kTexCoords = true>
 struct GouraudUnshadowedVaryings {
   Vec3<T> base;
   Vec3<T> specular;
   Vec2<T> uv;
+  T alpha;
+};
+template <class T>
+struct GouraudUnshadowedVaryings<T, false> {
+  Vec3<T> base;
+  Vec3<T> specular;
   T alpha;
 };
 
@@ -59,9 +98,10 @@ Vec3<T> worldNormal(const ObjectUniforms& o, const Vec3<T>& n) {
 // ------------------------------------------------------------- vertex --
 
 // Transforms to world and clip space and passes the surface attributes on.
-struct SurfaceVS {
+template <bool kTexCoords>
+struct SurfaceStage {
   static constexpr bool kQuadVertices = true;  // also runs four vertices at once
-  template <class T> using Varyings = SurfaceVaryings<T>;
+  template <class T> using Varyings = SurfaceVaryings<T, kTexCoords>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
     const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
@@ -72,17 +112,22 @@ struct SurfaceVS {
     out.varyings.position = world.xyz();
     out.varyings.normal = worldNormal(o, in.attribute(kNormalLocation).xyz());
     out.varyings.color = in.attribute(kColorLocation);
-    const Vec4<T> uv = in.attribute(kUvLocation);
-    out.varyings.uv = {uv.x, uv.y};
+    if constexpr (kTexCoords) {
+      const Vec4<T> uv = in.attribute(kUvLocation);
+      out.varyings.uv = {uv.x, uv.y};
+    }
     return out;
   }
 };
+using SurfaceVS = SurfaceStage<true>;
+using SurfaceUntexturedVS = SurfaceStage<false>;
 
 // Flat: lighting at the world centroid with the world face normal.
-struct FlatVS {
+template <bool kTexCoords>
+struct FlatStage {
   static constexpr bool kQuadVertices = true;  // also runs four vertices at once
   bool shadows = false;
-  template <class T> using Varyings = FlatVaryings<T>;
+  template <class T> using Varyings = FlatVaryings<T, kTexCoords>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
     const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
@@ -97,17 +142,22 @@ struct FlatVS {
     VertexOutput<T, Varyings<T>> out;
     out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
     out.varyings.color = clampColor(lit.base + lit.specular, s.alpha);
-    const Vec4<T> uv = in.attribute(kUvLocation);
-    out.varyings.uv = {uv.x, uv.y};
+    if constexpr (kTexCoords) {
+      const Vec4<T> uv = in.attribute(kUvLocation);
+      out.varyings.uv = {uv.x, uv.y};
+    }
     return out;
   }
 };
+using FlatVS = FlatStage<true>;
+using FlatUntexturedVS = FlatStage<false>;
 
 // Constant: unlit, one colour per face (material diffuse, times the
 // provoking vertex's colour, which carries the face colour when the mesh has one).
-struct ConstantVS {
+template <bool kTexCoords>
+struct ConstantStage {
   static constexpr bool kQuadVertices = true;  // also runs four vertices at once
-  template <class T> using Varyings = FlatVaryings<T>;
+  template <class T> using Varyings = FlatVaryings<T, kTexCoords>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
     const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
@@ -116,19 +166,25 @@ struct ConstantVS {
     VertexOutput<T, Varyings<T>> out;
     out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
     out.varyings.color = clampColor(s.diffuse, s.alpha);
-    const Vec4<T> uv = in.attribute(kUvLocation);
-    out.varyings.uv = {uv.x, uv.y};
+    if constexpr (kTexCoords) {
+      const Vec4<T> uv = in.attribute(kUvLocation);
+      out.varyings.uv = {uv.x, uv.y};
+    }
     return out;
   }
 };
+using ConstantVS = ConstantStage<true>;
+using ConstantUntexturedVS = ConstantStage<false>;
 
 // Gouraud: lighting per vertex; shadowing lights kept separate.
 // kShadowing false: GouraudUnshadowedVaryings, for frames where no light
-// casts shadows (a shadowing light's terms then go into base and specular).
-template <bool kShadowing>
+// casts shadows (a shadowing light's terms then go into base and specular);
+// kTexCoords false: without texture coordinates (materials without stages).
+template <bool kShadowing, bool kTexCoords>
 struct GouraudVertexStage {
   static constexpr bool kQuadVertices = true;  // also runs four vertices at once
-  template <class T> using Varyings = std::conditional_t<kShadowing, GouraudVaryings<T>, GouraudUnshadowedVaryings<T>>;
+  template <class T>
+  using Varyings = std::conditional_t<kShadowing, GouraudVaryings<T, kTexCoords>, GouraudUnshadowedVaryings<T, kTexCoords>>;
   template <class T>
   VertexOutput<T, Varyings<T>> operator()(const VertexInput<T>& in, const ShaderResources& res) const {
     const FrameUniforms& f = res.uniform<FrameUniforms>(kFrameSet, 0);
@@ -157,15 +213,19 @@ struct GouraudVertexStage {
     }
     out.position = f.viewProj * world;
     if constexpr (kShadowing) v.position = P;
-    const Vec4<T> uv = in.attribute(kUvLocation);
-    v.uv = {uv.x, uv.y};
+    if constexpr (kTexCoords) {
+      const Vec4<T> uv = in.attribute(kUvLocation);
+      v.uv = {uv.x, uv.y};
+    }
     v.alpha = s.alpha;
     return out;
   }
 };
 
-using GouraudVS = GouraudVertexStage<true>;
-using GouraudUnshadowedVS = GouraudVertexStage<false>;
+using GouraudVS = GouraudVertexStage<true, true>;
+using GouraudUnshadowedVS = GouraudVertexStage<false, true>;
+using GouraudUntexturedVS = GouraudVertexStage<true, false>;
+using GouraudUnshadowedUntexturedVS = GouraudVertexStage<false, false>;
 
 // Depth-only pass from a light (shadow maps).
 struct ShadowVS {
@@ -185,8 +245,8 @@ struct ShadowVS {
 
 // The unit normal for shading: the interpolated one, or (if it vanished) the
 // face normal from the quad's position derivatives, facing the eye.
-template <class T>
-Vec3<T> shadingNormal(const SurfaceVaryings<T>& v, const FrameUniforms& f) {
+template <class T, bool kTexCoords>
+Vec3<T> shadingNormal(const SurfaceVaryings<T, kTexCoords>& v, const FrameUniforms& f) {
   const Vec3<T> face0 = normalize_or(cross(Vec3<T>{dFdx(v.position.x), dFdx(v.position.y), dFdx(v.position.z)},
                                            Vec3<T>{dFdy(v.position.x), dFdy(v.position.y), dFdy(v.position.z)}),
                                      Vec3<T>(T(0), T(0), T(1)));
@@ -197,28 +257,28 @@ Vec3<T> shadingNormal(const SurfaceVaryings<T>& v, const FrameUniforms& f) {
 
 // Unlit: material diffuse (times vertex colour), or the texture (B = T).
 struct UnlitFS {
-  template <class T>
-  Vec4<T> operator()(const SurfaceVaryings<T>& v, FragmentContext<T>& ctx) const {
+  template <class T, bool kTexCoords>
+  Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
-    const Vec4<T> c = applyTextures(ctx, o, s.diffuse, s.alpha, v.uv);
+    const Vec4<T> c = texturedColor(ctx, o, s.diffuse, s.alpha, v);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
 };
 
 struct FlatFS {
-  template <class T>
-  Vec4<T> operator()(const FlatVaryings<T>& v, FragmentContext<T>& ctx) const {
+  template <class T, bool kTexCoords>
+  Vec4<T> operator()(const FlatVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
-    const Vec4<T> c = applyTextures(ctx, o, Vec3<T>{v.color.x, v.color.y, v.color.z}, v.color.w, v.uv);
+    const Vec4<T> c = texturedColor(ctx, o, Vec3<T>{v.color.x, v.color.y, v.color.z}, v.color.w, v);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
 };
 
 struct GouraudFS {
   bool shadows = false;
-  template <class T>
-  Vec4<T> operator()(const GouraudVaryings<T>& v, FragmentContext<T>& ctx) const {
+  template <class T, bool kTexCoords>
+  Vec4<T> operator()(const GouraudVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     Vec3<T> sum = v.base + v.specular;
@@ -229,27 +289,27 @@ struct GouraudFS {
       sum += v.direct[i] * vis;
     }
     const Vec3<T> clamped = saturate(sum);  // per vertex lighting is clamped (SHADING.md §3)
-    const Vec4<T> c = applyTextures(ctx, o, clamped, v.alpha, v.uv);
+    const Vec4<T> c = texturedColor(ctx, o, clamped, v.alpha, v);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
-  template <class T>
-  Vec4<T> operator()(const GouraudUnshadowedVaryings<T>& v, FragmentContext<T>& ctx) const {
+  template <class T, bool kTexCoords>
+  Vec4<T> operator()(const GouraudUnshadowedVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const Vec3<T> clamped = saturate(v.base + v.specular);
-    const Vec4<T> c = applyTextures(ctx, o, clamped, v.alpha, v.uv);
+    const Vec4<T> c = texturedColor(ctx, o, clamped, v.alpha, v);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
 };
 
 struct PhongFS {
   bool shadows = false;
-  template <class T>
-  Vec4<T> operator()(const SurfaceVaryings<T>& v, FragmentContext<T>& ctx) const {
+  template <class T, bool kTexCoords>
+  Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
     const LitColor<T> lit = litColor(ctx, f, v.position, shadingNormal(v, f), s, shadows);
-    const Vec4<T> b = applyTextures(ctx, o, lit.base, s.alpha, v.uv);
+    const Vec4<T> b = texturedColor(ctx, o, lit.base, s.alpha, v);
     return clampColor(Vec3<T>{b.x, b.y, b.z} + lit.specular, b.w);
   }
 };
@@ -257,8 +317,8 @@ struct PhongFS {
 // Cel (SHADING.md §3): two diffuse bands, a binary highlight, dark edges.
 struct CelFS {
   bool shadows = false;
-  template <class T>
-  Vec4<T> operator()(const SurfaceVaryings<T>& v, FragmentContext<T>& ctx) const {
+  template <class T, bool kTexCoords>
+  Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
