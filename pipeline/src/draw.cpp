@@ -282,9 +282,6 @@ Renderer::~Renderer() = default;
 
 namespace {
 
-
-// Asks for the cache lines of [p, p + bytes).
-
 // Back end: every tile visits the pending draws in order, each draw's
 // chunks in order and their primitives in order, so each pixel sees the
 // primitives of the whole batch in API order while its tile stays in cache.
