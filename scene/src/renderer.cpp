@@ -241,35 +241,26 @@ class Executor {
       info.layout = layout_;
       Pipeline p;
       Result r = Result::ErrorValidation;
-      // Without texture stages the varyings without texture coordinates
-      // give the same image with less to interpolate.
-      auto surface = [&](auto fs) {
-        return pp.texCoords ? d.createGraphicsPipeline(info, shaders::SurfaceVS{}, fs, &p)
-                            : d.createGraphicsPipeline(info, shaders::SurfaceUntexturedVS{}, fs, &p);
+      // Without texture stages the vertex stage without texture coordinates
+      // gives the same image with less to interpolate.
+      auto create = [&](auto texturedVS, auto untexturedVS, auto fs) {
+        return pp.texCoords ? d.createGraphicsPipeline(info, texturedVS, fs, &p)
+                            : d.createGraphicsPipeline(info, untexturedVS, fs, &p);
       };
       switch (pp.shaders) {
-        case ShaderPair::Unlit: r = surface(shaders::UnlitFS{}); break;
-        case ShaderPair::Constant:
-          r = pp.texCoords ? d.createGraphicsPipeline(info, shaders::ConstantVS{}, shaders::FlatFS{}, &p)
-                           : d.createGraphicsPipeline(info, shaders::ConstantUntexturedVS{}, shaders::FlatFS{}, &p);
-          break;
+        case ShaderPair::Unlit: r = create(shaders::SurfaceVS{}, shaders::SurfaceUntexturedVS{}, shaders::UnlitFS{}); break;
+        case ShaderPair::Constant: r = create(shaders::ConstantVS{}, shaders::ConstantUntexturedVS{}, shaders::FlatFS{}); break;
         case ShaderPair::Flat:
-          r = pp.texCoords ? d.createGraphicsPipeline(info, shaders::FlatVS{pp.shadows}, shaders::FlatFS{}, &p)
-                           : d.createGraphicsPipeline(info, shaders::FlatUntexturedVS{pp.shadows}, shaders::FlatFS{}, &p);
+          r = create(shaders::FlatVS{pp.shadows}, shaders::FlatUntexturedVS{pp.shadows}, shaders::FlatFS{});
           break;
         case ShaderPair::Gouraud:
           // Without shadowing lights the compact varyings give the same image, faster.
-          if (anyShadowingLight()) {
-            r = pp.texCoords ? d.createGraphicsPipeline(info, shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows}, &p)
-                             : d.createGraphicsPipeline(info, shaders::GouraudUntexturedVS{}, shaders::GouraudFS{pp.shadows}, &p);
-          } else {
-            r = pp.texCoords
-                    ? d.createGraphicsPipeline(info, shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows}, &p)
-                    : d.createGraphicsPipeline(info, shaders::GouraudUnshadowedUntexturedVS{}, shaders::GouraudFS{pp.shadows}, &p);
-          }
+          r = anyShadowingLight()
+                  ? create(shaders::GouraudVS{}, shaders::GouraudUntexturedVS{}, shaders::GouraudFS{pp.shadows})
+                  : create(shaders::GouraudUnshadowedVS{}, shaders::GouraudUnshadowedUntexturedVS{}, shaders::GouraudFS{pp.shadows});
           break;
-        case ShaderPair::Phong: r = surface(shaders::PhongFS{pp.shadows}); break;
-        case ShaderPair::Cel: r = surface(shaders::CelFS{pp.shadows}); break;
+        case ShaderPair::Phong: r = create(shaders::SurfaceVS{}, shaders::SurfaceUntexturedVS{}, shaders::PhongFS{pp.shadows}); break;
+        case ShaderPair::Cel: r = create(shaders::SurfaceVS{}, shaders::SurfaceUntexturedVS{}, shaders::CelFS{pp.shadows}); break;
         case ShaderPair::Shadow: r = d.createGraphicsPipeline(info, shaders::ShadowVS{}, shaders::ShadowFS{}, &p); break;
       }
       check(d, r, "createGraphicsPipeline");

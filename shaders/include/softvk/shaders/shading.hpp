@@ -42,6 +42,15 @@ struct FlatVaryings<T, false> {
                                                                  Interpolation::Flat};
 };
 
+// The vertex's texture coordinates into varyings that carry them.
+template <class T, class V>
+void passTexCoords(const VertexInput<T>& in, V& v) {
+  if constexpr (requires { v.uv; }) {
+    const Vec4<T> uv = in.attribute(kUvLocation);
+    v.uv = {uv.x, uv.y};
+  }
+}
+
 // The texture stages on the base colour when the varyings carry texture
 // coordinates; without them every stage is Off (the pipelines' contract).
 template <class T, class R, class V>
@@ -112,10 +121,7 @@ struct SurfaceStage {
     out.varyings.position = world.xyz();
     out.varyings.normal = worldNormal(o, in.attribute(kNormalLocation).xyz());
     out.varyings.color = in.attribute(kColorLocation);
-    if constexpr (kTexCoords) {
-      const Vec4<T> uv = in.attribute(kUvLocation);
-      out.varyings.uv = {uv.x, uv.y};
-    }
+    passTexCoords(in, out.varyings);
     return out;
   }
 };
@@ -142,10 +148,7 @@ struct FlatStage {
     VertexOutput<T, Varyings<T>> out;
     out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
     out.varyings.color = clampColor(lit.base + lit.specular, s.alpha);
-    if constexpr (kTexCoords) {
-      const Vec4<T> uv = in.attribute(kUvLocation);
-      out.varyings.uv = {uv.x, uv.y};
-    }
+    passTexCoords(in, out.varyings);
     return out;
   }
 };
@@ -166,10 +169,7 @@ struct ConstantStage {
     VertexOutput<T, Varyings<T>> out;
     out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
     out.varyings.color = clampColor(s.diffuse, s.alpha);
-    if constexpr (kTexCoords) {
-      const Vec4<T> uv = in.attribute(kUvLocation);
-      out.varyings.uv = {uv.x, uv.y};
-    }
+    passTexCoords(in, out.varyings);
     return out;
   }
 };
@@ -213,10 +213,7 @@ struct GouraudVertexStage {
     }
     out.position = f.viewProj * world;
     if constexpr (kShadowing) v.position = P;
-    if constexpr (kTexCoords) {
-      const Vec4<T> uv = in.attribute(kUvLocation);
-      v.uv = {uv.x, uv.y};
-    }
+    passTexCoords(in, v);
     v.alpha = s.alpha;
     return out;
   }
