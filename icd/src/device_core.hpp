@@ -48,6 +48,7 @@ struct ImageObject {
   std::vector<size_t> layerSize;    // per mip level: bytes per layer
   std::vector<VkImageLayout> layouts;  // per (level, layer), as the submitted work leaves it
   uint32_t pendingUses = 0;
+  uint64_t contentVersion = 0;  // advanced by every command that may write the texels (queue thread)
 
   uint32_t width(uint32_t level) const { return std::max(1u, info.extent.width >> level); }
   uint32_t height(uint32_t level) const { return std::max(1u, info.extent.height >> level); }
@@ -62,6 +63,11 @@ struct ImageViewObject {
   ImageViewCreateInfo info;  // normalized: format and aspect filled in, counts resolved
   TextureView texture;       // what a sampler reads
   uint32_t pendingUses = 0;
+  // The float copy the vectorized sampler reads (DecodedTexels), made on
+  // the queue thread when a draw samples the view with a filter that uses
+  // it, and made again once the image's contentVersion has moved on.
+  DecodedTexels decoded;
+  uint64_t decodedVersion = UINT64_MAX;
 };
 
 struct SamplerObject {

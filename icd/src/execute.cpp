@@ -88,7 +88,8 @@ class Executor {
     auto l = lock();
     auto target = [&](ImageView v, std::byte** data, size_t* pitch, VkFormat* format, uint32_t* texelBytes) {
       const ImageViewObject* view = core_.imageViews.get(v);
-      const ImageObject* im = core_.images.get(view->info.image);
+      ImageObject* im = core_.images.get(view->info.image);
+      ++im->contentVersion;  // rendering writes it
       const uint32_t level = view->info.subresourceRange.baseMipLevel;
       *data = im->texels(level, view->info.subresourceRange.baseArrayLayer);
       *pitch = im->rowPitch(level);
@@ -226,14 +227,31 @@ class Executor {
           out.kind = DescriptorBinding::Kind::UniformBuffer;
           out.uniform = {buf->storage.bytes.get() + slot.buffer.offset, slot.buffer.range};
         } else if (slot.type == VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER) {
-          const ImageViewObject* v = core_.imageViews.get(slot.image.imageView);
+          ImageViewObject* v = core_.imageViews.get(slot.image.imageView);
           const SamplerObject* smp = core_.samplers.get(slot.image.sampler);
           if (v == nullptr || smp == nullptr) continue;
+          refreshDecodedTexels(*v, smp->state);
           out.kind = DescriptorBinding::Kind::CombinedImageSampler;
           out.image = {&v->texture, &smp->state};
         }
       }
     }
+  }
+
+  // Keeps the view's decoded copy as current as its image (called under the
+  // device lock). The copy is only worth its memory to a sampler the
+  // vectorized path serves: a linear filter with REPEAT on both axes.
+  // Draws are queued only within a render pass, and nothing writes an image
+  // between two draws of one pass, so no queued draw still reads the copy
+  // that decoding replaces.
+  void refreshDecodedTexels(ImageViewObject& v, const SamplerState& smp) {
+    const bool served = (smp.magFilter == VK_FILTER_LINEAR || smp.minFilter == VK_FILTER_LINEAR) &&
+                        smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT;
+    if (!served || !DecodedTexels::applies(v.texture)) return;
+    const ImageObject* im = core_.images.get(v.info.image);
+    if (im == nullptr || v.decodedVersion == im->contentVersion) return;
+    v.decoded.decode(v.texture);
+    v.decodedVersion = im->contentVersion;
   }
 
   void exec(const CmdImageBarrier&) {}  // layouts were tracked at submit; memory is always coherent here
@@ -249,7 +267,8 @@ class Executor {
   void exec(const CmdCopyBufferImage& c) {
     auto l = lock();
     const BufferObject* buf = core_.buffers.get(c.buffer);
-    const ImageObject* im = core_.images.get(c.image);
+    ImageObject* im = core_.images.get(c.image);
+    if (c.toImage) ++im->contentVersion;
     l.unlock();
     const VkBufferImageCopy& r = c.region;
     const VkImageSubresourceLayers& sub = r.imageSubresource;
@@ -279,7 +298,8 @@ class Executor {
 
   void exec(const CmdClearImage& c) {
     auto l = lock();
-    const ImageObject* im = core_.images.get(c.image);
+    ImageObject* im = core_.images.get(c.image);
+    ++im->contentVersion;
     l.unlock();
     VkImageSubresourceRange r = c.range;
     if (r.levelCount == VK_REMAINING_MIP_LEVELS) r.levelCount = im->info.mipLevels - r.baseMipLevel;

@@ -176,6 +176,46 @@ float sampleCompareLod(const TextureView& view, const SamplerState& smp, float s
   return r.x;
 }
 
+bool DecodedTexels::applies(const TextureView& view) {
+  if (view.depth || (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB)) return false;
+  if (view.levelCount == 0 || view.layerCount == 0 || view.levelCount > kMaxMipLevels) return false;
+  size_t texels = 0;
+  for (uint32_t l = 0; l < view.levelCount; ++l) {
+    const TextureLevel& lv = view.levels[l];
+    const bool pow2 = lv.width != 0 && lv.height != 0 && (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
+    if (!pow2 || lv.data == nullptr || lv.rowPitch != size_t{lv.width} * 4) return false;
+    texels += size_t{lv.width} * lv.height;
+    if (texels > kMaxTexels) return false;
+  }
+  return true;
+}
+
+void DecodedTexels::decode(TextureView& view) {
+  for (TextureLevel& lv : view.levels) lv.decoded = nullptr;
+  if (!applies(view)) {
+    texels_ = {};
+    return;
+  }
+  size_t total = 0;
+  for (uint32_t l = 0; l < view.levelCount; ++l) total += size_t{view.levels[l].width} * view.levels[l].height * 4;
+  texels_.resize(total);
+  const SamplerState anySampler;  // in-range texels: no border colour is read
+  float* out = texels_.data();
+  for (uint32_t l = 0; l < view.levelCount; ++l) {
+    TextureLevel& lv = view.levels[l];
+    lv.decoded = out;
+    for (uint32_t j = 0; j < lv.height; ++j) {
+      for (uint32_t i = 0; i < lv.width; ++i, out += 4) {
+        const Vec4<float> c = fetchTexel(view, lv, 0, static_cast<int32_t>(i), static_cast<int32_t>(j), anySampler);
+        out[0] = c.x;
+        out[1] = c.y;
+        out[2] = c.z;
+        out[3] = c.w;
+      }
+    }
+  }
+}
+
 float fastLog2(float x) {
   int e;
   const float f = std::frexp(x, &e);  // x = f·2^e, f in [0.5, 1): mantissa 2f in [1, 2)
@@ -235,6 +275,33 @@ Rgba8x2 decode8(__m256i texels, const float* srgbTable) {
   return r;
 }
 
+// Eight texels from a level's DecodedTexels at the RGBA8 byte offsets
+// `offsets` (= float offsets in the copy): one 128-bit load per texel, then
+// a 4x8 transpose into channels.
+Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
+  alignas(32) int32_t o[8];
+  _mm256_store_si256(reinterpret_cast<__m256i*>(o), offsets);
+  auto two = [&](int lo, int hi) {
+    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(decoded + o[lo])), _mm_loadu_ps(decoded + o[hi]), 1);
+  };
+  const __m256 r0 = two(0, 4), r1 = two(1, 5), r2 = two(2, 6), r3 = two(3, 7);
+  const __m256d a = _mm256_castps_pd(_mm256_unpacklo_ps(r0, r1)), b = _mm256_castps_pd(_mm256_unpackhi_ps(r0, r1));
+  const __m256d c = _mm256_castps_pd(_mm256_unpacklo_ps(r2, r3)), d = _mm256_castps_pd(_mm256_unpackhi_ps(r2, r3));
+  Rgba8x2 r;
+  r.c[0] = _mm256_castpd_ps(_mm256_unpacklo_pd(a, c));
+  r.c[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(a, c));
+  r.c[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(b, d));
+  r.c[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(b, d));
+  return r;
+}
+
+// Eight texels of level `lv` at RGBA8 byte offsets: from its decoded copy
+// when it has one, else gathered and decoded.
+Rgba8x2 texels8(const TextureLevel& lv, const float* srgbTable, __m256i offsets) {
+  if (lv.decoded != nullptr) return loadDecoded8(lv.decoded, offsets);
+  return decode8(_mm256_i32gather_epi32(reinterpret_cast<const int*>(lv.data), offsets, 1), srgbTable);
+}
+
 // The bilinear footprint of filterLevel: the weights (a, b) and the
 // top-left texel (i0, j0), before wrapping.
 template <class Rows>
@@ -280,12 +347,11 @@ F bilinearSum(const Footprint<Rows>& f, F t00, F t10, F t01, F t11) {
 Rgba4 bilinear4(const TextureLevel& lv, const float* srgbTable, __m128 s, __m128 t) {
   const Footprint<QuadRows> f = footprint<QuadRows>(lv, s, t);
   const RepeatOffsets<QuadRows> o = repeatOffsets(lv, f);
-  const auto* base = reinterpret_cast<const int*>(lv.data);
   // Lanes 0-3: the left texels (x0), 4-7: the right ones (x1), per row.
   const __m256i row0 = _mm256_set_m128i(iadd(o.y0, o.x1), iadd(o.y0, o.x0));
   const __m256i row1 = _mm256_set_m128i(iadd(o.y1, o.x1), iadd(o.y1, o.x0));
-  const Rgba8x2 top = decode8(_mm256_i32gather_epi32(base, row0, 1), srgbTable);
-  const Rgba8x2 bottom = decode8(_mm256_i32gather_epi32(base, row1, 1), srgbTable);
+  const Rgba8x2 top = texels8(lv, srgbTable, row0);
+  const Rgba8x2 bottom = texels8(lv, srgbTable, row1);
   Rgba4 r;
   for (int ch = 0; ch < 4; ++ch) {
     r.c[ch] = bilinearSum(f, _mm256_castps256_ps128(top.c[ch]), _mm256_extractf128_ps(top.c[ch], 1),
@@ -318,11 +384,10 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
 Rgba8x2 bilinear8(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
   const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
   const RepeatOffsets<PairRows> o = repeatOffsets(lv, f);
-  const auto* base = reinterpret_cast<const int*>(lv.data);
-  const Rgba8x2 t00 = decode8(_mm256_i32gather_epi32(base, iadd(o.y0, o.x0), 1), srgbTable);
-  const Rgba8x2 t10 = decode8(_mm256_i32gather_epi32(base, iadd(o.y0, o.x1), 1), srgbTable);
-  const Rgba8x2 t01 = decode8(_mm256_i32gather_epi32(base, iadd(o.y1, o.x0), 1), srgbTable);
-  const Rgba8x2 t11 = decode8(_mm256_i32gather_epi32(base, iadd(o.y1, o.x1), 1), srgbTable);
+  const Rgba8x2 t00 = texels8(lv, srgbTable, iadd(o.y0, o.x0));
+  const Rgba8x2 t10 = texels8(lv, srgbTable, iadd(o.y0, o.x1));
+  const Rgba8x2 t01 = texels8(lv, srgbTable, iadd(o.y1, o.x0));
+  const Rgba8x2 t11 = texels8(lv, srgbTable, iadd(o.y1, o.x1));
   Rgba8x2 r;
   for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
   return r;

@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <functional>
 #include <random>
 
 #include "softvk/conformance/blend_reference.hpp"
+#include "softvk/pipeline/format.hpp"
 #include "softvk/shaders/basic.hpp"
 #include "support/harness.hpp"
 
@@ -948,6 +950,127 @@ TEST(Render, TextureLodComesFromQuadDerivatives) {
   EXPECT_EQ(pixel(px, 32, 5, 5)[0], 255);   // 16x16: level 0
   EXPECT_EQ(pixel(px, 32, 19, 3)[1], 255);  // 8x8: level 1
   EXPECT_EQ(pixel(px, 32, 25, 1)[2], 255);  // 4x4: level 2
+}
+
+// The sampler reads a float copy of RGBA8 images sampled with a linear
+// filter and REPEAT (DecodedTexels); every command that writes the image
+// must be seen by the next draw that samples it: a copy from a buffer, a
+// clear, and rendering into the image.
+TEST(Render, SamplingSeesEveryWriteToTheImage) {
+  Harness h;
+  Device& d = h.device();
+  Image tex;
+  h.check(d.createImage({VK_FORMAT_R8G8B8A8_SRGB, {8, 8}, 1, 1,
+                         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT},
+                        &tex),
+          "createImage");
+  ImageView view;
+  h.check(d.createImageView({tex}, &view), "view");
+  Sampler smp;
+  SamplerCreateInfo si;
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;  // REPEAT by default: the path with the decoded copy
+  h.check(d.createSampler(si, &smp), "sampler");
+  DescriptorSetLayout sl;
+  h.check(d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &sl), "set layout");
+  PipelineLayout pl;
+  h.check(d.createPipelineLayout({{sl}}, &pl), "layout");
+  DescriptorSet set;
+  h.check(d.allocateDescriptorSet(sl, &set), "set");
+  WriteDescriptorSet w;
+  w.dstSet = set;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w.imageInfo = {smp, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  h.check(d.updateDescriptorSets({&w, 1}), "update");
+  auto t = h.target(16, 16);
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  struct UvVertex {
+    float x, y, z, w, u, v;
+  };
+  info.vertexBindings = {{0, sizeof(UvVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  info.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32_SFLOAT, 16}};
+  info.layout = pl;
+  Pipeline p = h.pipeline<shaders::ClipSpaceUvVS, shaders::TextureFS>(info);
+  std::vector<UvVertex> square;
+  for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}}) {
+    const ColorVertex c = pixelVertex(x * 16, y * 16, 16, 16);
+    square.push_back({c.x, c.y, c.z, c.w, x, y});
+  }
+  Buffer vb = h.buffer(square);
+  auto oneShot = [&](const std::function<void(CommandBuffer&)>& record) {
+    CommandPool pool;
+    CommandBuffer cb;
+    h.check(d.createCommandPool(&pool), "pool");
+    h.check(d.allocateCommandBuffer(pool, &cb), "command buffer");
+    h.check(cb.begin(true), "begin");
+    record(cb);
+    h.check(cb.end(), "end");
+    h.check(d.getQueue().submit(cb), "submit");
+    h.check(d.waitIdle(), "waitIdle");
+    h.check(d.destroyCommandPool(pool), "destroyCommandPool");
+  };
+  const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  auto toShaderRead = [&](VkImageLayout from) {
+    oneShot([&](CommandBuffer& cb) {
+      const ImageMemoryBarrier b{tex, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, range};
+      h.check(cb.pipelineBarrier({&b, 1}), "barrier");
+    });
+  };
+  // The texture drawn over the target; the centre pixel's bytes (the
+  // texture is uniform, so every bilinear footprint gives its colour).
+  auto sampled = [&] {
+    h.render(t, [&](CommandBuffer& cb) {
+      h.check(cb.bindPipeline(p), "bind");
+      h.check(cb.bindDescriptorSets(pl, 0, {&set, 1}), "sets");
+      VkDeviceSize off = 0;
+      h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+      h.check(cb.draw(static_cast<uint32_t>(square.size())), "draw");
+    });
+    const auto px = h.readRgba8(t);
+    return std::array<int, 4>{pixel(px, 16, 8, 8)[0], pixel(px, 16, 8, 8)[1], pixel(px, 16, 8, 8)[2], pixel(px, 16, 8, 8)[3]};
+  };
+  // What the target holds for a texture of sRGB bytes `b`: the linear
+  // values in a UNORM target.
+  auto expected = [](std::array<uint8_t, 3> b) {
+    std::array<int, 4> e{};
+    for (int c = 0; c < 3; ++c) e[c] = int(std::lround(srgb8DecodeTable()[b[c]] * 255.0f));
+    e[3] = 255;
+    return e;
+  };
+  auto near = [](std::array<int, 4> got, std::array<int, 4> want, const char* step) {
+    for (int c = 0; c < 4; ++c) EXPECT_NEAR(got[c], want[c], 1) << step << ", channel " << c;
+  };
+  auto upload = [&](std::array<uint8_t, 3> b, VkImageLayout from) {
+    std::vector<std::byte> texels(8 * 8 * 4);
+    for (size_t i = 0; i < texels.size(); ++i) texels[i] = std::byte(i % 4 == 3 ? 255 : b[i % 4]);
+    h.check(writeImage(d, tex, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 0, 0, {8, 8}, texels), "writeImage");
+  };
+
+  upload({200, 40, 90}, VK_IMAGE_LAYOUT_UNDEFINED);
+  near(sampled(), expected({200, 40, 90}), "first upload");
+  upload({60, 220, 10}, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
+  near(sampled(), expected({60, 220, 10}), "second upload (a buffer-to-image copy)");
+
+  oneShot([&](CommandBuffer& cb) {
+    const ImageMemoryBarrier b{tex, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, range};
+    h.check(cb.pipelineBarrier({&b, 1}), "barrier");
+    VkClearColorValue c{};
+    c.float32[0] = 1.0f;
+    c.float32[3] = 1.0f;
+    h.check(cb.clearColorImage(tex, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, c, range), "clearColorImage");
+  });
+  toShaderRead(VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL);
+  near(sampled(), expected({255, 0, 0}), "clearColorImage");
+
+  Harness::Target asTarget;
+  asTarget.width = asTarget.height = 8;
+  asTarget.colorFormats = {VK_FORMAT_R8G8B8A8_SRGB};
+  asTarget.color = {tex};
+  asTarget.colorViews = {view};
+  Harness::Clear green;
+  green.color = {0.0f, 1.0f, 0.0f, 1.0f};
+  h.render(asTarget, [](CommandBuffer&) {}, green);  // rendering into the texture: its load op clears it
+  toShaderRead(VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
+  near(sampled(), expected({0, 255, 0}), "rendering into the image");
 }
 
 // A scene of many overlapping random triangles with depth and alpha blending.

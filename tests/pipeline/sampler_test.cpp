@@ -204,6 +204,7 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
       default: return x;
     }
   };
+  for (const bool withDecodedCopy : {false, true}) {
   for (VkFormat format : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB}) {
     TextureView view;
     view.format = format;
@@ -212,6 +213,12 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
     for (uint32_t l = 0; l < 5; ++l) {
       view.levels[l] = {reinterpret_cast<const std::byte*>(bytes[l].data()), widths[l], heights[l], widths[l] * 4u,
                         size_t(widths[l]) * heights[l] * 4};
+    }
+    DecodedTexels copy;
+    if (withDecodedCopy) {
+      ASSERT_TRUE(DecodedTexels::applies(view));
+      copy.decode(view);
+      for (uint32_t l = 0; l < 5; ++l) ASSERT_NE(view.levels[l].decoded, nullptr);
     }
     for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
       for (VkSamplerMipmapMode mip : {VK_SAMPLER_MIPMAP_MODE_NEAREST, VK_SAMPLER_MIPMAP_MODE_LINEAR}) {
@@ -230,7 +237,8 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
             const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, lambda);
             for (int c = 0; c < 4; ++c) {
               ASSERT_EQ(std::bit_cast<uint32_t>(q[c][l]), std::bit_cast<uint32_t>(one[c]))
-                  << "format " << format << " filter " << filter << " mip " << mip << " s " << s[l] << " t " << t[l] << " lambda " << lambda;
+                  << "decoded copy " << withDecodedCopy << " format " << format << " filter " << filter << " mip " << mip << " s " << s[l]
+                  << " t " << t[l] << " lambda " << lambda;
             }
           }
           // A pair: this quad beside one with its lanes reversed, whose λ is
@@ -255,6 +263,45 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
       }
     }
   }
+  }
+}
+
+// Which views get a decoded copy, and that decoding a view it does not
+// apply to leaves no pointer behind.
+TEST(Sampler, DecodedTexelsApplyToPackedPowerOfTwoRgba8Only) {
+  std::vector<uint8_t> bytes(64 * 4, 7);
+  TextureView view;
+  view.format = VK_FORMAT_R8G8B8A8_SRGB;
+  view.levelCount = 1;
+  view.layerCount = 1;
+  view.levels[0] = {reinterpret_cast<const std::byte*>(bytes.data()), 8, 8, 32, 256};
+  EXPECT_TRUE(DecodedTexels::applies(view));
+  DecodedTexels copy;
+  copy.decode(view);
+  ASSERT_NE(view.levels[0].decoded, nullptr);
+  EXPECT_EQ(view.levels[0].decoded[0], srgb8DecodeTable()[7]);
+  EXPECT_EQ(view.levels[0].decoded[3], unormToFloat(7, 8));
+  TextureView other = view;
+  other.format = VK_FORMAT_R8G8B8A8_SNORM;
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  other = view;
+  other.levels[0].width = 6;  // not a power of two
+  other.levels[0].rowPitch = 24;
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  other = view;
+  other.levels[0].rowPitch = 64;  // padded rows
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  other = view;
+  other.depth = true;
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  other = view;
+  other.levels[0].width = other.levels[0].height = 4096;  // 2^24 texels
+  other.levels[0].rowPitch = 4096 * 4;
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  other = view;
+  other.format = VK_FORMAT_R8G8B8A8_SNORM;
+  copy.decode(other);
+  EXPECT_EQ(other.levels[0].decoded, nullptr);
 }
 
 // The vectorized depth-compare path (D32, CLAMP_TO_EDGE, one level) against

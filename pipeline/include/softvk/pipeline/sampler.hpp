@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <type_traits>
+#include <vector>
 
 #include <vulkan/vulkan_core.h>
 
@@ -25,6 +26,7 @@ struct TextureLevel {
   uint32_t width = 0, height = 0;
   size_t rowPitch = 0;              // bytes
   size_t layerPitch = 0;            // bytes between array layers
+  const float* decoded = nullptr;   // the level's DecodedTexels (layer 0), or null
 };
 
 // What an image view plus its image give the sampler.
@@ -34,6 +36,27 @@ struct TextureView {
   uint32_t layerCount = 0;
   std::array<TextureLevel, kMaxMipLevels> levels{};
   bool depth = false;       // a depth aspect view (values from loadDepth)
+};
+
+// A float copy of an 8-bit RGBA colour view's texels: layer 0 of each
+// level, four floats per texel (the values fetchTexel decodes), rows
+// packed, so texel (i, j) of a level is at float j·rowPitch + 4i, the byte
+// offset of its RGBA8 texel. With it the vectorized path loads each texel's
+// four channels at once instead of gathering the texel and then its three
+// sRGB channels from the decode table; the samples are the same bit for bit.
+// The owner keeps the copy coherent: decode again whenever the texels change.
+class DecodedTexels {
+ public:
+  static constexpr size_t kMaxTexels = size_t{1} << 22;  // 64 MiB of floats
+  // Whether `view` can have a copy: R8G8B8A8 UNORM or sRGB colour, packed
+  // rows of power-of-two levels, at most kMaxTexels in all.
+  static bool applies(const TextureView& view);
+  // Decodes `view`'s texels into this copy and points its levels at it;
+  // clears the pointers of a view it does not apply to.
+  void decode(TextureView& view);
+
+ private:
+  std::vector<float> texels_;
 };
 
 struct SamplerState {
