@@ -250,6 +250,7 @@ int info() {
   const DeviceLimits& l = p.limits;
   std::printf("deviceName                %s\n", p.deviceName);
   std::printf("deviceType                CPU\n");
+  std::printf("fragmentCode              %s\n", device->usesAvx512() ? "x86-64-v4 (AVX-512)" : "the build's target (SOFTVK_ARCH)");
   std::printf("apiVersion                %u.%u.%u\n", VK_API_VERSION_MAJOR(p.apiVersion), VK_API_VERSION_MINOR(p.apiVersion),
               VK_API_VERSION_PATCH(p.apiVersion));
   std::printf("maxImageDimension2D       %u\n", l.maxImageDimension2D);

@@ -24,7 +24,7 @@ bool AlignedStorage::allocate(size_t n) {
   return static_cast<bool>(bytes);
 }
 
-DeviceCore::DeviceCore(const DeviceCreateInfo& info) : createInfo(info), renderer(info.workerCount) {
+DeviceCore::DeviceCore(const DeviceCreateInfo& info) : createInfo(info), renderer(info.workerCount, info.avx512) {
   queueThread = std::thread([this] { queueLoop(); });
 }
 
@@ -182,6 +182,7 @@ Device::~Device() {
 
 const DeviceProperties& Device::properties() const { return core_->properties; }
 uint32_t Device::workerCount() const { return core_->renderer.workerCount(); }
+bool Device::usesAvx512() const { return core_->renderer.usesAvx512(); }
 Queue Device::getQueue() const { return Queue(core_); }
 uint64_t Device::memoryInUse() const {
   std::lock_guard lock(core_->mutex);

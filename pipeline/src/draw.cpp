@@ -277,7 +277,20 @@ struct Renderer::Scratch {
   }
 };
 
-Renderer::Renderer(uint32_t workerCount) : pool_(workerCount), scratch_(std::make_unique<Scratch>()) {}
+bool cpuHasX86_64V4() {
+#if defined(__GNUC__) && defined(__x86_64__)
+  // The AVX-512 subsets of x86-64-v4 (the CPU and the OS's register state).
+  static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+                          __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+                          __builtin_cpu_supports("avx512vl");
+  return has;
+#else
+  return false;
+#endif
+}
+
+Renderer::Renderer(uint32_t workerCount, bool allowAvx512)
+    : pool_(workerCount), scratch_(std::make_unique<Scratch>()), avx512_(allowAvx512 && cpuHasX86_64V4()) {}
 Renderer::~Renderer() = default;
 
 namespace {
@@ -286,7 +299,7 @@ namespace {
 // chunks in order and their primitives in order, so each pixel sees the
 // primitives of the whole batch in API order while its tile stays in cache.
 void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount,
-                std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, DrawStats& stats) {
+                std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, DrawStats& stats, bool avx512) {
   const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
   const uint32_t tileCount = tilesX * tilesY;
   quadCounts.assign(tileCount, 0);  // reused: no allocation per flush once grown
@@ -311,6 +324,7 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
         continue;
       }
       const DrawCall& call = pd.call;
+      const auto fragment = avx512 && call.program->fragmentAvx512 != nullptr ? call.program->fragmentAvx512 : call.program->fragment;
       for (size_t c = pd.chunkBegin; c < pd.chunkEnd; ++c) {
         const Chunk& chunk = chunks[c];
         const std::vector<uint32_t>& bin = chunk.bins[tile];
@@ -338,7 +352,7 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
           job.resources = call.resources;
           job.depthStencil = &pd.ds;
           job.output = &pd.om;
-          call.program->fragment(call.program->fragmentShader.get(), job);
+          fragment(call.program->fragmentShader.get(), job);
           tileQuads += quads.size();
         }
       }
@@ -362,7 +376,7 @@ bool sameTargets(const Framebuffer& a, const Framebuffer& b) {
 
 void Renderer::flush() {
   Scratch& sc = *scratch_;
-  if (sc.pendingCount > 0) runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, stats_);
+  if (sc.pendingCount > 0) runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, stats_, avx512_);
   stats_.primitivesSetUp += sc.bufferedPrimitives;
   sc.pendingCount = 0;
   sc.chunksUsed = 0;

@@ -30,9 +30,10 @@ struct GpuObject {
 
 class Executor {
  public:
-  Executor(const FramePlan& plan, uint32_t workers) : plan_(plan) {
+  Executor(const FramePlan& plan, uint32_t workers, bool avx512) : plan_(plan) {
     DeviceCreateInfo info;
     info.workerCount = workers;
+    info.avx512 = avx512;
     device_ = Device::create(info);
     if (!device_) throw Failed("cannot create the device");
   }
@@ -393,7 +394,7 @@ RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options) {
     return out;
   }
   try {
-    return Executor(plan, options.workers).run(options);
+    return Executor(plan, options.workers, options.avx512).run(options);
   } catch (const std::exception& e) {
     RenderOutput out;
     out.error = e.what();

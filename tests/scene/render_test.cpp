@@ -8,7 +8,9 @@
 #include <numbers>
 
 #include "reference/coverage_reference.hpp"
+#include "softvk/pipeline/draw.hpp"
 #include "softvk/scene/plan.hpp"
+#include "softvk/softvk.hpp"
 #include "softvk/scene/ply.hpp"
 #include "softvk/scene/scene.hpp"
 #include "softvk/scene/scene_file.hpp"
@@ -274,6 +276,75 @@ TEST(SceneRender, TransparencyBlendsOverWhatIsBehind) {
 // texture coordinates (cel never samples); the image is the one the
 // coordinates-carrying shaders give, byte for byte, in every mode that has
 // the two variants.
+// Fragment stages compiled for x86-64-v4 (chosen at run time) give the
+// images of the build's own target, byte for byte: the demo scene (Phong,
+// cel, Gouraud, alpha, a shadowed textured floor), every mode on its own,
+// and a trilinear sRGB floor at a grazing angle.
+TEST(ScenePlan, Avx512FragmentCodeGivesTheSameImages) {
+  if (!cpuHasX86_64V4()) GTEST_SKIP() << "this CPU has no x86-64-v4 (AVX-512): there is one fragment code only";
+  DeviceCreateInfo on, off;
+  off.avx512 = false;
+  EXPECT_TRUE(Device::create(on)->usesAvx512());
+  EXPECT_FALSE(Device::create(off)->usesAvx512());
+  std::vector<std::pair<std::string, Scene>> scenes;
+  Scene demo = demoScene();
+  demo.image.width = 320;
+  demo.image.height = 240;
+  scenes.emplace_back("demo", demo);
+  for (ShadingMode mode : {ShadingMode::Constant, ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong, ShadingMode::Cel,
+                           ShadingMode::Wireframe, ShadingMode::HiddenLine}) {
+    Scene s;
+    s.image = {128, 96, VK_FORMAT_R8G8B8A8_SRGB, {0.1f, 0.1f, 0.12f, 1}};
+    s.camera.eye = {0, 0.5f, 3};
+    s.lights.resize(1);
+    s.lights[0].position = {1.5f, 2.5f, 2.0f};
+    s.lights[0].shadows = true;
+    Object o;
+    o.mesh.generator = "torus";
+    o.mode = mode;
+    o.material.alpha = 0.7f;
+    TextureStage t;
+    t.procedural = "checker";
+    o.material.stages = {t};
+    s.objects.push_back(o);
+    scenes.emplace_back(std::string(shadingModeName(mode)), s);
+  }
+  Scene floor;
+  floor.image = {256, 144, VK_FORMAT_R8G8B8A8_SRGB, {0.6f, 0.75f, 0.9f, 1}};
+  floor.camera.eye = {0, 0.6f, 6};
+  floor.camera.target = {0, 0.3f, -10};
+  floor.lights.resize(1);
+  Object plane;
+  plane.mesh.generator = "plane";
+  plane.mesh.size = 60;
+  plane.mode = ShadingMode::Constant;
+  TextureStage checker;
+  checker.procedural = "checker";
+  checker.checkerSize = 8;
+  checker.checkerTiles = 64;
+  checker.minFilter = checker.magFilter = VK_FILTER_LINEAR;
+  checker.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  plane.material.stages = {checker};
+  floor.objects.push_back(plane);
+  scenes.emplace_back("trilinear floor", floor);
+
+  for (const auto& [name, scene] : scenes) {
+    SCOPED_TRACE(name);
+    PlanResult planned = buildPlan(scene);
+    ASSERT_TRUE(planned.ok) << planned.error;
+    ExecuteOptions wide, own;
+    own.avx512 = false;
+    const RenderOutput a = executePlan(planned.plan, wide), b = executePlan(planned.plan, own);
+    ASSERT_TRUE(a.ok) << a.error;
+    ASSERT_TRUE(b.ok) << b.error;
+    EXPECT_TRUE(a.color == b.color);
+    EXPECT_TRUE(a.depth == b.depth);
+    size_t lit = 0;  // not a blank image
+    for (size_t i = 0; i < a.color.size(); i += 4) lit += a.color[i] != b.color[0] || a.color[i + 1] != b.color[1] ? 1 : 0;
+    EXPECT_GT(lit, a.color.size() / 4 / 20);
+  }
+}
+
 TEST(ScenePlan, UntexturedMaterialsDropTextureCoordinatesWithTheSameImage) {
   Scene s;
   s.image = {96, 96, VK_FORMAT_R8G8B8A8_UNORM, {0.1f, 0.1f, 0.12f, 1}};

@@ -54,6 +54,8 @@ class Device {
   const DeviceProperties& properties() const;
   const DeviceLimits& limits() const { return properties().limits; }
   uint32_t workerCount() const;
+  // Whether fragment stages run their AVX-512 (x86-64-v4) code (DeviceCreateInfo::avx512 and the CPU).
+  bool usesAvx512() const;
   bool isFormatSupported(VkFormat format, VkFormatFeatureFlags features) const;
   Queue getQueue() const;
 

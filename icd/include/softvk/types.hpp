@@ -72,6 +72,10 @@ struct DeviceCreateInfo {
   uint32_t workerCount = 0;      // rasterizer/front-end threads; 0 = synchronous on the queue thread
   uint64_t memoryBudget = 0;     // bytes of buffer and image memory; 0 = no limit but maxBufferSize
   DebugCallback debugCallback;   // called with every validation error, if set
+  // Fragment stages run code compiled for x86-64-v4 (AVX-512) on a CPU
+  // that has it; false keeps the build's own target (x86-64-v3 by
+  // default). The images are the same bit for bit.
+  bool avx512 = true;
 };
 
 // ---------------------------------------------------------------- resources -

@@ -102,9 +102,14 @@ struct QueuedClear {
   uint8_t stencilValue = 0;
 };
 
+// Whether this CPU runs x86-64-v4 code (AVX-512 F, BW, CD, DQ, VL).
+bool cpuHasX86_64V4();
+
 class Renderer {
  public:
-  explicit Renderer(uint32_t workerCount);
+  // allowAvx512: run programs' AVX-512 fragment entries on a CPU that has
+  // x86-64-v4 (the images are the same either way).
+  explicit Renderer(uint32_t workerCount, bool allowAvx512 = true);
   ~Renderer();
   Renderer(const Renderer&) = delete;
   Renderer& operator=(const Renderer&) = delete;
@@ -129,6 +134,8 @@ class Renderer {
                          const VkRect2D& rect);
 
   uint32_t workerCount() const { return pool_.workerCount(); }
+  // Whether fragment stages run their AVX-512 entries.
+  bool usesAvx512() const { return avx512_; }
   // Statistics since the last flush (quads: of the last flush).
   const DrawStats& lastStats() const { return stats_; }
 
@@ -138,6 +145,7 @@ class Renderer {
   WorkerPool pool_;
   std::unique_ptr<Scratch> scratch_;  // reused between draws: no allocation in steady state
   DrawStats stats_;
+  bool avx512_ = false;
 };
 
 }  // namespace softvk

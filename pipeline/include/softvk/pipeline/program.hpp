@@ -50,6 +50,11 @@ struct ShaderProgram {
   // (vertexStageOnQuads); null otherwise.
   void (*vertex4)(const void* vs, const VertexInput<float>* in, const ShaderResources& res, float* const* records) = nullptr;
   void (*fragment)(const void* fs, const FragmentJob& job) = nullptr;
+  // The same fragment entry compiled for x86-64-v4 (AVX-512: 32 vector
+  // registers, masked and wider conversions), for the renderer to pick on
+  // CPUs that have it (cpuHasX86_64V4); null where the compiler cannot
+  // target it. Its results are the same bit for bit.
+  void (*fragmentAvx512)(const void* fs, const FragmentJob& job) = nullptr;
   std::shared_ptr<const void> vertexShader;
   std::shared_ptr<const void> fragmentShader;
 };
@@ -98,8 +103,9 @@ template <class VS>
 inline constexpr QuadPair::Vector kLaneX = {0, 1, 0, 1, 0, 1, 0, 1};
 inline constexpr QuadPair::Vector kLaneY = {0, 0, 1, 1, 0, 0, 1, 1};
 
+// The fragment stage's body, inlined into both entry points below.
 template <class VS, class FS>
-[[gnu::flatten]] void shadeFragments(const void* fsp, const FragmentJob& job) {
+[[gnu::always_inline]] inline void shadeFragmentsBody(const void* fsp, const FragmentJob& job) {
   using VP = typename VS::template Varyings<QuadPair>;
   constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
   constexpr bool kMayDiscard = fragmentMayDiscard<FS>();
@@ -188,6 +194,21 @@ template <class VS, class FS>
   }
 }
 
+template <class VS, class FS>
+[[gnu::flatten]] void shadeFragments(const void* fsp, const FragmentJob& job) {
+  shadeFragmentsBody<VS, FS>(fsp, job);
+}
+
+#if defined(__GNUC__) && defined(__x86_64__)
+#define SOFTVK_FRAGMENT_AVX512 1
+// The same body compiled for x86-64-v4: everything it inlines (the
+// functors, the lane types, the fast paths) is generated with AVX-512.
+template <class VS, class FS>
+[[gnu::flatten, gnu::target("arch=x86-64-v4")]] void shadeFragmentsAvx512(const void* fsp, const FragmentJob& job) {
+  shadeFragmentsBody<VS, FS>(fsp, job);
+}
+#endif
+
 }  // namespace detail
 
 template <VertexShader VS, FragmentShaderFor<VS> FS>
@@ -201,6 +222,9 @@ ShaderProgram makeShaderProgram(VS vs, FS fs) {
   p.vertex = &detail::runVertex<VS>;
   if constexpr (vertexStageOnQuads<VS>()) p.vertex4 = &detail::runVertex4<VS>;
   p.fragment = &detail::shadeFragments<VS, FS>;
+#if defined(SOFTVK_FRAGMENT_AVX512)
+  p.fragmentAvx512 = &detail::shadeFragmentsAvx512<VS, FS>;
+#endif
   p.vertexShader = std::make_shared<const VS>(std::move(vs));
   p.fragmentShader = std::make_shared<const FS>(std::move(fs));
   return p;

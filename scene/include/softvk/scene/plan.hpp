@@ -120,6 +120,7 @@ struct ExecuteOptions {
   uint32_t workers = 2;
   uint32_t warmupFrames = 0;
   uint32_t frames = 1;
+  bool avx512 = true;  // DeviceCreateInfo::avx512
   // Called just before the first timed submit and just after the last
   // timed fence wait (e.g. to count allocations in steady state).
   std::function<void()> timedFramesBegin, timedFramesEnd;
