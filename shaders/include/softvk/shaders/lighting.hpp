@@ -158,7 +158,7 @@ LitColor<T> litColor(const R& res, const FrameUniforms& f, const Vec3<T>& P, con
 // modulate multiply the alpha by the texture's (SHADING.md §4); decal uses
 // the texture's alpha as its mix factor and add leaves alpha alone.
 template <class T, class R>
-Vec4<T> applyTextures(const R& res, const ObjectUniforms& o, Vec3<T> base, T alpha, const Vec2<T>& uv) {
+[[gnu::always_inline]] inline Vec4<T> applyTextures(const R& res, const ObjectUniforms& o, Vec3<T> base, T alpha, const Vec2<T>& uv) {
   const Vec2<T> st{uv.x, T(1) - uv.y};
   for (uint32_t stage = 0; stage < 2; ++stage) {
     const auto mode = static_cast<TextureMode>(static_cast<int>(stage == 0 ? o.params.y : o.params.z));
