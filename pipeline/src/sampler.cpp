@@ -261,7 +261,7 @@ struct Rgba8x2 {
   __m256 c[4];
 };
 
-Rgba8x2 decode8(__m256i texels, const float* srgbTable) {
+[[gnu::always_inline]] inline Rgba8x2 decode8(__m256i texels, const float* srgbTable) {
   Rgba8x2 r;
   const __m256i lowByte = _mm256_set1_epi32(0xff);
   for (int ch = 0; ch < 4; ++ch) {
@@ -278,7 +278,7 @@ Rgba8x2 decode8(__m256i texels, const float* srgbTable) {
 // Eight texels from a level's DecodedTexels at the RGBA8 byte offsets
 // `offsets` (= float offsets in the copy): one 128-bit load per texel, then
 // a 4x8 transpose into channels.
-Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
+[[gnu::always_inline]] inline Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
   alignas(32) int32_t o[8];
   _mm256_store_si256(reinterpret_cast<__m256i*>(o), offsets);
   auto two = [&](int lo, int hi) {
@@ -297,7 +297,7 @@ Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
 
 // Eight texels of level `lv` at RGBA8 byte offsets: from its decoded copy
 // when it has one, else gathered and decoded.
-Rgba8x2 texels8(const TextureLevel& lv, const float* srgbTable, __m256i offsets) {
+[[gnu::always_inline]] inline Rgba8x2 texels8(const TextureLevel& lv, const float* srgbTable, __m256i offsets) {
   if (lv.decoded != nullptr) return loadDecoded8(lv.decoded, offsets);
   return decode8(_mm256_i32gather_epi32(reinterpret_cast<const int*>(lv.data), offsets, 1), srgbTable);
 }
@@ -381,7 +381,7 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
 // levels and filter (each keeps its own mip weight): per lane the same
 // operations as bilinear4 and sampleQuadFast, one gather per footprint
 // corner for the eight lanes.
-Rgba8x2 bilinear8(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
+[[gnu::always_inline]] inline Rgba8x2 bilinear8(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
   const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
   const RepeatOffsets<PairRows> o = repeatOffsets(lv, f);
   const Rgba8x2 t00 = texels8(lv, srgbTable, iadd(o.y0, o.x0));
