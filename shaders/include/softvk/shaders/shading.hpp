@@ -239,6 +239,12 @@ struct ShadowVS {
 };
 
 // ----------------------------------------------------------- fragment --
+//
+// The fragment stages' operator()s are always_inline: the pipeline's
+// fragment entry is [[gnu::flatten]], but GCC 12 still left a textured
+// stage out of line (once the texture stages were inlined into it), and
+// its lanes then went through memory (floor-trilinear 7% slower). A user
+// functor with a large body can do the same.
 
 // The unit normal for shading: the interpolated one, or (if it vanished) the
 // face normal from the quad's position derivatives, facing the eye.
@@ -255,7 +261,7 @@ Vec3<T> shadingNormal(const SurfaceVaryings<T, kTexCoords>& v, const FrameUnifor
 // Unlit: material diffuse (times vertex colour), or the texture (B = T).
 struct UnlitFS {
   template <class T, bool kTexCoords>
-  Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
+  [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
     const Vec4<T> c = texturedColor(ctx, o, s.diffuse, s.alpha, v);
@@ -265,7 +271,7 @@ struct UnlitFS {
 
 struct FlatFS {
   template <class T, bool kTexCoords>
-  Vec4<T> operator()(const FlatVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
+  [[gnu::always_inline]] Vec4<T> operator()(const FlatVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const Vec4<T> c = texturedColor(ctx, o, Vec3<T>{v.color.x, v.color.y, v.color.z}, v.color.w, v);
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
@@ -275,7 +281,7 @@ struct FlatFS {
 struct GouraudFS {
   bool shadows = false;
   template <class T, bool kTexCoords>
-  Vec4<T> operator()(const GouraudVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
+  [[gnu::always_inline]] Vec4<T> operator()(const GouraudVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     Vec3<T> sum = v.base + v.specular;
@@ -290,7 +296,7 @@ struct GouraudFS {
     return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
   }
   template <class T, bool kTexCoords>
-  Vec4<T> operator()(const GouraudUnshadowedVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
+  [[gnu::always_inline]] Vec4<T> operator()(const GouraudUnshadowedVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const Vec3<T> clamped = saturate(v.base + v.specular);
     const Vec4<T> c = texturedColor(ctx, o, clamped, v.alpha, v);
@@ -301,7 +307,7 @@ struct GouraudFS {
 struct PhongFS {
   bool shadows = false;
   template <class T, bool kTexCoords>
-  Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
+  [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
@@ -315,7 +321,7 @@ struct PhongFS {
 struct CelFS {
   bool shadows = false;
   template <class T, bool kTexCoords>
-  Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
+  [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
