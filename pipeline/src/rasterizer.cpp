@@ -61,6 +61,31 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
     return e.c + e.dcdy * (static_cast<int64_t>(py) << kSubpixelBits) - e.dcdx * (static_cast<int64_t>(px) << kSubpixelBits);
   };
   const int32_t bx0 = r.x0 & ~1, by0 = r.y0 & ~1;  // quads stay on even pixels
+  if (r.x1 - r.x0 > kBlock || r.y1 - r.y0 > kBlock) {
+    // Coverage is an intersection of half-planes and the edge functions are
+    // exact and affine: when r's four corner pixels pass every edge, every
+    // pixel of r does, and r's quads are written without block tests (a
+    // tile inside a large primitive: full-screen layers, floors, walls).
+    bool inside = true;
+    for (uint32_t i = 0; i < n && inside; ++i) {
+      const int64_t a = edgeAt(i, r.x0, r.y0), b = a + dx[i] * (r.x1 - 1 - r.x0), c = a + dy[i] * (r.y1 - 1 - r.y0);
+      const int64_t d = b + dy[i] * (r.y1 - 1 - r.y0);
+      inside = a > 0 && b > 0 && c > 0 && d > 0;
+    }
+    if (inside) {
+      // Lanes 0, 2 are column qx, lanes 1, 3 column qx + 1; lanes 0, 1 row qy.
+      auto columns = [&](int32_t qx) { return (qx >= r.x0 ? 0x5u : 0u) | (qx + 1 < r.x1 ? 0xau : 0u); };
+      auto rows = [&](int32_t qy) { return (qy >= r.y0 ? 0x3u : 0u) | (qy + 1 < r.y1 ? 0xcu : 0u); };
+      const size_t cols = static_cast<size_t>((r.x1 - bx0 + 1) / 2), lines = static_cast<size_t>((r.y1 - by0 + 1) / 2);
+      size_t at = out.size();
+      out.resize(at + cols * lines);
+      for (int32_t qy = by0; qy < r.y1; qy += 2) {
+        const uint32_t rowMask = rows(qy);
+        for (int32_t qx = bx0; qx < r.x1; qx += 2) out[at++] = {qx, qy, columns(qx) & rowMask};
+      }
+      return;
+    }
+  }
 #if defined(__AVX2__)
   // The quads of the block [bx, xEnd) × [by, yEnd) (base: edge values at
   // (bx, by)) with the four lanes' edge values on one register per edge

@@ -95,12 +95,15 @@ TEST(Rasterizer, ThousandRandomTrianglesMatchTheReference) {
 // scissor do).
 TEST(Rasterizer, BlockWalkMatchesThePlainWalk) {
   std::mt19937 rng(4242);
-  std::uniform_real_distribution<float> coord(-40.0f, 300.0f), size(0.3f, 120.0f), small(0.3f, 5.0f), unit(-1.0f, 1.0f);
+  std::uniform_real_distribution<float> coord(-40.0f, 300.0f), size(0.3f, 120.0f), small(0.3f, 5.0f), huge(300.0f, 900.0f),
+      unit(-1.0f, 1.0f);
   std::uniform_int_distribution<int> edge(0, 255);
   uint64_t quadsCompared = 0;
   for (int i = 0; i < 3000; ++i) {
-    // Every fourth triangle fits one 8×8 block (the walk without block tests).
-    const float cx = coord(rng), cy = coord(rng), sz = i % 4 == 1 ? small(rng) : size(rng);
+    // Every fourth triangle fits one 8×8 block (the walk without block
+    // tests); every fourth is huge, often holding the whole region (the
+    // fill without any test).
+    const float cx = coord(rng), cy = coord(rng), sz = i % 4 == 1 ? small(rng) : i % 4 == 3 ? huge(rng) : size(rng);
     const Record a = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
     const Record b = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
     const Record c = windowVertex(cx + sz * unit(rng), cy + sz * unit(rng));
