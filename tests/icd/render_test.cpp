@@ -882,6 +882,50 @@ TEST(Render, ColorWriteMaskKeepsMaskedChannels) {
   EXPECT_EQ(pixel(px, 4, 1, 1)[3], 255);
 }
 
+// Position and texture coordinates, for ClipSpaceUvVS.
+struct UvVertex {
+  float x, y, z, w, u, v;
+};
+
+// ClipSpaceUvVS + TextureFS into `t`, sampling `view` through `smp` (set 0,
+// binding 0).
+struct TexturedDraw {
+  PipelineLayout layout;
+  DescriptorSet set;
+  Pipeline pipeline;
+};
+TexturedDraw texturedDraw(Harness& h, const Harness::Target& t, ImageView view, Sampler smp) {
+  Device& d = h.device();
+  TexturedDraw r;
+  DescriptorSetLayout sl;
+  h.check(d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &sl), "set layout");
+  h.check(d.createPipelineLayout({{sl}}, &r.layout), "layout");
+  h.check(d.allocateDescriptorSet(sl, &r.set), "set");
+  WriteDescriptorSet w;
+  w.dstSet = r.set;
+  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w.imageInfo = {smp, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  h.check(d.updateDescriptorSets({&w, 1}), "update");
+  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
+  info.vertexBindings = {{0, sizeof(UvVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
+  info.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32_SFLOAT, 16}};
+  info.layout = r.layout;
+  r.pipeline = h.pipeline<shaders::ClipSpaceUvVS, shaders::TextureFS>(info);
+  return r;
+}
+
+// Draws the triangle list `v` with `draw` into `t`.
+void drawTextured(Harness& h, Harness::Target& t, const TexturedDraw& draw, const std::vector<UvVertex>& v) {
+  Buffer vb = h.buffer(v);
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(draw.pipeline), "bind");
+    h.check(cb.bindDescriptorSets(draw.layout, 0, {&draw.set, 1}), "sets");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+    h.check(cb.draw(static_cast<uint32_t>(v.size())), "draw");
+  });
+}
+
 TEST(Render, TextureLodComesFromQuadDerivatives) {
   // A 16x16 texture: level 0 red, level 1 green, level 2 blue. Drawn on 8x8
   // pixels (two texels per pixel) the LOD is 1: green; on 4x4 it is 2: blue;
@@ -905,26 +949,8 @@ TEST(Render, TextureLodComesFromQuadDerivatives) {
   SamplerCreateInfo si;
   si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
   h.check(d.createSampler(si, &smp), "sampler");
-  DescriptorSetLayout sl;
-  h.check(d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &sl), "set layout");
-  PipelineLayout pl;
-  h.check(d.createPipelineLayout({{sl}}, &pl), "layout");
-  DescriptorSet set;
-  h.check(d.allocateDescriptorSet(sl, &set), "set");
-  WriteDescriptorSet w;
-  w.dstSet = set;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  w.imageInfo = {smp, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  h.check(d.updateDescriptorSets({&w, 1}), "update");
   auto t = h.target(32, 32);
-  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
-  struct UvVertex {
-    float x, y, z, w, u, v;
-  };
-  info.vertexBindings = {{0, sizeof(UvVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-  info.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32_SFLOAT, 16}};
-  info.layout = pl;
-  Pipeline p = h.pipeline<shaders::ClipSpaceUvVS, shaders::TextureFS>(info);
+  const TexturedDraw draw = texturedDraw(h, t, view, smp);
   auto square = [](float x0, float size) {
     std::vector<UvVertex> v;
     for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}}) {
@@ -938,14 +964,7 @@ TEST(Render, TextureLodComesFromQuadDerivatives) {
     const auto s = square(x0, size);
     all.insert(all.end(), s.begin(), s.end());
   }
-  Buffer vb = h.buffer(all);
-  h.render(t, [&](CommandBuffer& cb) {
-    h.check(cb.bindPipeline(p), "bind");
-    h.check(cb.bindDescriptorSets(pl, 0, {&set, 1}), "sets");
-    VkDeviceSize off = 0;
-    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
-    h.check(cb.draw(static_cast<uint32_t>(all.size())), "draw");
-  });
+  drawTextured(h, t, draw, all);
   const auto px = h.readRgba8(t);
   EXPECT_EQ(pixel(px, 32, 5, 5)[0], 255);   // 16x16: level 0
   EXPECT_EQ(pixel(px, 32, 19, 3)[1], 255);  // 8x8: level 1
@@ -970,32 +989,13 @@ TEST(Render, SamplingSeesEveryWriteToTheImage) {
   SamplerCreateInfo si;
   si.magFilter = si.minFilter = VK_FILTER_LINEAR;  // REPEAT by default: the path with the decoded copy
   h.check(d.createSampler(si, &smp), "sampler");
-  DescriptorSetLayout sl;
-  h.check(d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &sl), "set layout");
-  PipelineLayout pl;
-  h.check(d.createPipelineLayout({{sl}}, &pl), "layout");
-  DescriptorSet set;
-  h.check(d.allocateDescriptorSet(sl, &set), "set");
-  WriteDescriptorSet w;
-  w.dstSet = set;
-  w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  w.imageInfo = {smp, view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  h.check(d.updateDescriptorSets({&w, 1}), "update");
   auto t = h.target(16, 16);
-  GraphicsPipelineCreateInfo info = h.pipelineInfo(t);
-  struct UvVertex {
-    float x, y, z, w, u, v;
-  };
-  info.vertexBindings = {{0, sizeof(UvVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
-  info.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32_SFLOAT, 16}};
-  info.layout = pl;
-  Pipeline p = h.pipeline<shaders::ClipSpaceUvVS, shaders::TextureFS>(info);
+  const TexturedDraw draw = texturedDraw(h, t, view, smp);
   std::vector<UvVertex> square;
   for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 0.0f}, {1.0f, 0.0f}, {0.0f, 1.0f}, {1.0f, 1.0f}}) {
     const ColorVertex c = pixelVertex(x * 16, y * 16, 16, 16);
     square.push_back({c.x, c.y, c.z, c.w, x, y});
   }
-  Buffer vb = h.buffer(square);
   auto oneShot = [&](const std::function<void(CommandBuffer&)>& record) {
     CommandPool pool;
     CommandBuffer cb;
@@ -1018,13 +1018,7 @@ TEST(Render, SamplingSeesEveryWriteToTheImage) {
   // The texture drawn over the target; the centre pixel's bytes (the
   // texture is uniform, so every bilinear footprint gives its colour).
   auto sampled = [&] {
-    h.render(t, [&](CommandBuffer& cb) {
-      h.check(cb.bindPipeline(p), "bind");
-      h.check(cb.bindDescriptorSets(pl, 0, {&set, 1}), "sets");
-      VkDeviceSize off = 0;
-      h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
-      h.check(cb.draw(static_cast<uint32_t>(square.size())), "draw");
-    });
+    drawTextured(h, t, draw, square);
     const auto px = h.readRgba8(t);
     return std::array<int, 4>{pixel(px, 16, 8, 8)[0], pixel(px, 16, 8, 8)[1], pixel(px, 16, 8, 8)[2], pixel(px, 16, 8, 8)[3]};
   };
