@@ -20,6 +20,7 @@
 #include "softvk/conformance/lavapipe.hpp"
 #include "softvk/conformance/reference.hpp"
 #include "softvk/conformance/report.hpp"
+#include "softvk/pipeline/draw.hpp"
 #include "softvk/scene/plan.hpp"
 #include "softvk/scene/scene_file.hpp"
 
@@ -400,8 +401,10 @@ int run(const Options& o) {
   const Machine m = probeMachine();
   std::printf("softvk bench: %zu scenes, %u threads, %u rounds of %u warm-up + %u timed frames per driver, the drivers taking turns (submit to fence wait)\n",
               scenes.size(), o.threads, std::max(1u, o.rounds), o.warmup, o.frames);
-  std::printf("machine: %s, %u logical CPUs at %.0f MHz, AVX2 %s, AVX-512 %s, memcpy bandwidth %.1f GB/s (read + write)\n", m.cpu.c_str(),
-              m.cores, m.mhz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs);
+  std::printf("machine: %s, %u logical CPUs at %.0f MHz, AVX2 %s, AVX-512 %s, memcpy bandwidth %.1f GB/s (read + write); "
+              "softvk's fragment stages run %s\n",
+              m.cpu.c_str(), m.cores, m.mhz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs,
+              cpuHasX86_64V4() ? "their x86-64-v4 (AVX-512) code" : "the build's own target code");
   if (o.mallocTunables) {
     std::printf("both drivers run with GLIBC_TUNABLES=%s, so that lavapipe's per-frame allocations reuse memory instead of page-faulting "
                 "it in every frame (--no-malloc-tunables to measure without)\n", kMallocTunables);
