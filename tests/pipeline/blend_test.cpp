@@ -5,6 +5,7 @@
 
 #include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/blend.hpp"
+#include "softvk/pipeline/draw.hpp"
 #include "softvk/pipeline/fast_paths.hpp"
 #include "softvk/pipeline/format.hpp"
 #include "softvk/pipeline/output_merger.hpp"
@@ -257,8 +258,12 @@ TEST(OutputMerger, Unorm8ToFloatIsTheQuotientForEveryByte) {
   }
 }
 
+// toUnorm8Wide as the AVX-512 fragment entry runs it.
+[[gnu::target("arch=x86-64-v4")]] __m256i toUnorm8WideOnV4(__m256 v) { return toUnorm8Wide(v); }
+
 // The fast paths' conversion to bytes must equal floatToUnorm(v, 8) on
-// quads and on pairs: every float within
+// quads and on pairs (and toUnorm8Wide, as x86-64-v4 code, where the CPU
+// has it): every float within
 // 64 ulps of each halfway point (k + 0.5)/255, of each k/255, and random,
 // NaN, negative and > 1 values.
 TEST(OutputMerger, ToUnorm8EqualsFloatToUnormNearEveryHalfway) {
@@ -275,16 +280,21 @@ TEST(OutputMerger, ToUnorm8EqualsFloatToUnormNearEveryHalfway) {
   std::uniform_real_distribution<float> u(-0.1f, 1.1f);
   for (int i = 0; i < 20000; ++i) values.push_back(u(rng));
   while (values.size() % 8 != 0) values.push_back(0.5f);
+  const bool wideToo = cpuHasX86_64V4();  // toUnorm8Wide runs only on such CPUs
   for (size_t i = 0; i < values.size(); i += 8) {
-    alignas(32) int32_t quad[4], pair[8];
+    alignas(32) int32_t quad[4], pair[8], wide[8];
     _mm_store_si128(reinterpret_cast<__m128i*>(quad), toUnorm8(_mm_loadu_ps(&values[i])));
     _mm256_store_si256(reinterpret_cast<__m256i*>(pair), toUnorm8(_mm256_loadu_ps(&values[i])));
+    if (wideToo) _mm256_store_si256(reinterpret_cast<__m256i*>(wide), toUnorm8WideOnV4(_mm256_loadu_ps(&values[i])));
     for (size_t l = 0; l < 8; ++l) {
       const uint32_t want = floatToUnorm(values[i + l], 8);
       if (l < 4) {
         ASSERT_EQ(static_cast<uint32_t>(quad[l]), want) << values[i + l];
       }
       ASSERT_EQ(static_cast<uint32_t>(pair[l]), want) << values[i + l];
+      if (wideToo) {
+        ASSERT_EQ(static_cast<uint32_t>(wide[l]), want) << "x86-64-v4 form, " << values[i + l];
+      }
     }
   }
 }

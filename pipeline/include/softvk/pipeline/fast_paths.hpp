@@ -371,6 +371,14 @@ inline __m128i toUnorm8(__m128 v) {
 inline __m256i toUnorm8(__m256 v) {
   return _mm256_set_m128i(toUnorm8(_mm256_extractf128_ps(v, 1)), toUnorm8(_mm256_castps256_ps128(v)));
 }
+// The same values on eight lanes with 512-bit conversions, for code
+// compiled for x86-64-v4 only: the AVX-512 fragment entry's flatten inlines
+// it there (kWide); anywhere else it must not be called.
+[[gnu::target("arch=x86-64-v4")]] inline __m256i toUnorm8Wide(__m256 v) {
+  // The zero-masking forms with every lane selected: the plain ones start
+  // from an undefined register, which GCC 12 reports as uninitialized.
+  return _mm512_maskz_cvtpd_epi32(0xff, _mm512_mul_pd(_mm512_maskz_cvtps_pd(0xff, clamp01(v)), _mm512_set1_pd(255.0)));
+}
 
 // unormToFloat(v, 8) = v / 255.0f: q = v·(1/255) in float, then one
 // correction by the exact residual v − 255q (an FMA): the correctly rounded
@@ -387,7 +395,7 @@ inline __m256 unorm8ToFloat(__m256i v) {
 
 enum class BlendKind : uint8_t { Opaque, Over, General };
 
-template <bool kBgra, BlendKind kKind, class Rows>
+template <bool kBgra, BlendKind kKind, class Rows, bool kWide = false>
 inline void writeUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const typename Rows::Channels& src) {
   using F = typename Rows::F;
   using I = typename Rows::I;
@@ -427,10 +435,14 @@ inline void writeUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, uint32
                                factor<Rows>(st.dstAlphaBlendFactor, 3, s, d, k));
     }
   }
-  I words = shiftLeft(toUnorm8(out.c[0]), kShift[0]);
-  words = vor(words, shiftLeft(toUnorm8(out.c[1]), kShift[1]));
-  words = vor(words, shiftLeft(toUnorm8(out.c[2]), kShift[2]));
-  words = vor(words, shiftLeft(toUnorm8(out.c[3]), kShift[3]));
+  auto bytes = [](F v) {
+    if constexpr (kWide && sizeof(F) == 32) return toUnorm8Wide(v);
+    else return toUnorm8(v);
+  };
+  I words = shiftLeft(bytes(out.c[0]), kShift[0]);
+  words = vor(words, shiftLeft(bytes(out.c[1]), kShift[1]));
+  words = vor(words, shiftLeft(bytes(out.c[2]), kShift[2]));
+  words = vor(words, shiftLeft(bytes(out.c[3]), kShift[3]));
   Rows::store(row0, row1, whole, lanes, words);
 }
 
@@ -438,15 +450,15 @@ inline QuadRows::Channels channelsOf(const Vec4<Quad>& c) { return {{__m128(c.x.
 inline PairRows::Channels channelsOf(const Vec4<QuadPair>& c) { return {{__m256(c.x.v), __m256(c.y.v), __m256(c.z.v), __m256(c.w.v)}}; }
 
 // The fast paths on Rows' lanes; false for OutputFastPath::None.
-template <class Rows, class Color>
+template <class Rows, class Color, bool kWide = false>
 inline bool writeFast(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Color& color) {
   switch (path) {
-    case OutputFastPath::Rgba8: writeUnorm8<false, BlendKind::General, Rows>(ops, x, y, mask, channelsOf(color)); return true;
-    case OutputFastPath::Bgra8: writeUnorm8<true, BlendKind::General, Rows>(ops, x, y, mask, channelsOf(color)); return true;
-    case OutputFastPath::Rgba8Opaque: writeUnorm8<false, BlendKind::Opaque, Rows>(ops, x, y, mask, channelsOf(color)); return true;
-    case OutputFastPath::Bgra8Opaque: writeUnorm8<true, BlendKind::Opaque, Rows>(ops, x, y, mask, channelsOf(color)); return true;
-    case OutputFastPath::Rgba8Over: writeUnorm8<false, BlendKind::Over, Rows>(ops, x, y, mask, channelsOf(color)); return true;
-    case OutputFastPath::Bgra8Over: writeUnorm8<true, BlendKind::Over, Rows>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Rgba8: writeUnorm8<false, BlendKind::General, Rows, kWide>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Bgra8: writeUnorm8<true, BlendKind::General, Rows, kWide>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Rgba8Opaque: writeUnorm8<false, BlendKind::Opaque, Rows, kWide>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Bgra8Opaque: writeUnorm8<true, BlendKind::Opaque, Rows, kWide>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Rgba8Over: writeUnorm8<false, BlendKind::Over, Rows, kWide>(ops, x, y, mask, channelsOf(color)); return true;
+    case OutputFastPath::Bgra8Over: writeUnorm8<true, BlendKind::Over, Rows, kWide>(ops, x, y, mask, channelsOf(color)); return true;
     case OutputFastPath::None: break;
   }
   return false;
@@ -477,9 +489,11 @@ inline void writeQuadWith(OutputFastPath path, const OutputMergerOps& ops, int32
 // The same for one colour attachment on two horizontally adjacent quads (the
 // second's top-left pixel at x + 2; `mask` as depthTestPair's): distinct
 // pixels, so writing them together gives what two quad writes give.
+// kWide: the caller is compiled for x86-64-v4 (toUnorm8Wide).
+template <bool kWide = false>
 inline void writePairWith(OutputFastPath path, const OutputMergerOps& ops, int32_t x, int32_t y, uint32_t mask, const Vec4<QuadPair>& color) {
 #if defined(__AVX2__)
-  if (writeFast<PairRows>(path, ops, x, y, mask, color)) return;
+  if (writeFast<PairRows, Vec4<QuadPair>, kWide>(path, ops, x, y, mask, color)) return;
 #endif
   for (int h = 0; h < 2; ++h) {
     const uint32_t m = (mask >> (4 * h)) & 0xf;

@@ -103,8 +103,9 @@ template <class VS>
 inline constexpr QuadPair::Vector kLaneX = {0, 1, 0, 1, 0, 1, 0, 1};
 inline constexpr QuadPair::Vector kLaneY = {0, 0, 1, 1, 0, 0, 1, 1};
 
-// The fragment stage's body, inlined into both entry points below.
-template <class VS, class FS>
+// The fragment stage's body, inlined into both entry points below (kWide:
+// into the one compiled for x86-64-v4).
+template <class VS, class FS, bool kWide = false>
 [[gnu::always_inline]] inline void shadeFragmentsBody(const void* fsp, const FragmentJob& job) {
   using VP = typename VS::template Varyings<QuadPair>;
   constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
@@ -174,7 +175,7 @@ template <class VS, class FS>
       depthTest(qs, adjacent, mask, z);
     }
     if (adjacent && job.output->colorCount <= 1) {
-      if ((mask[0] | mask[1]) != 0) writePairWith(outputPath, *job.output, qs[0]->x, qs[0]->y, mask[0] | mask[1] << 4, color0);
+      if ((mask[0] | mask[1]) != 0) writePairWith<kWide>(outputPath, *job.output, qs[0]->x, qs[0]->y, mask[0] | mask[1] << 4, color0);
       continue;
     }
     for (uint32_t h = 0; h < count; ++h) {
@@ -205,7 +206,7 @@ template <class VS, class FS>
 // functors, the lane types, the fast paths) is generated with AVX-512.
 template <class VS, class FS>
 [[gnu::flatten, gnu::target("arch=x86-64-v4")]] void shadeFragmentsAvx512(const void* fsp, const FragmentJob& job) {
-  shadeFragmentsBody<VS, FS>(fsp, job);
+  shadeFragmentsBody<VS, FS, true>(fsp, job);
 }
 #endif
 
