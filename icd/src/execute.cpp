@@ -239,15 +239,12 @@ class Executor {
   }
 
   // Keeps the view's decoded copy as current as its image (called under the
-  // device lock). The copy is only worth its memory to a sampler the
-  // vectorized path serves: a linear filter with REPEAT on both axes.
+  // device lock), for a sampler that reads it (DecodedTexels::servesSampler).
   // Draws are queued only within a render pass, and nothing writes an image
   // between two draws of one pass, so no queued draw still reads the copy
   // that decoding replaces.
   void refreshDecodedTexels(ImageViewObject& v, const SamplerState& smp) {
-    const bool served = (smp.magFilter == VK_FILTER_LINEAR || smp.minFilter == VK_FILTER_LINEAR) &&
-                        smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT;
-    if (!served || !DecodedTexels::applies(v.texture)) return;
+    if (!DecodedTexels::servesSampler(smp) || !DecodedTexels::applies(v.texture)) return;
     const ImageObject* im = core_.images.get(v.info.image);
     if (im == nullptr || v.decodedVersion == im->contentVersion) return;
     v.decoded.decode(v.texture);

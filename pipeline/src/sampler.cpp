@@ -2,8 +2,10 @@
 #include "softvk/pipeline/sampler.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 
 #if defined(__AVX2__)
 #include <immintrin.h>
@@ -190,6 +192,18 @@ bool DecodedTexels::applies(const TextureView& view) {
   return true;
 }
 
+namespace {
+bool repeatsBothAxes(const SamplerState& smp) {
+  return smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT;
+}
+}  // namespace
+
+// The vectorized path (quadFastPathApplies) takes linear-filtered choices
+// under REPEAT on both axes.
+bool DecodedTexels::servesSampler(const SamplerState& smp) {
+  return (smp.magFilter == VK_FILTER_LINEAR || smp.minFilter == VK_FILTER_LINEAR) && repeatsBothAxes(smp);
+}
+
 void DecodedTexels::decode(TextureView& view) {
   for (TextureLevel& lv : view.levels) lv.decoded = nullptr;
   if (!applies(view)) {
@@ -217,9 +231,15 @@ void DecodedTexels::decode(TextureView& view) {
 }
 
 float fastLog2(float x) {
-  int e;
-  const float f = std::frexp(x, &e);  // x = f·2^e, f in [0.5, 1): mantissa 2f in [1, 2)
-  return static_cast<float>(e - 1) + (2.0f * f - 1.0f);
+  // x = 2^e · m, m in [1, 2): e + (m - 1), from the bits (no libm call).
+  int32_t shift = 0;
+  if (x < std::numeric_limits<float>::min()) {  // subnormal: scaled by 2^24, exactly
+    x *= 16777216.0f;
+    shift = 24;
+  }
+  const auto bits = std::bit_cast<uint32_t>(x);
+  const float m = std::bit_cast<float>((bits & 0x007fffffu) | 0x3f800000u);
+  return static_cast<float>(static_cast<int32_t>(bits >> 23) - 127 - shift) + (m - 1.0f);
 }
 
 #if defined(__AVX2__)
@@ -237,9 +257,11 @@ struct Rgba4 {
 };
 
 bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
-  if (view.depth || c.filter != VK_FILTER_LINEAR) return false;
+  if (view.depth || c.filter != VK_FILTER_LINEAR || !repeatsBothAxes(smp)) return false;
+  // A decoded copy exists only where DecodedTexels::applies: RGBA8 with
+  // packed power-of-two levels of at most 2^22 texels, all that is checked below.
+  if (view.levels[0].decoded != nullptr) return true;
   if (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB) return false;
-  if (smp.addressModeU != VK_SAMPLER_ADDRESS_MODE_REPEAT || smp.addressModeV != VK_SAMPLER_ADDRESS_MODE_REPEAT) return false;
   for (const uint32_t l : {c.hi, c.lo}) {
     const TextureLevel& lv = view.levels[l];
     const bool pow2 = lv.width != 0 && lv.height != 0 && (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
@@ -532,15 +554,42 @@ Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, c
   return pairOf(sampleQuadLod(view, smp, quadOf(s, 0), quadOf(t, 0), lambda0), sampleQuadLod(view, smp, quadOf(s, 1), quadOf(t, 1), lambda1));
 }
 
-float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision) {
-  if (view.levelCount == 0) return 0.0f;
+namespace {
+
+// ρmax² of a quad, scaled to level 0's texels (NaN passes through).
+float quadRho2(const TextureView& view, const Quad& s, const Quad& t) {
   const float w = static_cast<float>(view.levels[0].width), h = static_cast<float>(view.levels[0].height);
   const float dsdx = (s[1] - s[0]) * w, dtdx = (t[1] - t[0]) * h;
   const float dsdy = (s[2] - s[0]) * w, dtdy = (t[2] - t[0]) * h;
-  const float rho2 = std::max(dsdx * dsdx + dtdx * dtdx, dsdy * dsdy + dtdy * dtdy);
+  return std::max(dsdx * dsdx + dtdx * dtdx, dsdy * dsdy + dtdy * dtdy);
+}
+
+float lodOfRho2(float rho2, LodPrecision precision) {
   if (std::isnan(rho2)) return 0.0f;
   if (precision == LodPrecision::FastLog2 && rho2 > 0.0f && std::isfinite(rho2)) return 0.5f * fastLog2(rho2);
   return 0.5f * std::log2(rho2);  // log2(ρmax); -inf for a constant coordinate (magnification)
+}
+
+}  // namespace
+
+float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision) {
+  if (view.levelCount == 0) return 0.0f;
+  return lodOfRho2(quadRho2(view, s, t), precision);
+}
+
+Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float bias) {
+  if (view.levelCount == 0 || view.layerCount == 0) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
+  // A quad with ρ² ≤ 1 has λ ≤ 0 in both precisions (both logarithms are
+  // monotone and 0 at 1). When neither bias can raise λ, every λ ≤ 0 gets
+  // the level choice λ = 0 gets (chooseLevels: the magnification filter,
+  // d = clamp(λ, 0, q) = 0, or minLod when that is above 0), so such a quad
+  // skips the logarithm; the samples are the same bit for bit.
+  const bool noRaise = bias <= 0.0f && std::clamp(smp.mipLodBias, -kMaxSamplerLodBias, kMaxSamplerLodBias) <= 0.0f;
+  auto lambda = [&](int h) {
+    const float rho2 = quadRho2(view, quadOf(s, h), quadOf(t, h));
+    return (noRaise && rho2 <= 1.0f ? 0.0f : lodOfRho2(rho2, smp.lodPrecision)) + bias;
+  };
+  return samplePairLod(view, smp, s, t, lambda(0), lambda(1));
 }
 
 }  // namespace softvk

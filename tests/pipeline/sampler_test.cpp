@@ -111,6 +111,10 @@ TEST(Sampler, QuadLodFromDerivatives) {
 TEST(Sampler, FastLog2IsPiecewiseLinearAndExactAtPowersOfTwo) {
   for (int e = -20; e <= 20; ++e) EXPECT_EQ(fastLog2(std::ldexp(1.0f, e)), float(e)) << e;
   EXPECT_EQ(fastLog2(3.0f), 1.5f);  // 2^1 · 1.5 -> 1 + 0.5
+  EXPECT_EQ(fastLog2(std::ldexp(1.0f, -140)), -140.0f);  // subnormals
+  EXPECT_EQ(fastLog2(std::ldexp(1.5f, -140)), -139.5f);
+  EXPECT_EQ(fastLog2(std::numeric_limits<float>::denorm_min()), -149.0f);
+  EXPECT_EQ(fastLog2(std::numeric_limits<float>::max()), 128.0f);  // 127 + (1 - 2^-23), rounded
   float worst = 0, prev = -1e9f;
   for (float x = 0.01f; x < 1000.0f; x *= 1.001f) {
     const float f = fastLog2(x), d = std::log2(x) - f;
@@ -264,6 +268,82 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
     }
   }
   }
+}
+
+// samplePairImplicit (each quad's λ from quadLod, plus the bias, computed
+// inside the sampler; magnifying quads skip the logarithm when no bias can
+// raise λ) against samplePairLod given those λ, bit for bit: both LOD
+// precisions, fragment and sampler biases below, at and above zero, LOD
+// clamps, derivatives from far below to far above one texel per pixel, on
+// an 8-bit sRGB texture with and without its decoded copy.
+TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> coord(-2.0f, 3.0f), logStep(-14.0f, 1.0f);
+  std::uniform_int_distribution<int> byte(0, 255), pick(0, 5);
+  const uint32_t sizes[4] = {8, 4, 2, 1};
+  std::vector<std::vector<uint8_t>> bytes;
+  TextureView view;
+  view.format = VK_FORMAT_R8G8B8A8_SRGB;
+  view.levelCount = 4;
+  view.layerCount = 1;
+  for (uint32_t l = 0; l < 4; ++l) {
+    bytes.emplace_back(size_t(sizes[l]) * sizes[l] * 4);
+    for (uint8_t& b : bytes.back()) b = uint8_t(byte(rng));
+    view.levels[l] = {reinterpret_cast<const std::byte*>(bytes[l].data()), sizes[l], sizes[l], sizes[l] * 4u, size_t(sizes[l]) * sizes[l] * 4};
+  }
+  const float biases[6] = {-1.5f, -0.0f, 0.0f, 0.25f, 2.0f, -std::numeric_limits<float>::infinity()};
+  DecodedTexels copy;
+  int skipped = 0;  // quads that took the magnification shortcut
+  for (const bool withDecodedCopy : {false, true}) {
+    if (withDecodedCopy) copy.decode(view);
+    for (const LodPrecision precision : {LodPrecision::Exact, LodPrecision::FastLog2}) {
+      for (int trial = 0; trial < 3000; ++trial) {
+        SamplerState smp;
+        smp.magFilter = trial % 3 == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+        smp.minFilter = VK_FILTER_LINEAR;
+        smp.mipmapMode = trial % 2 ? VK_SAMPLER_MIPMAP_MODE_LINEAR : VK_SAMPLER_MIPMAP_MODE_NEAREST;
+        smp.lodPrecision = precision;
+        smp.mipLodBias = biases[pick(rng)];
+        if (std::isinf(smp.mipLodBias)) smp.mipLodBias = 0.0f;
+        if (trial % 5 == 1) smp.minLod = 0.5f;
+        if (trial % 7 == 2) smp.minLod = -3.0f, smp.maxLod = -1.0f;
+        const float bias = biases[pick(rng)];
+        QuadPair s, t;
+        for (int h = 0; h < 2; ++h) {
+          // A quad: a corner and steps of 2^logStep texture widths per pixel.
+          const float s0 = coord(rng), t0 = coord(rng);
+          const float dx = std::exp2(logStep(rng)), dy = std::exp2(logStep(rng)) * (trial % 4 == 0 ? 0.0f : 1.0f);
+          const float lane[4][2] = {{0, 0}, {1, 0}, {0, 1}, {1, 1}};
+          for (int l = 0; l < 4; ++l) {
+            s[4 * h + l] = s0 + dx * lane[l][0] + 0.3f * dy * lane[l][1];
+            t[4 * h + l] = t0 + dy * lane[l][1] + 0.2f * dx * lane[l][0];
+          }
+        }
+        const float lambda0 = quadLod(view, quadOf(s, 0), quadOf(t, 0), precision) + bias;
+        const float lambda1 = quadLod(view, quadOf(s, 1), quadOf(t, 1), precision) + bias;
+        skipped += (lambda0 <= 0.0f) + (lambda1 <= 0.0f);
+        const Vec4<QuadPair> want = samplePairLod(view, smp, s, t, lambda0, lambda1);
+        const Vec4<QuadPair> got = samplePairImplicit(view, smp, s, t, bias);
+        for (int l = 0; l < 8; ++l) {
+          for (int c = 0; c < 4; ++c) {
+            ASSERT_EQ(std::bit_cast<uint32_t>(got[c][l]), std::bit_cast<uint32_t>(want[c][l]))
+                << "lane " << l << " decoded " << withDecodedCopy << " precision " << int(precision) << " bias " << bias << " sampler bias "
+                << smp.mipLodBias << " minLod " << smp.minLod << " lambdas " << lambda0 << " " << lambda1;
+          }
+        }
+      }
+    }
+  }
+  EXPECT_GT(skipped, 3000);  // both sides of λ = 0 were exercised
+  EXPECT_LT(skipped, 21000);
+  // The samplers the vectorized path (and so the decoded copy) serves.
+  SamplerState smp;
+  smp.minFilter = VK_FILTER_LINEAR;
+  EXPECT_TRUE(DecodedTexels::servesSampler(smp));
+  smp.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  EXPECT_FALSE(DecodedTexels::servesSampler(smp));
+  smp = {};
+  EXPECT_FALSE(DecodedTexels::servesSampler(smp));  // NEAREST both ways
 }
 
 // Which views get a decoded copy, and that decoding a view it does not

@@ -38,6 +38,8 @@ struct TextureView {
   bool depth = false;       // a depth aspect view (values from loadDepth)
 };
 
+struct SamplerState;
+
 // A float copy of an 8-bit RGBA colour view's texels: layer 0 of each
 // level, four floats per texel (the values fetchTexel decodes), rows
 // packed, so texel (i, j) of a level is at float j·rowPitch + 4i, the byte
@@ -51,6 +53,10 @@ class DecodedTexels {
   // Whether `view` can have a copy: R8G8B8A8 UNORM or sRGB colour, packed
   // rows of power-of-two levels, at most kMaxTexels in all.
   static bool applies(const TextureView& view);
+  // Whether the vectorized path would read a copy through `sampler`: a
+  // linear filter (magnification or minification) with REPEAT on both axes.
+  // The copy is only worth its memory to such a sampler.
+  static bool servesSampler(const SamplerState& sampler);
   // Decodes `view`'s texels into this copy and points its levels at it;
   // clears the pointers of a view it does not apply to.
   void decode(TextureView& view);
@@ -90,6 +96,10 @@ Vec4<Quad> sampleQuadLod(const TextureView& view, const SamplerState& sampler, c
 // is the one sampleQuadLod gives.
 Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& sampler, const QuadPair& s, const QuadPair& t, float lambda0,
                              float lambda1);
+// samplePairLod with each quad's implicit λ (quadLod, in the sampler's
+// precision) plus `bias`: the LOD computed next to the sampling, so that the
+// fragment code calling it makes one call per pair.
+Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& sampler, const QuadPair& s, const QuadPair& t, float bias);
 // λ for one quad from its coordinates (lane order TL, TR, BL, BR).
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision = LodPrecision::Exact);
 // The piecewise-linear log2 of LodPrecision::FastLog2 (x > 0, finite).
@@ -123,8 +133,7 @@ Vec4<Lanes<E, 4>> sampleTexture(const TextureView& v, const SamplerState& smp, c
 template <class E>
 Vec4<Lanes<E, 8>> sampleTexture(const TextureView& v, const SamplerState& smp, const Vec2<Lanes<E, 8>>& uv, E bias = E(0)) {
   if constexpr (std::is_same_v<E, float>) {
-    const Quad s0 = quadOf(uv.x, 0), t0 = quadOf(uv.y, 0), s1 = quadOf(uv.x, 1), t1 = quadOf(uv.y, 1);
-    return samplePairLod(v, smp, uv.x, uv.y, quadLod(v, s0, t0, smp.lodPrecision) + bias, quadLod(v, s1, t1, smp.lodPrecision) + bias);
+    return samplePairImplicit(v, smp, uv.x, uv.y, bias);
   } else {
     return pairOf(sampleTexture(v, smp, quadOf(uv, 0), bias), sampleTexture(v, smp, quadOf(uv, 1), bias));
   }
