@@ -155,6 +155,47 @@ void BM_SampleQuad(benchmark::State& state) {
 }
 BENCHMARK(BM_SampleQuad)->Arg(0)->Arg(1)->Arg(2)->ArgName("filter");
 
+// Texture sampling of a quad pair (eight lanes, each quad its own λ) on a
+// 512x512 sRGB texture with its mip chain and decoded copy, the floor
+// scene's case: trilinear, REPEAT; argument 0 magnifies (a quarter texel
+// per pixel: level 0 alone), 1 minifies (about 2.8 texels per pixel:
+// two levels).
+void BM_SamplePair(benchmark::State& state) {
+  constexpr uint32_t kSize = 512;
+  std::vector<std::vector<std::byte>> levels;
+  TextureView view;
+  view.format = VK_FORMAT_R8G8B8A8_SRGB;
+  view.layerCount = 1;
+  for (uint32_t w = kSize; w >= 1; w /= 2) {
+    levels.emplace_back(size_t(w) * w * 4);
+    for (size_t i = 0; i < levels.back().size(); ++i) levels.back()[i] = std::byte(i * 37);
+  }
+  view.levelCount = uint32_t(levels.size());
+  for (uint32_t l = 0; l < view.levelCount; ++l) {
+    const uint32_t w = kSize >> l;
+    view.levels[l] = {levels[l].data(), w, w, size_t(w) * 4, size_t(w) * w * 4};
+  }
+  DecodedTexels decoded;
+  decoded.decode(view);
+  SamplerState smp;
+  smp.magFilter = smp.minFilter = VK_FILTER_LINEAR;
+  smp.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  const float step = (state.range(0) == 0 ? 0.25f : 2.8f) / float(kSize);
+  float u = 0.1f;
+  for (auto _ : state) {
+    Vec2<QuadPair> uv;
+    for (int l = 0; l < 8; ++l) {
+      uv.x[l] = u + step * float((l & 1) + 2 * (l >> 2));
+      uv.y[l] = 0.3f + 1.1f * step * float((l >> 1) & 1);
+    }
+    const Vec4<QuadPair> c = sampleTexture(view, smp, uv);
+    benchmark::DoNotOptimize(c);
+    u += 4.0f * step;
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * 8);
+}
+BENCHMARK(BM_SamplePair)->Arg(0)->Arg(1)->ArgName("minify");
+
 // A whole frame through the driver: `frames` timed frames of a plan,
 // reported per pixel (or per vertex).
 void runPlanFrames(benchmark::State& state, const scene::Scene& s, double itemsPerFrame) {
