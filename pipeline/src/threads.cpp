@@ -1,10 +1,39 @@
 #include "softvk/pipeline/threads.hpp"
 
-namespace softvk {
+#include <algorithm>
 
-WorkerPool::WorkerPool(uint32_t workers) : shareNext_(workers), shareEnd_(workers) {
-  threads_.reserve(workers);
-  for (uint32_t i = 0; i < workers; ++i) threads_.emplace_back([this, i] { workerLoop(i); });
+namespace softvk {
+namespace {
+
+void cpuRelax() {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#endif
+}
+
+// Polls ready() for up to `limit`; whether it became true. Yields now and
+// then, so a spinning thread gives way where threads outnumber cores.
+template <class Ready>
+bool spinUntil(Ready ready, std::chrono::microseconds limit) {
+  const auto until = std::chrono::steady_clock::now() + limit;
+  for (uint32_t k = 1;; ++k) {
+    if (ready()) return true;
+    cpuRelax();
+    if (k % 64 == 0) {
+      if (std::chrono::steady_clock::now() >= until) return false;
+      std::this_thread::yield();
+    }
+  }
+}
+
+}  // namespace
+
+WorkerPool::WorkerPool(uint32_t workers) : workers_(workers) {
+  const uint32_t executors = std::max(workers, 1u);
+  shareNext_.resize(executors);
+  shareEnd_.resize(executors);
+  threads_.reserve(executors - 1);
+  for (uint32_t i = 1; i < executors; ++i) threads_.emplace_back([this, i] { workerLoop(i); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -30,30 +59,52 @@ void WorkerPool::run(uint32_t count, void (*fn)(void*, uint32_t), void* ctx, boo
   next_ = 0;
   affine_ = affine;
   if (affine) {
-    const uint64_t workers = threads_.size();
-    for (uint64_t w = 0; w < workers; ++w) {
-      shareNext_[w] = static_cast<uint32_t>(w * count / workers);
-      shareEnd_[w] = static_cast<uint32_t>((w + 1) * count / workers);
+    const uint64_t executors = shareNext_.size();
+    for (uint64_t w = 0; w < executors; ++w) {
+      shareNext_[w] = static_cast<uint32_t>(w * count / executors);
+      shareEnd_[w] = static_cast<uint32_t>((w + 1) * count / executors);
     }
   }
-  busy_ = static_cast<uint32_t>(threads_.size());
-  ++generation_;
+  generation_.fetch_add(1, std::memory_order_release);
   wake_.notify_all();
-  done_.wait(lock, [this] { return busy_ == 0; });
+  runIndices(0, lock);
+  // Every index is handed out: wait for those pool threads still run. A pool
+  // thread that wakes later finds nothing left and goes back to waiting.
+  if (inFlight_.load() != 0) {
+    lock.unlock();
+    spinUntil([this] { return inFlight_.load(std::memory_order_acquire) == 0; }, kSpin);
+    lock.lock();
+    done_.wait(lock, [this] { return inFlight_.load() == 0; });
+  }
   fn_ = nullptr;
   ctx_ = nullptr;
 }
 
+void WorkerPool::runIndices(uint32_t self, std::unique_lock<std::mutex>& lock) {
+  const bool poolThread = self != 0;
+  uint32_t i;
+  while (takeIndex(self, &i)) {
+    void (*fn)(void*, uint32_t) = fn_;
+    void* ctx = ctx_;
+    if (poolThread) inFlight_.fetch_add(1);
+    lock.unlock();
+    fn(ctx, i);
+    lock.lock();
+    if (poolThread && inFlight_.fetch_sub(1) == 1) done_.notify_one();
+  }
+}
+
 bool WorkerPool::takeIndex(uint32_t self, uint32_t* index) {
+  if (fn_ == nullptr) return false;  // between calls
   if (!affine_) {
     if (next_ >= count_) return false;
     *index = next_++;
     return true;
   }
-  // Own share first, then the others' (from the worker after self on).
-  const auto workers = static_cast<uint32_t>(threads_.size());
-  for (uint32_t k = 0; k < workers; ++k) {
-    const uint32_t w = (self + k) % workers;
+  // Own share first, then the others' (from the executor after self on).
+  const auto executors = static_cast<uint32_t>(shareNext_.size());
+  for (uint32_t k = 0; k < executors; ++k) {
+    const uint32_t w = (self + k) % executors;
     if (shareNext_[w] < shareEnd_[w]) {
       *index = shareNext_[w]++;
       return true;
@@ -64,18 +115,13 @@ bool WorkerPool::takeIndex(uint32_t self, uint32_t* index) {
 
 void WorkerPool::workerLoop(uint32_t self) {
   uint64_t seen = 0;
-  std::unique_lock lock(mutex_);
   for (;;) {
-    wake_.wait(lock, [&] { return stop_ || generation_ != seen; });
-    if (stop_) return;
-    seen = generation_;
-    uint32_t i;
-    while (takeIndex(self, &i)) {
-      lock.unlock();
-      fn_(ctx_, i);
-      lock.lock();
-    }
-    if (--busy_ == 0) done_.notify_one();
+    spinUntil([&] { return stop_.load(std::memory_order_relaxed) || generation_.load(std::memory_order_acquire) != seen; }, kSpin);
+    std::unique_lock lock(mutex_);
+    wake_.wait(lock, [&] { return stop_.load() || generation_.load() != seen; });
+    if (stop_.load()) return;
+    seen = generation_.load();
+    runIndices(self, lock);
   }
 }
 

@@ -1,5 +1,6 @@
 // The worker pool: every index runs exactly once, for any worker count, with
-// dynamic and with affine hand-out, also when calls follow each other.
+// dynamic and with affine hand-out, also when calls follow each other; the
+// calling thread is one of the executors.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -29,6 +30,17 @@ TEST(WorkerPool, EveryIndexRunsOnceForAnyWorkerCount) {
   }
 }
 
+// 0 and 1 worker: no pool thread, every index runs on the calling thread.
+TEST(WorkerPool, OneWorkerIsTheCallingThread) {
+  for (uint32_t workers : {0u, 1u}) {
+    WorkerPool pool(workers);
+    EXPECT_EQ(pool.workerCount(), workers);
+    std::vector<std::thread::id> who(50);
+    pool.parallelFor(50, [&](uint32_t i) { who[i] = std::this_thread::get_id(); });
+    for (uint32_t i = 0; i < 50; ++i) ASSERT_EQ(who[i], std::this_thread::get_id()) << "index " << i << ", " << workers << " workers";
+  }
+}
+
 // Affine hand-out: each worker starts on its own contiguous share; a worker
 // that finishes early takes the rest of the others' shares, so a slow share
 // does not hold the others back.
@@ -51,6 +63,7 @@ TEST(WorkerPool, AffineSharesAreContiguousAndShared) {
     }
   });
   EXPECT_EQ(started.load(), 2u);
+  EXPECT_EQ(who[0], std::this_thread::get_id());  // the caller is executor 0: the first share is its own
   EXPECT_NE(who[0], who[100]);
   EXPECT_LT(order[100], order[1]);  // the second share started at its beginning, before index 1
   // The worker of the fast share finished it and helped with the slow one.

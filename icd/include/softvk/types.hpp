@@ -69,7 +69,7 @@ struct ValidationError;
 using DebugCallback = std::function<void(const ValidationError&)>;
 
 struct DeviceCreateInfo {
-  uint32_t workerCount = 0;      // rasterizer/front-end threads; 0 = synchronous on the queue thread
+  uint32_t workerCount = 0;      // rendering threads: the queue thread and workerCount - 1 more; 0 or 1 = synchronous on the queue thread
   uint64_t memoryBudget = 0;     // bytes of buffer and image memory; 0 = no limit but maxBufferSize
   DebugCallback debugCallback;   // called with every validation error, if set
   // Fragment stages run code compiled for x86-64-v4 (AVX-512) on a CPU

@@ -1,10 +1,18 @@
 // Worker threads for the draw executor.
 //
-// A WorkerPool owns exactly `workers` threads; 0 means everything runs
-// synchronously on the calling thread. parallelFor hands out indices
-// dynamically, so which thread runs which index varies, but every index
-// writes only its own output, which is what keeps images bit-identical for
-// any worker count.
+// A WorkerPool runs tasks on `workers` executors: the thread that calls
+// parallelFor is one of them, and the pool owns the other workers - 1
+// threads (0 and 1 both mean everything runs on the calling thread).
+// parallelFor hands out indices dynamically, so which thread runs which index
+// varies, but every index writes only its own output, which is what keeps
+// images bit-identical for any worker count.
+//
+// The caller works instead of waiting: a pool thread that is slow to wake
+// (waking a sleeping CPU of a virtual machine has been seen to take a whole
+// 4 ms scheduler tick) only means fewer hands for that call, never a stall,
+// since the caller waits only for indices a pool thread already runs. Pool
+// threads spin a short while (kSpin) after a call before they sleep, so the
+// calls a frame makes one after the other find them awake.
 //
 // Why not oneTBB: a tbb::task_arena cannot run more threads than the
 // process-wide limit (hardware threads) without a global tbb::global_control,
@@ -12,6 +20,8 @@
 // built with ThreadSanitizer, whose clean runs the threaded tests require.
 #pragma once
 
+#include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <mutex>
@@ -27,41 +37,49 @@ class WorkerPool {
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  uint32_t workerCount() const { return static_cast<uint32_t>(threads_.size()); }
+  // The count it was made with (0: synchronous; the executors are max(1, it)).
+  uint32_t workerCount() const { return workers_; }
 
   // Calls fn(i) for every i in [0, count); returns when all calls are done.
   template <class F>
   void parallelFor(uint32_t count, F&& fn) {
     run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, false);
   }
-  // The same, but worker w takes the indices of the w-th contiguous share of
-  // [0, count) first, and only then helps with the others. Two calls with the
-  // same count thus mostly run index i on the same worker: a stage that
-  // reads what the previous one wrote at nearby indices (the primitives of a
-  // mesh read the vertices shaded just before) finds it in its own cache.
+  // The same, but executor w (0: the caller) takes the indices of the w-th
+  // contiguous share of [0, count) first, and only then helps with the
+  // others. Two calls with the same count thus mostly run index i on the
+  // same thread: a stage that reads what the previous one wrote at nearby
+  // indices (the primitives of a mesh read the vertices shaded just before)
+  // finds it in its own cache.
   template <class F>
   void parallelForAffine(uint32_t count, F&& fn) {
     run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, true);
   }
 
+  // How long a pool thread spins for the next call before it sleeps, and
+  // the caller for the last running indices before it sleeps.
+  static constexpr std::chrono::microseconds kSpin{200};
+
  private:
   void run(uint32_t count, void (*fn)(void*, uint32_t), void* ctx, bool affine);
   void workerLoop(uint32_t self);
-  bool takeIndex(uint32_t self, uint32_t* index);  // under mutex_
+  void runIndices(uint32_t self, std::unique_lock<std::mutex>& lock);  // takes and runs indices until none is left
+  bool takeIndex(uint32_t self, uint32_t* index);                        // under mutex_
 
-  std::vector<std::thread> threads_;
+  uint32_t workers_;
+  std::vector<std::thread> threads_;  // workers_ - 1 of them
   std::mutex runMutex_;  // one parallelFor at a time
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  uint64_t generation_ = 0;
-  bool stop_ = false;
+  std::atomic<uint64_t> generation_{0};  // one per call; written under mutex_, read spinning without it
+  std::atomic<bool> stop_{false};
+  std::atomic<uint32_t> inFlight_{0};  // indices being run by pool threads; written under mutex_
   void (*fn_)(void*, uint32_t) = nullptr;
   void* ctx_ = nullptr;
   uint32_t count_ = 0;
-  uint32_t next_ = 0;     // next index to hand out (under mutex_)
-  uint32_t busy_ = 0;     // workers still inside the current job
+  uint32_t next_ = 0;  // next index to hand out (under mutex_)
   bool affine_ = false;
-  std::vector<uint32_t> shareNext_, shareEnd_;  // per worker: its share's next index and end (affine runs)
+  std::vector<uint32_t> shareNext_, shareEnd_;  // per executor: its share's next index and end (affine runs)
 };
 
 }  // namespace softvk
