@@ -19,12 +19,33 @@ constexpr uint32_t kMinPrimitiveChunk = 256;
 constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered before the back end runs (bounds the binned memory)
 constexpr size_t kPrefetchAhead = 4;          // back end: primitives ahead in a tile's bin whose set-up it asks for
 constexpr uint32_t kPrefetchRecords = 8;      // front end: primitives ahead whose vertex records it asks for
+// Front end: set-ups ahead of the last one whose lines (and planes') it asks
+// for, for writing. The back end of the previous flush read them on any
+// worker; without it, a write to a line another core holds waits for that
+// core (2 threads: sphere-1m 31.9 -> 28.5 ms with the batched vertex stage).
+// One worker: the lines are its own, and the prefetches cost 1.5%.
+constexpr size_t kPrefetchSetupsAhead = 16;
 
 // Asks for the cache lines of [p, p + bytes).
 inline void prefetchLines(const void* p, size_t bytes) {
   const auto first = reinterpret_cast<uintptr_t>(p);
   for (uintptr_t line = first & ~uintptr_t{63}; line < first + bytes; line += 64) {
     __builtin_prefetch(reinterpret_cast<const void*>(line));
+  }
+}
+
+// Asks for the cache lines of [base + offset, base + offset + bytes) for
+// writing (PREFETCHW on x86: the line comes exclusive, so the store that
+// follows does not wait for another core to give up its copy). The address
+// may be past the end of base's allocation: a prefetch never faults.
+inline void prefetchForWrite(const void* base, size_t offset, size_t bytes) {
+  const uintptr_t first = reinterpret_cast<uintptr_t>(base) + offset;
+  for (uintptr_t line = first & ~uintptr_t{63}; line < first + bytes; line += 64) {
+#if defined(__x86_64__) || defined(__i386__)
+    asm volatile("prefetchw %0" : : "m"(*reinterpret_cast<const char*>(line)));
+#else
+    __builtin_prefetch(reinterpret_cast<const void*>(line), 1);
+#endif
   }
 }
 
@@ -70,6 +91,7 @@ struct FrontEnd {
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
   uint32_t primitiveVertices = 3;
   bool anyFlat = false;  // some varying is flat (unclipped polygons then take the provoking vertex's values)
+  bool prefetchSetups = false;  // more than one worker: set-up lines may be in another core's cache (kPrefetchSetupsAhead)
 };
 
 uint32_t restartValue(VkIndexType type) { return type == VK_INDEX_TYPE_UINT16 ? 0xffffu : 0xffffffffu; }
@@ -95,6 +117,11 @@ template <class SetupFn>
 void emit(const FrontEnd& fe, Chunk& chunk, SetupFn setupFn) {
   PrimitiveSetup& s = chunk.scratch;
   if (!setupFn(s, chunk.scratchPlanes.data())) return;
+  if (fe.prefetchSetups) {
+    prefetchForWrite(chunk.setups.data(), (chunk.setups.size() + kPrefetchSetupsAhead) * sizeof(PrimitiveSetup), sizeof(PrimitiveSetup));
+    prefetchForWrite(chunk.planes.data(), (chunk.planes.size() + kPrefetchSetupsAhead * fe.clip.varyingCount) * sizeof(Plane),
+                     fe.clip.varyingCount * sizeof(Plane));
+  }
   s.planeOffset = static_cast<uint32_t>(chunk.planes.size());  // = index × varyingCount (the back end's prefetch relies on it)
   chunk.planes.insert(chunk.planes.end(), chunk.scratchPlanes.begin(), chunk.scratchPlanes.begin() + fe.clip.varyingCount);
   chunk.setups.push_back(s);
@@ -403,6 +430,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   fe.call = &call;
   fe.stride = vertexStride(prog.varyingCount);
   fe.tilesX = (fb.width + kTileSize - 1) / kTileSize;
+  fe.prefetchSetups = pool_.workerCount() > 1;
   fe.tilesY = (fb.height + kTileSize - 1) / kTileSize;
   fe.polygonMode = st.rasterization.polygonMode;
   const VkPrimitiveTopology topology = st.inputAssembly.topology;
@@ -478,7 +506,16 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         sc.slotVertex[i] = call.first + i;
       }
     });
-  } else if (!restart) {
+  }
+  // Indexed lists whose slots are the compact index range: the vertex stage
+  // runs batch by batch too, on the slots up to the highest one a batch's
+  // blocks reference (blockHi, relative to the range), so that a batch's
+  // primitives mostly read records shaded just before, by the same worker
+  // (the affine shares of both calls split the batch alike when the index
+  // order is local), while they are in cache. Every slot is shaded once,
+  // before any primitive reads it, whatever the order.
+  bool windowedVertices = false;
+  if (call.indexed && !restart) {
     // Without restart every element is a vertex: fetch and find the range in
     // parallel blocks, then make the slots relative to the range.
     sc.blockLo.assign(blocks, UINT32_MAX);
@@ -507,13 +544,15 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         const auto [begin, end] = blockRange(b);
         for (uint32_t i = begin; i < end; ++i) sc.slotStream[i] -= lo;
       });
+      for (uint32_t& h : sc.blockHi) h -= lo;
+      windowedVertices = list;
     } else {
       for (uint32_t i = 0; i < call.count; ++i) {
         sc.slotVertex.push_back(sc.slotStream[i]);
         sc.slotStream[i] = static_cast<uint32_t>(sc.slotVertex.size() - 1);
       }
     }
-  } else {
+  } else if (call.indexed) {
     const uint32_t restartIndex = restartValue(call.indexType);
     uint32_t lo = UINT32_MAX, hi = 0;
     for (uint32_t i = 0; i < call.count; ++i) {
@@ -607,8 +646,9 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
       }
       continue;
     }
-    if (!batchedVertices) shadeVertices(0, slotCount, 0);
+    if (!batchedVertices && !windowedVertices) shadeVertices(0, slotCount, 0);
     stats_.primitivesAssembled += primitiveCount;
+    uint32_t shadedSlots = 0, blocksSeen = 0, highestSlot = 0;  // windowedVertices: slots [0, shadedSlots) are shaded
 
     // Primitive processing into chunks, at most kFlushPrimitives at a time so
     // that the binned set-ups and planes of a huge draw stay bounded.
@@ -620,6 +660,13 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
       if (batchedVertices) {
         const uint32_t slotBegin = batchBegin * fe.primitiveVertices;
         shadeVertices(slotBegin, batchEnd * fe.primitiveVertices, slotBegin);
+      } else if (windowedVertices) {
+        const uint32_t lastBlock = static_cast<uint32_t>((uint64_t{batchEnd} * fe.primitiveVertices - 1) / kElementBlock);
+        for (; blocksSeen <= lastBlock; ++blocksSeen) highestSlot = std::max(highestSlot, sc.blockHi[blocksSeen]);
+        if (highestSlot >= shadedSlots) {
+          shadeVertices(shadedSlots, highestSlot + 1, 0);
+          shadedSlots = highestSlot + 1;
+        }
       }
       if (sc.chunks.size() < sc.chunksUsed + chunkCount) sc.chunks.resize(sc.chunksUsed + chunkCount);
       const size_t base = sc.chunksUsed;
@@ -663,6 +710,9 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         pd->chunkBegin = pd->chunkEnd = 0;
       }
     }
+    // Slots only an incomplete last primitive references (the vertex stage
+    // still runs on them, as on a GPU).
+    if (windowedVertices && shadedSlots < slotCount) shadeVertices(shadedSlots, slotCount, 0);
   }
 }
 

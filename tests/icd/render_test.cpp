@@ -3,6 +3,8 @@
 // robustness and determinism.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -1100,6 +1102,83 @@ TEST(Render, ImagesAreBitIdenticalForAnyWorkerCount) {
   for (uint32_t workers : {1u, 2u, 7u}) {
     const auto image = renderRandomScene(workers);
     EXPECT_TRUE(image == reference) << workers << " workers differ from the synchronous render";
+  }
+}
+
+// A grid mesh of more triangles than one front-end batch (65,536), drawn
+// indexed in three orders and as the same triangles de-indexed: the vertex
+// stage runs batch by batch on an indexed list (each batch's slots up to its
+// highest one), so every order must still see every record, whichever batch
+// first uses it, for any worker count. The last order sends the lowest and
+// the highest vertex in the first triangle (everything is shaded at once)
+// and one vertex only in the last triangle.
+std::vector<uint8_t> renderGrid(uint32_t workers, const std::vector<ColorVertex>& vertices, const std::vector<uint32_t>* indices) {
+  Harness h(workers);
+  auto t = h.target(200, 150, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D32_SFLOAT);
+  GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
+  info.depthStencil.depthTestEnable = info.depthStencil.depthWriteEnable = true;
+  info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+  Buffer vb = h.buffer(vertices);
+  Buffer ib = indices != nullptr ? h.buffer(*indices, VK_BUFFER_USAGE_INDEX_BUFFER_BIT) : Buffer{};
+  h.render(t, [&](CommandBuffer& cb) {
+    h.check(cb.bindPipeline(p), "bindPipeline");
+    VkDeviceSize off = 0;
+    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "bindVertexBuffers");
+    if (indices != nullptr) {
+      h.check(cb.bindIndexBuffer(ib, 0, VK_INDEX_TYPE_UINT32), "bindIndexBuffer");
+      h.check(cb.drawIndexed(static_cast<uint32_t>(indices->size())), "drawIndexed");
+    } else {
+      h.check(cb.draw(static_cast<uint32_t>(vertices.size())), "draw");
+    }
+  });
+  return h.readRgba8(t);
+}
+
+TEST(Render, LargeIndexedDrawsMatchTheirTrianglesDrawnOneByOne) {
+  constexpr uint32_t kCols = 241, kRows = 161;  // 2 x 240 x 160 = 76,800 triangles
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> jitter(-0.004f, 0.004f), unit(0.0f, 1.0f);
+  std::vector<ColorVertex> grid;
+  for (uint32_t r = 0; r < kRows; ++r) {
+    for (uint32_t c = 0; c < kCols; ++c) {
+      const float x = -1.05f + 2.1f * float(c) / float(kCols - 1) + jitter(rng), y = -1.05f + 2.1f * float(r) / float(kRows - 1) + jitter(rng);
+      grid.push_back({x, y, unit(rng), 1.0f, unit(rng), unit(rng), unit(rng), 1.0f});
+    }
+  }
+  std::vector<std::array<uint32_t, 3>> triangles;
+  for (uint32_t r = 0; r + 1 < kRows; ++r) {
+    for (uint32_t c = 0; c + 1 < kCols; ++c) {
+      const uint32_t a = r * kCols + c, b = a + 1, d = a + kCols, e = d + 1;
+      triangles.push_back({a, b, d});
+      triangles.push_back({b, e, d});
+    }
+  }
+  const uint32_t last = static_cast<uint32_t>(grid.size());
+  grid.push_back({0.2f, 0.2f, 0.0f, 1.0f, 1.0f, 0.0f, 1.0f, 1.0f});  // only the last triangle of the third order uses it
+  auto flatten = [](const std::vector<std::array<uint32_t, 3>>& tris) {
+    std::vector<uint32_t> out;
+    for (const auto& tri : tris) out.insert(out.end(), tri.begin(), tri.end());
+    return out;
+  };
+  std::vector<std::vector<uint32_t>> orders;
+  orders.push_back(flatten(triangles));  // local: the batches' slots advance
+  std::vector<std::array<uint32_t, 3>> reversed(triangles.rbegin(), triangles.rend());
+  orders.push_back(flatten(reversed));  // the first batch reaches the highest slots
+  std::vector<std::array<uint32_t, 3>> mixed = triangles;
+  std::shuffle(mixed.begin() + 1, mixed.end(), rng);
+  mixed.front() = {0, last - 1, last / 2};
+  mixed.push_back({last, last - 2, last - 3});
+  orders.push_back(flatten(mixed));
+  for (size_t o = 0; o < orders.size(); ++o) {
+    ASSERT_GT(orders[o].size() / 3, 65536u);
+    std::vector<ColorVertex> expanded;
+    for (uint32_t i : orders[o]) expanded.push_back(grid[i]);
+    const std::vector<uint8_t> reference = renderGrid(0, expanded, nullptr);
+    EXPECT_GT(countCovered(reference), 200u * 150u * 9 / 10) << "order " << o;
+    for (uint32_t workers : {0u, 2u}) {
+      EXPECT_TRUE(renderGrid(workers, grid, &orders[o]) == reference) << "order " << o << ", " << workers << " workers";
+    }
   }
 }
 
