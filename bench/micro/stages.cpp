@@ -119,23 +119,33 @@ void BM_BlendPerPixel(benchmark::State& state) {
 }
 BENCHMARK(BM_BlendPerPixel);
 
+// A square RGBA8 texture of `size` texels with its whole mip chain (texel
+// bytes i * 37), and its view.
+struct MipChain {
+  MipChain(uint32_t size, VkFormat format) {
+    view.format = format;
+    view.layerCount = 1;
+    for (uint32_t w = size; w >= 1; w /= 2) {
+      levels.emplace_back(size_t(w) * w * 4);
+      for (size_t i = 0; i < levels.back().size(); ++i) levels.back()[i] = std::byte(i * 37);
+    }
+    view.levelCount = uint32_t(levels.size());
+    for (uint32_t l = 0; l < view.levelCount; ++l) {
+      const uint32_t w = size >> l;
+      view.levels[l] = {levels[l].data(), w, w, size_t(w) * 4, size_t(w) * w * 4};
+    }
+  }
+  MipChain(const MipChain&) = delete;
+  MipChain& operator=(const MipChain&) = delete;
+  std::vector<std::vector<std::byte>> levels;
+  TextureView view;
+};
+
 // Texture sampling of one quad (four lanes) on a 256x256 RGBA8 texture with
 // its mip chain, per filter: 0 nearest, 1 bilinear, 2 trilinear.
 void BM_SampleQuad(benchmark::State& state) {
-  constexpr uint32_t kSize = 256;
-  std::vector<std::vector<std::byte>> levels;
-  TextureView view;
-  view.format = VK_FORMAT_R8G8B8A8_UNORM;
-  view.layerCount = 1;
-  for (uint32_t w = kSize; w >= 1; w /= 2) {
-    levels.emplace_back(size_t(w) * w * 4);
-    for (size_t i = 0; i < levels.back().size(); ++i) levels.back()[i] = std::byte(i * 37);
-  }
-  view.levelCount = uint32_t(levels.size());
-  for (uint32_t l = 0; l < view.levelCount; ++l) {
-    const uint32_t w = kSize >> l;
-    view.levels[l] = {levels[l].data(), w, w, size_t(w) * 4, size_t(w) * w * 4};
-  }
+  const MipChain chain(256, VK_FORMAT_R8G8B8A8_UNORM);
+  const TextureView& view = chain.view;
   SamplerState smp;
   const int64_t filter = state.range(0);
   smp.magFilter = smp.minFilter = filter == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
@@ -162,19 +172,8 @@ BENCHMARK(BM_SampleQuad)->Arg(0)->Arg(1)->Arg(2)->ArgName("filter");
 // two levels).
 void BM_SamplePair(benchmark::State& state) {
   constexpr uint32_t kSize = 512;
-  std::vector<std::vector<std::byte>> levels;
-  TextureView view;
-  view.format = VK_FORMAT_R8G8B8A8_SRGB;
-  view.layerCount = 1;
-  for (uint32_t w = kSize; w >= 1; w /= 2) {
-    levels.emplace_back(size_t(w) * w * 4);
-    for (size_t i = 0; i < levels.back().size(); ++i) levels.back()[i] = std::byte(i * 37);
-  }
-  view.levelCount = uint32_t(levels.size());
-  for (uint32_t l = 0; l < view.levelCount; ++l) {
-    const uint32_t w = kSize >> l;
-    view.levels[l] = {levels[l].data(), w, w, size_t(w) * 4, size_t(w) * w * 4};
-  }
+  MipChain chain(kSize, VK_FORMAT_R8G8B8A8_SRGB);
+  TextureView& view = chain.view;
   DecodedTexels decoded;
   decoded.decode(view);
   SamplerState smp;
