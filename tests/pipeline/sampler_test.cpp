@@ -293,7 +293,7 @@ TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
   }
   const float biases[6] = {-1.5f, -0.0f, 0.0f, 0.25f, 2.0f, -std::numeric_limits<float>::infinity()};
   DecodedTexels copy;
-  int skipped = 0;  // quads that took the magnification shortcut
+  int skipped = 0;  // quads with λ ≤ 0, the side of λ = 0 where the magnification shortcut can apply
   for (const bool withDecodedCopy : {false, true}) {
     if (withDecodedCopy) copy.decode(view);
     for (const LodPrecision precision : {LodPrecision::Exact, LodPrecision::FastLog2}) {
