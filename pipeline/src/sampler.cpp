@@ -301,7 +301,7 @@ struct Rgba8x2 {
 // `offsets` (= float offsets in the copy): one 128-bit load per texel, then
 // a 4x8 transpose into channels.
 [[gnu::always_inline]] inline Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
-  alignas(32) int32_t o[8];
+  alignas(32) uint32_t o[8];  // unsigned: the offsets index without a sign extension
   _mm256_store_si256(reinterpret_cast<__m256i*>(o), offsets);
   auto two = [&](int lo, int hi) {
     return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(decoded + o[lo])), _mm_loadu_ps(decoded + o[hi]), 1);
@@ -403,9 +403,54 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
 // levels and filter (each keeps its own mip weight): per lane the same
 // operations as bilinear4 and sampleQuadFast, one gather per footprint
 // corner for the eight lanes.
+//
+// From a decoded copy, when no lane's footprint wraps around the level's
+// right edge, a lane's two texels of a row are adjacent: one 256-bit load
+// gives both, and the weighted sum runs on the lanes' RGBA vectors, two
+// lanes (p and p + 4, one from each quad) per register, before one
+// transpose into channels. Same products, same sums in the same order.
+[[gnu::always_inline]] inline Rgba8x2 bilinear8Adjacent(const float* decoded, const Footprint<PairRows>& f,
+                                                        const RepeatOffsets<PairRows>& o) {
+  const __m256 one = _mm256_set1_ps(1.0f);
+  const __m256 oma = one - f.a, omb = one - f.b;
+  const __m256 w00 = oma * omb, w10 = f.a * omb, w01 = oma * f.b, w11 = f.a * f.b;
+  alignas(32) uint32_t top[8], bottom[8];  // unsigned: the offsets index without a sign extension
+  _mm256_store_si256(reinterpret_cast<__m256i*>(top), iadd(o.y0, o.x0));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(bottom), iadd(o.y1, o.x0));
+  __m256 rgba[4];  // lane p's RGBA in the low half, lane p + 4's in the high half
+  auto lanePair = [&]<int p>() {
+    const __m256 r0p = _mm256_loadu_ps(decoded + top[p]), r0q = _mm256_loadu_ps(decoded + top[p + 4]);
+    const __m256 r1p = _mm256_loadu_ps(decoded + bottom[p]), r1q = _mm256_loadu_ps(decoded + bottom[p + 4]);
+    constexpr int kLane = p * 0x55;  // lane p of each half, in all four places
+    const __m256 t00 = _mm256_permute2f128_ps(r0p, r0q, 0x20), t10 = _mm256_permute2f128_ps(r0p, r0q, 0x31);
+    const __m256 t01 = _mm256_permute2f128_ps(r1p, r1q, 0x20), t11 = _mm256_permute2f128_ps(r1p, r1q, 0x31);
+    __m256 sum = _mm256_permute_ps(w00, kLane) * t00 + _mm256_permute_ps(w10, kLane) * t10;
+    sum = sum + _mm256_permute_ps(w01, kLane) * t01;
+    rgba[p] = sum + _mm256_permute_ps(w11, kLane) * t11;
+  };
+  lanePair.template operator()<0>();
+  lanePair.template operator()<1>();
+  lanePair.template operator()<2>();
+  lanePair.template operator()<3>();
+  const __m256d a = _mm256_castps_pd(_mm256_unpacklo_ps(rgba[0], rgba[1])), b = _mm256_castps_pd(_mm256_unpackhi_ps(rgba[0], rgba[1]));
+  const __m256d c = _mm256_castps_pd(_mm256_unpacklo_ps(rgba[2], rgba[3])), d = _mm256_castps_pd(_mm256_unpackhi_ps(rgba[2], rgba[3]));
+  Rgba8x2 r;
+  r.c[0] = _mm256_castpd_ps(_mm256_unpacklo_pd(a, c));
+  r.c[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(a, c));
+  r.c[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(b, d));
+  r.c[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(b, d));
+  return r;
+}
+
 [[gnu::always_inline]] inline Rgba8x2 bilinear8(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
   const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
   const RepeatOffsets<PairRows> o = repeatOffsets(lv, f);
+  if (lv.decoded != nullptr) {
+    const __m256i lastColumn = _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1) * 4);
+    if (_mm256_testz_si256(_mm256_cmpeq_epi32(o.x0, lastColumn), _mm256_cmpeq_epi32(o.x0, lastColumn))) {
+      return bilinear8Adjacent(lv.decoded, f, o);
+    }
+  }
   const Rgba8x2 t00 = texels8(lv, srgbTable, iadd(o.y0, o.x0));
   const Rgba8x2 t10 = texels8(lv, srgbTable, iadd(o.y0, o.x1));
   const Rgba8x2 t01 = texels8(lv, srgbTable, iadd(o.y1, o.x0));
@@ -415,7 +460,7 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
   return r;
 }
 
-Vec4<QuadPair> samplePairFast(const TextureView& view, const LevelChoice& c0, const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
+[[gnu::always_inline]] inline Vec4<QuadPair> samplePairFast(const TextureView& view, const LevelChoice& c0, const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
   const float* srgbTable = view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
   const __m256 s8 = __m256(s.v), t8 = __m256(t.v);
   Rgba8x2 hi = bilinear8(view.levels[c0.hi], srgbTable, s8, t8);
