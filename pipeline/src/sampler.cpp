@@ -112,7 +112,7 @@ struct LevelChoice {
   float delta;  // weight of `lo`
 };
 
-LevelChoice chooseLevels(const TextureView& view, const SamplerState& smp, float lambdaBase) {
+[[gnu::always_inline]] inline LevelChoice chooseLevels(const TextureView& view, const SamplerState& smp, float lambdaBase) {
   float lambda = lambdaBase + std::clamp(smp.mipLodBias, -kMaxSamplerLodBias, kMaxSamplerLodBias);
   if (std::isnan(lambda)) lambda = 0.0f;
   lambda = std::clamp(lambda, smp.minLod, std::max(smp.minLod, smp.maxLod));
@@ -192,17 +192,9 @@ bool DecodedTexels::applies(const TextureView& view) {
   return true;
 }
 
-namespace {
-bool repeatsBothAxes(const SamplerState& smp) {
-  return smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT;
-}
-}  // namespace
-
-// The vectorized path (quadFastPathApplies) takes linear-filtered choices
-// under REPEAT on both axes.
-bool DecodedTexels::servesSampler(const SamplerState& smp) {
-  return (smp.magFilter == VK_FILTER_LINEAR || smp.minFilter == VK_FILTER_LINEAR) && repeatsBothAxes(smp);
-}
+// The vectorized path (quadFastPathApplies) takes every colour sampler:
+// NEAREST and LINEAR, every core address mode.
+bool DecodedTexels::servesSampler(const SamplerState& smp) { return !smp.compareEnable; }
 
 void DecodedTexels::decode(TextureView& view) {
   for (TextureLevel& lv : view.levels) lv.decoded = nullptr;
@@ -245,33 +237,41 @@ float fastLog2(float x) {
 #if defined(__AVX2__)
 namespace {
 
-// The fast path of sampleQuadLod: 8-bit RGBA (UNORM or sRGB) textures,
-// bilinear filtering, REPEAT on both axes, power-of-two level sizes. The four
-// lanes go through the same operations in the same order as filterLevel and
-// sampleChosen (texelCoordinate, floor, the mask that positiveMod uses for
-// powers of two, unormToFloat's quotient (unorm8ToFloat), the sRGB table, the bilinear sum
-// left to right, the mip mix), so the result is bit-identical to the
-// per-lane path; Sampler.QuadFastPathEqualsLaneSampling checks it.
-struct Rgba4 {
-  __m128 c[4];
-};
+// The vectorized colour path of sampleQuadLod and samplePairLod: 8-bit RGBA
+// (UNORM or sRGB) textures, NEAREST or LINEAR filtering, every core address
+// mode (REPEAT and MIRRORED_REPEAT on power-of-two level sizes). The lanes go
+// through the same operations in the same order as filterLevel and
+// sampleChosen (texelCoordinate, floor, wrap with the mask positiveMod uses
+// for powers of two, unormToFloat's quotient (unorm8ToFloat), the sRGB
+// table, the border colour, the bilinear sum left to right, the mip mix), so
+// the result is bit-identical to the per-lane path;
+// Sampler.QuadFastPathEqualsLaneSampling checks it.
+bool axisNeedsPowerOfTwo(VkSamplerAddressMode m) {
+  return m == VK_SAMPLER_ADDRESS_MODE_REPEAT || m == VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+}
+
+bool axisServed(VkSamplerAddressMode m) {
+  return axisNeedsPowerOfTwo(m) || m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE || m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+}
 
 bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
-  if (view.depth || c.filter != VK_FILTER_LINEAR || !repeatsBothAxes(smp)) return false;
+  if (view.depth || (c.filter != VK_FILTER_LINEAR && c.filter != VK_FILTER_NEAREST)) return false;
+  if (!axisServed(smp.addressModeU) || !axisServed(smp.addressModeV)) return false;
   // A decoded copy exists only where DecodedTexels::applies: RGBA8 with
   // packed power-of-two levels of at most 2^22 texels, all that is checked below.
   if (view.levels[0].decoded != nullptr) return true;
   if (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB) return false;
+  auto pow2 = [](uint32_t n) { return n != 0 && (n & (n - 1)) == 0; };
   for (const uint32_t l : {c.hi, c.lo}) {
     const TextureLevel& lv = view.levels[l];
-    const bool pow2 = lv.width != 0 && lv.height != 0 && (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
-    if (!pow2 || lv.rowPitch * lv.height > size_t{INT32_MAX}) return false;  // 32-bit gather offsets
+    if (lv.width == 0 || lv.height == 0 || lv.rowPitch * lv.height > size_t{INT32_MAX}) return false;  // 32-bit offsets
+    if ((axisNeedsPowerOfTwo(smp.addressModeU) && !pow2(lv.width)) || (axisNeedsPowerOfTwo(smp.addressModeV) && !pow2(lv.height))) return false;
   }
   return true;
 }
 
 template <class Rows>
-typename Rows::F texelCoordinateLanes(typename Rows::F normalized, uint32_t size) {
+[[gnu::always_inline]] inline typename Rows::F texelCoordinateLanes(typename Rows::F normalized, uint32_t size) {
   typename Rows::F u = normalized * Rows::splat(static_cast<float>(size));
   u = asFloat(vand(asInt(u), asInt(vcmp<_CMP_ORD_Q>(u, u))));  // NaN -> +0
   return vmin(vmax(u, Rows::splat(-kCoordLimit)), Rows::splat(kCoordLimit));
@@ -297,18 +297,11 @@ struct Rgba8x2 {
   return r;
 }
 
-// Eight texels from a level's DecodedTexels at the RGBA8 byte offsets
-// `offsets` (= float offsets in the copy): one 128-bit load per texel, then
-// a 4x8 transpose into channels.
-[[gnu::always_inline]] inline Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
-  alignas(32) uint32_t o[8];  // unsigned: the offsets index without a sign extension
-  _mm256_store_si256(reinterpret_cast<__m256i*>(o), offsets);
-  auto two = [&](int lo, int hi) {
-    return _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(decoded + o[lo])), _mm_loadu_ps(decoded + o[hi]), 1);
-  };
-  const __m256 r0 = two(0, 4), r1 = two(1, 5), r2 = two(2, 6), r3 = two(3, 7);
-  const __m256d a = _mm256_castps_pd(_mm256_unpacklo_ps(r0, r1)), b = _mm256_castps_pd(_mm256_unpackhi_ps(r0, r1));
-  const __m256d c = _mm256_castps_pd(_mm256_unpacklo_ps(r2, r3)), d = _mm256_castps_pd(_mm256_unpackhi_ps(r2, r3));
+// A 4x8 transpose: lane p's RGBA in the low half of rgba[p] and lane
+// p + 4's in its high half, into channels.
+[[gnu::always_inline]] inline Rgba8x2 channelsOfLanePairs(const __m256 (&rgba)[4]) {
+  const __m256d a = _mm256_castps_pd(_mm256_unpacklo_ps(rgba[0], rgba[1])), b = _mm256_castps_pd(_mm256_unpackhi_ps(rgba[0], rgba[1]));
+  const __m256d c = _mm256_castps_pd(_mm256_unpacklo_ps(rgba[2], rgba[3])), d = _mm256_castps_pd(_mm256_unpackhi_ps(rgba[2], rgba[3]));
   Rgba8x2 r;
   r.c[0] = _mm256_castpd_ps(_mm256_unpacklo_pd(a, c));
   r.c[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(a, c));
@@ -317,11 +310,59 @@ struct Rgba8x2 {
   return r;
 }
 
+// Eight texels from a level's DecodedTexels at the RGBA8 byte offsets
+// `offsets` (= float offsets in the copy): one 128-bit load per texel, then
+// a 4x8 transpose into channels.
+[[gnu::always_inline]] inline Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
+  alignas(32) uint32_t o[8];  // unsigned: the offsets index without a sign extension
+  _mm256_store_si256(reinterpret_cast<__m256i*>(o), offsets);
+  __m256 rgba[4];
+  for (int p = 0; p < 4; ++p) {
+    rgba[p] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(decoded + o[p])), _mm_loadu_ps(decoded + o[p + 4]), 1);
+  }
+  return channelsOfLanePairs(rgba);
+}
+
 // Eight texels of level `lv` at RGBA8 byte offsets: from its decoded copy
 // when it has one, else gathered and decoded.
 [[gnu::always_inline]] inline Rgba8x2 texels8(const TextureLevel& lv, const float* srgbTable, __m256i offsets) {
   if (lv.decoded != nullptr) return loadDecoded8(lv.decoded, offsets);
   return decode8(_mm256_i32gather_epi32(reinterpret_cast<const int*>(lv.data), offsets, 1), srgbTable);
+}
+
+// wrap() on eight texel indices (|i| ≤ 2^30 + 1, so 32 bits hold every
+// step): -1 for a border texel.
+[[gnu::always_inline]] inline __m256i wrap8(__m256i i, uint32_t size, VkSamplerAddressMode mode) {
+  const __m256i n = _mm256_set1_epi32(static_cast<int32_t>(size)), last = _mm256_set1_epi32(static_cast<int32_t>(size) - 1);
+  switch (mode) {
+    case VK_SAMPLER_ADDRESS_MODE_REPEAT: return _mm256_and_si256(i, last);
+    case VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT: {
+      const __m256i t = _mm256_sub_epi32(_mm256_and_si256(i, _mm256_set1_epi32(2 * static_cast<int32_t>(size) - 1)), n);
+      const __m256i mirror = _mm256_xor_si256(t, _mm256_srai_epi32(t, 31));  // t ≥ 0 ? t : -(1 + t)
+      return _mm256_sub_epi32(last, mirror);
+    }
+    case VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER: {
+      const __m256i inside = _mm256_andnot_si256(_mm256_cmpgt_epi32(_mm256_setzero_si256(), i), _mm256_cmpgt_epi32(n, i));
+      return _mm256_or_si256(_mm256_and_si256(inside, i), _mm256_andnot_si256(inside, _mm256_set1_epi32(-1)));
+    }
+    case VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE:
+    default: return _mm256_min_epi32(_mm256_max_epi32(i, _mm256_setzero_si256()), last);
+  }
+}
+
+// The texels at columns x, rows y (wrapped indices), with the border colour
+// where either is -1 (only CLAMP_TO_BORDER yields -1).
+[[gnu::always_inline]] inline Rgba8x2 texelsAt(const TextureLevel& lv, const SamplerState& smp, const float* srgbTable, __m256i x,
+                                               __m256i y) {
+  const __m256i offsets = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch))), _mm256_slli_epi32(x, 2));
+  if (smp.addressModeU != VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER && smp.addressModeV != VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER) {
+    return texels8(lv, srgbTable, offsets);
+  }
+  const __m256i border = _mm256_cmpeq_epi32(_mm256_or_si256(x, y), _mm256_set1_epi32(-1));  // x, y ≥ -1: either is -1
+  Rgba8x2 r = texels8(lv, srgbTable, _mm256_andnot_si256(border, offsets));                 // a border lane reads texel 0
+  const Vec4<float> b = borderColor(smp.borderColor);
+  for (int ch = 0; ch < 4; ++ch) r.c[ch] = _mm256_blendv_ps(r.c[ch], _mm256_set1_ps(b[ch]), _mm256_castsi256_ps(border));
+  return r;
 }
 
 // The bilinear footprint of filterLevel: the weights (a, b) and the
@@ -333,7 +374,7 @@ struct Footprint {
 };
 
 template <class Rows>
-Footprint<Rows> footprint(const TextureLevel& lv, typename Rows::F s, typename Rows::F t) {
+[[gnu::always_inline]] inline Footprint<Rows> footprint(const TextureLevel& lv, typename Rows::F s, typename Rows::F t) {
   const typename Rows::F half = Rows::splat(0.5f);
   const typename Rows::F u = texelCoordinateLanes<Rows>(s, lv.width) - half;
   const typename Rows::F v = texelCoordinateLanes<Rows>(t, lv.height) - half;
@@ -341,24 +382,9 @@ Footprint<Rows> footprint(const TextureLevel& lv, typename Rows::F s, typename R
   return {u - fu, v - fv, truncated(fu), truncated(fv)};
 }
 
-// The byte offsets of the footprint's columns (x0, x1) and rows (y0, y1)
-// under REPEAT on power-of-two sizes (the mask positiveMod uses).
-template <class Rows>
-struct RepeatOffsets {
-  typename Rows::I x0, x1, y0, y1;
-};
-template <class Rows>
-RepeatOffsets<Rows> repeatOffsets(const TextureLevel& lv, const Footprint<Rows>& f) {
-  const typename Rows::I maskU = Rows::splatInt(static_cast<int32_t>(lv.width - 1));
-  const typename Rows::I maskV = Rows::splatInt(static_cast<int32_t>(lv.height - 1));
-  const typename Rows::I one = Rows::splatInt(1), pitch = Rows::splatInt(static_cast<int32_t>(lv.rowPitch));
-  return {shiftLeft(vand(f.i0, maskU), 2), shiftLeft(vand(iadd(f.i0, one), maskU), 2), imul(vand(f.j0, maskV), pitch),
-          imul(vand(iadd(f.j0, one), maskV), pitch)};
-}
-
 // filterLevel's sum, left to right: (1-a)(1-b)·t00 + a(1-b)·t10 + (1-a)b·t01 + ab·t11.
 template <class Rows, class F>
-F bilinearSum(const Footprint<Rows>& f, F t00, F t10, F t01, F t11) {
+[[gnu::always_inline]] inline F bilinearSum(const Footprint<Rows>& f, F t00, F t10, F t01, F t11) {
   const F one = Rows::splat(1.0f);
   const F oma = one - f.a, omb = one - f.b;
   F sum = (oma * omb) * t00 + (f.a * omb) * t10;
@@ -366,59 +392,24 @@ F bilinearSum(const Footprint<Rows>& f, F t00, F t10, F t01, F t11) {
   return sum + (f.a * f.b) * t11;
 }
 
-Rgba4 bilinear4(const TextureLevel& lv, const float* srgbTable, __m128 s, __m128 t) {
-  const Footprint<QuadRows> f = footprint<QuadRows>(lv, s, t);
-  const RepeatOffsets<QuadRows> o = repeatOffsets(lv, f);
-  // Lanes 0-3: the left texels (x0), 4-7: the right ones (x1), per row.
-  const __m256i row0 = _mm256_set_m128i(iadd(o.y0, o.x1), iadd(o.y0, o.x0));
-  const __m256i row1 = _mm256_set_m128i(iadd(o.y1, o.x1), iadd(o.y1, o.x0));
-  const Rgba8x2 top = texels8(lv, srgbTable, row0);
-  const Rgba8x2 bottom = texels8(lv, srgbTable, row1);
-  Rgba4 r;
-  for (int ch = 0; ch < 4; ++ch) {
-    r.c[ch] = bilinearSum(f, _mm256_castps256_ps128(top.c[ch]), _mm256_extractf128_ps(top.c[ch], 1),
-                          _mm256_castps256_ps128(bottom.c[ch]), _mm256_extractf128_ps(bottom.c[ch], 1));
-  }
-  return r;
-}
-
-Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Quad& s, const Quad& t) {
-  const float* srgbTable = view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
-  const __m128 s4 = __m128(s.v), t4 = __m128(t.v);
-  Rgba4 hi = bilinear4(view.levels[c.hi], srgbTable, s4, t4);
-  if (c.delta != 0.0f && c.lo != c.hi) {
-    const Rgba4 lo = bilinear4(view.levels[c.lo], srgbTable, s4, t4);
-    const __m128 wHi = _mm_set1_ps(1.0f - c.delta), wLo = _mm_set1_ps(c.delta);
-    for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm_add_ps(_mm_mul_ps(hi.c[ch], wHi), _mm_mul_ps(lo.c[ch], wLo));
-  }
-  Vec4<Quad> r;
-  r.x.v = hi.c[0];
-  r.y.v = hi.c[1];
-  r.z.v = hi.c[2];
-  r.w.v = hi.c[3];
-  return r;
-}
-
-// Both quads of a pair on 8 lanes, when their level choices name the same
-// levels and filter (each keeps its own mip weight): per lane the same
-// operations as bilinear4 and sampleQuadFast, one gather per footprint
-// corner for the eight lanes.
-//
-// From a decoded copy, when no lane's footprint wraps around the level's
-// right edge, a lane's two texels of a row are adjacent: one 256-bit load
-// gives both, and the weighted sum runs on the lanes' RGBA vectors, two
-// lanes (p and p + 4, one from each quad) per register, before one
-// transpose into channels. Same products, same sums in the same order.
-[[gnu::always_inline]] inline Rgba8x2 bilinear8Adjacent(const float* decoded, const Footprint<PairRows>& f,
-                                                        const RepeatOffsets<PairRows>& o) {
+// From a decoded copy, when every lane's two columns are adjacent inside
+// the level and no texel is a border one, a lane's two texels of a row come
+// from one 256-bit load, and the weighted sum runs on the lanes' RGBA
+// vectors, two lanes (p and p + 4, one from each quad) per register, before
+// one transpose into channels. Same products, same sums in the same order.
+[[gnu::always_inline]] inline Rgba8x2 bilinear8Adjacent(const float* decoded, const Footprint<PairRows>& f, __m256i topOffsets,
+                                                        __m256i bottomOffsets) {
   const __m256 one = _mm256_set1_ps(1.0f);
   const __m256 oma = one - f.a, omb = one - f.b;
   const __m256 w00 = oma * omb, w10 = f.a * omb, w01 = oma * f.b, w11 = f.a * f.b;
   alignas(32) uint32_t top[8], bottom[8];  // unsigned: the offsets index without a sign extension
-  _mm256_store_si256(reinterpret_cast<__m256i*>(top), iadd(o.y0, o.x0));
-  _mm256_store_si256(reinterpret_cast<__m256i*>(bottom), iadd(o.y1, o.x0));
+  _mm256_store_si256(reinterpret_cast<__m256i*>(top), topOffsets);
+  _mm256_store_si256(reinterpret_cast<__m256i*>(bottom), bottomOffsets);
+  // Read back as scalar loads, not as extracts from the registers (which
+  // then spill under the register pressure here: measured slower).
+  asm("" : "+m"(top), "+m"(bottom));
   __m256 rgba[4];  // lane p's RGBA in the low half, lane p + 4's in the high half
-  auto lanePair = [&]<int p>() {
+  auto lanePair = [&]<int p>() __attribute__((always_inline)) {
     const __m256 r0p = _mm256_loadu_ps(decoded + top[p]), r0q = _mm256_loadu_ps(decoded + top[p + 4]);
     const __m256 r1p = _mm256_loadu_ps(decoded + bottom[p]), r1q = _mm256_loadu_ps(decoded + bottom[p + 4]);
     constexpr int kLane = p * 0x55;  // lane p of each half, in all four places
@@ -432,41 +423,83 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
   lanePair.template operator()<1>();
   lanePair.template operator()<2>();
   lanePair.template operator()<3>();
-  const __m256d a = _mm256_castps_pd(_mm256_unpacklo_ps(rgba[0], rgba[1])), b = _mm256_castps_pd(_mm256_unpackhi_ps(rgba[0], rgba[1]));
-  const __m256d c = _mm256_castps_pd(_mm256_unpacklo_ps(rgba[2], rgba[3])), d = _mm256_castps_pd(_mm256_unpackhi_ps(rgba[2], rgba[3]));
-  Rgba8x2 r;
-  r.c[0] = _mm256_castpd_ps(_mm256_unpacklo_pd(a, c));
-  r.c[1] = _mm256_castpd_ps(_mm256_unpackhi_pd(a, c));
-  r.c[2] = _mm256_castpd_ps(_mm256_unpacklo_pd(b, d));
-  r.c[3] = _mm256_castpd_ps(_mm256_unpackhi_pd(b, d));
-  return r;
+  return channelsOfLanePairs(rgba);
 }
 
-[[gnu::always_inline]] inline Rgba8x2 bilinear8(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
+// The byte offsets of the footprint's columns (x0, x1) and rows (y0, y1)
+// under REPEAT on power-of-two sizes (the mask positiveMod uses).
+struct RepeatOffsets {
+  __m256i x0, x1, y0, y1;
+};
+[[gnu::always_inline]] inline RepeatOffsets repeatOffsets(const TextureLevel& lv, const Footprint<PairRows>& f) {
+  const __m256i maskU = _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1)), maskV = _mm256_set1_epi32(static_cast<int32_t>(lv.height - 1));
+  const __m256i one = _mm256_set1_epi32(1), pitch = _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch));
+  return {_mm256_slli_epi32(_mm256_and_si256(f.i0, maskU), 2), _mm256_slli_epi32(_mm256_and_si256(_mm256_add_epi32(f.i0, one), maskU), 2),
+          _mm256_mullo_epi32(_mm256_and_si256(f.j0, maskV), pitch), _mm256_mullo_epi32(_mm256_and_si256(_mm256_add_epi32(f.j0, one), maskV), pitch)};
+}
+
+// The bilinear filter under REPEAT on both axes (the common case, kept
+// apart from the general one: byte offsets straight from the masks).
+[[gnu::always_inline]] inline Rgba8x2 bilinear8Repeat(const TextureLevel& lv, const float* srgbTable, __m256 s, __m256 t) {
   const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
-  const RepeatOffsets<PairRows> o = repeatOffsets(lv, f);
+  const RepeatOffsets o = repeatOffsets(lv, f);
   if (lv.decoded != nullptr) {
-    const __m256i lastColumn = _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1) * 4);
-    if (_mm256_testz_si256(_mm256_cmpeq_epi32(o.x0, lastColumn), _mm256_cmpeq_epi32(o.x0, lastColumn))) {
-      return bilinear8Adjacent(lv.decoded, f, o);
-    }
+    const __m256i lastColumn = _mm256_cmpeq_epi32(o.x0, _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1) * 4));
+    if (_mm256_testz_si256(lastColumn, lastColumn)) return bilinear8Adjacent(lv.decoded, f, iadd(o.y0, o.x0), iadd(o.y1, o.x0));
   }
-  const Rgba8x2 t00 = texels8(lv, srgbTable, iadd(o.y0, o.x0));
-  const Rgba8x2 t10 = texels8(lv, srgbTable, iadd(o.y0, o.x1));
-  const Rgba8x2 t01 = texels8(lv, srgbTable, iadd(o.y1, o.x0));
-  const Rgba8x2 t11 = texels8(lv, srgbTable, iadd(o.y1, o.x1));
+  const Rgba8x2 t00 = texels8(lv, srgbTable, iadd(o.y0, o.x0)), t10 = texels8(lv, srgbTable, iadd(o.y0, o.x1));
+  const Rgba8x2 t01 = texels8(lv, srgbTable, iadd(o.y1, o.x0)), t11 = texels8(lv, srgbTable, iadd(o.y1, o.x1));
   Rgba8x2 r;
   for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
   return r;
 }
 
-[[gnu::always_inline]] inline Vec4<QuadPair> samplePairFast(const TextureView& view, const LevelChoice& c0, const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
+// One level's filter on the eight lanes of a pair. kRepeat: LINEAR with
+// REPEAT on both axes.
+template <bool kRepeat>
+[[gnu::always_inline]] inline Rgba8x2 filter8(const TextureLevel& lv, VkFilter filter, const SamplerState& smp, const float* srgbTable,
+                                              __m256 s, __m256 t) {
+  if constexpr (kRepeat) {
+    return bilinear8Repeat(lv, srgbTable, s, t);
+  } else {
+    if (filter == VK_FILTER_NEAREST) {
+      const __m256i i = truncated(floorOf(texelCoordinateLanes<PairRows>(s, lv.width)));
+      const __m256i j = truncated(floorOf(texelCoordinateLanes<PairRows>(t, lv.height)));
+      return texelsAt(lv, smp, srgbTable, wrap8(i, lv.width, smp.addressModeU), wrap8(j, lv.height, smp.addressModeV));
+    }
+    const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
+    const __m256i one = _mm256_set1_epi32(1);
+    const __m256i x0 = wrap8(f.i0, lv.width, smp.addressModeU), x1 = wrap8(_mm256_add_epi32(f.i0, one), lv.width, smp.addressModeU);
+    const __m256i y0 = wrap8(f.j0, lv.height, smp.addressModeV), y1 = wrap8(_mm256_add_epi32(f.j0, one), lv.height, smp.addressModeV);
+    if (lv.decoded != nullptr) {
+      // Adjacent columns (x1 = x0 + 1, so x0 < width - 1), x0 and both rows
+      // inside the level (-1 only for border texels).
+      const __m256i adjacent = _mm256_cmpeq_epi32(x1, _mm256_add_epi32(x0, one));
+      const __m256i border = _mm256_cmpeq_epi32(_mm256_or_si256(x0, _mm256_or_si256(y0, y1)), _mm256_set1_epi32(-1));
+      if (_mm256_testc_si256(_mm256_andnot_si256(border, adjacent), _mm256_set1_epi32(-1))) {
+        const __m256i pitch = _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch)), column = _mm256_slli_epi32(x0, 2);
+        return bilinear8Adjacent(lv.decoded, f, iadd(imul(y0, pitch), column), iadd(imul(y1, pitch), column));
+      }
+    }
+    const Rgba8x2 t00 = texelsAt(lv, smp, srgbTable, x0, y0), t10 = texelsAt(lv, smp, srgbTable, x1, y0);
+    const Rgba8x2 t01 = texelsAt(lv, smp, srgbTable, x0, y1), t11 = texelsAt(lv, smp, srgbTable, x1, y1);
+    Rgba8x2 r;
+    for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
+    return r;
+  }
+}
+
+// Both quads of a pair on 8 lanes, when their level choices name the same
+// levels and filter (each keeps its own mip weight).
+template <bool kRepeat>
+[[gnu::always_inline]] inline Vec4<QuadPair> samplePairFast(const TextureView& view, const SamplerState& smp, const LevelChoice& c0,
+                                                            const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
   const float* srgbTable = view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
   const __m256 s8 = __m256(s.v), t8 = __m256(t.v);
-  Rgba8x2 hi = bilinear8(view.levels[c0.hi], srgbTable, s8, t8);
+  Rgba8x2 hi = filter8<kRepeat>(view.levels[c0.hi], c0.filter, smp, srgbTable, s8, t8);
   const bool mix0 = c0.delta != 0.0f && c0.lo != c0.hi, mix1 = c1.delta != 0.0f && c1.lo != c1.hi;
   if (mix0 || mix1) {
-    const Rgba8x2 lo = bilinear8(view.levels[c0.lo], srgbTable, s8, t8);
+    const Rgba8x2 lo = filter8<kRepeat>(view.levels[c0.lo], c0.filter, smp, srgbTable, s8, t8);
     const __m256 wHi = _mm256_set_m128(_mm_set1_ps(1.0f - c1.delta), _mm_set1_ps(1.0f - c0.delta));
     const __m256 wLo = _mm256_set_m128(_mm_set1_ps(c1.delta), _mm_set1_ps(c0.delta));
     // A quad without a mix keeps its level-hi value untouched.
@@ -479,6 +512,20 @@ Vec4<Quad> sampleQuadFast(const TextureView& view, const LevelChoice& c, const Q
   r.z.v = hi.c[2];
   r.w.v = hi.c[3];
   return r;
+}
+
+// samplePairFast for every sampler but LINEAR with REPEAT on both axes,
+// kept out of samplePairLod so that the common case stays compact there.
+[[gnu::noinline]] Vec4<QuadPair> samplePairFastAnyAddress(const TextureView& view, const SamplerState& smp, const LevelChoice& c0,
+                                                         const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
+  return samplePairFast<false>(view, smp, c0, c1, s, t);
+}
+
+// One quad through the pair path (its lanes twice: the same operations per
+// lane, so the same values as a quad of its own).
+Vec4<Quad> sampleQuadFast(const TextureView& view, const SamplerState& smp, const LevelChoice& c, const Quad& s, const Quad& t) {
+  const Vec4<QuadPair> p = samplePairFastAnyAddress(view, smp, c, c, pairOf(s, s), pairOf(t, t));
+  return quadOf(p, 0);
 }
 
 // The fast path of sampleCompareQuad: D32 depth, CLAMP_TO_EDGE on both
@@ -574,7 +621,7 @@ QuadPair sampleComparePair(const TextureView& view, const SamplerState& smp, con
   // As sampleLod on each lane (layer 0), with the level choice made once.
   const LevelChoice c = chooseLevels(view, smp, lambda);
 #if defined(__AVX2__)
-  if (quadFastPathApplies(view, smp, c)) return sampleQuadFast(view, c, s, t);
+  if (quadFastPathApplies(view, smp, c)) return sampleQuadFast(view, smp, c, s, t);
 #endif
   auto texelAt = [&](const TextureLevel& lv, int32_t i, int32_t j) { return fetchTexel(view, lv, 0, i, j, smp); };
   for (int l = 0; l < 4; ++l) {
@@ -593,7 +640,9 @@ Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, c
 #if defined(__AVX2__)
   const LevelChoice c0 = chooseLevels(view, smp, lambda0), c1 = chooseLevels(view, smp, lambda1);
   if (c0.filter == c1.filter && c0.hi == c1.hi && c0.lo == c1.lo && quadFastPathApplies(view, smp, c0)) {
-    return samplePairFast(view, c0, c1, s, t);
+    const bool repeat = smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT &&
+                        c0.filter == VK_FILTER_LINEAR;
+    return repeat ? samplePairFast<true>(view, smp, c0, c1, s, t) : samplePairFastAnyAddress(view, smp, c0, c1, s, t);
   }
 #endif
   return pairOf(sampleQuadLod(view, smp, quadOf(s, 0), quadOf(t, 0), lambda0), sampleQuadLod(view, smp, quadOf(s, 1), quadOf(t, 1), lambda1));

@@ -973,8 +973,8 @@ TEST(Render, TextureLodComesFromQuadDerivatives) {
   EXPECT_EQ(pixel(px, 32, 25, 1)[2], 255);  // 4x4: level 2
 }
 
-// The sampler reads a float copy of RGBA8 images sampled with a linear
-// filter and REPEAT (DecodedTexels); every command that writes the image
+// The sampler reads a float copy of RGBA8 images sampled by colour samplers
+// (DecodedTexels); every command that writes the image
 // must be seen by the next draw that samples it: a copy from a buffer, a
 // clear, and rendering into the image.
 TEST(Render, SamplingSeesEveryWriteToTheImage) {
@@ -989,7 +989,7 @@ TEST(Render, SamplingSeesEveryWriteToTheImage) {
   h.check(d.createImageView({tex}, &view), "view");
   Sampler smp;
   SamplerCreateInfo si;
-  si.magFilter = si.minFilter = VK_FILTER_LINEAR;  // REPEAT by default: the path with the decoded copy
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;  // a colour sampler: the path with the decoded copy
   h.check(d.createSampler(si, &smp), "sampler");
   auto t = h.target(16, 16);
   const TexturedDraw draw = texturedDraw(h, t, view, smp);

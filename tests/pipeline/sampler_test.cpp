@@ -1,6 +1,7 @@
 // Texture sampling: address modes, filters, mip selection, compare.
 #include <gtest/gtest.h>
 
+#include <initializer_list>
 #include <limits>
 
 #include <bit>
@@ -35,6 +36,25 @@ struct Texture {
 float red(const Texture& t, const SamplerState& s, float u, float v, float lod = -10.0f) {
   return sampleLod(t.view, s, u, v, 0.0f, lod).x;
 }
+
+// An RGBA8 view of random texels: level l is widths[l] x heights[l], rows
+// packed.
+struct RandomRgba8 {
+  std::vector<std::vector<uint8_t>> bytes;
+  TextureView view;
+  RandomRgba8(VkFormat format, std::initializer_list<uint32_t> widths, std::initializer_list<uint32_t> heights, std::mt19937& rng) {
+    std::uniform_int_distribution<int> byte(0, 255);
+    view.format = format;
+    view.levelCount = static_cast<uint32_t>(widths.size());
+    view.layerCount = 1;
+    for (uint32_t l = 0; l < view.levelCount; ++l) {
+      const uint32_t w = widths.begin()[l], h = heights.begin()[l];
+      bytes.emplace_back(size_t(w) * h * 4);
+      for (uint8_t& b : bytes.back()) b = uint8_t(byte(rng));
+      view.levels[l] = {reinterpret_cast<const std::byte*>(bytes.back().data()), w, h, w * 4u, size_t(w) * h * 4};
+    }
+  }
+};
 
 TEST(Sampler, NearestWithEveryAddressMode) {
   Texture t;
@@ -187,6 +207,29 @@ TEST(Sampler, QuadSamplingEqualsLaneSampling) {
 // The vectorized path (8-bit RGBA, bilinear, REPEAT, power-of-two levels)
 // against the per-lane path, bit for bit, on non-square levels, every mip
 // mode, and coordinates that include negative, huge, infinite and NaN values.
+// Address modes per axis and border colours the vectorized tests run.
+struct AddressCase {
+  VkSamplerAddressMode u, v;
+  VkBorderColor border;
+};
+constexpr AddressCase kAddressCases[] = {
+    {VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK},
+    {VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK},
+    {VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE},
+    {VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, VK_BORDER_COLOR_INT_OPAQUE_BLACK},
+    {VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT, VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK},
+};
+
+SamplerState samplerFor(VkFilter filter, VkSamplerMipmapMode mip, const AddressCase& a) {
+  SamplerState smp;
+  smp.magFilter = smp.minFilter = filter;
+  smp.mipmapMode = mip;
+  smp.addressModeU = a.u;
+  smp.addressModeV = a.v;
+  smp.borderColor = a.border;
+  return smp;
+}
+
 TEST(Sampler, QuadFastPathEqualsLaneSampling) {
   std::mt19937 rng(29);
   std::uniform_real_distribution<float> coord(-3.0f, 4.0f), lod(-2.0f, 6.0f);
@@ -224,12 +267,11 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
       copy.decode(view);
       for (uint32_t l = 0; l < 5; ++l) ASSERT_NE(view.levels[l].decoded, nullptr);
     }
+    for (const AddressCase& address : kAddressCases) {
     for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
       for (VkSamplerMipmapMode mip : {VK_SAMPLER_MIPMAP_MODE_NEAREST, VK_SAMPLER_MIPMAP_MODE_LINEAR}) {
-        SamplerState smp;
-        smp.magFilter = smp.minFilter = filter;
-        smp.mipmapMode = mip;
-        for (int trial = 0; trial < 2000; ++trial) {
+        const SamplerState smp = samplerFor(filter, mip, address);
+        for (int trial = 0; trial < 1000; ++trial) {
           Quad s, t;
           for (int l = 0; l < 4; ++l) {
             s[l] = special(coord(rng));
@@ -260,13 +302,92 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
             for (int c = 0; c < 4; ++c) {
               const float want = l < 4 ? q[c][l] : other[c][l - 4];
               ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(want))
-                  << "pair lane " << l << " format " << format << " filter " << filter << " mip " << mip << " lambdas " << lambda << " " << lambda1;
+                  << "pair lane " << l << " format " << format << " filter " << filter  << " mip " << mip << " address " << address.u << " "
+                  << address.v << " lambdas " << lambda << " " << lambda1;
             }
           }
         }
       }
     }
+    }
   }
+  }
+}
+
+// Footprints at and across the level's edges, where the vectorized path
+// switches between one 256-bit load per row of adjacent texels and a load
+// per texel (a footprint that wraps, clamps to one column or takes a border
+// texel): every address mode, the decoded copy, pairs against lane sampling.
+TEST(Sampler, FootprintsAtTheEdgesEqualLaneSampling) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<float> near(-1.5f, 1.5f), spread(-0.6f, 0.6f);
+  RandomRgba8 texture(VK_FORMAT_R8G8B8A8_UNORM, {16, 8, 4}, {4, 2, 1}, rng);
+  TextureView& view = texture.view;
+  DecodedTexels copy;
+  copy.decode(view);
+  ASSERT_NE(view.levels[0].decoded, nullptr);
+  int inside = 0;  // pairs whose eight footprints lie inside level 0
+  for (const AddressCase& address : kAddressCases) {
+    const SamplerState smp = samplerFor(VK_FILTER_LINEAR, VK_SAMPLER_MIPMAP_MODE_NEAREST, address);
+    for (int trial = 0; trial < 2000; ++trial) {
+      // A corner of level 0 in texels (left or right edge, inside rows or
+      // at the top or bottom), lanes within about a texel of it.
+      const float cu = (trial % 2 ? 16.0f : 0.0f) + near(rng), cv = (trial % 3 == 0 ? 0.0f : 2.0f) + 0.5f * near(rng);
+      QuadPair s, t;
+      for (int l = 0; l < 8; ++l) {
+        s[l] = (cu + spread(rng)) / 16.0f;
+        t[l] = (cv + spread(rng)) / 4.0f;
+      }
+      bool in = true;
+      for (int l = 0; l < 8; ++l) in = in && s[l] * 16.0f >= 0.5f && s[l] * 16.0f < 15.5f && t[l] * 4.0f >= 0.5f && t[l] * 4.0f < 3.5f;
+      inside += in;
+      const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, -1.0f, -1.0f);
+      for (int l = 0; l < 8; ++l) {
+        const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, -1.0f);
+        for (int c = 0; c < 4; ++c) {
+          ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(one[c]))
+              << "lane " << l << " address " << address.u << " " << address.v << " s " << s[l] << " t " << t[l];
+        }
+      }
+    }
+  }
+  EXPECT_GT(inside, 100);  // the adjacent-texel loads ran, not only the per-texel ones
+}
+
+// Levels of any size under the clamping address modes (the vectorized path
+// gathers from the RGBA8 texels: no decoded copy for such levels), REPEAT
+// and MIRRORED_REPEAT on them (the per-lane path): quads and pairs against
+// lane sampling, bit for bit.
+TEST(Sampler, NonPowerOfTwoLevelsEqualLaneSampling) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<float> coord(-1.5f, 2.5f), lod(-1.0f, 3.0f);
+  RandomRgba8 texture(VK_FORMAT_R8G8B8A8_SRGB, {5, 2, 1}, {3, 1, 1}, rng);
+  const TextureView& view = texture.view;
+  EXPECT_FALSE(DecodedTexels::applies(view));
+  for (const AddressCase& address : kAddressCases) {
+    for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
+      const SamplerState smp = samplerFor(filter, VK_SAMPLER_MIPMAP_MODE_LINEAR, address);
+      for (int trial = 0; trial < 500; ++trial) {
+        QuadPair s, t;
+        for (int l = 0; l < 8; ++l) {
+          s[l] = coord(rng);
+          t[l] = coord(rng);
+        }
+        const float lambda0 = lod(rng), lambda1 = trial % 2 ? lambda0 : lod(rng);
+        const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, lambda0, lambda1);
+        const Vec4<Quad> quad = sampleQuadLod(view, smp, quadOf(s, 0), quadOf(t, 0), lambda0);
+        for (int l = 0; l < 8; ++l) {
+          const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, l < 4 ? lambda0 : lambda1);
+          for (int c = 0; c < 4; ++c) {
+            ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(one[c]))
+                << "lane " << l << " filter " << filter << " address " << address.u << " " << address.v << " s " << s[l] << " t " << t[l];
+            if (l < 4) {
+              ASSERT_EQ(std::bit_cast<uint32_t>(quad[c][l]), std::bit_cast<uint32_t>(one[c])) << "quad lane " << l;
+            }
+          }
+        }
+      }
+    }
   }
 }
 
@@ -280,17 +401,8 @@ TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
   std::mt19937 rng(31);
   std::uniform_real_distribution<float> coord(-2.0f, 3.0f), logStep(-14.0f, 1.0f);
   std::uniform_int_distribution<int> byte(0, 255), pick(0, 5);
-  const uint32_t sizes[4] = {8, 4, 2, 1};
-  std::vector<std::vector<uint8_t>> bytes;
-  TextureView view;
-  view.format = VK_FORMAT_R8G8B8A8_SRGB;
-  view.levelCount = 4;
-  view.layerCount = 1;
-  for (uint32_t l = 0; l < 4; ++l) {
-    bytes.emplace_back(size_t(sizes[l]) * sizes[l] * 4);
-    for (uint8_t& b : bytes.back()) b = uint8_t(byte(rng));
-    view.levels[l] = {reinterpret_cast<const std::byte*>(bytes[l].data()), sizes[l], sizes[l], sizes[l] * 4u, size_t(sizes[l]) * sizes[l] * 4};
-  }
+  RandomRgba8 texture(VK_FORMAT_R8G8B8A8_SRGB, {8, 4, 2, 1}, {8, 4, 2, 1}, rng);
+  TextureView& view = texture.view;
   const float biases[6] = {-1.5f, -0.0f, 0.0f, 0.25f, 2.0f, -std::numeric_limits<float>::infinity()};
   DecodedTexels copy;
   int skipped = 0;  // quads with λ ≤ 0, the side of λ = 0 where the magnification shortcut can apply
@@ -340,10 +452,12 @@ TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
   SamplerState smp;
   smp.minFilter = VK_FILTER_LINEAR;
   EXPECT_TRUE(DecodedTexels::servesSampler(smp));
-  smp.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  EXPECT_FALSE(DecodedTexels::servesSampler(smp));
+  smp.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+  EXPECT_TRUE(DecodedTexels::servesSampler(smp));
   smp = {};
-  EXPECT_FALSE(DecodedTexels::servesSampler(smp));  // NEAREST both ways
+  EXPECT_TRUE(DecodedTexels::servesSampler(smp));  // NEAREST both ways
+  smp.compareEnable = true;
+  EXPECT_FALSE(DecodedTexels::servesSampler(smp));  // depth compare: depth views only
 }
 
 // Which views get a decoded copy, and that decoding a view it does not

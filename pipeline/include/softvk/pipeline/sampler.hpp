@@ -53,9 +53,9 @@ class DecodedTexels {
   // Whether `view` can have a copy: R8G8B8A8 UNORM or sRGB colour, packed
   // rows of power-of-two levels, at most kMaxTexels in all.
   static bool applies(const TextureView& view);
-  // Whether the vectorized path would read a copy through `sampler`: a
-  // linear filter (magnification or minification) with REPEAT on both axes.
-  // The copy is only worth its memory to such a sampler.
+  // Whether the vectorized path would read a copy through `sampler`: every
+  // colour sampler (NEAREST or LINEAR, any core address mode); not a depth
+  // compare one.
   static bool servesSampler(const SamplerState& sampler);
   // Decodes `view`'s texels into this copy and points its levels at it;
   // clears the pointers of a view it does not apply to.
