@@ -20,6 +20,7 @@ namespace {
 
 constexpr float kMaxSamplerLodBias = 16.0f;
 constexpr float kCoordLimit = 1073741824.0f;  // 2^30 texels: beyond this every wrap is well defined anyway
+constexpr uint32_t kMaxWrapSize = uint32_t{1} << 20;  // level sizes the vectorized wrap takes (twice it fits the remainder's int32)
 
 // Unnormalized texel coordinate, made safe to convert to an integer.
 float texelCoordinate(float normalized, uint32_t size) {
@@ -184,8 +185,8 @@ bool DecodedTexels::applies(const TextureView& view) {
   size_t texels = 0;
   for (uint32_t l = 0; l < view.levelCount; ++l) {
     const TextureLevel& lv = view.levels[l];
-    const bool pow2 = lv.width != 0 && lv.height != 0 && (lv.width & (lv.width - 1)) == 0 && (lv.height & (lv.height - 1)) == 0;
-    if (!pow2 || lv.data == nullptr || lv.rowPitch != size_t{lv.width} * 4) return false;
+    if (lv.width == 0 || lv.height == 0 || lv.width > kMaxWrapSize || lv.height > kMaxWrapSize) return false;
+    if (lv.data == nullptr || lv.rowPitch != size_t{lv.width} * 4) return false;
     texels += size_t{lv.width} * lv.height;
     if (texels > kMaxTexels) return false;
   }
@@ -238,34 +239,29 @@ float fastLog2(float x) {
 namespace {
 
 // The vectorized colour path of sampleQuadLod and samplePairLod: 8-bit RGBA
-// (UNORM or sRGB) textures, NEAREST or LINEAR filtering, every core address
-// mode (REPEAT and MIRRORED_REPEAT on power-of-two level sizes). The lanes go
-// through the same operations in the same order as filterLevel and
-// sampleChosen (texelCoordinate, floor, wrap with the mask positiveMod uses
-// for powers of two, unormToFloat's quotient (unorm8ToFloat), the sRGB
+// (UNORM or sRGB) textures of any size, NEAREST or LINEAR filtering, every
+// core address mode. The lanes go through the same operations in the same
+// order as filterLevel and sampleChosen (texelCoordinate, floor, wrap with
+// positiveMod's remainder, unormToFloat's quotient (unorm8ToFloat), the sRGB
 // table, the border colour, the bilinear sum left to right, the mip mix), so
 // the result is bit-identical to the per-lane path;
 // Sampler.QuadFastPathEqualsLaneSampling checks it.
-bool axisNeedsPowerOfTwo(VkSamplerAddressMode m) {
-  return m == VK_SAMPLER_ADDRESS_MODE_REPEAT || m == VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
-}
-
 bool axisServed(VkSamplerAddressMode m) {
-  return axisNeedsPowerOfTwo(m) || m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE || m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+  return m == VK_SAMPLER_ADDRESS_MODE_REPEAT || m == VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT || m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE ||
+         m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
 }
 
 bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
   if (view.depth || (c.filter != VK_FILTER_LINEAR && c.filter != VK_FILTER_NEAREST)) return false;
   if (!axisServed(smp.addressModeU) || !axisServed(smp.addressModeV)) return false;
   // A decoded copy exists only where DecodedTexels::applies: RGBA8 with
-  // packed power-of-two levels of at most 2^22 texels, all that is checked below.
+  // packed levels of at most 2^22 texels, all that is checked below.
   if (view.levels[0].decoded != nullptr) return true;
   if (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB) return false;
-  auto pow2 = [](uint32_t n) { return n != 0 && (n & (n - 1)) == 0; };
   for (const uint32_t l : {c.hi, c.lo}) {
     const TextureLevel& lv = view.levels[l];
-    if (lv.width == 0 || lv.height == 0 || lv.rowPitch * lv.height > size_t{INT32_MAX}) return false;  // 32-bit offsets
-    if ((axisNeedsPowerOfTwo(smp.addressModeU) && !pow2(lv.width)) || (axisNeedsPowerOfTwo(smp.addressModeV) && !pow2(lv.height))) return false;
+    if (lv.width == 0 || lv.height == 0 || lv.width > kMaxWrapSize || lv.height > kMaxWrapSize) return false;
+    if (lv.rowPitch * lv.height > size_t{INT32_MAX}) return false;  // 32-bit offsets
   }
   return true;
 }
@@ -330,14 +326,30 @@ struct Rgba8x2 {
   return decode8(_mm256_i32gather_epi32(reinterpret_cast<const int*>(lv.data), offsets, 1), srgbTable);
 }
 
+// positiveMod on eight lanes (|a| ≤ 2^30 + 1, 1 ≤ m ≤ 2 kMaxWrapSize): the
+// mask for a power of two, else q = floor(a · (1/m)) in double. The
+// product is within 2^-22 of a/m, and a/m is an integer or at least
+// 1/m ≥ 2^-21 away from one, so q is a/m's floor except where a/m is an
+// integer the product falls just below (q one low, a - q·m = m: 49, for
+// one, has such multiples).
+[[gnu::always_inline]] inline __m256i positiveMod8(__m256i a, uint32_t m) {
+  const __m256i mv = _mm256_set1_epi32(static_cast<int32_t>(m));
+  if ((m & (m - 1)) == 0) return _mm256_and_si256(a, _mm256_sub_epi32(mv, _mm256_set1_epi32(1)));
+  const __m256d inverse = _mm256_set1_pd(1.0 / static_cast<double>(m));
+  auto quotient = [&](__m128i half) { return _mm256_cvttpd_epi32(_mm256_floor_pd(_mm256_mul_pd(_mm256_cvtepi32_pd(half), inverse))); };
+  const __m256i q = _mm256_set_m128i(quotient(_mm256_extracti128_si256(a, 1)), quotient(_mm256_castsi256_si128(a)));
+  const __m256i r = _mm256_sub_epi32(a, _mm256_mullo_epi32(q, mv));  // in [0, m]
+  return _mm256_sub_epi32(r, _mm256_andnot_si256(_mm256_cmpgt_epi32(mv, r), mv));
+}
+
 // wrap() on eight texel indices (|i| ≤ 2^30 + 1, so 32 bits hold every
 // step): -1 for a border texel.
 [[gnu::always_inline]] inline __m256i wrap8(__m256i i, uint32_t size, VkSamplerAddressMode mode) {
   const __m256i n = _mm256_set1_epi32(static_cast<int32_t>(size)), last = _mm256_set1_epi32(static_cast<int32_t>(size) - 1);
   switch (mode) {
-    case VK_SAMPLER_ADDRESS_MODE_REPEAT: return _mm256_and_si256(i, last);
+    case VK_SAMPLER_ADDRESS_MODE_REPEAT: return positiveMod8(i, size);
     case VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT: {
-      const __m256i t = _mm256_sub_epi32(_mm256_and_si256(i, _mm256_set1_epi32(2 * static_cast<int32_t>(size) - 1)), n);
+      const __m256i t = _mm256_sub_epi32(positiveMod8(i, 2 * size), n);
       const __m256i mirror = _mm256_xor_si256(t, _mm256_srai_epi32(t, 31));  // t ≥ 0 ? t : -(1 + t)
       return _mm256_sub_epi32(last, mirror);
     }
@@ -455,7 +467,7 @@ struct RepeatOffsets {
 }
 
 // One level's filter on the eight lanes of a pair. kRepeat: LINEAR with
-// REPEAT on both axes.
+// REPEAT on both axes, power-of-two level sizes.
 template <bool kRepeat>
 [[gnu::always_inline]] inline Rgba8x2 filter8(const TextureLevel& lv, VkFilter filter, const SamplerState& smp, const float* srgbTable,
                                               __m256 s, __m256 t) {
@@ -514,8 +526,9 @@ template <bool kRepeat>
   return r;
 }
 
-// samplePairFast for every sampler but LINEAR with REPEAT on both axes,
-// kept out of samplePairLod so that the common case stays compact there.
+// samplePairFast for every case but LINEAR with REPEAT on both axes on
+// power-of-two levels, kept out of samplePairLod so that the common case
+// stays compact there.
 [[gnu::noinline]] Vec4<QuadPair> samplePairFastAnyAddress(const TextureView& view, const SamplerState& smp, const LevelChoice& c0,
                                                          const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
   return samplePairFast<false>(view, smp, c0, c1, s, t);
@@ -640,8 +653,12 @@ Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, c
 #if defined(__AVX2__)
   const LevelChoice c0 = chooseLevels(view, smp, lambda0), c1 = chooseLevels(view, smp, lambda1);
   if (c0.filter == c1.filter && c0.hi == c1.hi && c0.lo == c1.lo && quadFastPathApplies(view, smp, c0)) {
+    auto pow2 = [&](uint32_t level) {
+      const uint32_t w = view.levels[level].width, h = view.levels[level].height;
+      return (w & (w - 1)) == 0 && (h & (h - 1)) == 0;
+    };
     const bool repeat = smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT &&
-                        c0.filter == VK_FILTER_LINEAR;
+                        c0.filter == VK_FILTER_LINEAR && pow2(c0.hi) && pow2(c0.lo);
     return repeat ? samplePairFast<true>(view, smp, c0, c1, s, t) : samplePairFastAnyAddress(view, smp, c0, c1, s, t);
   }
 #endif

@@ -354,24 +354,67 @@ TEST(Sampler, FootprintsAtTheEdgesEqualLaneSampling) {
   EXPECT_GT(inside, 100);  // the adjacent-texel loads ran, not only the per-texel ones
 }
 
-// Levels of any size under the clamping address modes (the vectorized path
-// gathers from the RGBA8 texels: no decoded copy for such levels), REPEAT
-// and MIRRORED_REPEAT on them (the per-lane path): quads and pairs against
-// lane sampling, bit for bit.
+// REPEAT and MIRRORED_REPEAT on a level 49 texels wide, whose multiples of
+// 49 and 98 are where the vectorized remainder's quotient in double comes
+// out one low: every multiple from -200 to 200 repeats away, against lane
+// sampling.
+TEST(Sampler, RepeatRemaindersAtExactMultiplesEqualLaneSampling) {
+  std::mt19937 rng(43);
+  RandomRgba8 texture(VK_FORMAT_R8G8B8A8_UNORM, {49}, {3}, rng);
+  for (const bool withDecodedCopy : {false, true}) {
+    DecodedTexels copy;
+    if (withDecodedCopy) copy.decode(texture.view);
+    for (const VkSamplerAddressMode mode : {VK_SAMPLER_ADDRESS_MODE_REPEAT, VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT}) {
+      for (const VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
+        const SamplerState smp = samplerFor(filter, VK_SAMPLER_MIPMAP_MODE_NEAREST, {mode, mode, VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK});
+        for (int k = -200; k < 200; k += 8) {
+          QuadPair s, t;
+          for (int l = 0; l < 8; ++l) {  // texel 49·(k + l), its centre (NEAREST) or its left edge (LINEAR's x0)
+            s[l] = (49.0f * float(k + l) + (filter == VK_FILTER_NEAREST ? 0.5f : 1.0f)) / 49.0f;
+            t[l] = 0.5f;
+          }
+          const Vec4<QuadPair> pair = samplePairLod(texture.view, smp, s, t, -1.0f, -1.0f);
+          for (int l = 0; l < 8; ++l) {
+            const Vec4<float> one = sampleLod(texture.view, smp, s[l], t[l], 0.0f, -1.0f);
+            for (int c = 0; c < 4; ++c) {
+              ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(one[c]))
+                  << "lane " << l << " mode " << mode << " filter " << filter << " texel " << 49 * (k + l) << " decoded " << withDecodedCopy;
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
+// Levels of any size (5x3, 2x1, 1x1) under every address mode, the
+// repeating ones by remainders that are not masks, gathered from the RGBA8
+// texels and loaded from the decoded copy: quads and pairs against lane
+// sampling, bit for bit. Coordinates far out (thousands of repeats) check
+// the remainder's quotient.
 TEST(Sampler, NonPowerOfTwoLevelsEqualLaneSampling) {
   std::mt19937 rng(37);
   std::uniform_real_distribution<float> coord(-1.5f, 2.5f), lod(-1.0f, 3.0f);
   RandomRgba8 texture(VK_FORMAT_R8G8B8A8_SRGB, {5, 2, 1}, {3, 1, 1}, rng);
-  const TextureView& view = texture.view;
-  EXPECT_FALSE(DecodedTexels::applies(view));
+  TextureView& view = texture.view;
+  ASSERT_TRUE(DecodedTexels::applies(view));
+  DecodedTexels copy;
+  for (const bool withDecodedCopy : {false, true}) {
+  if (withDecodedCopy) copy.decode(view);
   for (const AddressCase& address : kAddressCases) {
     for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
       const SamplerState smp = samplerFor(filter, VK_SAMPLER_MIPMAP_MODE_LINEAR, address);
       for (int trial = 0; trial < 500; ++trial) {
         QuadPair s, t;
+        const float far = trial % 4 == 3 ? 3001.0f : 0.0f;  // thousands of repeats to the left
         for (int l = 0; l < 8; ++l) {
-          s[l] = coord(rng);
-          t[l] = coord(rng);
+          s[l] = coord(rng) - far;
+          t[l] = coord(rng) + far;
+        }
+        if (trial % 8 == 5) {  // past the coordinate clamp (±2^30 texels), and NaN
+          s[1] = 3e9f;
+          t[2] = -7e8f;
+          s[6] = std::numeric_limits<float>::quiet_NaN();
         }
         const float lambda0 = lod(rng), lambda1 = trial % 2 ? lambda0 : lod(rng);
         const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, lambda0, lambda1);
@@ -388,6 +431,7 @@ TEST(Sampler, NonPowerOfTwoLevelsEqualLaneSampling) {
         }
       }
     }
+  }
   }
 }
 
@@ -462,7 +506,7 @@ TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
 
 // Which views get a decoded copy, and that decoding a view it does not
 // apply to leaves no pointer behind.
-TEST(Sampler, DecodedTexelsApplyToPackedPowerOfTwoRgba8Only) {
+TEST(Sampler, DecodedTexelsApplyToPackedRgba8Only) {
   std::vector<uint8_t> bytes(64 * 4, 7);
   TextureView view;
   view.format = VK_FORMAT_R8G8B8A8_SRGB;
@@ -479,8 +523,16 @@ TEST(Sampler, DecodedTexelsApplyToPackedPowerOfTwoRgba8Only) {
   other.format = VK_FORMAT_R8G8B8A8_SNORM;
   EXPECT_FALSE(DecodedTexels::applies(other));
   other = view;
-  other.levels[0].width = 6;  // not a power of two
+  other.levels[0].width = 6;  // not a power of two: served too
   other.levels[0].rowPitch = 24;
+  EXPECT_TRUE(DecodedTexels::applies(other));
+  other.levels[0].width = 0;
+  other.levels[0].rowPitch = 0;
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  other = view;
+  other.levels[0].width = (1u << 20) + 1;  // wider than the vectorized wrap takes (one row: few texels)
+  other.levels[0].height = 1;
+  other.levels[0].rowPitch = size_t{other.levels[0].width} * 4;
   EXPECT_FALSE(DecodedTexels::applies(other));
   other = view;
   other.levels[0].rowPitch = 64;  // padded rows

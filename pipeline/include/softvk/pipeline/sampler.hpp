@@ -51,7 +51,8 @@ class DecodedTexels {
  public:
   static constexpr size_t kMaxTexels = size_t{1} << 22;  // 64 MiB of floats
   // Whether `view` can have a copy: R8G8B8A8 UNORM or sRGB colour, packed
-  // rows of power-of-two levels, at most kMaxTexels in all.
+  // rows, levels at most 2^20 texels wide and high, at most kMaxTexels in
+  // all.
   static bool applies(const TextureView& view);
   // Whether the vectorized path would read a copy through `sampler`: every
   // colour sampler (NEAREST or LINEAR, any core address mode); not a depth
