@@ -180,13 +180,14 @@ float sampleCompareLod(const TextureView& view, const SamplerState& smp, float s
 }
 
 bool DecodedTexels::applies(const TextureView& view) {
-  if (view.depth || (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB)) return false;
+  const FormatInfo& info = formatInfo(view.format);
+  if (view.depth || info.klass != FormatClass::Color || !info.sampleable || info.numeric == NumericType::Uint) return false;
   if (view.levelCount == 0 || view.layerCount == 0 || view.levelCount > kMaxMipLevels) return false;
   size_t texels = 0;
   for (uint32_t l = 0; l < view.levelCount; ++l) {
     const TextureLevel& lv = view.levels[l];
     if (lv.width == 0 || lv.height == 0 || lv.width > kMaxWrapSize || lv.height > kMaxWrapSize) return false;
-    if (lv.data == nullptr || lv.rowPitch != size_t{lv.width} * 4) return false;
+    if (lv.data == nullptr) return false;
     texels += size_t{lv.width} * lv.height;
     if (texels > kMaxTexels) return false;
   }
@@ -238,9 +239,10 @@ float fastLog2(float x) {
 #if defined(__AVX2__)
 namespace {
 
-// The vectorized colour path of sampleQuadLod and samplePairLod: 8-bit RGBA
-// (UNORM or sRGB) textures of any size, NEAREST or LINEAR filtering, every
-// core address mode. The lanes go through the same operations in the same
+// The vectorized colour path of sampleQuadLod and samplePairLod: views with
+// a decoded copy (every sampleable colour format) and 8-bit RGBA (UNORM or
+// sRGB) views without one, levels of any size, NEAREST or LINEAR filtering,
+// every core address mode. The lanes go through the same operations in the same
 // order as filterLevel and sampleChosen (texelCoordinate, floor, wrap with
 // positiveMod's remainder, unormToFloat's quotient (unorm8ToFloat), the sRGB
 // table, the border colour, the bilinear sum left to right, the mip mix), so
@@ -254,8 +256,8 @@ bool axisServed(VkSamplerAddressMode m) {
 bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
   if (view.depth || (c.filter != VK_FILTER_LINEAR && c.filter != VK_FILTER_NEAREST)) return false;
   if (!axisServed(smp.addressModeU) || !axisServed(smp.addressModeV)) return false;
-  // A decoded copy exists only where DecodedTexels::applies: RGBA8 with
-  // packed levels of at most 2^22 texels, all that is checked below.
+  // A decoded copy exists only where DecodedTexels::applies: a colour
+  // format, levels within kMaxWrapSize, at most 2^22 texels in all.
   if (view.levels[0].decoded != nullptr) return true;
   if (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB) return false;
   for (const uint32_t l : {c.hi, c.lo}) {
@@ -306,9 +308,9 @@ struct Rgba8x2 {
   return r;
 }
 
-// Eight texels from a level's DecodedTexels at the RGBA8 byte offsets
-// `offsets` (= float offsets in the copy): one 128-bit load per texel, then
-// a 4x8 transpose into channels.
+// Eight texels from a level's DecodedTexels at float offsets (4 per texel,
+// offsetPitch per row): one 128-bit load per texel, then a 4x8 transpose
+// into channels.
 [[gnu::always_inline]] inline Rgba8x2 loadDecoded8(const float* decoded, __m256i offsets) {
   alignas(32) uint32_t o[8];  // unsigned: the offsets index without a sign extension
   _mm256_store_si256(reinterpret_cast<__m256i*>(o), offsets);
@@ -319,8 +321,9 @@ struct Rgba8x2 {
   return channelsOfLanePairs(rgba);
 }
 
-// Eight texels of level `lv` at RGBA8 byte offsets: from its decoded copy
-// when it has one, else gathered and decoded.
+// Eight texels of level `lv` at offsets of offsetPitch per row and 4 per
+// texel: from its decoded copy when it has one, else gathered from its
+// RGBA8 bytes and decoded.
 [[gnu::always_inline]] inline Rgba8x2 texels8(const TextureLevel& lv, const float* srgbTable, __m256i offsets) {
   if (lv.decoded != nullptr) return loadDecoded8(lv.decoded, offsets);
   return decode8(_mm256_i32gather_epi32(reinterpret_cast<const int*>(lv.data), offsets, 1), srgbTable);
@@ -362,11 +365,17 @@ struct Rgba8x2 {
   }
 }
 
+// The distance between rows in the offsets texels8 takes: floats in the
+// decoded copy (packed, four per texel), else the RGBA8 level's bytes.
+inline int32_t offsetPitch(const TextureLevel& lv) {
+  return static_cast<int32_t>(lv.decoded != nullptr ? size_t{lv.width} * 4 : lv.rowPitch);
+}
+
 // The texels at columns x, rows y (wrapped indices), with the border colour
 // where either is -1 (only CLAMP_TO_BORDER yields -1).
 [[gnu::always_inline]] inline Rgba8x2 texelsAt(const TextureLevel& lv, const SamplerState& smp, const float* srgbTable, __m256i x,
                                                __m256i y) {
-  const __m256i offsets = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch))), _mm256_slli_epi32(x, 2));
+  const __m256i offsets = _mm256_add_epi32(_mm256_mullo_epi32(y, _mm256_set1_epi32(offsetPitch(lv))), _mm256_slli_epi32(x, 2));
   if (smp.addressModeU != VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER && smp.addressModeV != VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER) {
     return texels8(lv, srgbTable, offsets);
   }
@@ -445,7 +454,7 @@ struct RepeatOffsets {
 };
 [[gnu::always_inline]] inline RepeatOffsets repeatOffsets(const TextureLevel& lv, const Footprint<PairRows>& f) {
   const __m256i maskU = _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1)), maskV = _mm256_set1_epi32(static_cast<int32_t>(lv.height - 1));
-  const __m256i one = _mm256_set1_epi32(1), pitch = _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch));
+  const __m256i one = _mm256_set1_epi32(1), pitch = _mm256_set1_epi32(offsetPitch(lv));
   return {_mm256_slli_epi32(_mm256_and_si256(f.i0, maskU), 2), _mm256_slli_epi32(_mm256_and_si256(_mm256_add_epi32(f.i0, one), maskU), 2),
           _mm256_mullo_epi32(_mm256_and_si256(f.j0, maskV), pitch), _mm256_mullo_epi32(_mm256_and_si256(_mm256_add_epi32(f.j0, one), maskV), pitch)};
 }
@@ -489,7 +498,7 @@ template <bool kRepeat>
       const __m256i adjacent = _mm256_cmpeq_epi32(x1, _mm256_add_epi32(x0, one));
       const __m256i border = _mm256_cmpeq_epi32(_mm256_or_si256(x0, _mm256_or_si256(y0, y1)), _mm256_set1_epi32(-1));
       if (_mm256_testc_si256(_mm256_andnot_si256(border, adjacent), _mm256_set1_epi32(-1))) {
-        const __m256i pitch = _mm256_set1_epi32(static_cast<int32_t>(lv.rowPitch)), column = _mm256_slli_epi32(x0, 2);
+        const __m256i pitch = _mm256_set1_epi32(offsetPitch(lv)), column = _mm256_slli_epi32(x0, 2);
         return bilinear8Adjacent(lv.decoded, f, iadd(imul(y0, pitch), column), iadd(imul(y1, pitch), column));
       }
     }

@@ -314,6 +314,60 @@ TEST(Sampler, QuadFastPathEqualsLaneSampling) {
   }
 }
 
+// Every sampleable colour format through its decoded copy (random bytes:
+// float formats hold NaNs, infinities and subnormals too), rows padded,
+// every address mode and filter, pairs and quads against lane sampling.
+TEST(Sampler, DecodedCopyOfEveryColourFormatEqualsLaneSampling) {
+  std::mt19937 rng(47);
+  std::uniform_real_distribution<float> coord(-1.5f, 2.5f), lod(-1.0f, 3.0f);
+  std::uniform_int_distribution<int> byte(0, 255);
+  const uint32_t widths[4] = {8, 4, 2, 1}, heights[4] = {4, 2, 1, 1};
+  for (const VkFormat format : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_B8G8R8A8_UNORM, VK_FORMAT_B8G8R8A8_SRGB,
+                                VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32_SFLOAT}) {
+    const uint32_t texelBytes = formatInfo(format).texelBytes;
+    std::vector<std::vector<uint8_t>> bytes;
+    TextureView view;
+    view.format = format;
+    view.levelCount = 4;
+    view.layerCount = 1;
+    for (uint32_t l = 0; l < 4; ++l) {
+      const size_t pitch = size_t{widths[l]} * texelBytes + 8;  // padded rows
+      bytes.emplace_back(pitch * heights[l]);
+      for (uint8_t& b : bytes.back()) b = uint8_t(byte(rng));
+      view.levels[l] = {reinterpret_cast<const std::byte*>(bytes.back().data()), widths[l], heights[l], pitch, pitch * heights[l]};
+    }
+    ASSERT_TRUE(DecodedTexels::applies(view)) << format;
+    DecodedTexels copy;
+    copy.decode(view);
+    for (const AddressCase& address : kAddressCases) {
+      for (VkFilter filter : {VK_FILTER_NEAREST, VK_FILTER_LINEAR}) {
+        const SamplerState smp = samplerFor(filter, VK_SAMPLER_MIPMAP_MODE_LINEAR, address);
+        for (int trial = 0; trial < 200; ++trial) {
+          QuadPair s, t;
+          for (int l = 0; l < 8; ++l) {
+            s[l] = coord(rng);
+            t[l] = coord(rng);
+          }
+          const float lambda0 = lod(rng), lambda1 = trial % 2 ? lambda0 : lod(rng);
+          const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, lambda0, lambda1);
+          const Vec4<Quad> quad = sampleQuadLod(view, smp, quadOf(s, 1), quadOf(t, 1), lambda1);
+          for (int l = 0; l < 8; ++l) {
+            const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, l < 4 ? lambda0 : lambda1);
+            for (int c = 0; c < 4; ++c) {
+              ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(one[c]))
+                  << "format " << format << " lane " << l << " channel " << c << " filter " << filter << " address " << address.u << " "
+                  << address.v;
+              if (l >= 4) {
+                ASSERT_EQ(std::bit_cast<uint32_t>(quad[c][l - 4]), std::bit_cast<uint32_t>(one[c])) << "quad lane " << l - 4;
+              }
+            }
+          }
+        }
+      }
+    }
+  }
+}
+
 // Footprints at and across the level's edges, where the vectorized path
 // switches between one 256-bit load per row of adjacent texels and a load
 // per texel (a footprint that wraps, clamps to one column or takes a border
@@ -506,7 +560,7 @@ TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
 
 // Which views get a decoded copy, and that decoding a view it does not
 // apply to leaves no pointer behind.
-TEST(Sampler, DecodedTexelsApplyToPackedRgba8Only) {
+TEST(Sampler, DecodedTexelsApplyToColourFormatsOnly) {
   std::vector<uint8_t> bytes(64 * 4, 7);
   TextureView view;
   view.format = VK_FORMAT_R8G8B8A8_SRGB;
@@ -520,8 +574,16 @@ TEST(Sampler, DecodedTexelsApplyToPackedRgba8Only) {
   EXPECT_EQ(view.levels[0].decoded[0], srgb8DecodeTable()[7]);
   EXPECT_EQ(view.levels[0].decoded[3], unormToFloat(7, 8));
   TextureView other = view;
-  other.format = VK_FORMAT_R8G8B8A8_SNORM;
+  other.format = VK_FORMAT_R8G8B8A8_SNORM;  // not a format softvk samples
   EXPECT_FALSE(DecodedTexels::applies(other));
+  other.format = VK_FORMAT_R32_UINT;  // integer
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  other.format = VK_FORMAT_D32_SFLOAT;
+  EXPECT_FALSE(DecodedTexels::applies(other));
+  for (VkFormat f : {VK_FORMAT_B8G8R8A8_SRGB, VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32_SFLOAT}) {
+    other.format = f;  // the level's bytes are enough for each (64 texels of at most 16 bytes: the sizes below are not read)
+    EXPECT_TRUE(DecodedTexels::applies(other)) << f;
+  }
   other = view;
   other.levels[0].width = 6;  // not a power of two: served too
   other.levels[0].rowPitch = 24;
@@ -535,8 +597,8 @@ TEST(Sampler, DecodedTexelsApplyToPackedRgba8Only) {
   other.levels[0].rowPitch = size_t{other.levels[0].width} * 4;
   EXPECT_FALSE(DecodedTexels::applies(other));
   other = view;
-  other.levels[0].rowPitch = 64;  // padded rows
-  EXPECT_FALSE(DecodedTexels::applies(other));
+  other.levels[0].rowPitch = 64;  // padded rows: the copy is packed
+  EXPECT_TRUE(DecodedTexels::applies(other));
   other = view;
   other.depth = true;
   EXPECT_FALSE(DecodedTexels::applies(other));

@@ -40,19 +40,20 @@ struct TextureView {
 
 struct SamplerState;
 
-// A float copy of an 8-bit RGBA colour view's texels: layer 0 of each
-// level, four floats per texel (the values fetchTexel decodes), rows
-// packed, so texel (i, j) of a level is at float j·rowPitch + 4i, the byte
-// offset of its RGBA8 texel. With it the vectorized path loads each texel's
-// four channels at once instead of gathering the texel and then its three
-// sRGB channels from the decode table; the samples are the same bit for bit.
-// The owner keeps the copy coherent: decode again whenever the texels change.
+// A float copy of a colour view's texels: layer 0 of each level, four
+// floats per texel (the values fetchTexel decodes, whatever the format),
+// rows packed, so texel (i, j) of a level is at float 4·(j·width + i). With
+// it the vectorized path loads each texel's four channels at once, for
+// every sampleable colour format, instead of gathering 8-bit texels and
+// then their sRGB channels from the decode table; the samples are the same
+// bit for bit. The owner keeps the copy coherent: decode again whenever
+// the texels change.
 class DecodedTexels {
  public:
   static constexpr size_t kMaxTexels = size_t{1} << 22;  // 64 MiB of floats
-  // Whether `view` can have a copy: R8G8B8A8 UNORM or sRGB colour, packed
-  // rows, levels at most 2^20 texels wide and high, at most kMaxTexels in
-  // all.
+  // Whether `view` can have a copy: a sampleable colour format (not an
+  // integer one), levels at most 2^20 texels wide and high, at most
+  // kMaxTexels in all.
   static bool applies(const TextureView& view);
   // Whether the vectorized path would read a copy through `sampler`: every
   // colour sampler (NEAREST or LINEAR, any core address mode); not a depth
