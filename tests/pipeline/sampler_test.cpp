@@ -220,6 +220,27 @@ constexpr AddressCase kAddressCases[] = {
     {VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT, VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK},
 };
 
+// samplePairLod, and sampleQuadLod on quad `h` of the pair, against
+// sampleLod on each lane, bit for bit.
+::testing::AssertionResult pairAndQuadEqualLanes(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t,
+                                                 float lambda0, float lambda1, int h) {
+  const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, lambda0, lambda1);
+  const Vec4<Quad> quad = sampleQuadLod(view, smp, quadOf(s, h), quadOf(t, h), h == 0 ? lambda0 : lambda1);
+  for (int l = 0; l < 8; ++l) {
+    const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, l < 4 ? lambda0 : lambda1);
+    for (int c = 0; c < 4; ++c) {
+      if (std::bit_cast<uint32_t>(pair[c][l]) != std::bit_cast<uint32_t>(one[c])) {
+        return ::testing::AssertionFailure() << "pair lane " << l << " channel " << c << ": " << pair[c][l] << " against " << one[c] << " (s "
+                                             << s[l] << ", t " << t[l] << ")";
+      }
+      if (l / 4 == h && std::bit_cast<uint32_t>(quad[c][l % 4]) != std::bit_cast<uint32_t>(one[c])) {
+        return ::testing::AssertionFailure() << "quad lane " << l % 4 << " channel " << c << ": " << quad[c][l % 4] << " against " << one[c];
+      }
+    }
+  }
+  return ::testing::AssertionSuccess();
+}
+
 SamplerState samplerFor(VkFilter filter, VkSamplerMipmapMode mip, const AddressCase& a) {
   SamplerState smp;
   smp.magFilter = smp.minFilter = filter;
@@ -349,19 +370,8 @@ TEST(Sampler, DecodedCopyOfEveryColourFormatEqualsLaneSampling) {
             t[l] = coord(rng);
           }
           const float lambda0 = lod(rng), lambda1 = trial % 2 ? lambda0 : lod(rng);
-          const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, lambda0, lambda1);
-          const Vec4<Quad> quad = sampleQuadLod(view, smp, quadOf(s, 1), quadOf(t, 1), lambda1);
-          for (int l = 0; l < 8; ++l) {
-            const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, l < 4 ? lambda0 : lambda1);
-            for (int c = 0; c < 4; ++c) {
-              ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(one[c]))
-                  << "format " << format << " lane " << l << " channel " << c << " filter " << filter << " address " << address.u << " "
-                  << address.v;
-              if (l >= 4) {
-                ASSERT_EQ(std::bit_cast<uint32_t>(quad[c][l - 4]), std::bit_cast<uint32_t>(one[c])) << "quad lane " << l - 4;
-              }
-            }
-          }
+          ASSERT_TRUE(pairAndQuadEqualLanes(view, smp, s, t, lambda0, lambda1, 1))
+              << "format " << format << " filter " << filter << " address " << address.u << " " << address.v;
         }
       }
     }
@@ -471,18 +481,8 @@ TEST(Sampler, NonPowerOfTwoLevelsEqualLaneSampling) {
           s[6] = std::numeric_limits<float>::quiet_NaN();
         }
         const float lambda0 = lod(rng), lambda1 = trial % 2 ? lambda0 : lod(rng);
-        const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, lambda0, lambda1);
-        const Vec4<Quad> quad = sampleQuadLod(view, smp, quadOf(s, 0), quadOf(t, 0), lambda0);
-        for (int l = 0; l < 8; ++l) {
-          const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, l < 4 ? lambda0 : lambda1);
-          for (int c = 0; c < 4; ++c) {
-            ASSERT_EQ(std::bit_cast<uint32_t>(pair[c][l]), std::bit_cast<uint32_t>(one[c]))
-                << "lane " << l << " filter " << filter << " address " << address.u << " " << address.v << " s " << s[l] << " t " << t[l];
-            if (l < 4) {
-              ASSERT_EQ(std::bit_cast<uint32_t>(quad[c][l]), std::bit_cast<uint32_t>(one[c])) << "quad lane " << l;
-            }
-          }
-        }
+        ASSERT_TRUE(pairAndQuadEqualLanes(view, smp, s, t, lambda0, lambda1, 0))
+            << "filter " << filter << " address " << address.u << " " << address.v << " decoded " << withDecodedCopy;
       }
     }
   }
