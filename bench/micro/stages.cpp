@@ -167,19 +167,23 @@ BENCHMARK(BM_SampleQuad)->Arg(0)->Arg(1)->Arg(2)->ArgName("filter");
 
 // Texture sampling of a quad pair (eight lanes, each quad its own λ) on a
 // 512x512 sRGB texture with its mip chain and decoded copy, the floor
-// scene's case: trilinear, REPEAT; argument 0 magnifies (a quarter texel
-// per pixel: level 0 alone), 1 minifies (about 2.8 texels per pixel:
-// two levels).
+// scene's case: trilinear, REPEAT. Argument minify: 0 magnifies (a quarter
+// texel per pixel: level 0 alone), 1 minifies (about 2.8 texels per pixel:
+// two levels). Argument sampler: 0 that case, 1 CLAMP_TO_EDGE, 2 NEAREST
+// filters (REPEAT), 3 REPEAT on a 500x500 texture (remainders, not masks).
+// The coordinates walk along a row and wrap back at u = 1.
 void BM_SamplePair(benchmark::State& state) {
-  constexpr uint32_t kSize = 512;
-  MipChain chain(kSize, VK_FORMAT_R8G8B8A8_SRGB);
+  const int64_t kind = state.range(1);
+  const uint32_t size = kind == 3 ? 500 : 512;
+  MipChain chain(size, VK_FORMAT_R8G8B8A8_SRGB);
   TextureView& view = chain.view;
   DecodedTexels decoded;
   decoded.decode(view);
   SamplerState smp;
-  smp.magFilter = smp.minFilter = VK_FILTER_LINEAR;
+  smp.magFilter = smp.minFilter = kind == 2 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
   smp.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
-  const float step = (state.range(0) == 0 ? 0.25f : 2.8f) / float(kSize);
+  if (kind == 1) smp.addressModeU = smp.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  const float step = (state.range(0) == 0 ? 0.25f : 2.8f) / float(size);
   float u = 0.1f;
   for (auto _ : state) {
     Vec2<QuadPair> uv;
@@ -190,10 +194,11 @@ void BM_SamplePair(benchmark::State& state) {
     const Vec4<QuadPair> c = sampleTexture(view, smp, uv);
     benchmark::DoNotOptimize(c);
     u += 4.0f * step;
+    if (u > 1.0f) u -= 1.0f;
   }
   state.SetItemsProcessed(int64_t(state.iterations()) * 8);
 }
-BENCHMARK(BM_SamplePair)->Arg(0)->Arg(1)->ArgName("minify");
+BENCHMARK(BM_SamplePair)->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->ArgNames({"minify", "sampler"});
 
 // A whole frame through the driver: `frames` timed frames of a plan,
 // reported per pixel (or per vertex).
