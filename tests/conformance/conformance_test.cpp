@@ -329,6 +329,7 @@ struct TextureCase {
   VkSamplerAddressMode address;
   bool mipmaps;
   LodPrecision lod = LodPrecision::Exact;
+  uint32_t checkerSize = 4;  // texels per checker square: 3 gives 24x24 levels, not powers of two
 };
 
 class TextureTest : public ::testing::TestWithParam<TextureCase> {};
@@ -346,7 +347,7 @@ TEST_P(TextureTest, CheckerOnATiltedPlane) {
   t.procedural = "checker";
   t.colorA = {0.9f, 0.6f, 0.2f};
   t.colorB = {0.1f, 0.2f, 0.5f};
-  t.checkerSize = 4;
+  t.checkerSize = GetParam().checkerSize;
   t.checkerTiles = 8;
   t.mode = 1;
   t.magFilter = t.minFilter = GetParam().filter;
@@ -364,7 +365,7 @@ TEST_P(TextureTest, CheckerOnATiltedPlane) {
   }
   const DriverPair r = runBoth(plan, std::string("texture-") + (GetParam().filter == VK_FILTER_LINEAR ? "linear" : "nearest") + "-" +
                                          std::to_string(GetParam().address) + (GetParam().mipmaps ? "-mips" : "") +
-                                         (fastLod ? "-fastlod" : ""));
+                                         (fastLod ? "-fastlod" : "") + "-" + std::to_string(GetParam().checkerSize * 8));
   EXPECT_EQ(r.c.coverageMismatches, 0u);
   if (!GetParam().mipmaps || fastLod) {
     // Bilinear or nearest on one level: lavapipe's 8-bit filtering path is
@@ -390,11 +391,15 @@ INSTANTIATE_TEST_SUITE_P(FiltersAndAddressModes, TextureTest,
                                            TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER, false},
                                            TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true},
                                            TextureCase{VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_REPEAT, true},
-                                           TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true, LodPrecision::FastLog2}),
+                                           TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true, LodPrecision::FastLog2},
+                                           TextureCase{VK_FILTER_NEAREST, VK_SAMPLER_ADDRESS_MODE_REPEAT, false, LodPrecision::Exact, 3},
+                                           TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT, false, LodPrecision::Exact, 3},
+                                           TextureCase{VK_FILTER_LINEAR, VK_SAMPLER_ADDRESS_MODE_REPEAT, true, LodPrecision::FastLog2, 3}),
                          [](const ::testing::TestParamInfo<TextureCase>& p) {
                            return std::string(p.param.filter == VK_FILTER_LINEAR ? "linear" : "nearest") + "_address" +
                                   std::to_string(p.param.address) + (p.param.mipmaps ? "_mips" : "") +
-                                  (p.param.lod == LodPrecision::FastLog2 ? "_fastlod" : "");
+                                  (p.param.lod == LodPrecision::FastLog2 ? "_fastlod" : "") +
+                                  (p.param.checkerSize != 4 ? "_size" + std::to_string(p.param.checkerSize * 8) : "");
                          });
 
 
