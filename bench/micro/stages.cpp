@@ -200,6 +200,30 @@ void BM_SamplePair(benchmark::State& state) {
 }
 BENCHMARK(BM_SamplePair)->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->ArgNames({"minify", "sampler"});
 
+// The decoded copy of a 1024x1024 texture (no mip levels), per texel: what
+// a draw pays after each write to an image it samples. Argument: 0 sRGB,
+// 1 UNORM, 2 R16G16B16A16_SFLOAT.
+void BM_DecodeTexels(benchmark::State& state) {
+  constexpr uint32_t kSize = 1024;
+  const VkFormat format = state.range(0) == 0   ? VK_FORMAT_R8G8B8A8_SRGB
+                          : state.range(0) == 1 ? VK_FORMAT_R8G8B8A8_UNORM
+                                                : VK_FORMAT_R16G16B16A16_SFLOAT;
+  const size_t texelBytes = state.range(0) == 2 ? 8 : 4;
+  std::vector<std::byte> bytes(size_t{kSize} * kSize * texelBytes);
+  for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = std::byte(i * 37);
+  TextureView view;
+  view.format = format;
+  view.levelCount = view.layerCount = 1;
+  view.levels[0] = {bytes.data(), kSize, kSize, kSize * texelBytes, bytes.size()};
+  DecodedTexels copy;
+  for (auto _ : state) {
+    copy.decode(view);
+    benchmark::DoNotOptimize(view.levels[0].decoded);
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * kSize * kSize);
+}
+BENCHMARK(BM_DecodeTexels)->Arg(0)->Arg(1)->Arg(2)->ArgName("format")->Unit(benchmark::kMillisecond);
+
 // A whole frame through the driver: `frames` timed frames of a plan,
 // reported per pixel (or per vertex).
 void runPlanFrames(benchmark::State& state, const scene::Scene& s, double itemsPerFrame) {

@@ -2,6 +2,7 @@
 #include "softvk/pipeline/sampler.hpp"
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -208,11 +209,30 @@ void DecodedTexels::decode(TextureView& view) {
   for (uint32_t l = 0; l < view.levelCount; ++l) total += size_t{view.levels[l].width} * view.levels[l].height * 4;
   texels_.resize(total);
   const SamplerState anySampler;  // in-range texels: no border colour is read
+  // 8-bit RGBA and BGRA: each channel through a table of the 256 values
+  // fetchTexel gives (unormToFloat, the sRGB decode), not per texel through
+  // it; other formats through fetchTexel.
+  const FormatInfo& info = formatInfo(view.format);
+  const bool bytes = info.texelBytes == 4 && info.components == 4 && info.componentBits == 8;
+  std::array<float, 256> unorm8{};
+  for (uint32_t v = 0; v < 256; ++v) unorm8[v] = unormToFloat(v, 8);
+  const float* colourTable = info.numeric == NumericType::Srgb ? srgb8DecodeTable() : unorm8.data();
+  const int red = info.bgra ? 2 : 0, blue = info.bgra ? 0 : 2;
   float* out = texels_.data();
   for (uint32_t l = 0; l < view.levelCount; ++l) {
     TextureLevel& lv = view.levels[l];
     lv.decoded = out;
     for (uint32_t j = 0; j < lv.height; ++j) {
+      if (bytes) {
+        const auto* row = reinterpret_cast<const uint8_t*>(lv.data + static_cast<size_t>(j) * lv.rowPitch);
+        for (uint32_t i = 0; i < lv.width; ++i, out += 4, row += 4) {
+          out[0] = colourTable[row[red]];
+          out[1] = colourTable[row[1]];
+          out[2] = colourTable[row[blue]];
+          out[3] = unorm8[row[3]];
+        }
+        continue;
+      }
       for (uint32_t i = 0; i < lv.width; ++i, out += 4) {
         const Vec4<float> c = fetchTexel(view, lv, 0, static_cast<int32_t>(i), static_cast<int32_t>(j), anySampler);
         out[0] = c.x;
