@@ -1,6 +1,8 @@
 // Texture sampling: address modes, filters, mip selection, compare.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <initializer_list>
 #include <limits>
 
@@ -221,19 +223,22 @@ constexpr AddressCase kAddressCases[] = {
 };
 
 // samplePairLod, and sampleQuadLod on quad `h` of the pair, against
-// sampleLod on each lane, bit for bit.
+// sampleLod on each lane, bit for bit; a NaN against any NaN (which NaN
+// input of a sum survives follows the compiler's operand order, which
+// differs between optimization levels, and Vulkan leaves it open).
 ::testing::AssertionResult pairAndQuadEqualLanes(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t,
                                                  float lambda0, float lambda1, int h) {
+  auto differ = [](float a, float b) { return std::bit_cast<uint32_t>(a) != std::bit_cast<uint32_t>(b) && !(std::isnan(a) && std::isnan(b)); };
   const Vec4<QuadPair> pair = samplePairLod(view, smp, s, t, lambda0, lambda1);
   const Vec4<Quad> quad = sampleQuadLod(view, smp, quadOf(s, h), quadOf(t, h), h == 0 ? lambda0 : lambda1);
   for (int l = 0; l < 8; ++l) {
     const Vec4<float> one = sampleLod(view, smp, s[l], t[l], 0.0f, l < 4 ? lambda0 : lambda1);
     for (int c = 0; c < 4; ++c) {
-      if (std::bit_cast<uint32_t>(pair[c][l]) != std::bit_cast<uint32_t>(one[c])) {
+      if (differ(pair[c][l], one[c])) {
         return ::testing::AssertionFailure() << "pair lane " << l << " channel " << c << ": " << pair[c][l] << " against " << one[c] << " (s "
                                              << s[l] << ", t " << t[l] << ")";
       }
-      if (l / 4 == h && std::bit_cast<uint32_t>(quad[c][l % 4]) != std::bit_cast<uint32_t>(one[c])) {
+      if (l / 4 == h && differ(quad[c][l % 4], one[c])) {
         return ::testing::AssertionFailure() << "quad lane " << l % 4 << " channel " << c << ": " << quad[c][l % 4] << " against " << one[c];
       }
     }
