@@ -535,7 +535,9 @@ template <bool kRepeat>
 template <bool kRepeat>
 [[gnu::always_inline]] inline Vec4<QuadPair> samplePairFast(const TextureView& view, const SamplerState& smp, const LevelChoice& c0,
                                                             const LevelChoice& c1, const QuadPair& s, const QuadPair& t) {
-  const float* srgbTable = view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
+  // Only texels8 without a decoded copy reads the table (a copy, when
+  // there is one, covers every level of the view).
+  const float* srgbTable = view.levels[0].decoded == nullptr && view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
   const __m256 s8 = __m256(s.v), t8 = __m256(t.v);
   Rgba8x2 hi = filter8<kRepeat>(view.levels[c0.hi], c0.filter, smp, srgbTable, s8, t8);
   const bool mix0 = c0.delta != 0.0f && c0.lo != c0.hi, mix1 = c1.delta != 0.0f && c1.lo != c1.hi;
@@ -704,6 +706,24 @@ float quadRho2(const TextureView& view, const Quad& s, const Quad& t) {
   return std::max(dsdx * dsdx + dtdx * dtdx, dsdy * dsdy + dtdy * dtdy);
 }
 
+// quadRho2 of both quads of a pair at once, lane by lane the same
+// operations (differences to lane 0 of each quad in lanes 1 and 2, scaled,
+// squared and summed; std::max(a, b) is maxps(b, a), NaN included): quad
+// h's value in rho2[h].
+void pairRho2(const TextureView& view, const QuadPair& s, const QuadPair& t, float (&rho2)[2]) {
+#if defined(__AVX2__)
+  const __m256 sv = __m256(s.v), tv = __m256(t.v);
+  const __m256 ds = (sv - _mm256_permute_ps(sv, 0x00)) * _mm256_set1_ps(static_cast<float>(view.levels[0].width));
+  const __m256 dt = (tv - _mm256_permute_ps(tv, 0x00)) * _mm256_set1_ps(static_cast<float>(view.levels[0].height));
+  const __m256 sum = ds * ds + dt * dt;  // lane 1 of a quad: along x, lane 2: along y
+  const __m256 m = _mm256_max_ps(_mm256_permute_ps(sum, 0xaa), sum);  // lane 1: std::max(x, y)
+  rho2[0] = _mm256_cvtss_f32(_mm256_permute_ps(m, 0x55));
+  rho2[1] = _mm_cvtss_f32(_mm_permute_ps(_mm256_extractf128_ps(m, 1), 0x55));
+#else
+  for (int h = 0; h < 2; ++h) rho2[h] = quadRho2(view, quadOf(s, h), quadOf(t, h));
+#endif
+}
+
 float lodOfRho2(float rho2, LodPrecision precision) {
   if (std::isnan(rho2)) return 0.0f;
   if (precision == LodPrecision::FastLog2 && rho2 > 0.0f && std::isfinite(rho2)) return 0.5f * fastLog2(rho2);
@@ -725,10 +745,9 @@ Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& s
   // d = clamp(λ, 0, q) = 0, or minLod when that is above 0), so such a quad
   // skips the logarithm; the samples are the same bit for bit.
   const bool noRaise = bias <= 0.0f && std::clamp(smp.mipLodBias, -kMaxSamplerLodBias, kMaxSamplerLodBias) <= 0.0f;
-  auto lambda = [&](int h) {
-    const float rho2 = quadRho2(view, quadOf(s, h), quadOf(t, h));
-    return (noRaise && rho2 <= 1.0f ? 0.0f : lodOfRho2(rho2, smp.lodPrecision)) + bias;
-  };
+  float rho2[2];
+  pairRho2(view, s, t, rho2);
+  auto lambda = [&](int h) { return (noRaise && rho2[h] <= 1.0f ? 0.0f : lodOfRho2(rho2[h], smp.lodPrecision)) + bias; };
   return samplePairLod(view, smp, s, t, lambda(0), lambda(1));
 }
 
