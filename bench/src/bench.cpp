@@ -372,12 +372,14 @@ int runChild(const ChildOptions& c) {
     eo.workers = c.threads;
     eo.warmupFrames = c.warmup;
     eo.frames = c.frames;
+    eo.timedFramesStoreDepth = false;  // the timed frames' depth is never read (the output frame stores it)
     out = scene::executePlan(plan.plan, eo);
   } else if (c.driver == "lavapipe") {
     conformance::LavapipeOptions lo;
     lo.threads = c.threads;
     lo.warmupFrames = c.warmup;
     lo.frames = c.frames;
+    lo.timedFramesStoreDepth = false;
     conformance::LavapipeOutput lp = conformance::renderOnLavapipe(plan.plan, lo);
     out = std::move(lp.image);
   } else {

@@ -83,7 +83,7 @@ class Driver {
     createLayouts();
     createResources();
     createPipelines();
-    const VkCommandBuffer frame = record();
+    const VkCommandBuffer frame = record(opt_.timedFramesStoreDepth);
     std::vector<double> frameMs;
     auto fi = make<VkFenceCreateInfo>(VK_STRUCTURE_TYPE_FENCE_CREATE_INFO);
     VkFence fence;
@@ -99,8 +99,15 @@ class Driver {
       if (f >= opt_.warmupFrames) frameMs.push_back(ms);
       vk(vkResetFences(device_, 1, &fence), "vkResetFences");
     }
-    vkDestroyFence(device_, fence, nullptr);
     vkFreeCommandBuffers(device_, pool_, 1, &frame);
+    if (!opt_.timedFramesStoreDepth) {  // once more, storing depth and stencil for the output
+      const VkCommandBuffer stored = record(true);
+      si.pCommandBuffers = &stored;
+      vk(vkQueueSubmit(queue_, 1, &si, fence), "vkQueueSubmit");
+      vk(vkWaitForFences(device_, 1, &fence, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+      vkFreeCommandBuffers(device_, pool_, 1, &stored);
+    }
+    vkDestroyFence(device_, fence, nullptr);
     LavapipeOutput out;
     out.image = readBack();
     out.image.frameMs = frameMs;
@@ -591,7 +598,7 @@ class Driver {
 
   // ------------------------------------------------------------ record --
   void beginPass(VkCommandBuffer cb, const Image* color, const Image& depth, uint32_t w, uint32_t h, const Vec4<float>& clear,
-                 uint8_t clearStencil = 0) {
+                 uint8_t clearStencil = 0, bool storeDepth = true) {
     auto ca = make<VkRenderingAttachmentInfo>(VK_STRUCTURE_TYPE_RENDERING_ATTACHMENT_INFO);
     if (color != nullptr) {
       ca.imageView = color->view;
@@ -604,7 +611,7 @@ class Driver {
     da.imageView = depth.view;
     da.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
     da.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-    da.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+    da.storeOp = storeDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
     da.clearValue.depthStencil = {1.0f, 0};
     auto ri = make<VkRenderingInfo>(VK_STRUCTURE_TYPE_RENDERING_INFO);
     ri.renderArea = {{0, 0}, {w, h}};
@@ -641,8 +648,9 @@ class Driver {
     }
   }
 
-  // The frame's command buffer, recorded once and submitted once per frame.
-  VkCommandBuffer record() {
+  // The frame's command buffer, recorded once and submitted once per frame
+  // (storeDepth: its main passes store depth and stencil).
+  VkCommandBuffer record(bool storeDepth) {
     VkCommandBuffer cb = beginCommandBuffer(0);
     {
       for (const PlanPass& pass : plan_.passes) {
@@ -660,7 +668,7 @@ class Driver {
         }
         barrier(cb, color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL);
         barrier(cb, depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL);
-        beginPass(cb, &color_, depth_, pass.width, pass.height, pass.clear, pass.clearStencil);
+        beginPass(cb, &color_, depth_, pass.width, pass.height, pass.clear, pass.clearStencil, storeDepth);
         for (const scene::PlanDraw& d : pass.draws) draw(cb, pass, d);
         vkCmdEndRendering(cb);
       }

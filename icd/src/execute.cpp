@@ -21,6 +21,10 @@ struct ExecutionState {
   std::array<std::byte, kMaxPushConstantBytes> push{};
   DynamicValues dynamic;
   ShaderResources resources;  // rebuilt per draw
+  // The render pass stores neither aspect of its depth/stencil target
+  // (every aspect of the format attached with storeOp DONT_CARE): its end
+  // lets the renderer keep the target in the tiles (Renderer::flush).
+  bool discardDepthStencil = false;
 };
 
 VkRect2D intersect(const VkRect2D& a, const VkRect2D& b) {
@@ -102,11 +106,16 @@ class Executor {
       target(c.color[i].imageView, &t.data, &t.rowPitch, &t.format, &t.texelBytes);
     }
     const ImageView dsView = c.depth.imageView ? c.depth.imageView : c.stencil.imageView;
+    s.discardDepthStencil = false;
     if (dsView) {
       DepthStencilTarget& t = s.fb.depthStencil;
       target(dsView, &t.data, &t.rowPitch, &t.format, &t.texelBytes);
       t.depthAttached = static_cast<bool>(c.depth.imageView);
       t.stencilAttached = static_cast<bool>(c.stencil.imageView);
+      // An aspect the pass does not attach keeps its contents, so it counts as stored.
+      auto discarded = [](const RenderingAttachmentInfo& a) { return a.imageView && a.storeOp == VK_ATTACHMENT_STORE_OP_DONT_CARE; };
+      const FormatInfo& info = formatInfo(t.format);
+      s.discardDepthStencil = (!info.hasDepth || discarded(c.depth)) && (!info.hasStencil || discarded(c.stencil));
     }
     l.unlock();
     Renderer& r = core_.renderer;
@@ -128,7 +137,8 @@ class Executor {
     if (clearAspects != 0) r.clearDepthStencil(s.fb, clearAspects, clear, c.renderArea);
   }
   void exec(const CmdEndRendering&) {
-    core_.renderer.flush();
+    core_.renderer.flush(st_->discardDepthStencil);
+    st_->discardDepthStencil = false;
     st_->rendering = false;
   }
   void exec(const CmdBindPipeline& c) {

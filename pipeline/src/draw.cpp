@@ -322,11 +322,47 @@ Renderer::~Renderer() = default;
 
 namespace {
 
+// A tile's own depth/stencil buffer (Renderer::flush with
+// discardDepthStencil): the tile's texels at kTileSize texels per row.
+constexpr size_t kMaxDepthStencilTexelBytes = 8;
+struct TileDepthStencil {
+  alignas(64) std::byte texels[size_t{kTileSize} * kTileSize * kMaxDepthStencilTexelBytes];
+};
+
+// The base address through which the back end's arithmetic on a target
+// (data + y·pitch + x·texelBytes) reaches texel (x, y) of `tile` in the
+// tile buffer, at `pitch` bytes per buffer row. The base itself lies
+// outside the buffer, so it is formed as an integer; only addresses of
+// the tile's texels, inside the buffer, are ever formed from it.
+std::byte* tileBase(TileDepthStencil& buffer, const PixelRect& tile, size_t pitch, uint32_t texelBytes) {
+  const uintptr_t origin = static_cast<uintptr_t>(tile.y0) * pitch + static_cast<uintptr_t>(tile.x0) * texelBytes;
+  return reinterpret_cast<std::byte*>(reinterpret_cast<uintptr_t>(buffer.texels) - origin);
+}
+
+// Whether the first of the queued entries that touches the depth/stencil
+// target at `data` replaces every byte of the tile's texels (a whole-texel
+// clear covering the tile), so that the tile buffer need not be loaded.
+bool tileStartsCleared(const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount, const std::byte* data,
+                       const PixelRect& tile) {
+  for (size_t d = 0; d < pendingCount; ++d) {
+    const PendingDraw& pd = *pending[d];
+    if (!pd.isClear) return false;
+    const QueuedClear& c = pd.clear;
+    if (c.data != data) continue;  // a colour clear
+    return c.wholeTexel && c.rect.offset.x <= tile.x0 && c.rect.offset.y <= tile.y0 &&
+           int64_t{c.rect.offset.x} + c.rect.extent.width >= tile.x1 && int64_t{c.rect.offset.y} + c.rect.extent.height >= tile.y1;
+  }
+  return false;
+}
+
 // Back end: every tile visits the pending draws in order, each draw's
 // chunks in order and their primitives in order, so each pixel sees the
 // primitives of the whole batch in API order while its tile stays in cache.
+// tileDepthStencil: the depth/stencil target lives in a tile buffer for the
+// flush (Renderer::flush's discardDepthStencil).
 void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount,
-                std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, DrawStats& stats, bool avx512) {
+                std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, DrawStats& stats, bool avx512,
+                bool tileDepthStencil) {
   const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
   const uint32_t tileCount = tilesX * tilesY;
   quadCounts.assign(tileCount, 0);  // reused: no allocation per flush once grown
@@ -344,11 +380,42 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
     const PixelRect rect{tx * kTileSize, ty * kTileSize, std::min<int32_t>((tx + 1) * kTileSize, static_cast<int32_t>(fb.width)),
                          std::min<int32_t>((ty + 1) * kTileSize, static_cast<int32_t>(fb.height))};
     uint64_t tileQuads = 0;  // written once per tile: no false sharing between workers
+    // The depth/stencil target as the tile's entries address it: the image,
+    // or this worker's tile buffer (loaded from the image unless the tile
+    // starts with a clear of it).
+    const DepthStencilTarget& image = fb.depthStencil;
+    std::byte* depthData = image.data;
+    size_t depthPitch = image.rowPitch;
+    if (tileDepthStencil) {
+      thread_local std::unique_ptr<TileDepthStencil> buffer;  // allocated once per worker
+      if (buffer == nullptr) buffer = std::make_unique<TileDepthStencil>();
+      depthPitch = size_t{kTileSize} * image.texelBytes;
+      depthData = tileBase(*buffer, rect, depthPitch, image.texelBytes);
+      if (!tileStartsCleared(pending, pendingCount, image.data, rect)) {
+        const size_t rowBytes = static_cast<size_t>(rect.x1 - rect.x0) * image.texelBytes;
+        for (int32_t y = rect.y0; y < rect.y1; ++y) {
+          const size_t x0 = static_cast<size_t>(rect.x0) * image.texelBytes;
+          std::memcpy(depthData + static_cast<size_t>(y) * depthPitch + x0, image.data + static_cast<size_t>(y) * image.rowPitch + x0, rowBytes);
+        }
+      }
+    }
     for (size_t d = 0; d < pendingCount; ++d) {
       const PendingDraw& pd = *pending[d];
       if (pd.isClear) {
-        applyClear(pd.clear, rect);
+        if (tileDepthStencil && pd.clear.data == image.data) {
+          QueuedClear c = pd.clear;
+          c.data = depthData;
+          c.rowPitch = depthPitch;
+          applyClear(c, rect);
+        } else {
+          applyClear(pd.clear, rect);
+        }
         continue;
+      }
+      DepthStencilOps ds = pd.ds;  // its target, as this tile addresses it
+      if (ds.target.data == image.data) {
+        ds.target.data = depthData;
+        ds.target.rowPitch = depthPitch;
       }
       const DrawCall& call = pd.call;
       const auto fragment = avx512 && call.program->fragmentAvx512 != nullptr ? call.program->fragmentAvx512 : call.program->fragment;
@@ -377,7 +444,7 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
           job.quads = quads.data();
           job.quadCount = static_cast<uint32_t>(quads.size());
           job.resources = call.resources;
-          job.depthStencil = &pd.ds;
+          job.depthStencil = &ds;
           job.output = &pd.om;
           fragment(call.program->fragmentShader.get(), job);
           tileQuads += quads.size();
@@ -401,9 +468,13 @@ bool sameTargets(const Framebuffer& a, const Framebuffer& b) {
 
 }  // namespace
 
-void Renderer::flush() {
+void Renderer::flush(bool discardDepthStencil) {
   Scratch& sc = *scratch_;
-  if (sc.pendingCount > 0) runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, stats_, avx512_);
+  const DepthStencilTarget& ds = sc.framebuffer.depthStencil;
+  const bool tileDepthStencil = discardDepthStencil && ds.data != nullptr && ds.texelBytes <= kMaxDepthStencilTexelBytes;
+  if (sc.pendingCount > 0) {
+    runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, stats_, avx512_, tileDepthStencil);
+  }
   stats_.primitivesSetUp += sc.bufferedPrimitives;
   sc.pendingCount = 0;
   sc.chunksUsed = 0;

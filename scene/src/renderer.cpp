@@ -48,7 +48,7 @@ class Executor {
     createShadowMaps();
     writeFrameSets();
     createPipelines();
-    record();
+    record(options.timedFramesStoreDepth);
     Fence fence;
     check(d, d.createFence(false, &fence), "createFence");
     out.frameMs.reserve(std::max(frames, 1u));
@@ -56,13 +56,17 @@ class Executor {
     for (uint32_t f = 0; f < total; ++f) {
       if (f == warmupFrames && options.timedFramesBegin) options.timedFramesBegin();
       const auto t0 = std::chrono::steady_clock::now();
-      check(d, d.getQueue().submit(cb_, fence), "submit");
+      check(d, d.getQueue().submit(timedCb_, fence), "submit");
       check(d, d.waitForFence(fence), "waitForFence");
       out.renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (f >= warmupFrames) out.frameMs.push_back(out.renderMs);
       check(d, d.resetFence(fence), "resetFence");
     }
     if (options.timedFramesEnd) options.timedFramesEnd();
+    if (!options.timedFramesStoreDepth) {  // the frame once more, storing its depth and stencil for the output
+      check(d, d.getQueue().submit(cb_, fence), "submit");
+      check(d, d.waitForFence(fence), "waitForFence");
+    }
     check(d, d.destroyFence(fence), "destroyFence");
     const ImageSettings& im = plan_.image;
     out.width = im.width;
@@ -270,7 +274,7 @@ class Executor {
   }
 
   void beginPass(ImageView colorView, ImageView depthView, uint32_t w, uint32_t h, const Vec4<float>& clear,
-                 bool stencil = false, uint8_t clearStencil = 0) {
+                 bool stencil = false, uint8_t clearStencil = 0, bool storeDepth = true) {
     RenderingInfo ri;
     ri.renderArea = {{0, 0}, {w, h}};
     if (colorView) {
@@ -284,6 +288,7 @@ class Executor {
     ri.depthAttachment.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
     ri.depthAttachment.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     ri.depthAttachment.clearValue.depthStencil = {1.0f, 0};
+    ri.depthAttachment.storeOp = storeDepth ? VK_ATTACHMENT_STORE_OP_STORE : VK_ATTACHMENT_STORE_OP_DONT_CARE;
     if (stencil) {
       ri.stencilAttachment = ri.depthAttachment;
       ri.stencilAttachment.clearValue.depthStencil = {1.0f, clearStencil};
@@ -317,12 +322,14 @@ class Executor {
     }
   }
 
-  void record() {
+  // The frame's command buffer (cb_), and the one the warm-up and timed
+  // frames submit (timedCb_: cb_ itself, or, without timedStoreDepth, one
+  // whose main passes store no depth or stencil).
+  void record(bool timedStoreDepth) {
     Device& d = *device_;
     const ImageSettings& im = plan_.image;
     check(d, d.createImage({im.format, {im.width, im.height}, 1, 1, VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}, &color_),
           "colour image");
-    const bool stencil = formatInfo(plan_.depthFormat).hasStencil;
     check(d, d.createImage({plan_.depthFormat, {im.width, im.height}, 1, 1,
                             VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT}, &depth_), "depth image");
     ImageView colorView, depthView;
@@ -330,6 +337,18 @@ class Executor {
     check(d, d.createImageView({depth_}, &depthView), "depth view");
     CommandPool pool;
     check(d, d.createCommandPool(&pool), "pool");
+    if (!timedStoreDepth) {
+      recordFrame(pool, colorView, depthView, false);
+      timedCb_ = cb_;
+    }
+    recordFrame(pool, colorView, depthView, true);
+    if (timedStoreDepth) timedCb_ = cb_;
+  }
+
+  // Records the frame's passes into a new command buffer, cb_.
+  void recordFrame(CommandPool pool, ImageView colorView, ImageView depthView, bool storeDepth) {
+    Device& d = *device_;
+    const bool stencil = formatInfo(plan_.depthFormat).hasStencil;
     check(d, d.allocateCommandBuffer(pool, &cb_), "command buffer");
     check(d, cb_.begin(), "begin");
     const VkImageSubresourceRange depthRange{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
@@ -353,7 +372,7 @@ class Executor {
           {color_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}},
           {depth_, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, mainDepthRange}};
       check(d, cb_.pipelineBarrier(toAttachment), "barrier");
-      beginPass(colorView, depthView, pass.width, pass.height, pass.clear, stencil, pass.clearStencil);
+      beginPass(colorView, depthView, pass.width, pass.height, pass.clear, stencil, pass.clearStencil, storeDepth);
       for (const PlanDraw& dr : pass.draws) draw(pass, dr);
       check(d, cb_.endRendering(), "endRendering");
     }
@@ -376,7 +395,7 @@ class Executor {
   DescriptorSet frameSet_, shadowPassSet_;
   std::vector<Pipeline> pipelines_;
   Image color_, depth_;
-  CommandBuffer cb_;
+  CommandBuffer cb_, timedCb_;
 };
 
 }  // namespace

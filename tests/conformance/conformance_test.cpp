@@ -298,6 +298,27 @@ TEST(Conformance, DemoScene) {
   EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
 }
 
+// The benchmark's lavapipe frames (timedFramesStoreDepth false: the main
+// passes store no depth, one more frame stores it for the output) give
+// the output of frames that store it, with the validation layer silent.
+TEST(Conformance, LavapipeTimedFramesWithoutDepthStoreGiveTheSameOutput) {
+  scene::Scene s = scene::demoScene();
+  s.image.width = 200;
+  s.image.height = 150;
+  const scene::FramePlan plan = planOf(s);
+  LavapipeOptions stored, discarded;
+  stored.validation = discarded.validation = true;
+  stored.frames = discarded.frames = 2;
+  discarded.timedFramesStoreDepth = false;
+  const LavapipeOutput a = renderOnLavapipe(plan, stored), b = renderOnLavapipe(plan, discarded);
+  ASSERT_TRUE(a.image.ok) << a.image.error;
+  ASSERT_TRUE(b.image.ok) << b.image.error;
+  EXPECT_EQ(b.validationErrors, 0u) << b.firstValidationError;
+  EXPECT_TRUE(a.image.color == b.image.color);
+  EXPECT_TRUE(a.image.depth == b.image.depth);
+  EXPECT_EQ(b.image.frameMs.size(), 2u);
+}
+
 class ModeTest : public ::testing::TestWithParam<scene::ShadingMode> {};
 
 TEST_P(ModeTest, BunnyInEveryMode) {

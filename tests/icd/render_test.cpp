@@ -403,6 +403,78 @@ TEST(Render, LoadOpClearsCoverTheRenderAreaAcrossTiles) {
   EXPECT_GT(drawn, 3000u);
 }
 
+// A render pass that stores neither depth nor stencil (storeOp DONT_CARE)
+// keeps the target in the tiles: the same colour as a pass that stores
+// them, the depth image untouched (its former contents, which the spec
+// leaves undefined), for a render area that covers only part of some tiles
+// (their buffers are loaded first), for LOAD, and across the flush a pass
+// with more than the renderer's buffered primitives makes in its middle
+// (depth written before it still hides what is drawn after it).
+TEST(Render, DepthStoreOpDontCareRendersTheSameColour) {
+  constexpr uint32_t kW = 150, kH = 100;
+  auto tri = [&](float x0, float y0, float x1, float y1, float x2, float y2, float z, std::array<float, 4> c) {
+    return std::vector<ColorVertex>{pixelVertex(x0, y0, kW, kH, z, c), pixelVertex(x1, y1, kW, kH, z, c), pixelVertex(x2, y2, kW, kH, z, c)};
+  };
+  for (const VkFormat depthFormat : {VK_FORMAT_D32_SFLOAT, VK_FORMAT_D24_UNORM_S8_UINT}) {
+    for (int scenario = 0; scenario < (depthFormat == VK_FORMAT_D32_SFLOAT ? 3 : 2); ++scenario) {
+      SCOPED_TRACE(testing::Message() << "depth format " << depthFormat << " scenario " << scenario);
+      std::vector<uint8_t> colour[2];
+      std::vector<float> depthAfter[2];
+      for (const bool discard : {false, true}) {
+        Harness h;
+        auto t = h.target(kW, kH, {VK_FORMAT_R8G8B8A8_UNORM}, depthFormat);
+        GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
+        info.depthStencil.depthTestEnable = true;
+        info.depthStencil.depthWriteEnable = true;
+        info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+        Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+        // The image's depth before the pass: 0.25 everywhere, stored.
+        Harness::Clear before;
+        before.depth = 0.25f;
+        h.render(t, [](CommandBuffer&) {}, before);
+        Buffer near = h.buffer(tri(5, 5, 5, 95, 100, 5, 0.1f, {1, 0, 0, 1}));        // in front of 0.25
+        Buffer middle = h.buffer(tri(20, 10, 20, 90, 140, 50, 0.5f, {0, 1, 0, 1}));  // behind the loaded 0.25
+        Buffer far = h.buffer(tri(0, 0, 0, 200, 300, 0, 0.7f, {0, 0, 1, 1}));        // the whole target
+        Buffer tiny = h.buffer(tri(130, 80, 130, 83, 133, 80, 0.6f, {1, 1, 0, 1}));
+        Harness::Clear pass;
+        pass.discardDepth = discard;
+        if (scenario == 0) pass.area = VkRect2D{{37, 5}, {90, 90}};  // tiles partly cleared: the rest loaded
+        if (scenario == 1) pass.load = true;                         // every tile loaded
+        h.render(t, [&](CommandBuffer& cb) {
+          VkDeviceSize off = 0;
+          h.check(cb.bindPipeline(p), "bindPipeline");
+          for (Buffer* b : {&near, &middle}) {
+            h.check(cb.bindVertexBuffers(0, {b, 1}, {&off, 1}), "bindVertexBuffers");
+            h.check(cb.draw(3), "draw");
+          }
+          if (scenario == 2) {  // more primitives than the renderer buffers: a flush inside the pass
+            h.check(cb.bindVertexBuffers(0, {&tiny, 1}, {&off, 1}), "bindVertexBuffers");
+            h.check(cb.draw(3, 70000), "draw");
+          }
+          h.check(cb.bindVertexBuffers(0, {&far, 1}, {&off, 1}), "bindVertexBuffers");
+          h.check(cb.draw(3), "draw");
+        }, pass);
+        colour[discard] = h.readRgba8(t);
+        depthAfter[discard] = h.readDepth(t);
+      }
+      ASSERT_EQ(colour[0].size(), colour[1].size());
+      EXPECT_TRUE(colour[0] == colour[1]) << "DONT_CARE changed the colour";
+      // Red (in front of everything) shows in every scenario; green and
+      // blue only where depth was cleared to 1, not where 0.25 was loaded
+      // (with LOAD: nowhere).
+      for (int ch = 0; ch < 3; ++ch) {
+        bool seen = false;
+        for (size_t i = 0; i < colour[1].size(); i += 4) seen = seen || (colour[1][i + ch] == 255 && colour[1][i + (ch + 1) % 3] == 0);
+        EXPECT_EQ(seen, ch == 0 || scenario != 1) << "channel " << ch;
+      }
+      if (scenario != 2) {  // one flush: the depth image keeps its 0.25
+        for (size_t i = 0; i < depthAfter[1].size(); ++i) ASSERT_NEAR(depthAfter[1][i], 0.25f, 1e-6) << i;
+        EXPECT_TRUE(depthAfter[0] != depthAfter[1]) << "the stored pass wrote depth";
+      }
+    }
+  }
+}
+
 struct OffsetVS {
   template <class T> using Varyings = shaders::ColorVaryings<T>;
   template <class T>

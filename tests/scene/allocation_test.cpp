@@ -64,6 +64,7 @@ TEST_P(SteadyState, FramesAllocateNothing) {
   o.workers = 2;
   o.warmupFrames = 2;
   o.frames = 3;
+  o.timedFramesStoreDepth = false;  // as the benchmark runs them (the depth kept in the tiles)
   uint64_t before = 0, after = 0;
   o.timedFramesBegin = [&] { before = gAllocations.load(); };
   o.timedFramesEnd = [&] { after = gAllocations.load(); };

@@ -473,6 +473,30 @@ TEST(SceneRender, EverySharedMeshRendersWithoutError) {
   EXPECT_GE(rendered, 100);
 }
 
+// The benchmark's frames (ExecuteOptions::timedFramesStoreDepth false:
+// the main passes' depth stored with DONT_CARE, kept in the tiles) give the
+// output of frames that store it: the demo (shadow maps, textures,
+// blending). Stencil with DONT_CARE: Render.DepthStoreOpDontCareRendersTheSameColour.
+TEST(ScenePlan, TimedFramesWithoutDepthStoreGiveTheSameOutput) {
+  Scene s = demoScene();
+  s.image.width = 200;
+  s.image.height = 150;
+  PlanResult planned = buildPlan(s);
+  ASSERT_TRUE(planned.ok) << planned.error;
+  ExecuteOptions stored, discarded;
+  stored.frames = discarded.frames = 2;
+  discarded.timedFramesStoreDepth = false;
+  const RenderOutput a = executePlan(planned.plan, stored), b = executePlan(planned.plan, discarded);
+  ASSERT_TRUE(a.ok) << a.error;
+  ASSERT_TRUE(b.ok) << b.error;
+  EXPECT_TRUE(a.color == b.color);
+  EXPECT_TRUE(a.depth == b.depth);
+  EXPECT_EQ(b.frameMs.size(), 2u);  // the output frame is not timed
+  size_t covered = 0;               // the depth is the frame's, not a blank
+  for (float z : b.depth) covered += z < 1.0f ? 1 : 0;
+  EXPECT_GT(covered, b.depth.size() / 10);
+}
+
 TEST(SceneRender, DemoSceneRendersAndIsDeterministic) {
   Scene s = demoScene();
   s.image.width = 256;

@@ -107,6 +107,7 @@ class Harness {
     bool load = false;  // keep the previous contents instead of clearing
     bool keepStencil = false;  // load the stencil aspect even when clearing depth
     std::optional<VkRect2D> area;  // the render area (default: the whole target)
+    bool discardDepth = false;     // depth (and stencil) storeOp DONT_CARE instead of STORE
   };
 
   // Records one rendering pass over the whole target, with `draws` recorded
@@ -143,6 +144,7 @@ class Harness {
       a.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
       a.loadOp = clear.load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
       a.clearValue.depthStencil = {clear.depth, clear.stencil};
+      a.storeOp = clear.discardDepth ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
       ri.depthAttachment = a;
       if (formatInfo(t.depthFormat).hasStencil) {
         ri.stencilAttachment = a;

@@ -21,6 +21,10 @@ struct LavapipeOptions {
   // wait); image.frameMs has the timed ones.
   uint32_t warmupFrames = 0;
   uint32_t frames = 1;
+  // As scene::ExecuteOptions::timedFramesStoreDepth: false records the
+  // warm-up and timed frames' main passes with depth/stencil storeOp
+  // DONT_CARE and renders the frame once more, storing them, for the output.
+  bool timedFramesStoreDepth = true;
 };
 
 struct LavapipeOutput {

@@ -125,7 +125,15 @@ class Renderer {
   // Called at the end of a render pass, after clearing an image outside one,
   // and by the command executor at the end of each command buffer: the
   // targets' memory holds the results only after a flush.
-  void flush();
+  //
+  // discardDepthStencil: nothing reads the depth/stencil target's contents
+  // after this flush (a render pass that stores neither aspect, storeOp
+  // DONT_CARE, ends with it). Each tile then keeps its part of the target
+  // in a buffer of its own, cleared or loaded from the image at the start,
+  // and never writes it back: the image keeps its former contents (which
+  // the spec leaves undefined after such a pass) and the frame saves the
+  // target's memory traffic.
+  void flush(bool discardDepthStencil = false);
   // Queue a fill of `rect` (clipped to the framebuffer) of a colour target /
   // the depth-stencil target with one value, in order with the draws: the
   // back end clears each tile just before shading it, while it is in cache.

@@ -121,6 +121,11 @@ struct ExecuteOptions {
   uint32_t warmupFrames = 0;
   uint32_t frames = 1;
   bool avx512 = true;  // DeviceCreateInfo::avx512
+  // false: the warm-up and timed frames store no depth or stencil in their
+  // main passes (storeOp DONT_CARE, as a frame whose depth no one reads;
+  // softvk then keeps the target in its tiles), and one more frame,
+  // untimed, stores them for the output.
+  bool timedFramesStoreDepth = true;
   // Called just before the first timed submit and just after the last
   // timed fence wait (e.g. to count allocations in steady state).
   std::function<void()> timedFramesBegin, timedFramesEnd;
