@@ -279,6 +279,19 @@ struct PendingDraw {
   }
 };
 
+// A tile's own depth/stencil buffer (Renderer::flush with
+// discardDepthStencil): the tile's texels at kTileSize texels per row.
+constexpr size_t kMaxDepthStencilTexelBytes = 8;
+struct TileDepthStencil {
+  alignas(64) std::byte texels[size_t{kTileSize} * kTileSize * kMaxDepthStencilTexelBytes];
+};
+
+// What one executor of the back end works in, tile after tile.
+struct TileScratch {
+  std::vector<QuadCoverage> quads;          // one primitive's quads in the tile: reserved for all of them
+  std::unique_ptr<TileDepthStencil> depth;  // made by the first flush that keeps depth/stencil in the tiles
+};
+
 }  // namespace
 
 struct Renderer::Scratch {
@@ -297,6 +310,10 @@ struct Renderer::Scratch {
   std::vector<std::unique_ptr<PendingDraw>> pending;
   size_t pendingCount = 0;
   Framebuffer framebuffer;
+  // Per executor of the pool, made on the caller's thread (not thread_local
+  // on first use: a pool thread that a warm-up frame never woke would then
+  // allocate in a later frame).
+  std::vector<TileScratch> tiles;
 
   PendingDraw& nextPending() {
     if (pendingCount == pending.size()) pending.push_back(std::make_unique<PendingDraw>());
@@ -317,17 +334,15 @@ bool cpuHasX86_64V4() {
 }
 
 Renderer::Renderer(uint32_t workerCount, bool allowAvx512)
-    : pool_(workerCount), scratch_(std::make_unique<Scratch>()), avx512_(allowAvx512 && cpuHasX86_64V4()) {}
+    : pool_(workerCount), scratch_(std::make_unique<Scratch>()), avx512_(allowAvx512 && cpuHasX86_64V4()) {
+  scratch_->tiles.resize(pool_.executorCount());
+  // A tile's quads are aligned to even coordinates, each pixel in at most
+  // one of a primitive's: never more than a quarter of the tile's pixels.
+  for (TileScratch& t : scratch_->tiles) t.quads.reserve(size_t{kTileSize} * kTileSize / 4);
+}
 Renderer::~Renderer() = default;
 
 namespace {
-
-// A tile's own depth/stencil buffer (Renderer::flush with
-// discardDepthStencil): the tile's texels at kTileSize texels per row.
-constexpr size_t kMaxDepthStencilTexelBytes = 8;
-struct TileDepthStencil {
-  alignas(64) std::byte texels[size_t{kTileSize} * kTileSize * kMaxDepthStencilTexelBytes];
-};
 
 // The base address through which the back end's arithmetic on a target
 // (data + y·pitch + x·texelBytes) reaches texel (x, y) of `tile` in the
@@ -361,13 +376,18 @@ bool tileStartsCleared(const std::vector<std::unique_ptr<PendingDraw>>& pending,
 // tileDepthStencil: the depth/stencil target lives in a tile buffer for the
 // flush (Renderer::flush's discardDepthStencil).
 void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount,
-                std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, DrawStats& stats, bool avx512,
-                bool tileDepthStencil) {
+                std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, std::vector<TileScratch>& scratch,
+                DrawStats& stats, bool avx512, bool tileDepthStencil) {
   const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
   const uint32_t tileCount = tilesX * tilesY;
   quadCounts.assign(tileCount, 0);  // reused: no allocation per flush once grown
-  pool.parallelForAffine(tileCount, [&](uint32_t task) {
-    thread_local std::vector<QuadCoverage> quads;
+  if (tileDepthStencil) {
+    for (TileScratch& t : scratch) {
+      if (t.depth == nullptr) t.depth = std::make_unique<TileDepthStencil>();
+    }
+  }
+  pool.parallelForAffineOnExecutors(tileCount, [&](uint32_t task, uint32_t executor) {
+    std::vector<QuadCoverage>& quads = scratch[executor].quads;
     // Tasks run column by column, worker w starting on the w-th share of
     // the columns (then helping with the others): each flush gives a worker
     // mostly the same tiles, whose targets the previous frame left in its
@@ -387,10 +407,8 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
     std::byte* depthData = image.data;
     size_t depthPitch = image.rowPitch;
     if (tileDepthStencil) {
-      thread_local std::unique_ptr<TileDepthStencil> buffer;  // allocated once per worker
-      if (buffer == nullptr) buffer = std::make_unique<TileDepthStencil>();
       depthPitch = size_t{kTileSize} * image.texelBytes;
-      depthData = tileBase(*buffer, rect, depthPitch, image.texelBytes);
+      depthData = tileBase(*scratch[executor].depth, rect, depthPitch, image.texelBytes);
       if (!tileStartsCleared(pending, pendingCount, image.data, rect)) {
         const size_t rowBytes = static_cast<size_t>(rect.x1 - rect.x0) * image.texelBytes;
         for (int32_t y = rect.y0; y < rect.y1; ++y) {
@@ -473,7 +491,8 @@ void Renderer::flush(bool discardDepthStencil) {
   const DepthStencilTarget& ds = sc.framebuffer.depthStencil;
   const bool tileDepthStencil = discardDepthStencil && ds.data != nullptr && ds.texelBytes <= kMaxDepthStencilTexelBytes;
   if (sc.pendingCount > 0) {
-    runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, stats_, avx512_, tileDepthStencil);
+    runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, sc.tiles, stats_, avx512_,
+               tileDepthStencil);
   }
   stats_.primitivesSetUp += sc.bufferedPrimitives;
   sc.pendingCount = 0;

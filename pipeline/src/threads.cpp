@@ -45,10 +45,10 @@ WorkerPool::~WorkerPool() {
   for (std::thread& t : threads_) t.join();
 }
 
-void WorkerPool::run(uint32_t count, void (*fn)(void*, uint32_t), void* ctx, bool affine) {
+void WorkerPool::run(uint32_t count, void (*fn)(void*, uint32_t, uint32_t), void* ctx, bool affine) {
   if (count == 0) return;
   if (threads_.empty()) {
-    for (uint32_t i = 0; i < count; ++i) fn(ctx, i);
+    for (uint32_t i = 0; i < count; ++i) fn(ctx, i, 0);
     return;
   }
   std::lock_guard runLock(runMutex_);
@@ -84,11 +84,11 @@ void WorkerPool::runIndices(uint32_t self, std::unique_lock<std::mutex>& lock) {
   const bool poolThread = self != 0;
   uint32_t i;
   while (takeIndex(self, &i)) {
-    void (*fn)(void*, uint32_t) = fn_;
+    void (*fn)(void*, uint32_t, uint32_t) = fn_;
     void* ctx = ctx_;
     if (poolThread) inFlight_.fetch_add(1);
     lock.unlock();
-    fn(ctx, i);
+    fn(ctx, i, self);
     lock.lock();
     if (poolThread && inFlight_.fetch_sub(1) == 1) done_.notify_one();
   }

@@ -3,6 +3,7 @@
 // calling thread is one of the executors.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <thread>
@@ -70,6 +71,46 @@ TEST(WorkerPool, AffineSharesAreContiguousAndShared) {
   uint32_t helped = 0;
   for (uint32_t i = 1; i < 100; ++i) helped += who[i] == who[100] ? 1 : 0;
   EXPECT_GT(helped, 0u);
+}
+
+// parallelForAffineOnExecutors: every index once, the executor in range,
+// one thread per executor (0 being the caller) and never two indices on
+// one executor at a time, so per-executor scratch needs no lock.
+TEST(WorkerPool, ExecutorIndicesNameOneThreadEachAndNeverOverlap) {
+  for (uint32_t workers : {0u, 1u, 2u, 5u}) {
+    WorkerPool pool(workers);
+    ASSERT_EQ(pool.executorCount(), std::max(workers, 1u));
+    for (uint32_t round = 0; round < 3; ++round) {
+      const uint32_t count = 500;
+      std::vector<std::atomic<int>> calls(count);
+      std::vector<std::atomic<int>> busy(pool.executorCount());
+      std::vector<std::thread::id> thread(pool.executorCount());
+      std::vector<std::thread::id> who(count);
+      std::vector<uint32_t> executorOf(count);
+      std::atomic<int> overlaps{0}, outOfRange{0};
+      pool.parallelForAffineOnExecutors(count, [&](uint32_t i, uint32_t e) {
+        calls[i].fetch_add(1);
+        if (e >= pool.executorCount()) {
+          outOfRange.fetch_add(1);
+          return;
+        }
+        if (busy[e].fetch_add(1) != 0) overlaps.fetch_add(1);
+        who[i] = std::this_thread::get_id();
+        executorOf[i] = e;
+        std::this_thread::sleep_for(std::chrono::microseconds(i % 7 == 0 ? 20 : 0));
+        busy[e].fetch_sub(1);
+      });
+      ASSERT_EQ(outOfRange.load(), 0);
+      EXPECT_EQ(overlaps.load(), 0);
+      for (uint32_t i = 0; i < count; ++i) {
+        ASSERT_EQ(calls[i].load(), 1) << "index " << i;
+        const uint32_t e = executorOf[i];
+        if (thread[e] == std::thread::id{}) thread[e] = who[i];
+        ASSERT_EQ(thread[e], who[i]) << "executor " << e << " ran on two threads";
+        ASSERT_EQ(who[i] == std::this_thread::get_id(), e == 0) << "executor " << e << ": 0 is the caller, the others pool threads";
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -39,11 +39,12 @@ class WorkerPool {
 
   // The count it was made with (0: synchronous; the executors are max(1, it)).
   uint32_t workerCount() const { return workers_; }
+  uint32_t executorCount() const { return static_cast<uint32_t>(shareNext_.size()); }
 
   // Calls fn(i) for every i in [0, count); returns when all calls are done.
   template <class F>
   void parallelFor(uint32_t count, F&& fn) {
-    run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, false);
+    run(count, [](void* c, uint32_t i, uint32_t) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, false);
   }
   // The same, but executor w (0: the caller) takes the indices of the w-th
   // contiguous share of [0, count) first, and only then helps with the
@@ -53,7 +54,17 @@ class WorkerPool {
   // finds it in its own cache.
   template <class F>
   void parallelForAffine(uint32_t count, F&& fn) {
-    run(count, [](void* c, uint32_t i) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, true);
+    run(count, [](void* c, uint32_t i, uint32_t) { (*static_cast<std::remove_reference_t<F>*>(c))(i); }, &fn, true);
+  }
+  // parallelForAffine calling fn(i, executor), where executor, in
+  // [0, executorCount()), is the one running index i (0: the caller). An
+  // executor runs one index at a time, so fn may use scratch owned per
+  // executor, made before the call: unlike thread_local scratch made on
+  // first use, it cannot be allocated in whichever later call first finds
+  // a pool thread awake.
+  template <class F>
+  void parallelForAffineOnExecutors(uint32_t count, F&& fn) {
+    run(count, [](void* c, uint32_t i, uint32_t e) { (*static_cast<std::remove_reference_t<F>*>(c))(i, e); }, &fn, true);
   }
 
   // How long a pool thread spins for the next call before it sleeps, and
@@ -61,7 +72,7 @@ class WorkerPool {
   static constexpr std::chrono::microseconds kSpin{200};
 
  private:
-  void run(uint32_t count, void (*fn)(void*, uint32_t), void* ctx, bool affine);
+  void run(uint32_t count, void (*fn)(void*, uint32_t, uint32_t), void* ctx, bool affine);
   void workerLoop(uint32_t self);
   void runIndices(uint32_t self, std::unique_lock<std::mutex>& lock);  // takes and runs indices until none is left
   bool takeIndex(uint32_t self, uint32_t* index);                        // under mutex_
@@ -74,7 +85,7 @@ class WorkerPool {
   std::atomic<uint64_t> generation_{0};  // one per call; written under mutex_, read spinning without it
   std::atomic<bool> stop_{false};
   std::atomic<uint32_t> inFlight_{0};  // indices being run by pool threads; written under mutex_
-  void (*fn_)(void*, uint32_t) = nullptr;
+  void (*fn_)(void*, uint32_t, uint32_t) = nullptr;
   void* ctx_ = nullptr;
   uint32_t count_ = 0;
   uint32_t next_ = 0;  // next index to hand out (under mutex_)
