@@ -4,6 +4,10 @@
 #include <algorithm>
 #include <cstring>
 
+#if defined(__AVX2__)
+#include <immintrin.h>
+#endif
+
 #include "softvk/pipeline/clipper.hpp"
 #include "softvk/pipeline/format.hpp"
 #include "softvk/pipeline/primitive_assembly.hpp"
@@ -234,8 +238,26 @@ void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, co
   processTriangle(fe, chunk, v0, v1, v2, codes[vertexSlots[0]], codes[vertexSlots[1]], codes[vertexSlots[2]]);
 }
 
-// Applies the part of a clear inside `tile`.
-void applyClear(const QueuedClear& c, const PixelRect& tile) {
+// Stores `width` copies of the 4-byte texel `v` from p on, with streaming
+// (non-temporal) stores where 32-byte aligned: the lines go to memory
+// without first being read into the cache. The caller fences (_mm_sfence)
+// before anything else reads them.
+void streamRow4(std::byte* p, size_t width, uint32_t v) {
+  size_t x = 0;
+#if defined(__AVX2__)
+  for (; x < width && (reinterpret_cast<uintptr_t>(p + x * 4) & 31) != 0; ++x) std::memcpy(p + x * 4, &v, 4);
+  const __m256i eight = _mm256_set1_epi32(static_cast<int32_t>(v));
+  for (; x + 8 <= width; x += 8) _mm256_stream_si256(reinterpret_cast<__m256i*>(p + x * 4), eight);
+#endif
+  for (; x < width; ++x) std::memcpy(p + x * 4, &v, 4);
+}
+
+// Applies the part of a clear inside `tile`. stream: no later entry of the
+// flush reads or writes the tile (it has no primitive binned), so a clear of
+// 4-byte texels goes straight to memory (streamRow4), not through the
+// cache: a tile that only gets cleared costs a write of its lines instead
+// of a read for ownership and a write back.
+void applyClear(const QueuedClear& c, const PixelRect& tile, bool stream = false) {
   const int32_t x0 = std::max(tile.x0, c.rect.offset.x), y0 = std::max(tile.y0, c.rect.offset.y);
   const auto x1 = static_cast<int32_t>(std::min<int64_t>(tile.x1, int64_t{c.rect.offset.x} + c.rect.extent.width));
   const auto y1 = static_cast<int32_t>(std::min<int64_t>(tile.y1, int64_t{c.rect.offset.y} + c.rect.extent.height));
@@ -251,7 +273,11 @@ void applyClear(const QueuedClear& c, const PixelRect& tile) {
     } else if (c.texelBytes == 4) {
       uint32_t v;
       std::memcpy(&v, c.texel.data(), 4);
-      for (size_t x = 0; x < width; ++x) std::memcpy(p + x * 4, &v, 4);
+      if (stream) {
+        streamRow4(p, width, v);
+      } else {
+        for (size_t x = 0; x < width; ++x) std::memcpy(p + x * 4, &v, 4);
+      }
     } else {
       for (size_t x = 0; x < width; ++x, p += c.texelBytes) std::memcpy(p, c.texel.data(), c.texelBytes);
     }
@@ -279,17 +305,19 @@ struct PendingDraw {
   }
 };
 
-// A tile's own depth/stencil buffer (Renderer::flush with
-// discardDepthStencil): the tile's texels at kTileSize texels per row.
-constexpr size_t kMaxDepthStencilTexelBytes = 8;
-struct TileDepthStencil {
-  alignas(64) std::byte texels[size_t{kTileSize} * kTileSize * kMaxDepthStencilTexelBytes];
+// A tile's own copy of a target (runBackEnd's TileTargets): the tile's
+// texels at kTileSize texels per row.
+constexpr size_t kMaxTileTexelBytes = 8;
+struct TileTexels {
+  alignas(64) std::byte texels[size_t{kTileSize} * kTileSize * kMaxTileTexelBytes];
 };
 
-// What one executor of the back end works in, tile after tile.
+// What one executor of the back end works in, tile after tile. The buffers
+// are made by the first flush that has a target for them.
 struct TileScratch {
-  std::vector<QuadCoverage> quads;          // one primitive's quads in the tile: reserved for all of them
-  std::unique_ptr<TileDepthStencil> depth;  // made by the first flush that keeps depth/stencil in the tiles
+  std::vector<QuadCoverage> quads;    // one primitive's quads in the tile: reserved for all of them
+  std::unique_ptr<TileTexels> depth;  // the depth/stencil target of a flush that discards it
+  std::array<std::unique_ptr<TileTexels>, kMaxColorAttachments> color;
 };
 
 }  // namespace
@@ -349,45 +377,189 @@ namespace {
 // tile buffer, at `pitch` bytes per buffer row. The base itself lies
 // outside the buffer, so it is formed as an integer; only addresses of
 // the tile's texels, inside the buffer, are ever formed from it.
-std::byte* tileBase(TileDepthStencil& buffer, const PixelRect& tile, size_t pitch, uint32_t texelBytes) {
+std::byte* tileBase(TileTexels& buffer, const PixelRect& tile, size_t pitch, uint32_t texelBytes) {
   const uintptr_t origin = static_cast<uintptr_t>(tile.y0) * pitch + static_cast<uintptr_t>(tile.x0) * texelBytes;
   return reinterpret_cast<std::byte*>(reinterpret_cast<uintptr_t>(buffer.texels) - origin);
 }
 
-// Whether the first of the queued entries that touches the depth/stencil
-// target at `data` replaces every byte of the tile's texels (a whole-texel
-// clear covering the tile), so that the tile buffer need not be loaded.
+// Whether the first of the queued entries that touches the target at
+// `data` replaces every byte of the tile's texels (a whole-texel clear
+// covering the tile), so that a tile buffer of it need not be loaded.
 bool tileStartsCleared(const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount, const std::byte* data,
                        const PixelRect& tile) {
   for (size_t d = 0; d < pendingCount; ++d) {
     const PendingDraw& pd = *pending[d];
     if (!pd.isClear) return false;
     const QueuedClear& c = pd.clear;
-    if (c.data != data) continue;  // a colour clear
+    if (c.data != data) continue;  // a clear of another target
     return c.wholeTexel && c.rect.offset.x <= tile.x0 && c.rect.offset.y <= tile.y0 &&
            int64_t{c.rect.offset.x} + c.rect.extent.width >= tile.x1 && int64_t{c.rect.offset.y} + c.rect.extent.height >= tile.y1;
   }
   return false;
 }
 
+// Copies `bytes` bytes to dst with streaming stores where dst is 32-byte
+// aligned (as streamRow4; the caller fences).
+void streamCopy(std::byte* dst, const std::byte* src, size_t bytes) {
+  size_t k = 0;
+#if defined(__AVX2__)
+  k = std::min(bytes, (32 - (reinterpret_cast<uintptr_t>(dst) & 31)) & 31);
+  std::memcpy(dst, src, k);
+  for (; k + 32 <= bytes; k += 32) {
+    _mm256_stream_si256(reinterpret_cast<__m256i*>(dst + k), _mm256_loadu_si256(reinterpret_cast<const __m256i*>(src + k)));
+  }
+#endif
+  std::memcpy(dst + k, src + k, bytes - k);
+}
+
+// The targets as one tile's entries address them: the images, or this
+// executor's tile buffers, which stay in its cache while the tile runs.
+//  - Depth/stencil, when the flush discards it (Renderer::flush's
+//    discardDepthStencil): loaded from the image unless the tile starts
+//    with a clear of it (or has no draw), never written back.
+//  - Any target of at most kMaxTileTexelBytes per texel, colour or a
+//    stored depth/stencil, in a tile with a draw that starts by clearing
+//    the whole tile: written to the image at the end with streaming
+//    stores, so the image's lines are never read into the cache (a clear
+//    through the cache reads each line for ownership first, and the images
+//    are far larger than the cache).
+// A tile with no draw keeps its other targets in the images, its clears
+// of 4-byte texels streamed (applyClear's stream). The values are the same
+// whichever way a tile goes.
+class TileTargets {
+ public:
+  TileTargets(const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount, const Framebuffer& fb, TileScratch& scratch,
+              const PixelRect& rect, bool drawn, bool depthInTile)
+      : fb_(fb), rect_(rect), drawn_(drawn) {
+    const DepthStencilTarget& image = fb.depthStencil;
+    depthData_ = image.data;
+    depthPitch_ = image.rowPitch;
+    const bool depthCleared = image.data != nullptr && drawn && tileStartsCleared(pending, pendingCount, image.data, rect);
+    depthStored_ = !depthInTile && depthCleared && scratch.depth != nullptr && image.texelBytes <= kMaxTileTexelBytes;
+    if (depthInTile || depthStored_) {
+      depthPitch_ = size_t{kTileSize} * image.texelBytes;
+      depthData_ = tileBase(*scratch.depth, rect, depthPitch_, image.texelBytes);
+      // (A tile without a draw never reads it: its contents do not matter.)
+      if (depthInTile && drawn && !depthCleared) {
+        const size_t rowBytes = static_cast<size_t>(rect.x1 - rect.x0) * image.texelBytes;
+        const size_t x0 = static_cast<size_t>(rect.x0) * image.texelBytes;
+        for (int32_t y = rect.y0; y < rect.y1; ++y) {
+          std::memcpy(depthData_ + static_cast<size_t>(y) * depthPitch_ + x0, image.data + static_cast<size_t>(y) * image.rowPitch + x0, rowBytes);
+        }
+      }
+    }
+    if (!drawn) return;
+    for (uint32_t i = 0; i < fb.colorCount; ++i) {
+      const ColorTarget& c = fb.color[i];
+      if (scratch.color[i] == nullptr || c.data == nullptr || c.texelBytes > kMaxTileTexelBytes ||
+          !tileStartsCleared(pending, pendingCount, c.data, rect)) {
+        continue;
+      }
+      colorData_[i] = tileBase(*scratch.color[i], rect, size_t{kTileSize} * c.texelBytes, c.texelBytes);
+      held_ = true;
+    }
+  }
+
+  // The clear as the tile applies it.
+  void clear(const QueuedClear& c) {
+    QueuedClear own = c;
+    if (rebase(own.data, own.rowPitch)) {
+      applyClear(own, rect_);
+      return;
+    }
+    applyClear(c, rect_, !drawn_);
+    streamed_ = streamed_ || !drawn_;
+  }
+  // A draw's depth/stencil and output operations as the tile addresses them
+  // (`ops` when no target of it is in a tile buffer, else `copy`).
+  DepthStencilOps depthStencil(const DepthStencilOps& ops) const {
+    DepthStencilOps own = ops;
+    if (own.target.data == fb_.depthStencil.data) {
+      own.target.data = depthData_;
+      own.target.rowPitch = depthPitch_;
+    }
+    return own;
+  }
+  const OutputMergerOps* output(const OutputMergerOps& ops, OutputMergerOps& copy) const {
+    if (!held_) return &ops;
+    copy = ops;
+    for (uint32_t i = 0; i < copy.colorCount; ++i) rebase(copy.color[i].data, copy.color[i].rowPitch);
+    return &copy;
+  }
+
+  // The end of the tile: the held colour written to the images, and the
+  // streaming stores fenced, before the flush returns.
+  void finish() {
+    if (depthStored_) writeBack(fb_.depthStencil.data, fb_.depthStencil.rowPitch, depthData_, fb_.depthStencil.texelBytes);
+    for (uint32_t i = 0; i < fb_.colorCount; ++i) {
+      if (colorData_[i] != nullptr) writeBack(fb_.color[i].data, fb_.color[i].rowPitch, colorData_[i], fb_.color[i].texelBytes);
+    }
+#if defined(__AVX2__)
+    if (held_ || depthStored_ || streamed_) _mm_sfence();
+#endif
+  }
+
+ private:
+  // The tile's texels from the buffer addressed through `buffer` (tileBase)
+  // to the image, streamed.
+  void writeBack(std::byte* image, size_t rowPitch, const std::byte* buffer, uint32_t texelBytes) const {
+    const size_t pitch = size_t{kTileSize} * texelBytes, x0 = static_cast<size_t>(rect_.x0) * texelBytes;
+    const size_t rowBytes = static_cast<size_t>(rect_.x1 - rect_.x0) * texelBytes;
+    for (int32_t y = rect_.y0; y < rect_.y1; ++y) {
+      streamCopy(image + static_cast<size_t>(y) * rowPitch + x0, buffer + static_cast<size_t>(y) * pitch + x0, rowBytes);
+    }
+  }
+
+  // Points (data, rowPitch) of an image target at its tile buffer, if it
+  // has one; whether it did.
+  bool rebase(std::byte*& data, size_t& rowPitch) const {
+    if (data == nullptr) return false;
+    if (data == fb_.depthStencil.data && depthData_ != fb_.depthStencil.data) {
+      data = depthData_;
+      rowPitch = depthPitch_;
+      return true;
+    }
+    for (uint32_t i = 0; i < fb_.colorCount; ++i) {
+      if (colorData_[i] != nullptr && data == fb_.color[i].data) {
+        data = colorData_[i];
+        rowPitch = size_t{kTileSize} * fb_.color[i].texelBytes;
+        return true;
+      }
+    }
+    return false;
+  }
+
+  const Framebuffer& fb_;
+  PixelRect rect_;
+  bool drawn_;
+  std::byte* depthData_ = nullptr;
+  size_t depthPitch_ = 0;
+  bool depthStored_ = false;  // depth/stencil held in the tile buffer, written back at the end
+  std::array<std::byte*, kMaxColorAttachments> colorData_{};  // nullptr: in the image
+  bool held_ = false, streamed_ = false;
+};
+
 // Back end: every tile visits the pending draws in order, each draw's
 // chunks in order and their primitives in order, so each pixel sees the
 // primitives of the whole batch in API order while its tile stays in cache.
-// tileDepthStencil: the depth/stencil target lives in a tile buffer for the
+// depthInTile: the depth/stencil target lives in a tile buffer for the
 // flush (Renderer::flush's discardDepthStencil).
 void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>>& pending, size_t pendingCount,
                 std::vector<Chunk>& chunks, const Framebuffer& fb, std::vector<uint64_t>& quadCounts, std::vector<TileScratch>& scratch,
-                DrawStats& stats, bool avx512, bool tileDepthStencil) {
+                DrawStats& stats, bool avx512, bool depthInTile) {
   const uint32_t tilesX = (fb.width + kTileSize - 1) / kTileSize, tilesY = (fb.height + kTileSize - 1) / kTileSize;
   const uint32_t tileCount = tilesX * tilesY;
   quadCounts.assign(tileCount, 0);  // reused: no allocation per flush once grown
-  if (tileDepthStencil) {
-    for (TileScratch& t : scratch) {
-      if (t.depth == nullptr) t.depth = std::make_unique<TileDepthStencil>();
+  const bool depthFits = fb.depthStencil.data != nullptr && fb.depthStencil.texelBytes <= kMaxTileTexelBytes;
+  for (TileScratch& t : scratch) {
+    if (depthFits && t.depth == nullptr) t.depth = std::make_unique<TileTexels>();
+    for (uint32_t i = 0; i < fb.colorCount; ++i) {
+      const bool fits = fb.color[i].data != nullptr && fb.color[i].texelBytes <= kMaxTileTexelBytes;
+      if (fits && t.color[i] == nullptr) t.color[i] = std::make_unique<TileTexels>();
     }
   }
   pool.parallelForAffineOnExecutors(tileCount, [&](uint32_t task, uint32_t executor) {
-    std::vector<QuadCoverage>& quads = scratch[executor].quads;
+    TileScratch& own = scratch[executor];
     // Tasks run column by column, worker w starting on the w-th share of
     // the columns (then helping with the others): each flush gives a worker
     // mostly the same tiles, whose targets the previous frame left in its
@@ -400,41 +572,22 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
     const PixelRect rect{tx * kTileSize, ty * kTileSize, std::min<int32_t>((tx + 1) * kTileSize, static_cast<int32_t>(fb.width)),
                          std::min<int32_t>((ty + 1) * kTileSize, static_cast<int32_t>(fb.height))};
     uint64_t tileQuads = 0;  // written once per tile: no false sharing between workers
-    // The depth/stencil target as the tile's entries address it: the image,
-    // or this worker's tile buffer (loaded from the image unless the tile
-    // starts with a clear of it).
-    const DepthStencilTarget& image = fb.depthStencil;
-    std::byte* depthData = image.data;
-    size_t depthPitch = image.rowPitch;
-    if (tileDepthStencil) {
-      depthPitch = size_t{kTileSize} * image.texelBytes;
-      depthData = tileBase(*scratch[executor].depth, rect, depthPitch, image.texelBytes);
-      if (!tileStartsCleared(pending, pendingCount, image.data, rect)) {
-        const size_t rowBytes = static_cast<size_t>(rect.x1 - rect.x0) * image.texelBytes;
-        for (int32_t y = rect.y0; y < rect.y1; ++y) {
-          const size_t x0 = static_cast<size_t>(rect.x0) * image.texelBytes;
-          std::memcpy(depthData + static_cast<size_t>(y) * depthPitch + x0, image.data + static_cast<size_t>(y) * image.rowPitch + x0, rowBytes);
-        }
-      }
+    // Whether any draw of the flush has a primitive binned in the tile.
+    bool drawn = false;
+    for (size_t d = 0; d < pendingCount && !drawn; ++d) {
+      const PendingDraw& pd = *pending[d];
+      for (size_t c = pd.chunkBegin; c < pd.chunkEnd && !drawn; ++c) drawn = !chunks[c].bins[tile].empty();
     }
+    TileTargets targets(pending, pendingCount, fb, own, rect, drawn, depthInTile);
+    OutputMergerOps outputCopy;
     for (size_t d = 0; d < pendingCount; ++d) {
       const PendingDraw& pd = *pending[d];
       if (pd.isClear) {
-        if (tileDepthStencil && pd.clear.data == image.data) {
-          QueuedClear c = pd.clear;
-          c.data = depthData;
-          c.rowPitch = depthPitch;
-          applyClear(c, rect);
-        } else {
-          applyClear(pd.clear, rect);
-        }
+        targets.clear(pd.clear);
         continue;
       }
-      DepthStencilOps ds = pd.ds;  // its target, as this tile addresses it
-      if (ds.target.data == image.data) {
-        ds.target.data = depthData;
-        ds.target.rowPitch = depthPitch;
-      }
+      const DepthStencilOps ds = targets.depthStencil(pd.ds);
+      const OutputMergerOps* output = targets.output(pd.om, outputCopy);
       const DrawCall& call = pd.call;
       const auto fragment = avx512 && call.program->fragmentAvx512 != nullptr ? call.program->fragmentAvx512 : call.program->fragment;
       for (size_t c = pd.chunkBegin; c < pd.chunkEnd; ++c) {
@@ -453,22 +606,23 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
             prefetchLines(chunk.planes.data() + static_cast<size_t>(ahead) * varyings, sizeof(Plane) * varyings);
           }
           const PrimitiveSetup& s = chunk.setups[bin[k]];
-          quads.clear();
-          rasterizePrimitive(s, rect, quads);
-          if (quads.empty()) continue;
+          own.quads.clear();
+          rasterizePrimitive(s, rect, own.quads);
+          if (own.quads.empty()) continue;
           FragmentJob job;
           job.primitive = &s;
           job.planes = chunk.planes.data() + s.planeOffset;
-          job.quads = quads.data();
-          job.quadCount = static_cast<uint32_t>(quads.size());
+          job.quads = own.quads.data();
+          job.quadCount = static_cast<uint32_t>(own.quads.size());
           job.resources = call.resources;
           job.depthStencil = &ds;
-          job.output = &pd.om;
+          job.output = output;
           fragment(call.program->fragmentShader.get(), job);
-          tileQuads += quads.size();
+          tileQuads += own.quads.size();
         }
       }
     }
+    targets.finish();
     quadCounts[tile] = tileQuads;
   });
   for (uint64_t q : quadCounts) stats.quadsShaded += q;
@@ -489,10 +643,10 @@ bool sameTargets(const Framebuffer& a, const Framebuffer& b) {
 void Renderer::flush(bool discardDepthStencil) {
   Scratch& sc = *scratch_;
   const DepthStencilTarget& ds = sc.framebuffer.depthStencil;
-  const bool tileDepthStencil = discardDepthStencil && ds.data != nullptr && ds.texelBytes <= kMaxDepthStencilTexelBytes;
+  const bool depthInTile = discardDepthStencil && ds.data != nullptr && ds.texelBytes <= kMaxTileTexelBytes;
   if (sc.pendingCount > 0) {
     runBackEnd(pool_, sc.pending, sc.pendingCount, sc.chunks, sc.framebuffer, sc.quadCounts, sc.tiles, stats_, avx512_,
-               tileDepthStencil);
+               depthInTile);
   }
   stats_.primitivesSetUp += sc.bufferedPrimitives;
   sc.pendingCount = 0;

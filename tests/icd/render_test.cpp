@@ -30,6 +30,15 @@ const uint8_t* pixel(const std::vector<uint8_t>& rgba, uint32_t w, uint32_t x, u
   return &rgba[(size_t{y} * w + x) * 4];
 }
 
+// The basic colour shaders with depth test LESS and depth writes, into `t`.
+Pipeline depthTestedColorPipeline(Harness& h, Harness::Target& t) {
+  GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
+  info.depthStencil.depthTestEnable = true;
+  info.depthStencil.depthWriteEnable = true;
+  info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+  return h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+}
+
 // Draws `v` as `topology` with the basic colour shaders into `t`.
 void drawColored(Harness& h, Harness::Target& t, const std::vector<ColorVertex>& v,
                  GraphicsPipelineCreateInfo info, const Harness::Clear& clear = {}) {
@@ -343,11 +352,7 @@ TEST(Render, LoadOpClearsCoverTheRenderAreaAcrossTiles) {
   Harness h;
   constexpr uint32_t kW = 150, kH = 100;
   auto t = h.target(kW, kH, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D24_UNORM_S8_UINT);
-  GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
-  info.depthStencil.depthTestEnable = true;
-  info.depthStencil.depthWriteEnable = true;
-  info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
-  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+  Pipeline p = depthTestedColorPipeline(h, t);
   // Pass 1: everything cleared (colour 0.2, depth 0.25, stencil 7), no draws.
   Harness::Clear first;
   first.color = {0.2f, 0.2f, 0.2f, 1.0f};
@@ -423,11 +428,7 @@ TEST(Render, DepthStoreOpDontCareRendersTheSameColour) {
       for (const bool discard : {false, true}) {
         Harness h;
         auto t = h.target(kW, kH, {VK_FORMAT_R8G8B8A8_UNORM}, depthFormat);
-        GraphicsPipelineCreateInfo info = withColorVertexInput(h.pipelineInfo(t));
-        info.depthStencil.depthTestEnable = true;
-        info.depthStencil.depthWriteEnable = true;
-        info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
-        Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+        Pipeline p = depthTestedColorPipeline(h, t);
         // The image's depth before the pass: 0.25 everywhere, stored.
         Harness::Clear before;
         before.depth = 0.25f;
@@ -473,6 +474,71 @@ TEST(Render, DepthStoreOpDontCareRendersTheSameColour) {
       }
     }
   }
+}
+
+// The back end's ways with a tile's targets give the values of a plain
+// clear and draw: tiles without a primitive get their clears streamed to
+// memory (rows that start and end off the streaming stores' 32-byte
+// alignment), a tile with a draw that starts by clearing all of it keeps
+// its colour in a tile buffer written back at the end, and a tile with a
+// draw that is only partly cleared works on the image. The render area
+// lies inside the target (the rest keeps the previous pass's values);
+// colour and a stored D32 depth.
+TEST(Render, TilesClearedDrawnAndUntouchedKeepEveryValue) {
+  constexpr uint32_t kW = 200, kH = 130;  // 4 x 3 tiles, the last column and row partial
+  Harness h;
+  auto t = h.target(kW, kH, {VK_FORMAT_R8G8B8A8_UNORM}, VK_FORMAT_D32_SFLOAT);
+  Pipeline p = depthTestedColorPipeline(h, t);
+  Harness::Clear first;
+  first.color = {1, 0, 0, 1};
+  first.depth = 0.75f;
+  h.render(t, [](CommandBuffer&) {}, first);
+  // Second pass: a render area from (3, 7) to the bottom edge, cleared to
+  // green and depth 0.5; blue triangles at depth 0.25 inside tile (1, 1)
+  // (cleared whole) and inside tile (0, 0) (cleared in part).
+  const VkRect2D area{{3, 7}, {190, 123}};
+  auto tri = [&](float x0, float y0, float x1, float y1, float x2, float y2) {
+    return std::vector<ColorVertex>{pixelVertex(x0, y0, kW, kH, 0.25f, {0, 0, 1, 1}), pixelVertex(x1, y1, kW, kH, 0.25f, {0, 0, 1, 1}),
+                                    pixelVertex(x2, y2, kW, kH, 0.25f, {0, 0, 1, 1})};
+  };
+  Buffer whole = h.buffer(tri(70, 70, 70, 120, 120, 70)), part = h.buffer(tri(10, 10, 10, 50, 50, 10));
+  Harness::Clear second;
+  second.color = {0, 1, 0, 1};
+  second.depth = 0.5f;
+  second.area = area;
+  h.render(t, [&](CommandBuffer& cb) {
+    VkDeviceSize off = 0;
+    h.check(cb.bindPipeline(p), "bindPipeline");
+    for (Buffer* b : {&whole, &part}) {
+      h.check(cb.bindVertexBuffers(0, {b, 1}, {&off, 1}), "bindVertexBuffers");
+      h.check(cb.draw(3), "draw");
+    }
+  }, second);
+  const std::vector<uint8_t> colour = h.readRgba8(t);
+  const std::vector<float> depth = h.readDepth(t);
+  ASSERT_EQ(colour.size(), size_t{kW} * kH * 4);
+  ASSERT_EQ(depth.size(), size_t{kW} * kH);
+  size_t blue[2] = {0, 0};
+  for (uint32_t y = 0; y < kH; ++y) {
+    for (uint32_t x = 0; x < kW; ++x) {
+      const size_t i = size_t{y} * kW + x;
+      const uint8_t* c = &colour[i * 4];
+      const bool inside = x >= 3 && x < 193 && y >= 7;
+      if (c[2] == 255 && c[0] == 0 && c[1] == 0) {  // a triangle: only inside its tile
+        const bool tile11 = x >= 64 && x < 128 && y >= 64 && y < 128, tile00 = x >= 10 && x < 64 && y >= 10 && y < 64;
+        ASSERT_TRUE(tile11 || tile00) << x << "," << y;
+        ASSERT_EQ(depth[i], 0.25f) << x << "," << y;
+        ++blue[tile11 ? 0 : 1];
+        continue;
+      }
+      const std::array<uint8_t, 4> want = inside ? std::array<uint8_t, 4>{0, 255, 0, 255} : std::array<uint8_t, 4>{255, 0, 0, 255};
+      ASSERT_TRUE(std::equal(want.begin(), want.end(), c)) << "pixel " << x << "," << y << ": " << int(c[0]) << " " << int(c[1]) << " "
+                                                           << int(c[2]) << " " << int(c[3]);
+      ASSERT_EQ(depth[i], inside ? 0.5f : 0.75f) << "depth at " << x << "," << y;
+    }
+  }
+  EXPECT_GT(blue[0], 1000u);  // both triangles were drawn (about 1250 and 800 pixels)
+  EXPECT_GT(blue[1], 600u);
 }
 
 struct OffsetVS {
