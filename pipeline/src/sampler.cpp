@@ -678,11 +678,19 @@ QuadPair sampleComparePair(const TextureView& view, const SamplerState& smp, con
   return r;
 }
 
-Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float lambda0,
-                             float lambda1) {
+namespace {
+
+// samplePairLod's body, inlined into samplePairImplicit too (no call, no
+// copy of the result through memory between the two).
+[[gnu::always_inline]] inline Vec4<QuadPair> samplePairLodInline(const TextureView& view, const SamplerState& smp, const QuadPair& s,
+                                                                 const QuadPair& t, float lambda0, float lambda1) {
   if (view.levelCount == 0 || view.layerCount == 0) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
 #if defined(__AVX2__)
-  const LevelChoice c0 = chooseLevels(view, smp, lambda0), c1 = chooseLevels(view, smp, lambda1);
+  // Equal λs (every magnified pair: both 0 plus the bias) make equal
+  // choices (+0 and -0 included: the same levels and filter, and a zero
+  // weight either way), so the second is not made again.
+  const LevelChoice c0 = chooseLevels(view, smp, lambda0);
+  const LevelChoice c1 = lambda1 == lambda0 ? c0 : chooseLevels(view, smp, lambda1);
   if (c0.filter == c1.filter && c0.hi == c1.hi && c0.lo == c1.lo && quadFastPathApplies(view, smp, c0)) {
     auto pow2 = [&](uint32_t level) {
       const uint32_t w = view.levels[level].width, h = view.levels[level].height;
@@ -695,8 +703,6 @@ Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, c
 #endif
   return pairOf(sampleQuadLod(view, smp, quadOf(s, 0), quadOf(t, 0), lambda0), sampleQuadLod(view, smp, quadOf(s, 1), quadOf(t, 1), lambda1));
 }
-
-namespace {
 
 // ρmax² of a quad, scaled to level 0's texels (NaN passes through).
 float quadRho2(const TextureView& view, const Quad& s, const Quad& t) {
@@ -732,6 +738,11 @@ float lodOfRho2(float rho2, LodPrecision precision) {
 
 }  // namespace
 
+Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float lambda0,
+                             float lambda1) {
+  return samplePairLodInline(view, smp, s, t, lambda0, lambda1);
+}
+
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision) {
   if (view.levelCount == 0) return 0.0f;
   return lodOfRho2(quadRho2(view, s, t), precision);
@@ -748,7 +759,7 @@ Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& s
   float rho2[2];
   pairRho2(view, s, t, rho2);
   auto lambda = [&](int h) { return (noRaise && rho2[h] <= 1.0f ? 0.0f : lodOfRho2(rho2[h], smp.lodPrecision)) + bias; };
-  return samplePairLod(view, smp, s, t, lambda(0), lambda(1));
+  return samplePairLodInline(view, smp, s, t, lambda(0), lambda(1));
 }
 
 }  // namespace softvk
