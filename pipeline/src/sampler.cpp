@@ -273,7 +273,7 @@ bool axisServed(VkSamplerAddressMode m) {
          m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
 }
 
-bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
+[[gnu::always_inline]] inline bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
   if (view.depth || (c.filter != VK_FILTER_LINEAR && c.filter != VK_FILTER_NEAREST)) return false;
   if (!axisServed(smp.addressModeU) || !axisServed(smp.addressModeV)) return false;
   // A decoded copy exists only where DecodedTexels::applies: a colour
