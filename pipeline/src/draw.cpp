@@ -316,7 +316,7 @@ struct TileTexels {
 // are made by the first flush that has a target for them.
 struct TileScratch {
   std::vector<QuadCoverage> quads;    // one primitive's quads in the tile: reserved for all of them
-  std::unique_ptr<TileTexels> depth;  // the depth/stencil target of a flush that discards it
+  std::unique_ptr<TileTexels> depth;  // the depth/stencil target (discarded by the flush, or stored from the tile)
   std::array<std::unique_ptr<TileTexels>, kMaxColorAttachments> color;
 };
 
