@@ -12,7 +12,11 @@
 // the queued draws and clears in order, their chunks in order and their
 // primitives in order, so every pixel sees clears and primitives in API order
 // and the image does not depend on the number of workers. A tile is written
-// by one worker only; no lock guards the framebuffer.
+// by one worker only; no lock guards the framebuffer. A tile with a draw
+// that starts by clearing all of it works on its worker's own copy of each
+// target (at most 8 bytes per texel), written back with streaming stores at
+// the end; a tile with no primitive streams its clears to the image (so the
+// image's lines are never read for ownership; draw.cpp's TileTargets).
 #pragma once
 
 #include <array>
