@@ -216,17 +216,43 @@ SOFTVK_LANE_FN1(asin)
 #undef SOFTVK_LANE_FN2
 
 // min, max and abs on lanes: the scalar definitions above, as vector
-// operations (a compare and a blend, a sign-bit clear).
+// operations. minps(a, b) is a < b ? a : b, so it is fminLike except where
+// b is NaN, and one compare and blend fix those lanes; GCC drops the fix
+// when b is a constant (saturate, clamp to a range: one instruction each).
+// Written as the plain select, GCC emits two compares, an or and a blend
+// (an and for a zero bound), which showed in the fragment profiles.
+namespace detail {
+template <class E, int N>
+typename Lanes<E, N>::Vector hardwareMin(typename Lanes<E, N>::Vector a, typename Lanes<E, N>::Vector b) {
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<E, float> && N == 4) return _mm_min_ps(a, b);
+  if constexpr (std::is_same_v<E, float> && N == 8) return _mm256_min_ps(a, b);
+  if constexpr (std::is_same_v<E, double> && N == 2) return _mm_min_pd(a, b);
+  if constexpr (std::is_same_v<E, double> && N == 4) return _mm256_min_pd(a, b);
+#endif
+  return a < b ? a : b;
+}
+template <class E, int N>
+typename Lanes<E, N>::Vector hardwareMax(typename Lanes<E, N>::Vector a, typename Lanes<E, N>::Vector b) {
+#if defined(__AVX__)
+  if constexpr (std::is_same_v<E, float> && N == 4) return _mm_max_ps(a, b);
+  if constexpr (std::is_same_v<E, float> && N == 8) return _mm256_max_ps(a, b);
+  if constexpr (std::is_same_v<E, double> && N == 2) return _mm_max_pd(a, b);
+  if constexpr (std::is_same_v<E, double> && N == 4) return _mm256_max_pd(a, b);
+#endif
+  return a > b ? a : b;
+}
+}  // namespace detail
 template <class E, int N>
 Lanes<E, N> min(const Lanes<E, N>& a, const Lanes<E, N>& b) {
   Lanes<E, N> r;
-  r.v = ((a.v < b.v) | (b.v != b.v)) ? a.v : b.v;
+  r.v = b.v != b.v ? a.v : detail::hardwareMin<E, N>(a.v, b.v);
   return r;
 }
 template <class E, int N>
 Lanes<E, N> max(const Lanes<E, N>& a, const Lanes<E, N>& b) {
   Lanes<E, N> r;
-  r.v = ((a.v > b.v) | (b.v != b.v)) ? a.v : b.v;
+  r.v = b.v != b.v ? a.v : detail::hardwareMax<E, N>(a.v, b.v);
   return r;
 }
 // pow(b, e) where m holds and 0 elsewhere, i.e. select(m, pow(b, e), T(0)),
