@@ -171,7 +171,8 @@ BENCHMARK(BM_SampleQuad)->Arg(0)->Arg(1)->Arg(2)->ArgName("filter");
 // texel per pixel: level 0 alone), 1 minifies (about 2.8 texels per pixel:
 // two levels). Argument sampler: 0 that case, 1 CLAMP_TO_EDGE, 2 NEAREST
 // filters (REPEAT), 3 REPEAT on a 500x500 texture (remainders, not masks).
-// The coordinates walk along a row and wrap back at u = 1.
+// The coordinates walk along a row and wrap back at u = 1. The sampler is
+// planned once, as a draw's binding is (planSampling).
 void BM_SamplePair(benchmark::State& state) {
   const int64_t kind = state.range(1);
   const uint32_t size = kind == 3 ? 500 : 512;
@@ -184,6 +185,7 @@ void BM_SamplePair(benchmark::State& state) {
   smp.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
   if (kind == 1) smp.addressModeU = smp.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
   const float step = (state.range(0) == 0 ? 0.25f : 2.8f) / float(size);
+  const SamplePlan plan = planSampling(view, smp);
   float u = 0.1f;
   for (auto _ : state) {
     Vec2<QuadPair> uv;
@@ -191,7 +193,7 @@ void BM_SamplePair(benchmark::State& state) {
       uv.x[l] = u + step * float((l & 1) + 2 * (l >> 2));
       uv.y[l] = 0.3f + 1.1f * step * float((l >> 1) & 1);
     }
-    const Vec4<QuadPair> c = sampleTexture(view, smp, uv);
+    const Vec4<QuadPair> c = samplePairImplicit(view, smp, plan, uv.x, uv.y, 0.0f);
     benchmark::DoNotOptimize(c);
     u += 4.0f * step;
     if (u > 1.0f) u -= 1.0f;

@@ -137,7 +137,7 @@ class Reference {
                                              {reinterpret_cast<const std::byte*>(&plan_.frame), sizeof(plan_.frame)}, {}};
     for (uint32_t i = 0; i < shaders::kMaxLights; ++i) {
       frameRes_.sets[shaders::kFrameSet][shaders::kShadowMapBinding + i] = {DescriptorBinding::Kind::CombinedImageSampler, {},
-                                                                             {&noShadow_, &shadowSampler_}};
+                                                                             {&noShadow_, &shadowSampler_, {}}};
     }
   }
 
@@ -152,7 +152,7 @@ class Reference {
       const int t = o.textures[k];
       r.sets[shaders::kObjectSet][shaders::kTextureBinding + k] = {
           DescriptorBinding::Kind::CombinedImageSampler, {},
-          {t >= 0 ? &textureViews_[size_t(t)] : &white_, t >= 0 ? &samplers_[size_t(t)] : &plainSampler_}};
+          {t >= 0 ? &textureViews_[size_t(t)] : &white_, t >= 0 ? &samplers_[size_t(t)] : &plainSampler_, {}}};
     }
     std::memcpy(r.pushConstantData.data(), &push_, sizeof(push_));
     return r;

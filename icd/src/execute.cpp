@@ -242,7 +242,7 @@ class Executor {
           if (v == nullptr || smp == nullptr) continue;
           refreshDecodedTexels(*v, smp->state);
           out.kind = DescriptorBinding::Kind::CombinedImageSampler;
-          out.image = {&v->texture, &smp->state};
+          out.image = {&v->texture, &smp->state, planSampling(v->texture, smp->state)};
         }
       }
     }

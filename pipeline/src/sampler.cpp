@@ -108,12 +108,6 @@ Vec4<float> filterLevel(const TextureLevel& level, VkFilter filter, const Sample
   return r;
 }
 
-struct LevelChoice {
-  VkFilter filter;
-  uint32_t hi, lo;
-  float delta;  // weight of `lo`
-};
-
 [[gnu::always_inline]] inline LevelChoice chooseLevels(const TextureView& view, const SamplerState& smp, float lambdaBase) {
   float lambda = lambdaBase + std::clamp(smp.mipLodBias, -kMaxSamplerLodBias, kMaxSamplerLodBias);
   if (std::isnan(lambda)) lambda = 0.0f;
@@ -273,19 +267,23 @@ bool axisServed(VkSamplerAddressMode m) {
          m == VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
 }
 
-[[gnu::always_inline]] inline bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
-  if (view.depth || (c.filter != VK_FILTER_LINEAR && c.filter != VK_FILTER_NEAREST)) return false;
-  if (!axisServed(smp.addressModeU) || !axisServed(smp.addressModeV)) return false;
+// Whether the vectorized path serves level l of `view` through `smp`, for a
+// NEAREST or LINEAR filter.
+bool levelServed(const TextureView& view, const SamplerState& smp, uint32_t l) {
+  if (view.depth || !axisServed(smp.addressModeU) || !axisServed(smp.addressModeV)) return false;
   // A decoded copy exists only where DecodedTexels::applies: a colour
   // format, levels within kMaxWrapSize, at most 2^22 texels in all.
   if (view.levels[0].decoded != nullptr) return true;
   if (view.format != VK_FORMAT_R8G8B8A8_UNORM && view.format != VK_FORMAT_R8G8B8A8_SRGB) return false;
-  for (const uint32_t l : {c.hi, c.lo}) {
-    const TextureLevel& lv = view.levels[l];
-    if (lv.width == 0 || lv.height == 0 || lv.width > kMaxWrapSize || lv.height > kMaxWrapSize) return false;
-    if (lv.rowPitch * lv.height > size_t{INT32_MAX}) return false;  // 32-bit offsets
-  }
-  return true;
+  const TextureLevel& lv = view.levels[l];
+  if (lv.width == 0 || lv.height == 0 || lv.width > kMaxWrapSize || lv.height > kMaxWrapSize) return false;
+  return lv.rowPitch * lv.height <= size_t{INT32_MAX};  // 32-bit offsets
+}
+
+bool filterServed(VkFilter f) { return f == VK_FILTER_LINEAR || f == VK_FILTER_NEAREST; }
+
+[[gnu::always_inline]] inline bool quadFastPathApplies(const TextureView& view, const SamplerState& smp, const LevelChoice& c) {
+  return filterServed(c.filter) && levelServed(view, smp, c.hi) && levelServed(view, smp, c.lo);
 }
 
 template <class Rows>
@@ -387,7 +385,7 @@ struct Rgba8x2 {
 
 // The distance between rows in the offsets texels8 takes: floats in the
 // decoded copy (packed, four per texel), else the RGBA8 level's bytes.
-inline int32_t offsetPitch(const TextureLevel& lv) {
+[[gnu::always_inline]] inline int32_t offsetPitch(const TextureLevel& lv) {
   return static_cast<int32_t>(lv.decoded != nullptr ? size_t{lv.width} * 4 : lv.rowPitch);
 }
 
@@ -547,6 +545,7 @@ template <bool kRepeat>
     const __m256 wLo = _mm256_set_m128(_mm_set1_ps(c1.delta), _mm_set1_ps(c0.delta));
     // A quad without a mix keeps its level-hi value untouched.
     const __m256 keep = _mm256_castsi256_ps(_mm256_set_m128i(_mm_set1_epi32(mix1 ? 0 : -1), _mm_set1_epi32(mix0 ? 0 : -1)));
+#pragma GCC unroll 4
     for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm256_blendv_ps(hi.c[ch] * wHi + lo.c[ch] * wLo, hi.c[ch], keep);
   }
   Vec4<QuadPair> r;
@@ -680,25 +679,39 @@ QuadPair sampleComparePair(const TextureView& view, const SamplerState& smp, con
 
 namespace {
 
-// samplePairLod's body, inlined into samplePairImplicit too (no call, no
-// copy of the result through memory between the two).
-[[gnu::always_inline]] inline Vec4<QuadPair> samplePairLodInline(const TextureView& view, const SamplerState& smp, const QuadPair& s,
-                                                                 const QuadPair& t, float lambda0, float lambda1) {
-  if (view.levelCount == 0 || view.layerCount == 0) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
+// samplePairLod's body with the plan of (view, smp), inlined into
+// samplePairImplicit too (no call, no copy of the result through memory
+// between the two).
+[[gnu::always_inline]] inline Vec4<QuadPair> samplePairPlanned(const TextureView& view, const SamplerState& smp, const SamplePlan& plan,
+                                                               const QuadPair& s, const QuadPair& t, float lambda0, float lambda1) {
+  if (plan.empty) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
 #if defined(__AVX2__)
+  // quadFastPathApplies and the REPEAT case of samplePairFast from the
+  // plan's level masks.
+  auto served = [&](const LevelChoice& c) __attribute__((always_inline)) {
+    return filterServed(c.filter) && ((plan.fastLevels >> c.hi) & (plan.fastLevels >> c.lo) & 1u) != 0;
+  };
+  auto fast = [&](const LevelChoice& c0, const LevelChoice& c1) __attribute__((always_inline)) {
+    const bool repeat = c0.filter == VK_FILTER_LINEAR && ((plan.repeatLevels >> c0.hi) & (plan.repeatLevels >> c0.lo) & 1u) != 0;
+    return repeat ? samplePairFast<true>(view, smp, c0, c1, s, t) : samplePairFastAnyAddress(view, smp, c0, c1, s, t);
+  };
   // Equal λs (every magnified pair: both 0 plus the bias) make equal
   // choices (+0 and -0 included: the same levels and filter, and a zero
-  // weight either way), so the second is not made again.
-  const LevelChoice c0 = chooseLevels(view, smp, lambda0);
-  const LevelChoice c1 = lambda1 == lambda0 ? c0 : chooseLevels(view, smp, lambda1);
-  if (c0.filter == c1.filter && c0.hi == c1.hi && c0.lo == c1.lo && quadFastPathApplies(view, smp, c0)) {
-    auto pow2 = [&](uint32_t level) {
-      const uint32_t w = view.levels[level].width, h = view.levels[level].height;
-      return (w & (w - 1)) == 0 && (h & (h - 1)) == 0;
-    };
-    const bool repeat = smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT &&
-                        c0.filter == VK_FILTER_LINEAR && pow2(c0.hi) && pow2(c0.lo);
-    return repeat ? samplePairFast<true>(view, smp, c0, c1, s, t) : samplePairFastAnyAddress(view, smp, c0, c1, s, t);
+  // weight either way), so the second is not made again, and λ = ±0 takes
+  // the plan's. Each branch inlines the fast path: one choice passed twice
+  // stays in registers, where a copy of it selected by λ went through the
+  // stack (stored field by field, loaded whole: a store-forwarding stall
+  // measured at a tenth of this function's time).
+  if (lambda1 == lambda0) {
+    if (lambda0 == 0.0f) {
+      if (served(plan.atZero)) return fast(plan.atZero, plan.atZero);
+    } else {
+      const LevelChoice c0 = chooseLevels(view, smp, lambda0);
+      if (served(c0)) return fast(c0, c0);
+    }
+  } else {
+    const LevelChoice c0 = chooseLevels(view, smp, lambda0), c1 = chooseLevels(view, smp, lambda1);
+    if (c0.filter == c1.filter && c0.hi == c1.hi && c0.lo == c1.lo && served(c0)) return fast(c0, c1);
   }
 #endif
   return pairOf(sampleQuadLod(view, smp, quadOf(s, 0), quadOf(t, 0), lambda0), sampleQuadLod(view, smp, quadOf(s, 1), quadOf(t, 1), lambda1));
@@ -738,9 +751,27 @@ float lodOfRho2(float rho2, LodPrecision precision) {
 
 }  // namespace
 
+SamplePlan planSampling(const TextureView& view, const SamplerState& smp) {
+  SamplePlan p;
+  p.ready = true;
+  p.empty = view.levelCount == 0 || view.layerCount == 0;
+  if (p.empty) return p;
+  p.noRaise = std::clamp(smp.mipLodBias, -kMaxSamplerLodBias, kMaxSamplerLodBias) <= 0.0f;
+  p.atZero = chooseLevels(view, smp, 0.0f);
+#if defined(__AVX2__)
+  const bool repeat = smp.addressModeU == VK_SAMPLER_ADDRESS_MODE_REPEAT && smp.addressModeV == VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  for (uint32_t l = 0; l < view.levelCount && l < kMaxMipLevels; ++l) {
+    const uint32_t w = view.levels[l].width, h = view.levels[l].height;
+    if (levelServed(view, smp, l)) p.fastLevels = static_cast<uint16_t>(p.fastLevels | 1u << l);
+    if (repeat && (w & (w - 1)) == 0 && (h & (h - 1)) == 0) p.repeatLevels = static_cast<uint16_t>(p.repeatLevels | 1u << l);
+  }
+#endif
+  return p;
+}
+
 Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float lambda0,
                              float lambda1) {
-  return samplePairLodInline(view, smp, s, t, lambda0, lambda1);
+  return samplePairPlanned(view, smp, planSampling(view, smp), s, t, lambda0, lambda1);
 }
 
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision) {
@@ -748,18 +779,24 @@ float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecisio
   return lodOfRho2(quadRho2(view, s, t), precision);
 }
 
-Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float bias) {
-  if (view.levelCount == 0 || view.layerCount == 0) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
+Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& smp, const SamplePlan& plan, const QuadPair& s,
+                                  const QuadPair& t, float bias) {
+  if (!plan.ready) return samplePairImplicit(view, smp, planSampling(view, smp), s, t, bias);
+  if (plan.empty) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
   // A quad with ρ² ≤ 1 has λ ≤ 0 in both precisions (both logarithms are
   // monotone and 0 at 1). When neither bias can raise λ, every λ ≤ 0 gets
   // the level choice λ = 0 gets (chooseLevels: the magnification filter,
   // d = clamp(λ, 0, q) = 0, or minLod when that is above 0), so such a quad
   // skips the logarithm; the samples are the same bit for bit.
-  const bool noRaise = bias <= 0.0f && std::clamp(smp.mipLodBias, -kMaxSamplerLodBias, kMaxSamplerLodBias) <= 0.0f;
+  const bool noRaise = bias <= 0.0f && plan.noRaise;
   float rho2[2];
   pairRho2(view, s, t, rho2);
   auto lambda = [&](int h) { return (noRaise && rho2[h] <= 1.0f ? 0.0f : lodOfRho2(rho2[h], smp.lodPrecision)) + bias; };
-  return samplePairLodInline(view, smp, s, t, lambda(0), lambda(1));
+  return samplePairPlanned(view, smp, plan, s, t, lambda(0), lambda(1));
+}
+
+Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float bias) {
+  return samplePairImplicit(view, smp, planSampling(view, smp), s, t, bias);
 }
 
 }  // namespace softvk

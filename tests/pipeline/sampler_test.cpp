@@ -494,12 +494,56 @@ TEST(Sampler, NonPowerOfTwoLevelsEqualLaneSampling) {
   }
 }
 
+// planSampling's decisions: the level masks follow the view, the address
+// modes and the level sizes; λ = 0's choice is chooseLevels' (minLod above
+// 0 moves it); an empty view plans zeros.
+TEST(Sampler, PlanFollowsTheViewAndTheSampler) {
+  std::mt19937 rng(5);
+  RandomRgba8 pow2(VK_FORMAT_R8G8B8A8_UNORM, {8, 4, 2, 1}, {8, 4, 2, 1}, rng);
+  RandomRgba8 odd(VK_FORMAT_R8G8B8A8_UNORM, {6, 3, 1}, {6, 3, 1}, rng);
+  SamplerState smp;
+  smp.magFilter = smp.minFilter = VK_FILTER_LINEAR;
+  smp.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  SamplePlan p = planSampling(pow2.view, smp);
+  EXPECT_TRUE(p.ready);
+  EXPECT_FALSE(p.empty);
+  EXPECT_TRUE(p.noRaise);
+  EXPECT_EQ(p.repeatLevels, 0xfu);
+  EXPECT_EQ(p.atZero.filter, VK_FILTER_LINEAR);
+  EXPECT_EQ(p.atZero.hi, 0u);
+  EXPECT_EQ(p.atZero.delta, 0.0f);
+#if defined(__AVX2__)
+  EXPECT_EQ(p.fastLevels, 0xfu);
+  EXPECT_EQ(planSampling(odd.view, smp).repeatLevels, 0x4u);  // only the 1x1 level: 6 and 3 are no powers of two
+  TextureView depth = pow2.view;
+  depth.depth = true;
+  EXPECT_EQ(planSampling(depth, smp).fastLevels, 0u);
+  TextureView other = pow2.view;
+  other.format = VK_FORMAT_R16G16B16A16_UNORM;  // no decoded copy: the per-lane path
+  EXPECT_EQ(planSampling(other, smp).fastLevels, 0u);
+#endif
+  smp.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  EXPECT_EQ(planSampling(pow2.view, smp).repeatLevels, 0u);
+  smp.minLod = 1.5f;
+  smp.mipLodBias = 0.5f;
+  p = planSampling(pow2.view, smp);
+  EXPECT_FALSE(p.noRaise);
+  EXPECT_EQ(p.atZero.hi, 1u);  // λ = 0 + 0.5, clamped to minLod 1.5: levels 1 and 2, half each
+  EXPECT_EQ(p.atZero.lo, 2u);
+  EXPECT_EQ(p.atZero.delta, 0.5f);
+  TextureView empty;
+  EXPECT_TRUE(planSampling(empty, smp).empty);
+  const Vec4<QuadPair> zero = samplePairImplicit(empty, smp, planSampling(empty, smp), QuadPair(0.5f), QuadPair(0.5f), 0.0f);
+  for (int c = 0; c < 4; ++c) EXPECT_EQ(zero[c][0], 0.0f);
+}
+
 // samplePairImplicit (each quad's λ from quadLod, plus the bias, computed
 // inside the sampler; magnifying quads skip the logarithm when no bias can
 // raise λ) against samplePairLod given those λ, bit for bit: both LOD
 // precisions, fragment and sampler biases below, at and above zero, LOD
 // clamps, derivatives from far below to far above one texel per pixel, on
-// an 8-bit sRGB texture with and without its decoded copy.
+// an 8-bit sRGB texture with and without its decoded copy; given a plan
+// made once per sampler, and planning for itself.
 TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
   std::mt19937 rng(31);
   std::uniform_real_distribution<float> coord(-2.0f, 3.0f), logStep(-14.0f, 1.0f);
@@ -539,8 +583,17 @@ TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
         skipped += (lambda0 <= 0.0f) + (lambda1 <= 0.0f);
         const Vec4<QuadPair> want = samplePairLod(view, smp, s, t, lambda0, lambda1);
         const Vec4<QuadPair> got = samplePairImplicit(view, smp, s, t, bias);
+        // One plan for the sampler serves every pair (as a draw's binding
+        // does): this one and the same quads swapped.
+        const SamplePlan plan = planSampling(view, smp);
+        const Vec4<QuadPair> gotPlanned = samplePairImplicit(view, smp, plan, s, t, bias);
+        const QuadPair swappedS = pairOf(quadOf(s, 1), quadOf(s, 0)), swappedT = pairOf(quadOf(t, 1), quadOf(t, 0));
+        const Vec4<QuadPair> wantSwapped = samplePairLod(view, smp, swappedS, swappedT, lambda1, lambda0);
+        const Vec4<QuadPair> gotSwapped = samplePairImplicit(view, smp, plan, swappedS, swappedT, bias);
         for (int l = 0; l < 8; ++l) {
           for (int c = 0; c < 4; ++c) {
+            ASSERT_EQ(std::bit_cast<uint32_t>(gotPlanned[c][l]), std::bit_cast<uint32_t>(want[c][l])) << "planned, lane " << l;
+            ASSERT_EQ(std::bit_cast<uint32_t>(gotSwapped[c][l]), std::bit_cast<uint32_t>(wantSwapped[c][l])) << "planned, swapped, lane " << l;
             ASSERT_EQ(std::bit_cast<uint32_t>(got[c][l]), std::bit_cast<uint32_t>(want[c][l]))
                 << "lane " << l << " decoded " << withDecodedCopy << " precision " << int(precision) << " bias " << bias << " sampler bias "
                 << smp.mipLodBias << " minLod " << smp.minLod << " lambdas " << lambda0 << " " << lambda1;

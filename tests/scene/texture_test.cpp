@@ -66,7 +66,7 @@ TEST(Texture, StageModesFollowTheFormulas) {
     SamplerState sampler;
     ShaderResources res;
     res.sets[shaders::kObjectSet][shaders::kTextureBinding].kind = DescriptorBinding::Kind::CombinedImageSampler;
-    res.sets[shaders::kObjectSet][shaders::kTextureBinding].image = {&view, &sampler};
+    res.sets[shaders::kObjectSet][shaders::kTextureBinding].image = {&view, &sampler, {}};
     shaders::ObjectUniforms o{};
     const Vec3<float> B{0.2f, 0.4f, 0.6f};
     auto apply = [&](shaders::TextureMode m) {

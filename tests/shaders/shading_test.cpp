@@ -358,9 +358,9 @@ struct PairRig {
     s.object.params = {1, static_cast<float>(TextureMode::Modulate), static_cast<float>(TextureMode::Decal), 0};
     s.bind();
     using Kind = DescriptorBinding::Kind;
-    s.res.sets[kObjectSet][kTextureBinding] = {Kind::CombinedImageSampler, {}, {&tex0, &linearRepeat}};
-    s.res.sets[kObjectSet][kTextureBinding + 1] = {Kind::CombinedImageSampler, {}, {&tex1, &nearestClamp}};
-    s.res.sets[kFrameSet][kShadowMapBinding + 1] = {Kind::CombinedImageSampler, {}, {&shadowMap, &compare}};
+    s.res.sets[kObjectSet][kTextureBinding] = {Kind::CombinedImageSampler, {}, {&tex0, &linearRepeat, {}}};
+    s.res.sets[kObjectSet][kTextureBinding + 1] = {Kind::CombinedImageSampler, {}, {&tex1, &nearestClamp, {}}};
+    s.res.sets[kFrameSet][kShadowMapBinding + 1] = {Kind::CombinedImageSampler, {}, {&shadowMap, &compare, {}}};
   }
 };
 

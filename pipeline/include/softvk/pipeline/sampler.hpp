@@ -82,6 +82,31 @@ struct SamplerState {
   LodPrecision lodPrecision = LodPrecision::Exact;
 };
 
+// The level choice for one λ ("Level-of-Detail Operation"): the filter, the
+// level `hi` and, for a LINEAR mipmap mode, the level `lo` mixed in with
+// weight `delta`.
+struct LevelChoice {
+  VkFilter filter = VK_FILTER_NEAREST;
+  uint32_t hi = 0, lo = 0;
+  float delta = 0.0f;
+};
+
+// What the pair path decides once for a view and a sampler, not for every
+// pair: a driver's sampler specialization, made when a draw binds the two
+// (the ICD plans every combined image sampler of a draw). A default plan is
+// not ready, and a call given one plans for itself; either way the samples
+// are the same bit for bit.
+struct SamplePlan {
+  bool ready = false;
+  bool empty = true;          // no level or no layer: every sample is zero
+  bool noRaise = false;       // the sampler's clamped bias is at most 0
+  uint16_t fastLevels = 0;    // bit l: the vectorized path serves level l
+  uint16_t repeatLevels = 0;  // bit l: REPEAT on both axes, level l's sizes powers of two
+  LevelChoice atZero;         // the choice at λ = 0 (a magnified quad, without a shader bias)
+};
+static_assert(kMaxMipLevels <= 16, "SamplePlan's level masks");
+SamplePlan planSampling(const TextureView& view, const SamplerState& sampler);
+
 // Sample at an explicit LOD λ (before sampler bias and clamps are applied).
 Vec4<float> sampleLod(const TextureView& view, const SamplerState& sampler, float s, float t, float layer, float lambda);
 // Depth-compare sample: the filtered result of (dref op texel) ? 1 : 0.
@@ -102,6 +127,9 @@ Vec4<QuadPair> samplePairLod(const TextureView& view, const SamplerState& sample
 // precision) plus `bias`: the LOD computed next to the sampling, so that the
 // fragment code calling it makes one call per pair.
 Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& sampler, const QuadPair& s, const QuadPair& t, float bias);
+// The same with the plan of (view, sampler) made beforehand (planSampling).
+Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& sampler, const SamplePlan& plan, const QuadPair& s,
+                                  const QuadPair& t, float bias);
 // λ for one quad from its coordinates (lane order TL, TR, BL, BR).
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision = LodPrecision::Exact);
 // The piecewise-linear log2 of LodPrecision::FastLog2 (x > 0, finite).

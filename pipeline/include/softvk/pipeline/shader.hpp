@@ -43,6 +43,7 @@ struct UniformBinding {
 struct SampledImageBinding {
   const TextureView* view = nullptr;
   const SamplerState* sampler = nullptr;
+  SamplePlan plan;  // planSampling(*view, *sampler), or not ready
 };
 struct DescriptorBinding {
   enum class Kind : uint8_t { Empty, UniformBuffer, CombinedImageSampler } kind = Kind::Empty;
@@ -81,7 +82,11 @@ class ShaderResources {
   Vec4<T> texture(uint32_t set, uint32_t binding, const Vec2<T>& uv, Element<T> lodBias = 0) const {
     const DescriptorBinding* b = find(set, binding);
     if (b == nullptr || b->kind != DescriptorBinding::Kind::CombinedImageSampler) return {};
-    return sampleTexture(*b->image.view, *b->image.sampler, uv, lodBias);
+    if constexpr (std::is_same_v<T, QuadPair>) {
+      return samplePairImplicit(*b->image.view, *b->image.sampler, b->image.plan, uv.x, uv.y, lodBias);
+    } else {
+      return sampleTexture(*b->image.view, *b->image.sampler, uv, lodBias);
+    }
   }
   // Depth-compare lookup (shadow maps): 1 where dref passes the compare op.
   template <class T>
