@@ -23,6 +23,7 @@ constexpr uint32_t kMinPrimitiveChunk = 256;
 constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered before the back end runs (bounds the binned memory)
 constexpr size_t kPrefetchAhead = 4;          // back end: primitives ahead in a tile's bin whose set-up it asks for
 constexpr uint32_t kPrefetchRecords = 8;      // front end: primitives ahead whose vertex records it asks for
+constexpr uint32_t kPrefetchVertexRecordsAhead = 16;  // vertex stage: vertices ahead whose records it asks for, for writing
 // Front end: set-ups ahead of the last one whose lines (and planes') it asks
 // for, for writing. The back end of the previous flush read them on any
 // worker; without it, a write to a line another core holds waits for that
@@ -858,8 +859,13 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         const uint32_t taskEnd = std::min(end, begin + (task + 1) * kVertexChunk);
         uint32_t s = begin + task * kVertexChunk;
         auto record = [&](uint32_t slot) { return sc.records.data() + static_cast<size_t>(slot - recordBase) * fe.stride; };
+        const size_t recordBytes = sizeof(float) * fe.stride;
         if (prog.vertex4 != nullptr) {  // four vertices per call, one per lane
           for (; s + 4 <= taskEnd; s += 4) {
+            // The records a few calls ahead, for writing: the other worker
+            // read them in the last frame's set-up, and a store to a line
+            // it still holds waits for it to give its copy up.
+            prefetchForWrite(sc.records.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * recordBytes, 4 * recordBytes);
             float* recs[4];
             for (uint32_t l = 0; l < 4; ++l) {
               fetchVertexPlanned(fetchPlan, sc.slotVertex[s + l], instanceIndex, in[l]);
