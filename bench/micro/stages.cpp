@@ -7,10 +7,15 @@
 // per-mode shading and vertex benchmarks run a whole frame plan through the
 // driver (recorded once, submitted every iteration) and report the frame
 // time per pixel or per vertex; manual time is the submit-to-fence time.
+// BM_CoreRoundTrip measures the machine: a cache line between two cores.
 #include <benchmark/benchmark.h>
+#include <pthread.h>
+#include <sched.h>
 
+#include <atomic>
 #include <cmath>
 #include <random>
+#include <thread>
 #include <vector>
 
 #include "softvk/pipeline/blend.hpp"
@@ -289,6 +294,62 @@ void BM_FrontEndPerVertex(benchmark::State& state) {
   runPlanFrames(state, sphereScene(scene::ShadingMode::Gouraud, 64, 500, 250), vertices);
 }
 BENCHMARK(BM_FrontEndPerVertex)->UseManualTime()->Unit(benchmark::kMillisecond);
+
+// The machine, not softvk: a cache line handed from one thread to another
+// and back, the two pinned to the first two CPUs the process may use. It
+// is what a worker pays for a line another core wrote, and the front end's
+// thread scaling follows it: on the benchmark VM the same two vCPUs have
+// measured about 360 ns and 110-160 ns at different times
+// (docs/performance.md). Items: round trips.
+void BM_CoreRoundTrip(benchmark::State& state) {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) {
+    state.SkipWithError("sched_getaffinity failed");
+    return;
+  }
+  int cpus[2] = {-1, -1};
+  for (int c = 0, found = 0; c < CPU_SETSIZE && found < 2; ++c) {
+    if (CPU_ISSET(c, &allowed)) cpus[found++] = c;
+  }
+  if (cpus[1] < 0) {
+    state.SkipWithError("needs two CPUs");
+    return;
+  }
+  auto pin = [](int cpu) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    return pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
+  };
+  if (!pin(cpus[0])) {
+    state.SkipWithError("pthread_setaffinity_np failed");
+    return;
+  }
+  alignas(64) std::atomic<uint32_t> turn{0};
+  alignas(64) std::atomic<bool> stop{false};
+  std::thread partner([&] {
+    pin(cpus[1]);
+    for (uint32_t expect = 1;; expect += 2) {
+      while (turn.load(std::memory_order_acquire) != expect) {
+        if (stop.load(std::memory_order_relaxed)) return;
+      }
+      turn.store(expect + 1, std::memory_order_release);
+    }
+  });
+  uint32_t next = 1;
+  for (auto _ : state) {
+    turn.store(next, std::memory_order_release);
+    while (turn.load(std::memory_order_acquire) != next + 1) {
+    }
+    next += 2;
+  }
+  stop.store(true);
+  partner.join();
+  sched_setaffinity(0, sizeof allowed, &allowed);  // the main thread's mask back, for the benchmarks after
+  state.SetItemsProcessed(int64_t(state.iterations()));
+}
+BENCHMARK(BM_CoreRoundTrip)->UseRealTime();
 
 }  // namespace
 }  // namespace softvk
