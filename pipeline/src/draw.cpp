@@ -96,7 +96,10 @@ struct FrontEnd {
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
   uint32_t primitiveVertices = 3;
   bool anyFlat = false;  // some varying is flat (unclipped polygons then take the provoking vertex's values)
-  bool prefetchSetups = false;  // more than one worker: set-up lines may be in another core's cache (kPrefetchSetupsAhead)
+  // More than one worker: the lines the front end writes (set-ups, vertex
+  // records) may be in another core's cache (kPrefetchSetupsAhead,
+  // kPrefetchVertexRecordsAhead).
+  bool prefetchWrites = false;
 };
 
 uint32_t restartValue(VkIndexType type) { return type == VK_INDEX_TYPE_UINT16 ? 0xffffu : 0xffffffffu; }
@@ -122,7 +125,7 @@ template <class SetupFn>
 void emit(const FrontEnd& fe, Chunk& chunk, SetupFn setupFn) {
   PrimitiveSetup& s = chunk.scratch;
   if (!setupFn(s, chunk.scratchPlanes.data())) return;
-  if (fe.prefetchSetups) {
+  if (fe.prefetchWrites) {
     prefetchForWrite(chunk.setups.data(), (chunk.setups.size() + kPrefetchSetupsAhead) * sizeof(PrimitiveSetup), sizeof(PrimitiveSetup));
     prefetchForWrite(chunk.planes.data(), (chunk.planes.size() + kPrefetchSetupsAhead * fe.clip.varyingCount) * sizeof(Plane),
                      fe.clip.varyingCount * sizeof(Plane));
@@ -675,7 +678,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   fe.call = &call;
   fe.stride = vertexStride(prog.varyingCount);
   fe.tilesX = (fb.width + kTileSize - 1) / kTileSize;
-  fe.prefetchSetups = pool_.workerCount() > 1;
+  fe.prefetchWrites = pool_.workerCount() > 1;
   fe.tilesY = (fb.height + kTileSize - 1) / kTileSize;
   fe.polygonMode = st.rasterization.polygonMode;
   const VkPrimitiveTopology topology = st.inputAssembly.topology;
@@ -865,7 +868,9 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
             // The records a few calls ahead, for writing: the other worker
             // read them in the last frame's set-up, and a store to a line
             // it still holds waits for it to give its copy up.
-            prefetchForWrite(sc.records.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * recordBytes, 4 * recordBytes);
+            if (fe.prefetchWrites) {
+              prefetchForWrite(sc.records.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * recordBytes, 4 * recordBytes);
+            }
             float* recs[4];
             for (uint32_t l = 0; l < 4; ++l) {
               fetchVertexPlanned(fetchPlan, sc.slotVertex[s + l], instanceIndex, in[l]);
