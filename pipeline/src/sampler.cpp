@@ -194,11 +194,16 @@ bool DecodedTexels::applies(const TextureView& view) {
 bool DecodedTexels::servesSampler(const SamplerState& smp) { return !smp.compareEnable; }
 
 void DecodedTexels::decode(TextureView& view) {
-  for (TextureLevel& lv : view.levels) lv.decoded = nullptr;
+  for (TextureLevel& lv : view.levels) {
+    lv.decoded = nullptr;
+    lv.lanes = nullptr;
+  }
   if (!applies(view)) {
     texels_ = {};
+    lanes_ = {};
     return;
   }
+  lanes_.resize(view.levelCount);
   size_t total = 0;
   for (uint32_t l = 0; l < view.levelCount; ++l) total += size_t{view.levels[l].width} * view.levels[l].height * 4;
   texels_.resize(total);
@@ -216,6 +221,16 @@ void DecodedTexels::decode(TextureView& view) {
   for (uint32_t l = 0; l < view.levelCount; ++l) {
     TextureLevel& lv = view.levels[l];
     lv.decoded = out;
+    LevelLanes& lanes = lanes_[l];
+    for (int k = 0; k < 8; ++k) {
+      lanes.width[k] = static_cast<float>(lv.width);
+      lanes.height[k] = static_cast<float>(lv.height);
+      lanes.maskU[k] = static_cast<int32_t>(lv.width - 1);
+      lanes.maskV[k] = static_cast<int32_t>(lv.height - 1);
+      lanes.pitch[k] = static_cast<int32_t>(lv.width * 4);  // applies(): width ≤ 2^20
+      lanes.lastColumn[k] = static_cast<int32_t>(lv.width - 1) * 4;
+    }
+    lv.lanes = &lanes;
     for (uint32_t j = 0; j < lv.height; ++j) {
       if (bytes) {
         const auto* row = reinterpret_cast<const uint8_t*>(lv.data + static_cast<size_t>(j) * lv.rowPitch);
@@ -287,10 +302,24 @@ bool filterServed(VkFilter f) { return f == VK_FILTER_LINEAR || f == VK_FILTER_N
 }
 
 template <class Rows>
-[[gnu::always_inline]] inline typename Rows::F texelCoordinateLanes(typename Rows::F normalized, uint32_t size) {
-  typename Rows::F u = normalized * Rows::splat(static_cast<float>(size));
+[[gnu::always_inline]] inline typename Rows::F texelCoordinateLanes(typename Rows::F normalized, typename Rows::F size) {
+  typename Rows::F u = normalized * size;
   u = asFloat(vand(asInt(u), asInt(vcmp<_CMP_ORD_Q>(u, u))));  // NaN -> +0
   return vmin(vmax(u, Rows::splat(-kCoordLimit)), Rows::splat(kCoordLimit));
+}
+template <class Rows>
+[[gnu::always_inline]] inline typename Rows::F texelCoordinateLanes(typename Rows::F normalized, uint32_t size) {
+  return texelCoordinateLanes<Rows>(normalized, Rows::splat(static_cast<float>(size)));
+}
+
+[[gnu::always_inline]] inline __m256i loadLanes(const int32_t (&lanes)[8]) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(lanes)); }
+
+// A level's width and height as pair lanes: LevelLanes when it has them.
+[[gnu::always_inline]] inline __m256 widthLanes(const TextureLevel& lv) {
+  return lv.lanes != nullptr ? _mm256_load_ps(lv.lanes->width) : _mm256_set1_ps(static_cast<float>(lv.width));
+}
+[[gnu::always_inline]] inline __m256 heightLanes(const TextureLevel& lv) {
+  return lv.lanes != nullptr ? _mm256_load_ps(lv.lanes->height) : _mm256_set1_ps(static_cast<float>(lv.height));
 }
 
 // Eight texels (two rows of a quad's footprint) decoded at once: the sRGB
@@ -415,8 +444,14 @@ struct Footprint {
 template <class Rows>
 [[gnu::always_inline]] inline Footprint<Rows> footprint(const TextureLevel& lv, typename Rows::F s, typename Rows::F t) {
   const typename Rows::F half = Rows::splat(0.5f);
-  const typename Rows::F u = texelCoordinateLanes<Rows>(s, lv.width) - half;
-  const typename Rows::F v = texelCoordinateLanes<Rows>(t, lv.height) - half;
+  typename Rows::F u, v;
+  if constexpr (std::is_same_v<Rows, PairRows>) {
+    u = texelCoordinateLanes<Rows>(s, widthLanes(lv)) - half;
+    v = texelCoordinateLanes<Rows>(t, heightLanes(lv)) - half;
+  } else {
+    u = texelCoordinateLanes<Rows>(s, lv.width) - half;
+    v = texelCoordinateLanes<Rows>(t, lv.height) - half;
+  }
   const typename Rows::F fu = floorOf(u), fv = floorOf(v);
   return {u - fu, v - fv, truncated(fu), truncated(fv)};
 }
@@ -471,8 +506,11 @@ struct RepeatOffsets {
   __m256i x0, x1, y0, y1;
 };
 [[gnu::always_inline]] inline RepeatOffsets repeatOffsets(const TextureLevel& lv, const Footprint<PairRows>& f) {
-  const __m256i maskU = _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1)), maskV = _mm256_set1_epi32(static_cast<int32_t>(lv.height - 1));
-  const __m256i one = _mm256_set1_epi32(1), pitch = _mm256_set1_epi32(offsetPitch(lv));
+  const LevelLanes* l = lv.lanes;
+  const __m256i maskU = l != nullptr ? loadLanes(l->maskU) : _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1));
+  const __m256i maskV = l != nullptr ? loadLanes(l->maskV) : _mm256_set1_epi32(static_cast<int32_t>(lv.height - 1));
+  const __m256i pitch = l != nullptr ? loadLanes(l->pitch) : _mm256_set1_epi32(offsetPitch(lv));
+  const __m256i one = _mm256_set1_epi32(1);
   return {_mm256_slli_epi32(_mm256_and_si256(f.i0, maskU), 2), _mm256_slli_epi32(_mm256_and_si256(_mm256_add_epi32(f.i0, one), maskU), 2),
           _mm256_mullo_epi32(_mm256_and_si256(f.j0, maskV), pitch), _mm256_mullo_epi32(_mm256_and_si256(_mm256_add_epi32(f.j0, one), maskV), pitch)};
 }
@@ -483,7 +521,8 @@ struct RepeatOffsets {
   const Footprint<PairRows> f = footprint<PairRows>(lv, s, t);
   const RepeatOffsets o = repeatOffsets(lv, f);
   if (lv.decoded != nullptr) {
-    const __m256i lastColumn = _mm256_cmpeq_epi32(o.x0, _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1) * 4));
+    const __m256i last = lv.lanes != nullptr ? loadLanes(lv.lanes->lastColumn) : _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1) * 4);
+    const __m256i lastColumn = _mm256_cmpeq_epi32(o.x0, last);
     if (_mm256_testz_si256(lastColumn, lastColumn)) return bilinear8Adjacent(lv.decoded, f, iadd(o.y0, o.x0), iadd(o.y1, o.x0));
   }
   const Rgba8x2 t00 = texels8(lv, srgbTable, iadd(o.y0, o.x0)), t10 = texels8(lv, srgbTable, iadd(o.y0, o.x1));
@@ -732,8 +771,8 @@ float quadRho2(const TextureView& view, const Quad& s, const Quad& t) {
 void pairRho2(const TextureView& view, const QuadPair& s, const QuadPair& t, float (&rho2)[2]) {
 #if defined(__AVX2__)
   const __m256 sv = __m256(s.v), tv = __m256(t.v);
-  const __m256 ds = (sv - _mm256_permute_ps(sv, 0x00)) * _mm256_set1_ps(static_cast<float>(view.levels[0].width));
-  const __m256 dt = (tv - _mm256_permute_ps(tv, 0x00)) * _mm256_set1_ps(static_cast<float>(view.levels[0].height));
+  const __m256 ds = (sv - _mm256_permute_ps(sv, 0x00)) * widthLanes(view.levels[0]);
+  const __m256 dt = (tv - _mm256_permute_ps(tv, 0x00)) * heightLanes(view.levels[0]);
   const __m256 sum = ds * ds + dt * dt;  // lane 1 of a quad: along x, lane 2: along y
   const __m256 m = _mm256_max_ps(_mm256_permute_ps(sum, 0xaa), sum);  // lane 1: std::max(x, y)
   rho2[0] = _mm256_cvtss_f32(_mm256_permute_ps(m, 0x55));

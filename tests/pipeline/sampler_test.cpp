@@ -631,6 +631,16 @@ TEST(Sampler, DecodedTexelsApplyToColourFormatsOnly) {
   ASSERT_NE(view.levels[0].decoded, nullptr);
   EXPECT_EQ(view.levels[0].decoded[0], srgb8DecodeTable()[7]);
   EXPECT_EQ(view.levels[0].decoded[3], unormToFloat(7, 8));
+  // The level's lanes come with the copy.
+  ASSERT_NE(view.levels[0].lanes, nullptr);
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_EQ(view.levels[0].lanes->width[k], 8.0f);
+    EXPECT_EQ(view.levels[0].lanes->height[k], 8.0f);
+    EXPECT_EQ(view.levels[0].lanes->maskU[k], 7);
+    EXPECT_EQ(view.levels[0].lanes->maskV[k], 7);
+    EXPECT_EQ(view.levels[0].lanes->pitch[k], 32);  // floats: 8 texels of 4
+    EXPECT_EQ(view.levels[0].lanes->lastColumn[k], 28);
+  }
   TextureView other = view;
   other.format = VK_FORMAT_R8G8B8A8_SNORM;  // not a format softvk samples
   EXPECT_FALSE(DecodedTexels::applies(other));
@@ -668,6 +678,35 @@ TEST(Sampler, DecodedTexelsApplyToColourFormatsOnly) {
   other.format = VK_FORMAT_R8G8B8A8_SNORM;
   copy.decode(other);
   EXPECT_EQ(other.levels[0].decoded, nullptr);
+  EXPECT_EQ(other.levels[0].lanes, nullptr);
+}
+
+// Each level of a mip chain gets its own lanes, odd sizes included.
+TEST(Sampler, DecodedTexelsGiveEveryLevelItsLanes) {
+  std::vector<uint8_t> level0(6 * 5 * 4, 1), level1(3 * 2 * 4, 2);
+  TextureView view;
+  view.format = VK_FORMAT_R8G8B8A8_UNORM;
+  view.levelCount = 2;
+  view.layerCount = 1;
+  view.levels[0] = {reinterpret_cast<const std::byte*>(level0.data()), 6, 5, 24, level0.size()};
+  view.levels[1] = {reinterpret_cast<const std::byte*>(level1.data()), 3, 2, 12, level1.size()};
+  DecodedTexels copy;
+  copy.decode(view);
+  for (uint32_t l = 0; l < 2; ++l) {
+    const TextureLevel& lv = view.levels[l];
+    ASSERT_NE(lv.decoded, nullptr);
+    ASSERT_NE(lv.lanes, nullptr);
+    EXPECT_EQ(reinterpret_cast<uintptr_t>(lv.lanes) % 32, 0u);  // loaded whole, aligned
+    for (int k = 0; k < 8; ++k) {
+      EXPECT_EQ(lv.lanes->width[k], static_cast<float>(lv.width)) << l;
+      EXPECT_EQ(lv.lanes->height[k], static_cast<float>(lv.height)) << l;
+      EXPECT_EQ(lv.lanes->maskU[k], static_cast<int32_t>(lv.width) - 1) << l;
+      EXPECT_EQ(lv.lanes->maskV[k], static_cast<int32_t>(lv.height) - 1) << l;
+      EXPECT_EQ(lv.lanes->pitch[k], static_cast<int32_t>(lv.width) * 4) << l;
+      EXPECT_EQ(lv.lanes->lastColumn[k], (static_cast<int32_t>(lv.width) - 1) * 4) << l;
+    }
+  }
+  EXPECT_EQ(view.levels[2].lanes, nullptr);  // beyond the view's levels
 }
 
 // The vectorized depth-compare path (D32, CLAMP_TO_EDGE, one level) against

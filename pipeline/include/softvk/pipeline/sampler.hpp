@@ -21,12 +21,26 @@
 
 namespace softvk {
 
+// A level's sizes and masks as eight lanes, for the vectorized path with a
+// decoded copy: loaded whole where the path would otherwise broadcast each
+// from a scalar on every call (a broadcast from a general register takes a
+// slot on the shuffle ports, which the bilinear filter already fills).
+struct LevelLanes {
+  alignas(32) float width[8];
+  alignas(32) float height[8];
+  alignas(32) int32_t maskU[8];       // width - 1 (REPEAT on power-of-two sizes)
+  alignas(32) int32_t maskV[8];       // height - 1
+  alignas(32) int32_t pitch[8];       // floats per row of the decoded copy
+  alignas(32) int32_t lastColumn[8];  // float offset of the last column, 4·(width - 1)
+};
+
 struct TextureLevel {
   const std::byte* data = nullptr;  // layer 0 of this level
   uint32_t width = 0, height = 0;
   size_t rowPitch = 0;              // bytes
   size_t layerPitch = 0;            // bytes between array layers
   const float* decoded = nullptr;   // the level's DecodedTexels (layer 0), or null
+  const LevelLanes* lanes = nullptr;  // the same level's LevelLanes, set with `decoded` by DecodedTexels, or null
 };
 
 // What an image view plus its image give the sampler.
@@ -59,12 +73,13 @@ class DecodedTexels {
   // colour sampler (NEAREST or LINEAR, any core address mode); not a depth
   // compare one.
   static bool servesSampler(const SamplerState& sampler);
-  // Decodes `view`'s texels into this copy and points its levels at it;
-  // clears the pointers of a view it does not apply to.
+  // Decodes `view`'s texels into this copy and points its levels at it
+  // (decoded and lanes); clears the pointers of a view it does not apply to.
   void decode(TextureView& view);
 
  private:
   std::vector<float> texels_;
+  std::vector<LevelLanes> lanes_;
 };
 
 struct SamplerState {
