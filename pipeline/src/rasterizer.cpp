@@ -18,8 +18,8 @@ void rasterizePrimitiveReference(const PrimitiveSetup& prim, const PixelRect& re
   int64_t stepX[4], stepY[4];
   for (uint32_t i = 0; i < n; ++i) {
     const EdgeFunction& e = prim.edges[i];
-    stepX[i] = -e.dcdx * kSubpixelOne;
-    stepY[i] = e.dcdy * kSubpixelOne;
+    stepX[i] = -int64_t{e.dcdx} * kSubpixelOne;
+    stepY[i] = int64_t{e.dcdy} * kSubpixelOne;
     rowStart[i] = e.c + e.dcdy * (static_cast<int64_t>(qy0) << kSubpixelBits) -
                   e.dcdx * (static_cast<int64_t>(qx0) << kSubpixelBits);
   }
@@ -53,8 +53,8 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
   const uint32_t n = prim.edgeCount;
   int64_t dx[4], dy[4];  // edge change per pixel in x and y
   for (uint32_t i = 0; i < n; ++i) {
-    dx[i] = -prim.edges[i].dcdx * kSubpixelOne;
-    dy[i] = prim.edges[i].dcdy * kSubpixelOne;
+    dx[i] = -int64_t{prim.edges[i].dcdx} * kSubpixelOne;
+    dy[i] = int64_t{prim.edges[i].dcdy} * kSubpixelOne;
   }
   auto edgeAt = [&](uint32_t i, int32_t px, int32_t py) {
     const EdgeFunction& e = prim.edges[i];

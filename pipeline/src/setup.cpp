@@ -30,10 +30,11 @@ void buildEdges(const int32_t* X, const int32_t* Y, uint32_t n, PrimitiveSetup& 
   for (uint32_t i = 0; i < n; ++i) {
     const uint32_t j = (i + 1) % n;
     EdgeFunction& e = out.edges[i];
-    e.dcdx = static_cast<int64_t>(Y[i]) - Y[j];
-    e.dcdy = static_cast<int64_t>(X[i]) - X[j];
-    e.c = e.dcdx * X[i] - e.dcdy * Y[i];
-    if (e.dcdx < 0 || (e.dcdx == 0 && e.dcdy > 0)) e.c += 1;  // left or top edge: inclusive
+    const int64_t dcdx = static_cast<int64_t>(Y[i]) - Y[j], dcdy = static_cast<int64_t>(X[i]) - X[j];
+    e.dcdx = static_cast<int32_t>(dcdx);  // |dcdx|, |dcdy| < 2^31 (EdgeFunction)
+    e.dcdy = static_cast<int32_t>(dcdy);
+    e.c = dcdx * X[i] - dcdy * Y[i];
+    if (dcdx < 0 || (dcdx == 0 && dcdy > 0)) e.c += 1;  // left or top edge: inclusive
   }
 }
 

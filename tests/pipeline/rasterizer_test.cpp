@@ -246,6 +246,40 @@ TEST(Rasterizer, SnappingEqualsRoundToNearestEvenOverTheWindowRange) {
   EXPECT_EQ(snapCoordinate(-4194303.5f), -1073741824 + 0);  // (-2^22 + 0.5 - 0.5)·256 = -2^30
 }
 
+// Edges between coordinates near the setup limit ±2^22: their x and y
+// differences (about 2^31 subpixels) are stored in 32 bits (EdgeFunction)
+// and must come out exact, so coverage still equals the reference's.
+TEST(Rasterizer, EdgesAtTheCoordinateLimitStayExact) {
+  const float far = 4194303.5f;  // the largest float below 2^22 whose snap is exact: (far - 0.5)·256 = 2^30 - 256
+  const std::array<std::array<float, 6>, 4> triangles = {{
+      {-far, -far, far, -far, far, far},        // diagonal through the window's top-left corner
+      {-far, -far, far, far, far, -far},        // the same, clockwise
+      {-far, 20.25f, far, 3.5f, far, 40.75f},   // long, nearly horizontal edges across the window
+      {30.5f, -far, 2.25f, far, -far, -far},
+  }};
+  for (const auto& t : triangles) {
+    const Record a = windowVertex(t[0], t[1]), b = windowVertex(t[2], t[3]), c = windowVertex(t[4], t[5]);
+    PrimitiveSetup s;
+    ASSERT_TRUE(setupTriangle(a.v.data(), b.v.data(), c.v.data(), context(64, 64), s, nullptr));
+    const int32_t X[3] = {snapCoordinate(t[0]), snapCoordinate(t[2]), snapCoordinate(t[4])};
+    const int32_t Y[3] = {snapCoordinate(t[1]), snapCoordinate(t[3]), snapCoordinate(t[5])};
+    // The edges in either order of the vertices (setup may reverse a clockwise triangle).
+    int64_t largest = 0;
+    for (uint32_t i = 0; i < s.edgeCount; ++i) {
+      bool found = false;
+      for (int j = 0; j < 3 && !found; ++j) {
+        for (int k = 0; k < 3 && !found; ++k) {
+          found = j != k && s.edges[i].dcdx == int64_t{Y[j]} - Y[k] && s.edges[i].dcdy == int64_t{X[j]} - X[k];
+        }
+      }
+      EXPECT_TRUE(found) << "edge " << i << ": " << s.edges[i].dcdx << ", " << s.edges[i].dcdy;
+      largest = std::max({largest, std::abs(int64_t{s.edges[i].dcdx}), std::abs(int64_t{s.edges[i].dcdy})});
+    }
+    EXPECT_GT(largest, int64_t{1} << 30);  // the test reaches the range it is about
+    EXPECT_EQ(rasterize(t[0], t[1], t[2], t[3], t[4], t[5], 64, 64), reference(t[0], t[1], t[2], t[3], t[4], t[5], 64, 64));
+  }
+}
+
 TEST(Rasterizer, DegenerateTrianglesProduceNothing) {
   PrimitiveSetup s;
   const Record a = windowVertex(1, 1), b = windowVertex(5, 5), c = windowVertex(9, 9);

@@ -29,10 +29,15 @@ namespace softvk {
 inline constexpr int kSubpixelBits = 8;
 inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
 
+// dcdx and dcdy are differences of two snapped coordinates: setup accepts
+// window coordinates below 2^22 pixels in magnitude, which snap to at most
+// 2^30 + 64 subpixels, so a difference stays below 2^31 and fits 32 bits
+// (every use widens it to int64 before multiplying). Half the width of c
+// keeps an edge at 16 bytes and a triangle's set-up within two cache lines.
 struct EdgeFunction {
   int64_t c = 0;
-  int64_t dcdx = 0;
-  int64_t dcdy = 0;
+  int32_t dcdx = 0;
+  int32_t dcdy = 0;
 };
 
 // A plane a(px, py) = a0 + dadx·px + dady·py over pixel indices.
@@ -49,7 +54,9 @@ struct PixelRect {
   }
 };
 
-struct PrimitiveSetup {
+// Two cache lines, aligned to them: the front end writes a set-up on one
+// core and the back end often reads it on another, one line at a time.
+struct alignas(64) PrimitiveSetup {
   std::array<EdgeFunction, 4> edges{};
   uint32_t edgeCount = 0;
   PixelRect bounds;           // pixels that may be covered (already within the draw rect)
@@ -59,6 +66,7 @@ struct PrimitiveSetup {
   uint32_t planeOffset = 0;   // first of this primitive's varying planes in the draw's plane array
   bool frontFacing = true;
 };
+static_assert(sizeof(PrimitiveSetup) == 128, "a set-up spans two cache lines");
 
 struct SetupContext {
   uint32_t varyingCount = 0;
