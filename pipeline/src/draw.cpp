@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <new>
+#include <type_traits>
+#include <utility>
 
 #if defined(__AVX2__)
 #include <immintrin.h>
@@ -24,11 +27,13 @@ constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered bef
 constexpr size_t kPrefetchAhead = 4;          // back end: primitives ahead in a tile's bin whose set-up it asks for
 constexpr uint32_t kPrefetchRecords = 8;      // front end: primitives ahead whose vertex records it asks for
 constexpr uint32_t kPrefetchVertexRecordsAhead = 16;  // vertex stage: vertices ahead whose records it asks for, for writing
-// Front end: set-ups ahead of the last one whose lines (and planes') it asks
-// for, for writing. The back end of the previous flush read them on any
-// worker; without it, a write to a line another core holds waits for that
-// core (2 threads: sphere-1m 31.9 -> 28.5 ms with the batched vertex stage).
-// One worker: the lines are its own, and the prefetches cost 1.5%.
+// Front end: set-ups ahead of the last one whose planes' lines it asks for,
+// for writing. The back end of the previous flush read them on any worker;
+// without it, a write to a line another core holds waits for that core (2
+// threads: sphere-1m 31.9 -> 28.5 ms with the batched vertex stage, when the
+// set-ups were prefetched so too: they are now streamed instead,
+// Chunk::SetupList::push). One worker: the lines are its own, and the
+// prefetches cost 1.5%.
 constexpr size_t kPrefetchSetupsAhead = 16;
 
 // Asks for the cache lines of [p, p + bytes).
@@ -68,8 +73,60 @@ inline bool scatteredSlots(const uint32_t* slots, uint32_t begin, uint32_t end, 
 }
 
 // One front-end task's output: set-up primitives, their planes, and bins.
+// Set-ups as a chunk keeps them: 128-byte blocks (PrimitiveSetup's size
+// and alignment) appended without being initialized first, so that one can
+// be written with streaming stores (Chunk::SetupList::push).
+struct alignas(PrimitiveSetup) SetupBlock {
+  std::byte bytes[sizeof(PrimitiveSetup)];
+};
+static_assert(sizeof(SetupBlock) == sizeof(PrimitiveSetup) && sizeof(PrimitiveSetup) % 32 == 0 && alignof(PrimitiveSetup) % 32 == 0);
+static_assert(std::is_trivially_copyable_v<PrimitiveSetup>);
+// std::allocator whose construct() with no arguments default-initializes
+// (leaves a SetupBlock's bytes as they are) instead of zeroing them.
+template <class T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <class U> struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  using std::allocator<T>::allocator;
+  template <class U> void construct(U* p) noexcept { ::new (static_cast<void*>(p)) U; }
+  template <class U, class... A> void construct(U* p, A&&... a) { ::new (static_cast<void*>(p)) U(std::forward<A>(a)...); }
+};
+
 struct Chunk {
-  std::vector<PrimitiveSetup> setups;
+  // A chunk's set-ups, in the order emitted (a bin's indices point here).
+  class SetupList {
+   public:
+    size_t size() const { return blocks_.size(); }
+    void clear() { blocks_.clear(); }
+    const PrimitiveSetup* data() const { return std::launder(reinterpret_cast<const PrimitiveSetup*>(blocks_.data())); }
+    const PrimitiveSetup& operator[](size_t i) const { return data()[i]; }
+    // Appends a copy of `s`. stream: with streaming (non-temporal) stores,
+    // whole cache lines written without first being read for ownership:
+    // with more than one worker the lines were last read by whichever
+    // core's back end rasterized them, often the other one, and taking
+    // them back cost more than the back end's later read from memory
+    // (bunny-gouraud at two threads -2.5%, sphere-1m -3.8%). The task
+    // fences (_mm_sfence) before the back end reads them.
+    void push(const PrimitiveSetup& s, bool stream) {
+      blocks_.emplace_back();
+      void* to = &blocks_.back();
+#if defined(__AVX2__)
+      if (stream) {
+        const auto* from = reinterpret_cast<const __m256i*>(&s);
+        for (size_t i = 0; i < sizeof(PrimitiveSetup) / 32; ++i) _mm256_stream_si256(static_cast<__m256i*>(to) + i, _mm256_load_si256(from + i));
+        return;
+      }
+#else
+      (void)stream;
+#endif
+      std::memcpy(to, &s, sizeof(PrimitiveSetup));  // the block's bytes provide the set-up's storage
+    }
+
+   private:
+    std::vector<SetupBlock, UninitializedAllocator<SetupBlock>> blocks_;
+  };
+  SetupList setups;
   std::vector<Plane> planes;
   std::vector<std::vector<uint32_t>> bins;  // per tile: indices into setups
   // What setup writes into before the primitive is kept: built once, so a
@@ -96,10 +153,11 @@ struct FrontEnd {
   VkPolygonMode polygonMode = VK_POLYGON_MODE_FILL;
   uint32_t primitiveVertices = 3;
   bool anyFlat = false;  // some varying is flat (unclipped polygons then take the provoking vertex's values)
-  // More than one worker: the lines the front end writes (set-ups, vertex
-  // records) may be in another core's cache (kPrefetchSetupsAhead,
-  // kPrefetchVertexRecordsAhead).
-  bool prefetchWrites = false;
+  // More than one worker: the lines the front end writes (set-ups, planes,
+  // vertex records) may be in another core's cache. It then streams the
+  // set-ups (Chunk::SetupList::push) and prefetches the others for writing
+  // (kPrefetchSetupsAhead, kPrefetchVertexRecordsAhead).
+  bool otherCores = false;
 };
 
 uint32_t restartValue(VkIndexType type) { return type == VK_INDEX_TYPE_UINT16 ? 0xffffu : 0xffffffffu; }
@@ -125,14 +183,13 @@ template <class SetupFn>
 void emit(const FrontEnd& fe, Chunk& chunk, SetupFn setupFn) {
   PrimitiveSetup& s = chunk.scratch;
   if (!setupFn(s, chunk.scratchPlanes.data())) return;
-  if (fe.prefetchWrites) {
-    prefetchForWrite(chunk.setups.data(), (chunk.setups.size() + kPrefetchSetupsAhead) * sizeof(PrimitiveSetup), sizeof(PrimitiveSetup));
+  if (fe.otherCores) {
     prefetchForWrite(chunk.planes.data(), (chunk.planes.size() + kPrefetchSetupsAhead * fe.clip.varyingCount) * sizeof(Plane),
                      fe.clip.varyingCount * sizeof(Plane));
   }
   s.planeOffset = static_cast<uint32_t>(chunk.planes.size());  // = index × varyingCount (the back end's prefetch relies on it)
   chunk.planes.insert(chunk.planes.end(), chunk.scratchPlanes.begin(), chunk.scratchPlanes.begin() + fe.clip.varyingCount);
-  chunk.setups.push_back(s);
+  chunk.setups.push(s, fe.otherCores);
   binPrimitive(fe, chunk, s);
 }
 
@@ -678,7 +735,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   fe.call = &call;
   fe.stride = vertexStride(prog.varyingCount);
   fe.tilesX = (fb.width + kTileSize - 1) / kTileSize;
-  fe.prefetchWrites = pool_.workerCount() > 1;
+  fe.otherCores = pool_.workerCount() > 1;
   fe.tilesY = (fb.height + kTileSize - 1) / kTileSize;
   fe.polygonMode = st.rasterization.polygonMode;
   const VkPrimitiveTopology topology = st.inputAssembly.topology;
@@ -868,7 +925,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
             // The records a few calls ahead, for writing: the other worker
             // read them in the last frame's set-up, and a store to a line
             // it still holds waits for it to give its copy up.
-            if (fe.prefetchWrites) {
+            if (fe.otherCores) {
               prefetchForWrite(sc.records.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * recordBytes, 4 * recordBytes);
             }
             float* recs[4];
@@ -947,6 +1004,9 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
           }
           processPrimitive(fe, chunk, records, codes, primitiveSlots + static_cast<size_t>(p) * pv);
         }
+#if defined(__AVX2__)
+        if (fe.otherCores) _mm_sfence();  // the streamed set-ups, before the pool hands them on
+#endif
       });
       sc.chunksUsed += chunkCount;
       for (size_t c = base; c < sc.chunksUsed; ++c) sc.bufferedPrimitives += sc.chunks[c].setups.size();
