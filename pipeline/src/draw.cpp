@@ -28,12 +28,11 @@ constexpr size_t kPrefetchAhead = 4;          // back end: primitives ahead in a
 constexpr uint32_t kPrefetchRecords = 8;      // front end: primitives ahead whose vertex records it asks for
 constexpr uint32_t kPrefetchVertexRecordsAhead = 16;  // vertex stage: vertices ahead whose records it asks for, for writing
 // Front end: set-ups ahead of the last one whose planes' lines it asks for,
-// for writing. The back end of the previous flush read them on any worker;
-// without it, a write to a line another core holds waits for that core (2
-// threads: sphere-1m 31.9 -> 28.5 ms with the batched vertex stage, when the
-// set-ups were prefetched so too: they are now streamed instead,
-// Chunk::SetupList::push). One worker: the lines are its own, and the
-// prefetches cost 1.5%.
+// for writing (the set-ups themselves are streamed: Chunk::SetupList::push).
+// The back end of the previous flush read them on any worker; without it, a
+// write to a line another core holds waits for that core (2 threads:
+// sphere-1m 31.9 -> 28.5 ms, measured when set-ups and planes were both
+// prefetched). One worker: the lines are its own, and the prefetches cost 1.5%.
 constexpr size_t kPrefetchSetupsAhead = 16;
 
 // Asks for the cache lines of [p, p + bytes).
@@ -72,7 +71,6 @@ inline bool scatteredSlots(const uint32_t* slots, uint32_t begin, uint32_t end, 
   return jumps > 8;
 }
 
-// One front-end task's output: set-up primitives, their planes, and bins.
 // Set-ups as a chunk keeps them: 128-byte blocks (PrimitiveSetup's size
 // and alignment) appended without being initialized first, so that one can
 // be written with streaming stores (Chunk::SetupList::push).
@@ -93,6 +91,7 @@ struct UninitializedAllocator : std::allocator<T> {
   template <class U, class... A> void construct(U* p, A&&... a) { ::new (static_cast<void*>(p)) U(std::forward<A>(a)...); }
 };
 
+// One front-end task's output: set-up primitives, their planes, and bins.
 struct Chunk {
   // A chunk's set-ups, in the order emitted (a bin's indices point here).
   class SetupList {
