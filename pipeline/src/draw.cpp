@@ -921,11 +921,15 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         const size_t recordBytes = sizeof(float) * fe.stride;
         if (prog.vertex4 != nullptr) {  // four vertices per call, one per lane
           for (; s + 4 <= taskEnd; s += 4) {
-            // The records a few calls ahead, for writing: the other worker
-            // read them in the last frame's set-up, and a store to a line
-            // it still holds waits for it to give its copy up.
+            // The records and clip codes a few calls ahead, for writing: the
+            // other worker read them in the last frame's set-up, and a store
+            // to a line it still holds waits for it to give its copy up. (A
+            // line of codes holds 16 slots, nearly always read by both
+            // workers: without its prefetch the vertex stage ran 1.6 times
+            // faster on two threads than on one, with it 1.96, bunny-gouraud.)
             if (fe.otherCores) {
               prefetchForWrite(sc.records.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * recordBytes, 4 * recordBytes);
+              prefetchForWrite(sc.clipCodes.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * sizeof(uint32_t), 4 * sizeof(uint32_t));
             }
             float* recs[4];
             for (uint32_t l = 0; l < 4; ++l) {

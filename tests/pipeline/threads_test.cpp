@@ -73,6 +73,29 @@ TEST(WorkerPool, AffineSharesAreContiguousAndShared) {
   EXPECT_GT(helped, 0u);
 }
 
+// Calls in quick succession, of every kind and of few indices, while pool
+// threads join late or not at all: every index of every call runs once, and
+// no call's indices run in another call (each call counts into its own
+// slots).
+TEST(WorkerPool, ShortCallsInARowEachRunEveryIndexOnce) {
+  for (uint32_t workers : {2u, 3u}) {
+    WorkerPool pool(workers);
+    std::vector<std::atomic<int>> calls(5 * 3000);
+    for (uint32_t c = 0; c < 3000; ++c) {
+      const uint32_t count = 1 + c % 5;
+      std::atomic<int>* own = &calls[5 * c];
+      switch (c % 3) {
+        case 0: pool.parallelFor(count, [&](uint32_t i) { own[i].fetch_add(1); }); break;
+        case 1: pool.parallelForAffine(count, [&](uint32_t i) { own[i].fetch_add(1); }); break;
+        default: pool.parallelForAffineOnExecutors(count, [&](uint32_t i, uint32_t) { own[i].fetch_add(1); }); break;
+      }
+    }
+    for (uint32_t c = 0; c < 3000; ++c) {
+      for (uint32_t i = 0; i < 5; ++i) ASSERT_EQ(calls[5 * c + i].load(), i < 1 + c % 5 ? 1 : 0) << "call " << c << " index " << i;
+    }
+  }
+}
+
 // parallelForAffineOnExecutors: every index once, the executor in range,
 // one thread per executor (0 being the caller) and never two indices on
 // one executor at a time, so per-executor scratch needs no lock.
