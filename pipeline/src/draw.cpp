@@ -24,7 +24,13 @@ constexpr uint32_t kVertexChunk = 1024;     // vertices per vertex-stage task
 constexpr uint32_t kElementBlock = 65536;   // elements per index-fetch task
 constexpr uint32_t kMinPrimitiveChunk = 256;
 constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered before the back end runs (bounds the binned memory)
-constexpr size_t kPrefetchAhead = 4;          // back end: primitives ahead in a tile's bin whose set-up it asks for
+// Back end: primitives ahead in a tile's bin whose set-up and planes it asks
+// for. Two is enough to cover a read from memory (a primitive of the bunny
+// takes about 180 ns in the back end), and every one of 1, 2 and 3 ran 1-1.5%
+// faster than 4 on two threads (bunny-gouraud, -flat, -phong; one thread
+// about the same): a line fetched too early may be gone from L1 again, which
+// the tile's own colour and depth (32 KiB together) fill.
+constexpr size_t kPrefetchAhead = 2;
 constexpr uint32_t kPrefetchRecords = 8;      // front end: primitives ahead whose vertex records it asks for
 constexpr uint32_t kPrefetchVertexRecordsAhead = 16;  // vertex stage: vertices ahead whose records it asks for, for writing
 // Front end: set-ups ahead of the last one whose planes' lines it asks for,
@@ -373,8 +379,9 @@ struct TileTexels {
 };
 
 // What one executor of the back end works in, tile after tile. The buffers
-// are made by the first flush that has a target for them.
-struct TileScratch {
+// are made by the first flush that has a target for them. Cache lines of
+// its own: the rasterizer rewrites `quads`' end for every primitive.
+struct alignas(64) TileScratch {
   std::vector<QuadCoverage> quads;    // one primitive's quads in the tile: reserved for all of them
   std::unique_ptr<TileTexels> depth;  // the depth/stencil target (discarded by the flush, or stored from the tile)
   std::array<std::unique_ptr<TileTexels>, kMaxColorAttachments> color;
