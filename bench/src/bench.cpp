@@ -1,10 +1,13 @@
 #include "softvk/bench/bench.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +16,8 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <thread>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -188,11 +193,105 @@ Timing runConfig(const Options& o, const std::string& scene, const Config& c, co
 // ----------------------------------------------------------------- machine --
 struct Machine {
   std::string cpu;
-  double mhz = 0;
+  double mhz = 0;  // /proc/cpuinfo's: a VM's nominal figure
+  double measuredGHz = 0;  // measuredClockGHz(); 0: not measured
   unsigned cores = 0;
   bool avx2 = false, avx512 = false;
   double bandwidthGBs = 0;  // memcpy, bytes read + written per second
+  double roundTripNs = 0;   // coreRoundTripNs() at the start of the run
 };
+
+// The clock the cores run at: a chain of dependent adds (one cycle each),
+// best of 3 runs of 2·10^8. /proc/cpuinfo shows a VM's nominal clock (2096
+// MHz on the benchmark machine, which measures 3.6 GHz). 0 off x86.
+double measuredClockGHz() {
+#if defined(__x86_64__)
+  constexpr uint64_t kIterations = 25'000'000;  // 8 adds each
+  double best = 1e30;
+  for (int r = 0; r < 3; ++r) {
+    uint64_t x = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (uint64_t i = 0; i < kIterations; ++i) {
+      asm volatile("add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+                   "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0"
+                   : "+r"(x));
+    }
+    best = std::min(best, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return 8.0 * double(kIterations) / best / 1e9;
+#else
+  return 0;
+#endif
+}
+
+// A cache line's round trip between the first two CPUs the process may run
+// on, in ns: median of 5 runs of 20,000 trips, each side on a thread of its
+// own pinned to its CPU (the process's own affinity, which the drivers'
+// children inherit, is left alone). 0 with fewer than two CPUs, or when the
+// trips take over a second (the two threads then share a CPU). On the
+// benchmark machine the two vCPUs are sometimes close (about 110 ns, a
+// shared cache) and sometimes far apart (300-400 ns), for minutes at a time;
+// the drivers' two-thread figures move with it.
+double coreRoundTripNs() {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return 0;
+  int cpus[2] = {-1, -1};
+  for (int c = 0, found = 0; c < CPU_SETSIZE && found < 2; ++c) {
+    if (CPU_ISSET(c, &allowed)) cpus[found++] = c;
+  }
+  if (cpus[1] < 0) return 0;
+  auto pin = [](int cpu) {
+    cpu_set_t one;
+    CPU_ZERO(&one);
+    CPU_SET(cpu, &one);
+    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+  };
+  constexpr uint32_t kTrips = 20000, kRuns = 5;
+  alignas(64) std::atomic<uint32_t> turn{0};
+  alignas(64) std::atomic<bool> stop{false};
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+  std::vector<double> ns;
+  // Waits for `turn` to become `want`; false once stop is set or past the deadline.
+  auto await = [&](uint32_t want) {
+    for (uint32_t k = 1; turn.load(std::memory_order_acquire) != want; ++k) {
+      if (k % 4096 == 0 && (stop.load(std::memory_order_relaxed) || std::chrono::steady_clock::now() > deadline)) return false;
+    }
+    return true;
+  };
+  std::thread partner([&] {
+    pin(cpus[1]);
+    for (uint32_t expect = 1; expect < 2 * kTrips * kRuns && await(expect); expect += 2) turn.store(expect + 1, std::memory_order_release);
+  });
+  std::thread leader([&] {
+    pin(cpus[0]);
+    uint32_t next = 1;
+    for (uint32_t r = 0; r < kRuns; ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (uint32_t k = 0; k < kTrips; ++k, next += 2) {
+        turn.store(next, std::memory_order_release);
+        if (!await(next + 1)) {
+          stop = true;
+          return;
+        }
+      }
+      ns.push_back(std::chrono::duration<double, std::nano>(std::chrono::steady_clock::now() - t0).count() / kTrips);
+    }
+  });
+  leader.join();
+  stop = true;
+  partner.join();
+  if (ns.size() < kRuns) return 0;
+  std::sort(ns.begin(), ns.end());
+  return ns[kRuns / 2];
+}
+
+std::string placementNote(double roundTripNs) {
+  if (roundTripNs <= 0) return "not measured";
+  char b[96];
+  std::snprintf(b, sizeof b, "%.0f ns (%s)", roundTripNs, roundTripNs > 200 ? "the CPUs far apart" : "the CPUs close");
+  return b;
+}
 
 Machine probeMachine() {
   Machine m;
@@ -219,6 +318,8 @@ Machine probeMachine() {
     a[size_t(r)] = b[n - 1 - size_t(r)];
   }
   m.bandwidthGBs = 2.0 * double(n) / best / 1e9;
+  m.measuredGHz = measuredClockGHz();
+  m.roundTripNs = coreRoundTripNs();
   return m;
 }
 
@@ -312,7 +413,8 @@ std::string table(const std::vector<Row>& rows, const Options& o, const Machine&
       continue;
     }
     const double px = double(r.width) * r.height;
-    const double cyclesPerPx = r.softvk.median * 1e-3 * m.mhz * 1e6 * o.threads / px;
+    const double clockHz = m.measuredGHz > 0 ? m.measuredGHz * 1e9 : m.mhz * 1e6;
+    const double cyclesPerPx = r.softvk.median * 1e-3 * clockHz * o.threads / px;
     t << "| " << shortName(r.scene) << " | " << r.width << "×" << r.height << " | " << r.triangles << " | " << fmt(r.softvk.median) << " ("
       << fmt(r.softvk.min) << "–" << fmt(r.softvk.max) << ") | " << fmt(r.lavapipe.median) << " (" << fmt(r.lavapipe.min) << "–"
       << fmt(r.lavapipe.max) << ") | **" << fmt(ratio(r)) << "** | "
@@ -403,10 +505,11 @@ int run(const Options& o) {
   const Machine m = probeMachine();
   std::printf("softvk bench: %zu scenes, %u threads, %u rounds of %u warm-up + %u timed frames per driver, the drivers taking turns (submit to fence wait)\n",
               scenes.size(), o.threads, std::max(1u, o.rounds), o.warmup, o.frames);
-  std::printf("machine: %s, %u logical CPUs at %.0f MHz, AVX2 %s, AVX-512 %s, memcpy bandwidth %.1f GB/s (read + write); "
-              "softvk's fragment stages run %s\n",
-              m.cpu.c_str(), m.cores, m.mhz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs,
+  std::printf("machine: %s, %u logical CPUs at %.0f MHz nominal, %.2f GHz measured (dependent adds), AVX2 %s, AVX-512 %s, "
+              "memcpy bandwidth %.1f GB/s (read + write); softvk's fragment stages run %s\n",
+              m.cpu.c_str(), m.cores, m.mhz, m.measuredGHz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs,
               cpuHasX86_64V4() ? "their x86-64-v4 (AVX-512) code" : "the build's own target code");
+  std::printf("core-to-core cache-line round trip at the start: %s\n", placementNote(m.roundTripNs).c_str());
   if (o.mallocTunables) {
     std::printf("both drivers run with GLIBC_TUNABLES=%s, so that lavapipe's per-frame allocations reuse memory instead of page-faulting "
                 "it in every frame (--no-malloc-tunables to measure without)\n", kMallocTunables);
@@ -463,10 +566,14 @@ int run(const Options& o) {
     for (Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod}) t->image = {};  // keep memory flat
     rows.push_back(std::move(r));
   }
+  const double roundTripAtEnd = coreRoundTripNs();  // the placement can change during the run
+  std::printf("core-to-core cache-line round trip at the end: %s\n", placementNote(roundTripAtEnd).c_str());
   const std::string md = table(rows, o, m);
   std::printf("\n%s", md.c_str());
   nlohmann::json j;
-  j["machine"] = {{"cpu", m.cpu}, {"mhz", m.mhz}, {"logicalCpus", m.cores}, {"avx2", m.avx2}, {"avx512", m.avx512}, {"memcpyGBs", m.bandwidthGBs}};
+  j["machine"] = {{"cpu", m.cpu}, {"mhz", m.mhz}, {"measuredGHz", m.measuredGHz}, {"logicalCpus", m.cores}, {"avx2", m.avx2},
+                  {"avx512", m.avx512}, {"memcpyGBs", m.bandwidthGBs},
+                  {"coreRoundTripNs", {{"start", m.roundTripNs}, {"end", roundTripAtEnd}}}};
   j["settings"] = {{"threads", o.threads}, {"warmup", o.warmup}, {"frames", o.frames}, {"rounds", std::max(1u, o.rounds)}, {"mallocTunables", o.mallocTunables ? kMallocTunables : ""}};
   j["scenes"] = nlohmann::json::array();
   for (const Row& r : rows) {
