@@ -9,6 +9,7 @@ namespace softvk {
 namespace {
 
 constexpr int kPlaneCount = 6;
+static_assert(kPlaneCount <= 8, "the draw executor keeps clip codes in a byte");
 using Plane = std::array<float, 4>;
 constexpr std::array<Plane, kPlaneCount> kPlanes = {{
     {-1, 0, 0, 1}, {1, 0, 0, 1}, {0, -1, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}}};

@@ -279,7 +279,7 @@ void processTriangle(const FrontEnd& fe, Chunk& chunk, const float* v0, const fl
 
 // records: the vertex records by slot; codes: their clip codes (clipCode,
 // computed once per vertex by the vertex stage).
-void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, const uint32_t* codes, const uint32_t* vertexSlots) {
+void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, const uint8_t* codes, const uint32_t* vertexSlots) {
   const uint32_t stride = fe.stride;
   const float* v0 = records + static_cast<size_t>(vertexSlots[0]) * stride;
   if (fe.primitiveVertices == 1) {
@@ -393,7 +393,9 @@ struct Renderer::Scratch {
   std::vector<uint32_t> slotStream;      // per element: vertex slot, or kRestart
   std::vector<uint32_t> slotVertex;      // per slot: the vertex index it shades
   std::vector<float> records;            // per slot: the vertex record
-  std::vector<uint32_t> clipCodes;       // per slot: clipCode of its record
+  // Per slot: clipCode of its record, in a byte (six plane bits): a line
+  // holds 64 slots' codes, which both workers' front ends read.
+  std::vector<uint8_t> clipCodes;
   std::vector<uint32_t> primitives;      // assembled primitives (slots)
   std::vector<uint32_t> blockLo, blockHi;  // per element block: index range
   std::vector<uint64_t> quadCounts;        // per tile, for the statistics
@@ -931,12 +933,13 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
             // The records and clip codes a few calls ahead, for writing: the
             // other worker read them in the last frame's set-up, and a store
             // to a line it still holds waits for it to give its copy up. (A
-            // line of codes holds 16 slots, nearly always read by both
+            // line of codes, 64 slots, is nearly always read by both
             // workers: without its prefetch the vertex stage ran 1.6 times
-            // faster on two threads than on one, with it 1.96, bunny-gouraud.)
+            // faster on two threads than on one, with it 1.96, bunny-gouraud,
+            // when a code took 4 bytes.)
             if (fe.otherCores) {
               prefetchForWrite(sc.records.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * recordBytes, 4 * recordBytes);
-              prefetchForWrite(sc.clipCodes.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * sizeof(uint32_t), 4 * sizeof(uint32_t));
+              prefetchForWrite(sc.clipCodes.data(), s + kPrefetchVertexRecordsAhead - recordBase, 4);
             }
             float* recs[4];
             for (uint32_t l = 0; l < 4; ++l) {
@@ -946,7 +949,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
             prog.vertex4(prog.vertexShader.get(), in, *call.resources, recs);
             for (uint32_t l = 0; l < 4; ++l) {
               fe.clip.viewport.applyFused(recs[l]);
-              sc.clipCodes[s + l - recordBase] = clipCode(recs[l], fe.clip);
+              sc.clipCodes[s + l - recordBase] = static_cast<uint8_t>(clipCode(recs[l], fe.clip));
             }
           }
         }
@@ -955,7 +958,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
           fetchVertexPlanned(fetchPlan, sc.slotVertex[s], instanceIndex, in[0]);
           prog.vertex(prog.vertexShader.get(), in[0], *call.resources, rec);
           fe.clip.viewport.applyFused(rec);
-          sc.clipCodes[s - recordBase] = clipCode(rec, fe.clip);
+          sc.clipCodes[s - recordBase] = static_cast<uint8_t>(clipCode(rec, fe.clip));
         }
       });
       stats_.verticesShaded += end - begin;
@@ -998,7 +1001,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         const uint32_t end = std::min(batchEnd, batchBegin + (task + 1) * primitiveChunk);
         const uint32_t first = batchBegin + task * primitiveChunk;
         const float* records = sc.records.data();
-        const uint32_t* codes = sc.clipCodes.data();
+        const uint8_t* codes = sc.clipCodes.data();
         const uint32_t pv = fe.primitiveVertices;
         // A mesh whose primitives jump about its vertices (the bunny's do,
         // a generated grid's do not) misses the cache on its records, half
