@@ -9,7 +9,6 @@
 // time per pixel or per vertex; manual time is the submit-to-fence time.
 // BM_CoreRoundTrip measures the machine: a cache line between two cores.
 #include <benchmark/benchmark.h>
-#include <pthread.h>
 #include <sched.h>
 
 #include <atomic>
@@ -18,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "softvk/bench/cpus.hpp"
 #include "softvk/pipeline/blend.hpp"
 #include "softvk/pipeline/rasterizer.hpp"
 #include "softvk/pipeline/sampler.hpp"
@@ -308,20 +308,12 @@ void BM_CoreRoundTrip(benchmark::State& state) {
     state.SkipWithError("sched_getaffinity failed");
     return;
   }
-  int cpus[2] = {-1, -1};
-  for (int c = 0, found = 0; c < CPU_SETSIZE && found < 2; ++c) {
-    if (CPU_ISSET(c, &allowed)) cpus[found++] = c;
-  }
-  if (cpus[1] < 0) {
+  int cpus[2];
+  if (!bench::firstTwoCpus(cpus)) {
     state.SkipWithError("needs two CPUs");
     return;
   }
-  auto pin = [](int cpu) {
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(cpu, &one);
-    return pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
-  };
+  const auto pin = bench::pinThisThread;
   if (!pin(cpus[0])) {
     state.SkipWithError("pthread_setaffinity_np failed");
     return;

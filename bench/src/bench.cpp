@@ -1,7 +1,6 @@
 #include "softvk/bench/bench.hpp"
+#include "softvk/bench/cpus.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -233,20 +232,9 @@ double measuredClockGHz() {
 // shared cache) and sometimes far apart (300-400 ns), for minutes at a time;
 // the drivers' two-thread figures move with it.
 double coreRoundTripNs() {
-  cpu_set_t allowed;
-  CPU_ZERO(&allowed);
-  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return 0;
-  int cpus[2] = {-1, -1};
-  for (int c = 0, found = 0; c < CPU_SETSIZE && found < 2; ++c) {
-    if (CPU_ISSET(c, &allowed)) cpus[found++] = c;
-  }
-  if (cpus[1] < 0) return 0;
-  auto pin = [](int cpu) {
-    cpu_set_t one;
-    CPU_ZERO(&one);
-    CPU_SET(cpu, &one);
-    pthread_setaffinity_np(pthread_self(), sizeof one, &one);
-  };
+  int cpus[2];
+  if (!firstTwoCpus(cpus)) return 0;
+  const auto pin = pinThisThread;  // unpinned, the deadline below still ends the trips
   constexpr uint32_t kTrips = 20000, kRuns = 5;
   alignas(64) std::atomic<uint32_t> turn{0};
   alignas(64) std::atomic<bool> stop{false};
