@@ -11,6 +11,7 @@
 #include <benchmark/benchmark.h>
 #include <sched.h>
 
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <random>
@@ -206,6 +207,50 @@ void BM_SamplePair(benchmark::State& state) {
   state.SetItemsProcessed(int64_t(state.iterations()) * 8);
 }
 BENCHMARK(BM_SamplePair)->ArgsProduct({{0, 1}, {0, 1, 2, 3}})->ArgNames({"minify", "sampler"});
+
+// BM_SamplePair's trilinear case, kMaxPairsPerBatch pairs a call through
+// samplePairsImplicit (the fragment stage's batches) against the same
+// pairs one call each. Argument minify as BM_SamplePair's; argument batch:
+// 0 one call per pair, 1 one call per batch.
+void BM_SamplePairBatch(benchmark::State& state) {
+  MipChain chain(512, VK_FORMAT_R8G8B8A8_SRGB);
+  TextureView& view = chain.view;
+  DecodedTexels decoded;
+  decoded.decode(view);
+  SamplerState smp;
+  smp.magFilter = smp.minFilter = VK_FILTER_LINEAR;
+  smp.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  const float step = (state.range(0) == 0 ? 0.25f : 2.8f) / 512.0f;
+  const SamplePlan plan = planSampling(view, smp);
+  constexpr uint32_t kN = kMaxPairsPerBatch;
+  // The coordinates of 256 batches along a row, made beforehand: built
+  // lane by lane inside the loop, they cost more than the sampling.
+  constexpr size_t kBatches = 256;
+  std::vector<std::array<QuadPair, kN>> ss(kBatches), ts(kBatches);
+  for (size_t b = 0; b < kBatches; ++b) {
+    for (uint32_t k = 0; k < kN; ++k) {
+      for (int l = 0; l < 8; ++l) {
+        ss[b][k][l] = 0.1f + step * float((l & 1) + 2 * (l >> 2) + 4 * int(k + kN * b));
+        ts[b][k][l] = 0.3f + 1.1f * step * float((l >> 1) & 1);
+      }
+    }
+  }
+  size_t b = 0;
+  for (auto _ : state) {
+    const QuadPair* s = ss[b].data();
+    const QuadPair* t = ts[b].data();
+    Vec4<QuadPair> c[kN];
+    if (state.range(1) == 0) {
+      for (uint32_t k = 0; k < kN; ++k) c[k] = samplePairImplicit(view, smp, plan, s[k], t[k], 0.0f);
+    } else {
+      samplePairsImplicit(view, smp, plan, s, t, 0.0f, kN, c);
+    }
+    benchmark::DoNotOptimize(c);
+    b = (b + 1) % kBatches;
+  }
+  state.SetItemsProcessed(int64_t(state.iterations()) * 8 * kN);
+}
+BENCHMARK(BM_SamplePairBatch)->ArgsProduct({{0, 1}, {0, 1}})->ArgNames({"minify", "batch"});
 
 // The decoded copy of a 1024x1024 texture (no mip levels), per texel: what
 // a draw pays after each write to an image it samples. Argument: 0 sRGB,

@@ -471,33 +471,60 @@ template <class Rows, class F>
 // from one 256-bit load, and the weighted sum runs on the lanes' RGBA
 // vectors, two lanes (p and p + 4, one from each quad) per register, before
 // one transpose into channels. Same products, same sums in the same order.
-[[gnu::always_inline]] inline Rgba8x2 bilinear8Adjacent(const float* decoded, const Footprint<PairRows>& f, __m256i topOffsets,
-                                                        __m256i bottomOffsets) {
+// On K pairs at once, their steps interleaved (each pair's operations the
+// same, in the same order): a pair's filter is one long chain of dependent
+// steps (offsets, their reload as scalars, the texel loads, the weighted
+// sum, the transpose) of about 200 instructions, so the core's out-of-order
+// window holds little more than one pair's; interleaved, K chains advance
+// together.
+template <int K>
+[[gnu::always_inline]] inline void bilinear8AdjacentInterleaved(const float* decoded, const Footprint<PairRows> (&f)[K],
+                                                                const __m256i (&topOffsets)[K], const __m256i (&bottomOffsets)[K],
+                                                                Rgba8x2 (&out)[K]) {
   const __m256 one = _mm256_set1_ps(1.0f);
-  const __m256 oma = one - f.a, omb = one - f.b;
-  const __m256 w00 = oma * omb, w10 = f.a * omb, w01 = oma * f.b, w11 = f.a * f.b;
-  alignas(32) uint32_t top[8], bottom[8];  // unsigned: the offsets index without a sign extension
-  _mm256_store_si256(reinterpret_cast<__m256i*>(top), topOffsets);
-  _mm256_store_si256(reinterpret_cast<__m256i*>(bottom), bottomOffsets);
+  __m256 w[K][4];  // w00, w10, w01, w11
+  alignas(32) uint32_t top[K][8], bottom[K][8];  // unsigned: the offsets index without a sign extension
+#pragma GCC unroll 4
+  for (int k = 0; k < K; ++k) {
+    const __m256 oma = one - f[k].a, omb = one - f[k].b;
+    w[k][0] = oma * omb;
+    w[k][1] = f[k].a * omb;
+    w[k][2] = oma * f[k].b;
+    w[k][3] = f[k].a * f[k].b;
+    _mm256_store_si256(reinterpret_cast<__m256i*>(top[k]), topOffsets[k]);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(bottom[k]), bottomOffsets[k]);
+  }
   // Read back as scalar loads, not as extracts from the registers (which
   // then spill under the register pressure here: measured slower).
   asm("" : "+m"(top), "+m"(bottom));
-  __m256 rgba[4];  // lane p's RGBA in the low half, lane p + 4's in the high half
+  __m256 rgba[K][4];  // lane p's RGBA in the low half, lane p + 4's in the high half
   auto lanePair = [&]<int p>() __attribute__((always_inline)) {
-    const __m256 r0p = _mm256_loadu_ps(decoded + top[p]), r0q = _mm256_loadu_ps(decoded + top[p + 4]);
-    const __m256 r1p = _mm256_loadu_ps(decoded + bottom[p]), r1q = _mm256_loadu_ps(decoded + bottom[p + 4]);
-    constexpr int kLane = p * 0x55;  // lane p of each half, in all four places
-    const __m256 t00 = _mm256_permute2f128_ps(r0p, r0q, 0x20), t10 = _mm256_permute2f128_ps(r0p, r0q, 0x31);
-    const __m256 t01 = _mm256_permute2f128_ps(r1p, r1q, 0x20), t11 = _mm256_permute2f128_ps(r1p, r1q, 0x31);
-    __m256 sum = _mm256_permute_ps(w00, kLane) * t00 + _mm256_permute_ps(w10, kLane) * t10;
-    sum = sum + _mm256_permute_ps(w01, kLane) * t01;
-    rgba[p] = sum + _mm256_permute_ps(w11, kLane) * t11;
+#pragma GCC unroll 4
+    for (int k = 0; k < K; ++k) {
+      const __m256 r0p = _mm256_loadu_ps(decoded + top[k][p]), r0q = _mm256_loadu_ps(decoded + top[k][p + 4]);
+      const __m256 r1p = _mm256_loadu_ps(decoded + bottom[k][p]), r1q = _mm256_loadu_ps(decoded + bottom[k][p + 4]);
+      constexpr int kLane = p * 0x55;  // lane p of each half, in all four places
+      const __m256 t00 = _mm256_permute2f128_ps(r0p, r0q, 0x20), t10 = _mm256_permute2f128_ps(r0p, r0q, 0x31);
+      const __m256 t01 = _mm256_permute2f128_ps(r1p, r1q, 0x20), t11 = _mm256_permute2f128_ps(r1p, r1q, 0x31);
+      __m256 sum = _mm256_permute_ps(w[k][0], kLane) * t00 + _mm256_permute_ps(w[k][1], kLane) * t10;
+      sum = sum + _mm256_permute_ps(w[k][2], kLane) * t01;
+      rgba[k][p] = sum + _mm256_permute_ps(w[k][3], kLane) * t11;
+    }
   };
   lanePair.template operator()<0>();
   lanePair.template operator()<1>();
   lanePair.template operator()<2>();
   lanePair.template operator()<3>();
-  return channelsOfLanePairs(rgba);
+#pragma GCC unroll 4
+  for (int k = 0; k < K; ++k) out[k] = channelsOfLanePairs(rgba[k]);
+}
+[[gnu::always_inline]] inline Rgba8x2 bilinear8Adjacent(const float* decoded, const Footprint<PairRows>& f, __m256i topOffsets,
+                                                        __m256i bottomOffsets) {
+  const Footprint<PairRows> fs[1] = {f};
+  const __m256i tops[1] = {topOffsets}, bottoms[1] = {bottomOffsets};
+  Rgba8x2 r[1];
+  bilinear8AdjacentInterleaved<1>(decoded, fs, tops, bottoms, r);
+  return r[0];
 }
 
 // The byte offsets of the footprint's columns (x0, x1) and rows (y0, y1)
@@ -530,6 +557,28 @@ struct RepeatOffsets {
   Rgba8x2 r;
   for (int ch = 0; ch < 4; ++ch) r.c[ch] = bilinearSum(f, t00.c[ch], t10.c[ch], t01.c[ch], t11.c[ch]);
   return r;
+}
+
+// bilinear8Repeat on K pairs of a level with a decoded copy, interleaved,
+// when no lane's columns wrap (its adjacent case); false, with nothing
+// written, when one does.
+template <int K>
+[[gnu::always_inline]] inline bool bilinear8RepeatBatch(const TextureLevel& lv, const QuadPair* s, const QuadPair* t, Rgba8x2 (&out)[K]) {
+  Footprint<PairRows> f[K];
+  __m256i top[K], bottom[K];
+  const __m256i last = lv.lanes != nullptr ? loadLanes(lv.lanes->lastColumn) : _mm256_set1_epi32(static_cast<int32_t>(lv.width - 1) * 4);
+  __m256i wraps = _mm256_setzero_si256();
+#pragma GCC unroll 4
+  for (int k = 0; k < K; ++k) {
+    f[k] = footprint<PairRows>(lv, __m256(s[k].v), __m256(t[k].v));
+    const RepeatOffsets o = repeatOffsets(lv, f[k]);
+    wraps = _mm256_or_si256(wraps, _mm256_cmpeq_epi32(o.x0, last));
+    top[k] = iadd(o.y0, o.x0);
+    bottom[k] = iadd(o.y1, o.x0);
+  }
+  if (!_mm256_testz_si256(wraps, wraps)) return false;
+  bilinear8AdjacentInterleaved<K>(lv.decoded, f, top, bottom, out);
+  return true;
 }
 
 // One level's filter on the eight lanes of a pair. kRepeat: LINEAR with
@@ -567,6 +616,30 @@ template <bool kRepeat>
   }
 }
 
+// Whether either quad of a pair mixes in level lo.
+[[gnu::always_inline]] inline bool mixesLevels(const LevelChoice& c0, const LevelChoice& c1) {
+  return (c0.delta != 0.0f && c0.lo != c0.hi) || (c1.delta != 0.0f && c1.lo != c1.hi);
+}
+// sampleChosen's mip mix on a pair: quad h's level-hi value weighted by
+// 1 - delta_h plus its level-lo value by delta_h; a quad without a mix keeps
+// its level-hi value untouched.
+[[gnu::always_inline]] inline void mixLevels(Rgba8x2& hi, const Rgba8x2& lo, const LevelChoice& c0, const LevelChoice& c1) {
+  const bool mix0 = c0.delta != 0.0f && c0.lo != c0.hi, mix1 = c1.delta != 0.0f && c1.lo != c1.hi;
+  const __m256 wHi = _mm256_set_m128(_mm_set1_ps(1.0f - c1.delta), _mm_set1_ps(1.0f - c0.delta));
+  const __m256 wLo = _mm256_set_m128(_mm_set1_ps(c1.delta), _mm_set1_ps(c0.delta));
+  const __m256 keep = _mm256_castsi256_ps(_mm256_set_m128i(_mm_set1_epi32(mix1 ? 0 : -1), _mm_set1_epi32(mix0 ? 0 : -1)));
+#pragma GCC unroll 4
+  for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm256_blendv_ps(hi.c[ch] * wHi + lo.c[ch] * wLo, hi.c[ch], keep);
+}
+[[gnu::always_inline]] inline Vec4<QuadPair> pairValue(const Rgba8x2& c) {
+  Vec4<QuadPair> r;
+  r.x.v = c.c[0];
+  r.y.v = c.c[1];
+  r.z.v = c.c[2];
+  r.w.v = c.c[3];
+  return r;
+}
+
 // Both quads of a pair on 8 lanes, when their level choices name the same
 // levels and filter (each keeps its own mip weight).
 template <bool kRepeat>
@@ -577,22 +650,8 @@ template <bool kRepeat>
   const float* srgbTable = view.levels[0].decoded == nullptr && view.format == VK_FORMAT_R8G8B8A8_SRGB ? srgb8DecodeTable() : nullptr;
   const __m256 s8 = __m256(s.v), t8 = __m256(t.v);
   Rgba8x2 hi = filter8<kRepeat>(view.levels[c0.hi], c0.filter, smp, srgbTable, s8, t8);
-  const bool mix0 = c0.delta != 0.0f && c0.lo != c0.hi, mix1 = c1.delta != 0.0f && c1.lo != c1.hi;
-  if (mix0 || mix1) {
-    const Rgba8x2 lo = filter8<kRepeat>(view.levels[c0.lo], c0.filter, smp, srgbTable, s8, t8);
-    const __m256 wHi = _mm256_set_m128(_mm_set1_ps(1.0f - c1.delta), _mm_set1_ps(1.0f - c0.delta));
-    const __m256 wLo = _mm256_set_m128(_mm_set1_ps(c1.delta), _mm_set1_ps(c0.delta));
-    // A quad without a mix keeps its level-hi value untouched.
-    const __m256 keep = _mm256_castsi256_ps(_mm256_set_m128i(_mm_set1_epi32(mix1 ? 0 : -1), _mm_set1_epi32(mix0 ? 0 : -1)));
-#pragma GCC unroll 4
-    for (int ch = 0; ch < 4; ++ch) hi.c[ch] = _mm256_blendv_ps(hi.c[ch] * wHi + lo.c[ch] * wLo, hi.c[ch], keep);
-  }
-  Vec4<QuadPair> r;
-  r.x.v = hi.c[0];
-  r.y.v = hi.c[1];
-  r.z.v = hi.c[2];
-  r.w.v = hi.c[3];
-  return r;
+  if (mixesLevels(c0, c1)) mixLevels(hi, filter8<kRepeat>(view.levels[c0.lo], c0.filter, smp, srgbTable, s8, t8), c0, c1);
+  return pairValue(hi);
 }
 
 // samplePairFast for every case but LINEAR with REPEAT on both axes on
@@ -837,5 +896,83 @@ Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& s
 Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float bias) {
   return samplePairImplicit(view, smp, planSampling(view, smp), s, t, bias);
 }
+
+namespace {
+
+// samplePairsImplicit's body, in both entry points below.
+[[gnu::always_inline]] inline void samplePairsBody(const TextureView& view, const SamplerState& smp, const SamplePlan& plan, const QuadPair* s,
+                                                   const QuadPair* t, float bias, uint32_t count, Vec4<QuadPair>* out) {
+#if defined(__AVX2__)
+  constexpr int K = kMaxPairsPerBatch;
+  if (count == K && plan.ready && !plan.empty) {
+    // The λ and level choices of samplePairImplicit and samplePairPlanned
+    // (λ = 0 takes plan.atZero; a choice at -0 differs from it at most in
+    // the sign of a zero weight, which mixes nothing either way).
+    const bool noRaise = bias <= 0.0f && plan.noRaise;
+    float rho2[K][2];
+    bool magnified = noRaise && bias == 0.0f;
+    for (int k = 0; k < K; ++k) {
+      pairRho2(view, s[k], t[k], rho2[k]);
+      magnified = magnified && rho2[k][0] <= 1.0f && rho2[k][1] <= 1.0f;
+    }
+    // Every quad magnified (the common case, kept apart): every λ is 0.
+    if (magnified) {
+      const LevelChoice& z = plan.atZero;
+      Rgba8x2 values[K];
+      if (z.filter == VK_FILTER_LINEAR && view.levels[z.hi].decoded != nullptr &&
+          ((plan.fastLevels >> z.hi) & (plan.fastLevels >> z.lo) & (plan.repeatLevels >> z.hi) & (plan.repeatLevels >> z.lo) & 1u) != 0 &&
+          !mixesLevels(z, z) && bilinear8RepeatBatch<K>(view.levels[z.hi], s, t, values)) {
+        for (int k = 0; k < K; ++k) out[k] = pairValue(values[k]);
+        return;
+      }
+    }
+    LevelChoice c[K][2];
+    for (int k = 0; k < K; ++k) {
+      for (int h = 0; h < 2; ++h) {
+        const float lambda = (noRaise && rho2[k][h] <= 1.0f ? 0.0f : lodOfRho2(rho2[k][h], smp.lodPrecision)) + bias;
+        c[k][h] = lambda == 0.0f ? plan.atZero : chooseLevels(view, smp, lambda);
+      }
+    }
+    // The batch path: every quad on the same two levels, LINEAR, REPEAT on
+    // power-of-two levels with the decoded copy (samplePairFast<true>), no
+    // lane's columns wrapping on either level (bilinear8Repeat's adjacent
+    // case). Anything else goes pair by pair.
+    const uint32_t hi = c[0][0].hi, lo = c[0][0].lo;
+    bool batch = c[0][0].filter == VK_FILTER_LINEAR && view.levels[hi].decoded != nullptr &&
+                 ((plan.fastLevels >> hi) & (plan.fastLevels >> lo) & (plan.repeatLevels >> hi) & (plan.repeatLevels >> lo) & 1u) != 0;
+    bool mix = false;
+    for (int k = 0; k < K && batch; ++k) {
+      for (int h = 0; h < 2; ++h) batch = batch && c[k][h].filter == VK_FILTER_LINEAR && c[k][h].hi == hi && c[k][h].lo == lo;
+      mix = mix || mixesLevels(c[k][0], c[k][1]);
+    }
+    Rgba8x2 hiValues[K], loValues[K];
+    if (batch && bilinear8RepeatBatch<K>(view.levels[hi], s, t, hiValues) && (!mix || bilinear8RepeatBatch<K>(view.levels[lo], s, t, loValues))) {
+      for (int k = 0; k < K; ++k) {
+        if (mixesLevels(c[k][0], c[k][1])) mixLevels(hiValues[k], loValues[k], c[k][0], c[k][1]);
+        out[k] = pairValue(hiValues[k]);
+      }
+      return;
+    }
+  }
+#endif
+  for (uint32_t k = 0; k < count; ++k) out[k] = samplePairImplicit(view, smp, plan, s[k], t[k], bias);
+}
+
+}  // namespace
+
+void samplePairsImplicit(const TextureView& view, const SamplerState& smp, const SamplePlan& plan, const QuadPair* s, const QuadPair* t,
+                         float bias, uint32_t count, Vec4<QuadPair>* out) {
+  samplePairsBody(view, smp, plan, s, t, bias, count, out);
+}
+
+#if SOFTVK_SAMPLER_AVX512
+// The helpers it inlines are generated for x86-64-v4 here: 32 vector
+// registers hold a batch's four chains where 16 spilled.
+[[gnu::target("arch=x86-64-v4")]] void samplePairsImplicitAvx512(const TextureView& view, const SamplerState& smp, const SamplePlan& plan,
+                                                                 const QuadPair* s, const QuadPair* t, float bias, uint32_t count,
+                                                                 Vec4<QuadPair>* out) {
+  samplePairsBody(view, smp, plan, s, t, bias, count, out);
+}
+#endif
 
 }  // namespace softvk

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "softvk/pipeline/draw.hpp"
 #include "softvk/pipeline/format.hpp"
 #include "softvk/pipeline/sampler.hpp"
 
@@ -614,6 +615,93 @@ TEST(Sampler, PairImplicitLodEqualsQuadLodSampling) {
   EXPECT_TRUE(DecodedTexels::servesSampler(smp));  // NEAREST both ways
   smp.compareEnable = true;
   EXPECT_FALSE(DecodedTexels::servesSampler(smp));  // depth compare: depth views only
+}
+
+// samplePairsImplicit (and its x86-64-v4 build, where the CPU has it)
+// against samplePairImplicit pair by pair, bit for bit. The batches are
+// made to reach each of its paths: four pairs magnified close together on
+// a REPEAT texture (interleaved, one level), minified ones whose quads
+// share their levels (interleaved, two levels and each quad's own mip
+// weight), footprints that wrap at the last column, quads on different
+// levels, other address modes and filters, fragment biases, NaN
+// coordinates, batches of fewer pairs; with and without the decoded copy,
+// on power-of-two and other sizes.
+TEST(Sampler, PairBatchEqualsPairByPair) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<float> unit(0.0f, 1.0f), jitter(-0.02f, 0.02f);
+  std::uniform_int_distribution<int> pick(0, 9);
+  const bool wide = cpuHasX86_64V4();
+  int batches = 0;
+  for (const uint32_t size : {64u, 48u}) {
+    std::vector<uint32_t> widths, heights;
+    for (uint32_t w = size; w >= 1; w /= 2) widths.push_back(w), heights.push_back(std::max(1u, w / 2));
+    TextureView view;
+    view.format = VK_FORMAT_R8G8B8A8_SRGB;
+    view.layerCount = 1;
+    view.levelCount = static_cast<uint32_t>(widths.size());
+    std::vector<std::vector<uint8_t>> bytes;
+    std::uniform_int_distribution<int> byte(0, 255);
+    for (uint32_t l = 0; l < view.levelCount; ++l) {
+      bytes.emplace_back(size_t(widths[l]) * heights[l] * 4);
+      for (uint8_t& b : bytes.back()) b = uint8_t(byte(rng));
+      view.levels[l] = {reinterpret_cast<const std::byte*>(bytes.back().data()), widths[l], heights[l], widths[l] * 4u,
+                        size_t(widths[l]) * heights[l] * 4};
+    }
+    DecodedTexels copy;
+    for (const bool withDecodedCopy : {false, true}) {
+      if (withDecodedCopy) copy.decode(view);
+      for (int trial = 0; trial < 4000; ++trial) {
+        SamplerState smp;
+        smp.magFilter = trial % 11 == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+        smp.minFilter = trial % 13 == 0 ? VK_FILTER_NEAREST : VK_FILTER_LINEAR;
+        smp.mipmapMode = trial % 3 == 0 ? VK_SAMPLER_MIPMAP_MODE_NEAREST : VK_SAMPLER_MIPMAP_MODE_LINEAR;
+        if (trial % 7 == 0) smp.addressModeU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+        if (trial % 17 == 0) smp.addressModeV = VK_SAMPLER_ADDRESS_MODE_MIRRORED_REPEAT;
+        if (trial % 19 == 0) smp.mipLodBias = 0.75f;
+        if (trial % 23 == 0) smp.lodPrecision = LodPrecision::FastLog2;
+        const float bias = trial % 29 == 0 ? -0.5f : (trial % 31 == 0 ? 1.25f : 0.0f);
+        const SamplePlan plan = planSampling(view, smp);
+        // Texels per pixel: a quarter (magnified), 1.5 to 6 (minified, one or
+        // two levels), or a different scale for each pair.
+        const int kind = pick(rng);
+        const float base = kind < 5 ? 0.25f : (kind < 8 ? 1.5f + 4.5f * unit(rng) : 0.0f);
+        float s0 = unit(rng), t0 = unit(rng);
+        if (kind == 4) s0 = 1.0f - 0.3f / float(size);  // the last column: footprints wrap
+        const uint32_t count = trial % 5 == 0 ? 1 + static_cast<uint32_t>(pick(rng)) % kMaxPairsPerBatch : kMaxPairsPerBatch;
+        QuadPair s[kMaxPairsPerBatch], t[kMaxPairsPerBatch];
+        for (uint32_t k = 0; k < count; ++k) {
+          const float step = (base > 0.0f ? base : 0.1f + 5.0f * unit(rng)) / float(size);
+          for (int l = 0; l < 8; ++l) {
+            // Pair k four pixels right of pair k - 1, its quads side by side.
+            const float x = float((l & 1) + 2 * (l >> 2) + 4 * static_cast<int>(k)), y = float((l >> 1) & 1);
+            s[k][l] = s0 + step * x + (kind == 9 ? jitter(rng) : 0.0f);
+            t[k][l] = t0 + step * 1.1f * y;
+          }
+          if (trial % 37 == 0 && k == 1) s[k][3] = std::numeric_limits<float>::quiet_NaN();
+        }
+        Vec4<QuadPair> got[kMaxPairsPerBatch], gotWide[kMaxPairsPerBatch];
+        samplePairsImplicit(view, smp, plan, s, t, bias, count, got);
+#if SOFTVK_SAMPLER_AVX512
+        if (wide) samplePairsImplicitAvx512(view, smp, plan, s, t, bias, count, gotWide);
+#endif
+        for (uint32_t k = 0; k < count; ++k) {
+          const Vec4<QuadPair> want = samplePairImplicit(view, smp, plan, s[k], t[k], bias);
+          for (int l = 0; l < 8; ++l) {
+            for (int c = 0; c < 4; ++c) {
+              const uint32_t bits = std::bit_cast<uint32_t>(float(want[c][l]));
+              ASSERT_EQ(std::bit_cast<uint32_t>(float(got[k][c][l])), bits)
+                  << "size " << size << " decoded " << withDecodedCopy << " trial " << trial << " pair " << k << " lane " << l;
+              if (wide) {
+                ASSERT_EQ(std::bit_cast<uint32_t>(float(gotWide[k][c][l])), bits) << "x86-64-v4, trial " << trial;
+              }
+            }
+          }
+        }
+        ++batches;
+      }
+    }
+  }
+  EXPECT_EQ(batches, 16000);
 }
 
 // Which views get a decoded copy, and that decoding a view it does not

@@ -145,6 +145,21 @@ Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& s
 // The same with the plan of (view, sampler) made beforehand (planSampling).
 Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& sampler, const SamplePlan& plan, const QuadPair& s,
                                   const QuadPair& t, float bias);
+// samplePairImplicit on `count` pairs (at most kMaxPairsPerBatch): out[k]
+// is samplePairImplicit(view, sampler, plan, s[k], t[k], bias) bit for bit.
+// A full batch whose quads all filter (LINEAR) the same one or two REPEAT
+// levels runs its pairs interleaved: each pair is one long chain of
+// dependent steps, and interleaved they hide each other's latency.
+inline constexpr uint32_t kMaxPairsPerBatch = 4;
+void samplePairsImplicit(const TextureView& view, const SamplerState& sampler, const SamplePlan& plan, const QuadPair* s, const QuadPair* t,
+                         float bias, uint32_t count, Vec4<QuadPair>* out);
+#if defined(__GNUC__) && defined(__x86_64__)
+#define SOFTVK_SAMPLER_AVX512 1
+// The same compiled for x86-64-v4 (AVX-512), the same values: for code
+// that runs only on a CPU with it (the AVX-512 fragment entries).
+void samplePairsImplicitAvx512(const TextureView& view, const SamplerState& sampler, const SamplePlan& plan, const QuadPair* s,
+                               const QuadPair* t, float bias, uint32_t count, Vec4<QuadPair>* out);
+#endif
 // λ for one quad from its coordinates (lane order TL, TR, BL, BR).
 float quadLod(const TextureView& view, const Quad& s, const Quad& t, LodPrecision precision = LodPrecision::Exact);
 // The piecewise-linear log2 of LodPrecision::FastLog2 (x > 0, finite).
