@@ -8,6 +8,7 @@
 #include <cmath>
 #include <functional>
 #include <random>
+#include <set>
 
 #include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/format.hpp"
@@ -1027,13 +1028,14 @@ struct UvVertex {
   float x, y, z, w, u, v;
 };
 
-// ClipSpaceUvVS + TextureFS into `t`, sampling `view` through `smp` (set 0,
-// binding 0).
+// ClipSpaceUvVS + FS (TextureFS unless said) into `t`, sampling `view`
+// through `smp` (set 0, binding 0).
 struct TexturedDraw {
   PipelineLayout layout;
   DescriptorSet set;
   Pipeline pipeline;
 };
+template <class FS = shaders::TextureFS>
 TexturedDraw texturedDraw(Harness& h, const Harness::Target& t, ImageView view, Sampler smp) {
   Device& d = h.device();
   TexturedDraw r;
@@ -1050,7 +1052,7 @@ TexturedDraw texturedDraw(Harness& h, const Harness::Target& t, ImageView view, 
   info.vertexBindings = {{0, sizeof(UvVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
   info.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32_SFLOAT, 16}};
   info.layout = r.layout;
-  r.pipeline = h.pipeline<shaders::ClipSpaceUvVS, shaders::TextureFS>(info);
+  r.pipeline = h.pipeline<shaders::ClipSpaceUvVS, FS>(info);
   return r;
 }
 
@@ -1109,6 +1111,99 @@ TEST(Render, TextureLodComesFromQuadDerivatives) {
   EXPECT_EQ(pixel(px, 32, 5, 5)[0], 255);   // 16x16: level 0
   EXPECT_EQ(pixel(px, 32, 19, 3)[1], 255);  // 8x8: level 1
   EXPECT_EQ(pixel(px, 32, 25, 1)[2], 255);  // 4x4: level 2
+}
+
+// TextureFS without the lookup it names ahead, and with a wrong one (other
+// coordinates): the rasterizer's texture prefetch must not change a pixel.
+struct UnnamedTextureFS {
+  template <class T>
+  Vec4<T> operator()(const shaders::UvVaryings<T>& v, FragmentContext<T>& ctx) const { return ctx.texture(0, 0, v.uv); }
+};
+struct WrongTextureFS : shaders::TextureFS {
+  bool firstTexture(const shaders::UvVaryings<QuadPair>& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const {
+    shaders::TextureFS::firstTexture(v, r, l);
+    l.uv.x = l.uv.x + QuadPair(0.125f);
+    return true;
+  }
+};
+
+// TextureFS that shows red where its pair came with the lookup sampled ahead.
+struct PrefetchProbeFS : shaders::TextureFS {
+  template <class T>
+  Vec4<T> operator()(const shaders::UvVaryings<T>& v, FragmentContext<T>& ctx) const {
+    const Vec4<T> c = ctx.texture(0, 0, v.uv);
+    return ctx.prefetched() ? Vec4<T>(T(1), T(0), T(0), T(1)) : Vec4<T>(c.x, T(1), c.z, T(1));
+  }
+};
+
+// The texture prefetch (a fragment stage's firstTexture: the rasterizer
+// samples the named lookup for batches of pairs) gives bit for bit the
+// image of the same stage without it, and a wrongly named lookup changes
+// nothing either: a trilinear REPEAT texture, magnified on one square,
+// minified through a whole range of levels on a perspective quad, and on
+// small triangles whose pairs have quads without fragments.
+TEST(Render, TexturePrefetchGivesTheSameImage) {
+  Harness h;
+  Device& d = h.device();
+  constexpr uint32_t kSize = 32, kLevels = 6;
+  Image tex;
+  h.check(d.createImage({VK_FORMAT_R8G8B8A8_SRGB, {kSize, kSize}, kLevels, 1, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT},
+                        &tex),
+          "createImage");
+  std::mt19937 rng(41);
+  std::uniform_int_distribution<int> byte(0, 255);
+  for (uint32_t level = 0; level < kLevels; ++level) {
+    const uint32_t n = kSize >> level;
+    std::vector<std::byte> texels(size_t{n} * n * 4);
+    for (std::byte& b : texels) b = std::byte(byte(rng));
+    h.check(writeImage(d, tex, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, level, 0, {n, n}, texels), "writeImage");
+  }
+  ImageView view;
+  h.check(d.createImageView({tex, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_UNDEFINED, {VK_IMAGE_ASPECT_COLOR_BIT, 0, kLevels, 0, 1}}, &view), "view");
+  Sampler smp;
+  SamplerCreateInfo si;
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
+  h.check(d.createSampler(si, &smp), "sampler");
+  constexpr uint32_t kW = 128, kH = 96;
+  std::vector<UvVertex> v;
+  auto quad = [&](const UvVertex (&c)[4]) {
+    for (int i : {0, 1, 2, 2, 1, 3}) v.push_back(c[i]);
+  };
+  // Magnified: 8 texels over 64 pixels.
+  quad({{-1, -1, 0.5f, 1, 0, 0}, {0, -1, 0.5f, 1, 0.25f, 0}, {-1, 0.3f, 0.5f, 1, 0, 0.25f}, {0, 0.3f, 0.5f, 1, 0.25f, 0.25f}});
+  // Perspective: w from 1 (near, bottom) to 8 (far, top), 6 repeats.
+  const float far = 8.0f;
+  quad({{0.1f * far, -1 * far, 0.5f * far, far, 0, 6}, {0.9f * far, -1 * far, 0.5f * far, far, 6, 6}, {0.0f, 1, 0.5f, 1, 0, 0},
+        {1, 1, 0.5f, 1, 6, 0}});
+  // Small triangles across the rest.
+  std::uniform_real_distribution<float> pos(-1.0f, 0.0f), off(-0.08f, 0.08f), uv(-2.0f, 2.0f);
+  for (int i = 0; i < 60; ++i) {
+    const float x = pos(rng), y = 0.35f + 0.6f * (pos(rng) + 1.0f), u = uv(rng), w = uv(rng);
+    v.push_back({x, y, 0.5f, 1, u, w});
+    v.push_back({x + off(rng), y + off(rng), 0.5f, 1, u + 0.3f, w});
+    v.push_back({x + off(rng), y + off(rng), 0.5f, 1, u, w + 0.3f});
+  }
+  auto render = [&]<class FS>() {
+    auto t = h.target(kW, kH);
+    drawTextured(h, t, texturedDraw<FS>(h, t, view, smp), v);
+    return h.readRgba8(t);
+  };
+  // The batches do run: most of the big quads' pixels come with their
+  // lookups sampled ahead.
+  const auto probe = render.template operator()<PrefetchProbeFS>();
+  size_t prefetched = 0;
+  for (size_t i = 0; i < probe.size(); i += 4) prefetched += probe[i] == 255 && probe[i + 1] == 0;
+  EXPECT_GT(prefetched, size_t{kW} * kH / 4);
+  const auto named = render.template operator()<shaders::TextureFS>();
+  const auto unnamed = render.template operator()<UnnamedTextureFS>();
+  const auto wrong = render.template operator()<WrongTextureFS>();
+  ASSERT_EQ(named.size(), size_t{kW} * kH * 4);
+  EXPECT_TRUE(named == unnamed) << "the prefetched lookups changed the image";
+  EXPECT_TRUE(wrong == unnamed) << "a wrongly named lookup changed the image";
+  std::set<uint32_t> values;  // the texture shows: many distinct pixels
+  for (size_t i = 0; i < named.size(); i += 4) values.insert(uint32_t(named[i]) | uint32_t(named[i + 1]) << 8 | uint32_t(named[i + 2]) << 16);
+  EXPECT_GT(values.size(), 2000u);
 }
 
 // The sampler reads a float copy of RGBA8 images sampled by colour samplers

@@ -8,7 +8,17 @@
 // A fragment stage is a type with
 //   template <class T> Vec4<T> operator()(const Varyings<T>&, FragmentContext<T>&) const;
 // and optionally `static constexpr bool kMayDiscard = true` when it calls
-// ctx.discard() (the pipeline then tests depth after shading, not before).
+// ctx.discard() (the pipeline then tests depth after shading, not before),
+// and optionally
+//   bool firstTexture(const Varyings<QuadPair>&, const ShaderResources&,
+//                     TextureLookup<QuadPair>&) const;
+// naming, from the varyings and resources alone, a ctx.texture lookup the
+// stage will make: the rasterizer then samples it for several pairs at once
+// before shading them (texture prefetch, which hides each lookup's latency
+// behind the others'). A named lookup is only a hint: ctx.texture returns
+// the prefetched value for the same set, binding, coordinates and bias, bit
+// for bit, and samples anything else itself, so a wrong hint costs time,
+// never a different image.
 //
 // Varyings are structs whose members are all T (or Vec2/3/4<T>). Each float
 // is interpolated "smooth" (perspective-correct) unless the struct declares
@@ -51,6 +61,30 @@ struct DescriptorBinding {
   SampledImageBinding image;
 };
 
+// A ctx.texture lookup as a fragment stage names it ahead (firstTexture):
+// the combined image sampler at (set, binding), the coordinates, the bias.
+template <class T>
+struct TextureLookup {
+  uint32_t set = 0, binding = 0;
+  Vec2<T> uv;
+  Element<T> bias = 0;
+};
+
+// Lookups of one combined image sampler with one bias, sampled ahead for a
+// batch of pairs (the rasterizer's texture prefetch): pair k's coordinates
+// (s[k], t[k]) and its value.
+struct PrefetchedTextures {
+  uint32_t set = 0, binding = 0;
+  float bias = 0.0f;
+  QuadPair s[kMaxPairsPerBatch], t[kMaxPairsPerBatch];
+  Vec4<QuadPair> value[kMaxPairsPerBatch];
+  // Whether ctx.texture(set, binding, uv, bias) is pair k's lookup (the same bits).
+  bool matches(uint32_t k, uint32_t set_, uint32_t binding_, const Vec2<QuadPair>& uv, float bias_) const {
+    return set_ == set && binding_ == binding && std::memcmp(&bias_, &bias, sizeof(float)) == 0 &&
+           std::memcmp(&uv.x, &s[k], sizeof(QuadPair)) == 0 && std::memcmp(&uv.y, &t[k], sizeof(QuadPair)) == 0;
+  }
+};
+
 // The descriptor sets and push constants bound for a draw, resolved to
 // memory. Reads outside what is bound return zeros (robust access).
 class ShaderResources {
@@ -87,6 +121,25 @@ class ShaderResources {
     } else {
       return sampleTexture(*b->image.view, *b->image.sampler, uv, lodBias);
     }
+  }
+  // texture() on `count` pairs' coordinates (at most kMaxPairsPerBatch) at
+  // once: out[k] is texture(set, binding, {s[k], t[k]}, bias). kWide: the
+  // caller runs only on a CPU with x86-64-v4 (samplePairsImplicitAvx512).
+  template <bool kWide = false>
+  void texturePairs(uint32_t set, uint32_t binding, const QuadPair* s, const QuadPair* t, float bias, uint32_t count,
+                    Vec4<QuadPair>* out) const {
+    const DescriptorBinding* b = find(set, binding);
+    if (b == nullptr || b->kind != DescriptorBinding::Kind::CombinedImageSampler) {
+      for (uint32_t k = 0; k < count; ++k) out[k] = {};
+      return;
+    }
+#if SOFTVK_SAMPLER_AVX512
+    if constexpr (kWide) {
+      samplePairsImplicitAvx512(*b->image.view, *b->image.sampler, b->image.plan, s, t, bias, count, out);
+      return;
+    }
+#endif
+    samplePairsImplicit(*b->image.view, *b->image.sampler, b->image.plan, s, t, bias, count, out);
   }
   // Depth-compare lookup (shadow maps): 1 where dref passes the compare op.
   template <class T>
@@ -212,8 +265,22 @@ class FragmentContext {
 
   template <class U> const U& uniform(uint32_t set, uint32_t binding) const { return resources_->uniform<U>(set, binding); }
   template <class P> P pushConstants() const { return resources_->pushConstants<P>(); }
+  // The lookups the rasterizer sampled ahead, this pair's at `index`
+  // (QuadPair only, both quads live), or null.
+  void usePrefetched(const PrefetchedTextures* p, uint32_t index) {
+    prefetched_ = p;
+    prefetchIndex_ = index;
+  }
+  // Whether this pair came with lookups sampled ahead (tests and diagnostics).
+  bool prefetched() const { return prefetched_ != nullptr; }
   Vec4<T> texture(uint32_t set, uint32_t binding, const Vec2<T>& uv, Element<T> bias = 0) const {
     if constexpr (std::is_same_v<T, QuadPair>) {
+      if (prefetched_ != nullptr && prefetched_->matches(prefetchIndex_, set, binding, uv, bias)) {
+        // Channel by channel: copied whole, the value went through a
+        // 64-byte copy on the stack and came back in 32-byte halves.
+        const Vec4<QuadPair>& v = prefetched_->value[prefetchIndex_];
+        return {v.x, v.y, v.z, v.w};
+      }
       if (liveQuads_ == 0x3) return resources_->texture(set, binding, uv, bias);  // both quads at once
       Vec4<Quad> q[2]{};
       for (int h = 0; h < 2; ++h) {
@@ -244,6 +311,8 @@ class FragmentContext {
   Vec4<T> fragCoord_;
   bool frontFacing_;
   uint32_t liveQuads_;
+  const PrefetchedTextures* prefetched_ = nullptr;
+  uint32_t prefetchIndex_ = 0;
   Mask<T> discarded_{};
   static_assert(std::is_trivially_copyable_v<Vec4<T>>);
   alignas(Vec4<T>) unsigned char extra_[sizeof(Vec4<T>) * kMaxColorAttachments];
@@ -284,6 +353,13 @@ concept FragmentShaderFor = VertexShader<VS> &&
       { fs(v, ctx) } -> std::same_as<Vec4<Quad>>;
       { fs(v2, ctx2) } -> std::same_as<Vec4<QuadPair>>;
     };
+
+// Whether FS names a lookup ahead (firstTexture) for varyings V.
+template <class FS, class V> constexpr bool fragmentNamesTexture() {
+  return requires(const FS& fs, const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) {
+    { fs.firstTexture(v, r, l) } -> std::same_as<bool>;
+  };
+}
 
 template <class FS> constexpr bool fragmentMayDiscard() {
   if constexpr (requires { FS::kMayDiscard; }) return FS::kMayDiscard;

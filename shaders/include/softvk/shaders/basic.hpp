@@ -79,6 +79,14 @@ struct ClipSpaceUvVS {
 struct TextureFS {
   template <class T>
   Vec4<T> operator()(const UvVaryings<T>& v, FragmentContext<T>& ctx) const { return ctx.texture(0, 0, v.uv); }
+  // Its lookup, for the rasterizer's texture prefetch.
+  bool firstTexture(const UvVaryings<QuadPair>& v, const ShaderResources&, TextureLookup<QuadPair>& l) const {
+    l.set = 0;
+    l.binding = 0;
+    l.uv = v.uv;
+    l.bias = 0;
+    return true;
+  }
 };
 
 }  // namespace softvk::shaders

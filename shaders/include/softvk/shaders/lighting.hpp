@@ -157,11 +157,17 @@ LitColor<T> litColor(const R& res, const FrameUniforms& f, const Vec3<T>& P, con
 // coordinates have a bottom-left origin: sampled at (u, 1 - v). Replace and
 // modulate multiply the alpha by the texture's (SHADING.md §4); decal uses
 // the texture's alpha as its mix factor and add leaves alpha alone.
+template <class T>
+[[gnu::always_inline]] inline Vec2<T> textureCoordinates(const Vec2<T>& uv) { return {uv.x, T(1) - uv.y}; }
+inline TextureMode textureStageMode(const ObjectUniforms& o, uint32_t stage) {
+  return static_cast<TextureMode>(static_cast<int>(stage == 0 ? o.params.y : o.params.z));
+}
+
 template <class T, class R>
 [[gnu::always_inline]] inline Vec4<T> applyTextures(const R& res, const ObjectUniforms& o, Vec3<T> base, T alpha, const Vec2<T>& uv) {
-  const Vec2<T> st{uv.x, T(1) - uv.y};
+  const Vec2<T> st = textureCoordinates(uv);
   for (uint32_t stage = 0; stage < 2; ++stage) {
-    const auto mode = static_cast<TextureMode>(static_cast<int>(stage == 0 ? o.params.y : o.params.z));
+    const TextureMode mode = textureStageMode(o, stage);
     if (mode == TextureMode::Off) continue;
     const Vec4<T> t = res.texture(kObjectSet, kTextureBinding + stage, st);
     const Vec3<T> trgb{t.x, t.y, t.z};
@@ -174,6 +180,22 @@ template <class T, class R>
     }
   }
   return {base.x, base.y, base.z, alpha};
+}
+
+// The first lookup applyTextures makes (its first stage that is not Off),
+// for the stages' firstTexture: the same coordinates, bit for bit.
+template <class T>
+[[gnu::always_inline]] inline bool firstTextureLookup(const ShaderResources& res, const Vec2<T>& uv, TextureLookup<T>& l) {
+  const ObjectUniforms& o = res.uniform<ObjectUniforms>(kObjectSet, 0);
+  for (uint32_t stage = 0; stage < 2; ++stage) {
+    if (textureStageMode(o, stage) == TextureMode::Off) continue;
+    l.set = kObjectSet;
+    l.binding = kTextureBinding + stage;
+    l.uv = textureCoordinates(uv);
+    l.bias = 0;
+    return true;
+  }
+  return false;
 }
 
 template <class T> Vec4<T> clampColor(const Vec3<T>& c, T alpha) {

@@ -53,6 +53,13 @@ void passTexCoords(const VertexInput<T>& in, V& v) {
 
 // The texture stages on the base colour when the varyings carry texture
 // coordinates; without them every stage is Off (the pipelines' contract).
+// The stages' firstTexture (for varyings with texture coordinates):
+// texturedColor's first lookup, when it makes one.
+template <class T, class V>
+[[gnu::always_inline]] inline bool texturedColorLookup(const ShaderResources& res, const V& v, TextureLookup<T>& l) {
+  return firstTextureLookup(res, v.uv, l);
+}
+
 template <class T, class R, class V>
 Vec4<T> texturedColor(const R& res, const ObjectUniforms& o, const Vec3<T>& base, T alpha, const V& v) {
   if constexpr (requires { v.uv; }) {
@@ -260,6 +267,9 @@ Vec3<T> shadingNormal(const SurfaceVaryings<T, kTexCoords>& v, const FrameUnifor
 
 // Unlit: material diffuse (times vertex colour), or the texture (B = T).
 struct UnlitFS {
+  template <class V>
+    requires requires(const V& v) { v.uv; }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
@@ -270,6 +280,9 @@ struct UnlitFS {
 };
 
 struct FlatFS {
+  template <class V>
+    requires requires(const V& v) { v.uv; }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const FlatVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
@@ -280,6 +293,9 @@ struct FlatFS {
 
 struct GouraudFS {
   bool shadows = false;
+  template <class V>
+    requires requires(const V& v) { v.uv; }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const GouraudVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
@@ -306,6 +322,9 @@ struct GouraudFS {
 
 struct PhongFS {
   bool shadows = false;
+  template <class V>
+    requires requires(const V& v) { v.uv; }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
