@@ -125,7 +125,7 @@ template <class VS, class FS, bool kWide = false>
   const DepthFastPath depthPath = job.depthStencil->target.data != nullptr ? depthFastPath(*job.depthStencil) : DepthFastPath::None;
   const OutputFastPath outputPath = outputFastPath(*job.output);
   // Depth only: after the depth/stencil test there is nothing left to do.
-  [[maybe_unused]] const bool depthOnly = !kMayDiscard && writesNoColor(*job.output);
+  const bool depthOnly = !kMayDiscard && writesNoColor(*job.output);
   const bool depthTarget = job.depthStencil->target.data != nullptr;
   // Quads side by side in a row (most pairs of a larger primitive) are
   // depth-tested and written together, else one at a time.
@@ -141,43 +141,16 @@ template <class VS, class FS, bool kWide = false>
       if (m[h] != 0) m[h] = depthTestQuad(depthPath, *job.depthStencil, qs[h]->x, qs[h]->y, m[h], z + 4 * h, p.frontFacing);
     }
   };
-  // A pair between the steps before shading (coverage, depth, varyings)
-  // and those after.
-  struct PairState {
-    const QuadCoverage* qs[2];
-    uint32_t count;
-    bool adjacent;
-    uint32_t mask[2];
-    uint32_t live;
-    alignas(32) float z[8];  // quad h's depths at z + 4h, for the depth tests
-    Vec4<QuadPair> fragCoord;
-    VP v;  // every float is written in prepare
-  };
-  // Two quads at a time (a primitive's quads are distinct pixels, so their
-  // order does not matter); a lone last quad fills both halves, the second
-  // with nothing to write. False when nothing of the pair is left to shade.
-  auto prepare = [&](uint32_t qi, PairState& st) __attribute__((always_inline)) {
-    st.count = std::min<uint32_t>(2, job.quadCount - qi);
-    st.qs[0] = &job.quads[qi];
-    st.qs[1] = &job.quads[qi + st.count - 1];
-    const QuadCoverage* const* qs = st.qs;
-    // Pixel coordinates (exact: integers below 2^24), lanes TL, TR, BL, BR.
-    QuadPair pxs = pairOf(Quad(static_cast<float>(qs[0]->x)), Quad(static_cast<float>(qs[1]->x)));
-    QuadPair pys = pairOf(Quad(static_cast<float>(qs[0]->y)), Quad(static_cast<float>(qs[1]->y)));
+  // Pixel coordinates of a pair's lanes (exact: integers below 2^24), lanes
+  // TL, TR, BL, BR of each quad.
+  auto pixelLanes = [](const QuadCoverage* const* qs, QuadPair& pxs, QuadPair& pys) __attribute__((always_inline)) {
+    pxs = pairOf(Quad(static_cast<float>(qs[0]->x)), Quad(static_cast<float>(qs[1]->x)));
+    pys = pairOf(Quad(static_cast<float>(qs[0]->y)), Quad(static_cast<float>(qs[1]->y)));
     pxs.v += kLaneX;
     pys.v += kLaneY;
-    const QuadPair zq = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
-    std::memcpy(st.z, &zq, sizeof(st.z));
-    st.adjacent = st.count == 2 && qs[1]->y == qs[0]->y && qs[1]->x == qs[0]->x + 2;
-    st.mask[0] = qs[0]->mask;
-    st.mask[1] = st.count == 2 ? qs[1]->mask : 0u;
-    if constexpr (!kMayDiscard) {
-      depthTest(qs, st.adjacent, st.mask, st.z);
-      if ((st.mask[0] | st.mask[1]) == 0 || depthOnly) return false;
-    }
-    st.live = (st.mask[0] != 0 ? 1u : 0u) | (st.mask[1] != 0 ? 2u : 0u);
-    const QuadPair w = evalPlane(p.w, pxs, pys);
-    const QuadPair invW = QuadPair(1.0f) / w;
+  };
+  // The varyings at a pair's lanes.
+  auto interpolate = [&](const QuadPair& pxs, const QuadPair& pys, const QuadPair& invW, VP& v) __attribute__((always_inline)) {
     if constexpr (kN > 0) {
       typename QuadPair::Vector values[kN];  // a vector type: not zeroed either
       for (uint32_t k = 0; k < kN; ++k) {
@@ -185,30 +158,99 @@ template <class VS, class FS, bool kWide = false>
         values[k] = (kInterp[k] == Interpolation::Smooth ? a * invW : a).v;
       }
       static_assert(sizeof(VP) == sizeof(values));
-      std::memcpy(static_cast<void*>(&st.v), values, sizeof(VP));
+      std::memcpy(static_cast<void*>(&v), values, sizeof(VP));
     }
-    st.fragCoord = {pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
-    return true;
   };
-  // Shading and the output of a prepared pair; `prefetched`: its lookup
-  // sampled ahead, or null.
-  auto finish = [&](PairState& st, const PrefetchedTextures* prefetched, uint32_t index) __attribute__((always_inline)) {
-    const QuadCoverage* const* qs = st.qs;
-    uint32_t* mask = st.mask;
-    FragmentContext<QuadPair> ctx(*job.resources, st.fragCoord, p.frontFacing, st.live);
-    ctx.usePrefetched(prefetched, index);
-    const Vec4<QuadPair> color0 = fs(st.v, ctx);
+  // Texture prefetch, for a stage that names a lookup ahead (firstTexture):
+  // before the pairs from quad qi on are shaded, the lookups they name are
+  // sampled for kMaxPairsPerBatch of them in one call, which hides each
+  // pair's sampling latency behind the others'. A batch is made when each
+  // pair has two quads with coverage and all name the same sampler and
+  // bias; a pair uses its value only if both quads are still live after the
+  // depth test (a live quad's lanes are then the ones sampled). The
+  // varyings are interpolated twice for it: once here, once for shading.
+  constexpr bool kPrefetch = fragmentNamesTexture<FS, VP>();
+  constexpr uint32_t kBatch = kMaxPairsPerBatch;
+  [[maybe_unused]] UninitializedArray<PrefetchedTextures, 1> lookups;
+  [[maybe_unused]] auto prefetch = [&](uint32_t qi, PrefetchedTextures& pre) __attribute__((always_inline)) {
+    if constexpr (kPrefetch) {
+      if (qi + 2 * kBatch > job.quadCount) return false;
+      for (uint32_t k = 0; k < kBatch; ++k) {
+        const QuadCoverage* qs[2] = {&job.quads[qi + 2 * k], &job.quads[qi + 2 * k + 1]};
+        if (qs[0]->mask == 0 || qs[1]->mask == 0) return false;
+        QuadPair pxs, pys;
+        pixelLanes(qs, pxs, pys);
+        const QuadPair invW = QuadPair(1.0f) / evalPlane(p.w, pxs, pys);
+        VP v;
+        interpolate(pxs, pys, invW, v);
+        TextureLookup<QuadPair> l;
+        if (!fs.firstTexture(v, *job.resources, l)) return false;
+        // In registers: compared as one 8-byte load, the two 4-byte fields
+        // just stored stalled store-to-load forwarding (a fifth of the
+        // stage's time in floor-trilinear).
+        uint32_t set = l.set, binding = l.binding;
+        asm("" : "+r"(set), "+r"(binding));
+        if (k > 0 && (set != pre.set || binding != pre.binding || std::memcmp(&l.bias, &pre.bias, sizeof(float)) != 0)) return false;
+        pre.set = set;
+        pre.binding = binding;
+        pre.bias = l.bias;
+        pre.s[k] = l.uv.x;
+        pre.t[k] = l.uv.y;
+      }
+      job.resources->template texturePairs<kWide>(pre.set, pre.binding, pre.s, pre.t, pre.bias, kBatch, pre.value);
+      return true;
+    } else {
+      return false;
+    }
+  };
+  uint32_t batchFirst = 0, batchEnd = 0;  // the quads the last prefetch covered
+  bool batched = false;
+  // Two quads at a time (a primitive's quads are distinct pixels, so their
+  // order does not matter); a lone last quad fills both halves, the second
+  // with nothing to write.
+  for (uint32_t qi = 0; qi < job.quadCount; qi += 2) {
+    if constexpr (kPrefetch) {
+      if (qi >= batchEnd) {
+        batched = prefetch(qi, lookups.at[0]);
+        batchFirst = qi;
+        batchEnd = qi + 2 * kBatch;
+      }
+    }
+    const uint32_t count = std::min<uint32_t>(2, job.quadCount - qi);
+    const QuadCoverage* qs[2] = {&job.quads[qi], &job.quads[qi + count - 1]};
+    QuadPair pxs, pys;
+    pixelLanes(qs, pxs, pys);
+    const QuadPair zq = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
+    alignas(32) float z[8];  // quad h's depths at z + 4h, for the depth tests
+    std::memcpy(z, &zq, sizeof(z));
+    const bool adjacent = count == 2 && qs[1]->y == qs[0]->y && qs[1]->x == qs[0]->x + 2;
+    uint32_t mask[2] = {qs[0]->mask, count == 2 ? qs[1]->mask : 0u};
+    if constexpr (!kMayDiscard) depthTest(qs, adjacent, mask, z);
+    if constexpr (!kMayDiscard) {
+      if ((mask[0] | mask[1]) == 0 || depthOnly) continue;
+    }
+    const uint32_t live = (mask[0] != 0 ? 1u : 0u) | (mask[1] != 0 ? 2u : 0u);
+    const QuadPair w = evalPlane(p.w, pxs, pys);
+    const QuadPair invW = QuadPair(1.0f) / w;
+    VP v;  // every float is written by interpolate (zeroing it showed in profiles as rep stos)
+    interpolate(pxs, pys, invW, v);
+    const Vec4<QuadPair> fragCoord{pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
+    FragmentContext<QuadPair> ctx(*job.resources, fragCoord, p.frontFacing, live);
+    if constexpr (kPrefetch) {
+      if (batched && live == 0x3) ctx.usePrefetched(&lookups.at[0], (qi - batchFirst) / 2);
+    }
+    const Vec4<QuadPair> color0 = fs(v, ctx);
     if constexpr (kMayDiscard) {
       for (int l = 0; l < 8; ++l) {
         if (ctx.discarded()[l]) mask[l >> 2] &= ~(1u << (l & 3));
       }
-      depthTest(qs, st.adjacent, mask, st.z);
+      depthTest(qs, adjacent, mask, z);
     }
-    if (st.adjacent && job.output->colorCount <= 1) {
+    if (adjacent && job.output->colorCount <= 1) {
       if ((mask[0] | mask[1]) != 0) writePairWith<kWide>(outputPath, *job.output, qs[0]->x, qs[0]->y, mask[0] | mask[1] << 4, color0);
-      return;
+      continue;
     }
-    for (uint32_t h = 0; h < st.count; ++h) {
+    for (uint32_t h = 0; h < count; ++h) {
       const QuadCoverage& q = *qs[h];
       const uint32_t m = mask[h];
       if (m == 0) continue;
@@ -220,57 +262,6 @@ template <class VS, class FS, bool kWide = false>
         colors[0] = c;
         for (uint32_t i = 1; i < job.output->colorCount; ++i) colors[i] = quadOf(ctx.extraOutput(i), static_cast<int>(h));
         writeQuad(*job.output, q.x, q.y, m, colors.data());
-      }
-    }
-  };
-  if constexpr (!fragmentNamesTexture<FS, VP>()) {
-    for (uint32_t qi = 0; qi < job.quadCount; qi += 2) {
-      PairState st;  // a local the compiler keeps in registers (what prepare leaves unset is never read)
-      if (prepare(qi, st)) finish(st, nullptr, 0);
-    }
-  } else {
-    // Texture prefetch: up to kMaxPairsPerBatch pairs are prepared, the
-    // lookup the stage names for each is sampled for all of them at once
-    // (when every pair has both quads live and they name the same sampler
-    // and bias), then each is shaded. Depth tests of a batch's pairs run
-    // before any of them is written: distinct pixels, so the same result.
-    constexpr uint32_t kBatch = kMaxPairsPerBatch;
-    UninitializedArray<PairState, kBatch> states;
-    UninitializedArray<PrefetchedTextures, 1> lookups;
-    PairState* st = states.at;
-    PrefetchedTextures& pre = lookups.at[0];
-    for (uint32_t qi = 0; qi < job.quadCount;) {
-      uint32_t n = 0;
-      bool batch = true;
-      for (; n < kBatch && qi < job.quadCount; qi += 2) {
-        if (!prepare(qi, st[n])) continue;
-        TextureLookup<QuadPair> l;
-        if (!batch || st[n].live != 0x3 || !fs.firstTexture(st[n].v, *job.resources, l)) {
-          batch = false;
-          ++n;
-          continue;
-        }
-        // In registers: compared as one 8-byte load, the two 4-byte fields
-        // just stored stalled store-to-load forwarding (a fifth of the
-        // stage's time in floor-trilinear).
-        uint32_t set = l.set, binding = l.binding;
-        asm("" : "+r"(set), "+r"(binding));
-        if (n == 0 || (set == pre.set && binding == pre.binding && std::memcmp(&l.bias, &pre.bias, sizeof(float)) == 0)) {
-          pre.set = set;
-          pre.binding = binding;
-          pre.bias = l.bias;
-          pre.s[n] = l.uv.x;
-          pre.t[n] = l.uv.y;
-        } else {
-          batch = false;
-        }
-        ++n;
-      }
-      if (batch && n == kBatch) {
-        job.resources->template texturePairs<kWide>(pre.set, pre.binding, pre.s, pre.t, pre.bias, kBatch, pre.value);
-        for (uint32_t k = 0; k < kBatch; ++k) finish(st[k], &pre, k);
-      } else {
-        for (uint32_t k = 0; k < n; ++k) finish(st[k], nullptr, 0);
       }
     }
   }
