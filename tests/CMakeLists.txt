@@ -112,5 +112,11 @@ endif()
 if(SOFTVK_SANITIZE STREQUAL "")
   add_test(NAME bench_smoke COMMAND ${cli} bench --smoke --no-reference --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 900 FAIL_REGULAR_EXPRESSION "FAILED")
+  # A scene that writes no depth has no pixel the error against the
+  # reference counts: the table says so instead of a perfect 0.
+  add_test(NAME bench_error_without_depth
+           COMMAND ${cli} bench --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/bench-no-depth ${PROJECT_SOURCE_DIR}/bench/scenes/alpha-16.json)
+  set_tests_properties(bench_error_without_depth PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED| 0 / 0 "
+                       PASS_REGULAR_EXPRESSION "not measured \\(the error counts pixels with depth only, and this scene writes none\\)")
 endif()
 
