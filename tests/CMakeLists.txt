@@ -112,11 +112,12 @@ endif()
 if(SOFTVK_SANITIZE STREQUAL "")
   add_test(NAME bench_smoke COMMAND ${cli} bench --smoke --no-reference --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 900 FAIL_REGULAR_EXPRESSION "FAILED")
-  # A scene that writes no depth has no pixel the error against the
-  # reference counts: the table says so instead of a perfect 0.
+  # A scene that writes no depth (alpha-16's blended layers) has its error
+  # against the reference counted where the reference drew: numbers, not
+  # the "0 / 0" of no compared pixel.
   add_test(NAME bench_error_without_depth
            COMMAND ${cli} bench --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/bench-no-depth ${PROJECT_SOURCE_DIR}/bench/scenes/alpha-16.json)
-  set_tests_properties(bench_error_without_depth PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED| 0 / 0 "
-                       PASS_REGULAR_EXPRESSION "not measured \\(the error counts pixels with depth only, and this scene writes none\\)")
+  set_tests_properties(bench_error_without_depth PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED| 0 / 0 |not measured"
+                       PASS_REGULAR_EXPRESSION "\\| alpha-16 \\|.*\\| [0-9][0-9.e+-]* / [0-9][0-9.e+-]* \\|")
 endif()
 

@@ -537,13 +537,11 @@ int run(const Options& o) {
             r.errSoftvk = {true, conformance::errorAgainstReference(r.softvk.image, ref)};
             r.errLavapipe = {true, conformance::errorAgainstReference(r.lavapipe.image, ref)};
             if (r.hasFastLod) r.errFastLod = {true, conformance::errorAgainstReference(r.fastLod.image, ref)};
-            // The error counts only pixels with depth in both images (so
-            // that an edge pixel one side leaves empty is no error): a
-            // scene that writes no depth (alpha-16's blended layers) has
-            // none, and its error would read as a perfect 0.
+            // No pixel compared (errorAgainstReference: none drawn): the
+            // error would read as a perfect 0.
             if (r.errSoftvk.stats.samples == 0 || r.errLavapipe.stats.samples == 0) {
               r.errSoftvk.ok = r.errLavapipe.ok = r.errFastLod.ok = false;
-              r.referenceNote = "not measured (the error counts pixels with depth only, and this scene writes none)";
+              r.referenceNote = "not measured (no pixel to compare)";
             }
           } else {
             r.referenceNote = "no reference (" + ref.error + ")";

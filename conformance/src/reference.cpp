@@ -44,6 +44,7 @@ struct Target {
   uint32_t width = 0, height = 0;
   std::vector<double> color;  // RGBA (empty for depth-only passes)
   std::vector<double> depth;
+  std::vector<uint8_t> covered;  // 1 where a fragment passed the depth test (colour passes)
 };
 
 struct Vertex {
@@ -63,6 +64,7 @@ class Reference {
       t.height = pass.height;
       t.depth.assign(size_t{t.width} * t.height, 1.0);
       if (!pass.shadowPass) {
+        t.covered.assign(size_t{t.width} * t.height, 0);
         t.color.resize(size_t{t.width} * t.height * 4);
         for (size_t i = 0; i < size_t{t.width} * t.height; ++i) {
           for (int c = 0; c < 4; ++c) t.color[i * 4 + size_t(c)] = stored(pass.clear[c], c == 3);
@@ -88,6 +90,7 @@ class Reference {
         out.height = t.height;
         out.color = std::move(t.color);
         out.depth = std::move(t.depth);
+        out.covered = std::move(t.covered);
       }
     }
     out.ok = true;
@@ -368,6 +371,7 @@ class Reference {
             continue;
           }
           if (depthState.depthTestEnable && depthState.depthWriteEnable) t.depth[i] = zc;
+          if (!t.covered.empty()) t.covered[i] = 1;
         }
         if (t.color.empty()) continue;
         QuadD px, py;
@@ -469,10 +473,19 @@ ErrorStats errorAgainstReference(const scene::RenderOutput& image, const Referen
   const size_t n = size_t{image.width} * image.height;
   std::vector<double> errors;
   errors.reserve(n * 4);
+  // The pixels compared: those with depth in both images (an edge pixel one
+  // side leaves empty is a coverage difference, not an error). A scene that
+  // writes no depth at all (blended layers) is compared instead wherever
+  // the reference drew a fragment.
+  const bool depthWritten = std::any_of(ref.depth.begin(), ref.depth.end(), [](double d) { return d < 1.0; });
   for (size_t i = 0; i < n; ++i) {
-    const bool a = i < image.depth.size() && image.depth[i] < 1.0f, b = ref.depth[i] < 1.0;
-    if (a != b) ++s.coverageDifferences;
-    if (!(a && b)) continue;
+    if (depthWritten) {
+      const bool a = i < image.depth.size() && image.depth[i] < 1.0f, b = ref.depth[i] < 1.0;
+      if (a != b) ++s.coverageDifferences;
+      if (!(a && b)) continue;
+    } else if (i >= ref.covered.size() || ref.covered[i] == 0) {
+      continue;
+    }
     const Vec4<float> c = loadColor(image.format, image.color.data() + i * info.texelBytes);
     for (int k = 0; k < 4; ++k) errors.push_back(std::fabs(double(c[k]) - ref.color[i * 4 + size_t(k)]));
   }

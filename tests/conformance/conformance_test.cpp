@@ -17,6 +17,7 @@
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
+#include "softvk/conformance/reference.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/scene/image_file.hpp"
 #include "softvk/scene/mesh.hpp"
@@ -247,6 +248,39 @@ std::vector<std::array<float, 9>> randomTriangles(uint32_t count, float range, u
 
 // The scene files shipped in conformance/scenes (what `softvk compare` is
 // shown with in the README), on both drivers and every worker count.
+// The error against the reference counts the pixels with depth in both
+// images; in a scene that writes no depth at all (blended layers), the
+// pixels where the reference drew a fragment instead: not none, which read
+// as a perfect 0.
+TEST(Conformance, ErrorAgainstTheReferenceWithAndWithoutDepth) {
+  ReferenceOutput ref;
+  ref.ok = true;
+  ref.width = 2;
+  ref.height = 2;
+  // Pixels 0 and 1 drawn, 2 and 3 not; red 0.5 where drawn, else 0.
+  ref.color = {0.5, 0, 0, 1, 0.5, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  ref.depth = {1, 1, 1, 1};
+  ref.covered = {1, 1, 0, 0};
+  scene::RenderOutput image;
+  image.width = image.height = 2;
+  image.format = VK_FORMAT_R8G8B8A8_UNORM;
+  // Red 127 and 128 (0.5 is between them), and 255 in the pixels not drawn.
+  const uint8_t bytes[16] = {127, 0, 0, 255, 128, 0, 0, 255, 255, 0, 0, 255, 255, 0, 0, 255};
+  for (uint8_t b : bytes) image.color.push_back(std::byte(b));
+  image.depth = {1, 1, 1, 1};
+  const ErrorStats noDepth = errorAgainstReference(image, ref);
+  EXPECT_EQ(noDepth.samples, 8u);  // the two drawn pixels, not the others
+  EXPECT_NEAR(noDepth.mean, 2 * (0.5 / 255.0) / 8, 1e-7);  // (the bytes decoded to float)
+  EXPECT_NEAR(noDepth.max, 0.5 / 255.0, 1e-7);
+  // With depth written somewhere, only pixels with depth in both count.
+  ref.depth = {0.5, 1, 1, 1};
+  image.depth = {0.5f, 0.5f, 1, 1};
+  const ErrorStats withDepth = errorAgainstReference(image, ref);
+  EXPECT_EQ(withDepth.samples, 4u);
+  EXPECT_EQ(withDepth.coverageDifferences, 1u);  // pixel 1: depth in the image only
+  EXPECT_NEAR(withDepth.mean, (0.5 / 255.0) / 4, 1e-7);
+}
+
 TEST(Conformance, SceneFilesOfTheRepository) {
   int files = 0;
   for (const auto& e : fs::directory_iterator(SOFTVK_CONFORMANCE_SCENES)) {

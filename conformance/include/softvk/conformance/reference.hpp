@@ -21,6 +21,7 @@ struct ReferenceOutput {
   uint32_t width = 0, height = 0;
   std::vector<double> color;  // RGBA per pixel, unclamped (targets are float), row 0 at the top
   std::vector<double> depth;  // 1.0 where nothing was drawn
+  std::vector<uint8_t> covered;  // 1 where a fragment passed the depth test
 };
 
 ReferenceOutput renderReference(const scene::FramePlan& plan);
@@ -30,7 +31,7 @@ struct ErrorStats {
   double mean = 0, p99 = 0, max = 0;   // absolute error per channel, in [0,1] units
   double withinHalfLsb = 0;            // share of channel values within 0.5/255 of the reference
   uint64_t coverageDifferences = 0;    // pixels covered by one and not the other
-  uint64_t samples = 0;                // channel values compared (pixels covered by both × 4)
+  uint64_t samples = 0;                // channel values compared (pixels covered by both × 4; see errorAgainstReference)
 };
 
 // Compares `image` (any format; decoded to float) and its depth with the reference.
