@@ -847,6 +847,26 @@ float lodOfRho2(float rho2, LodPrecision precision) {
   return 0.5f * std::log2(rho2);  // log2(ρmax); -inf for a constant coordinate (magnification)
 }
 
+// samplePairImplicit's λ for a quad of ρmax² rho2. A quad with ρ² ≤ 1 has
+// λ ≤ 0 in both precisions (both logarithms are monotone and 0 at 1). When
+// neither bias can raise λ (noRaise), every λ ≤ 0 gets the level choice
+// λ = 0 gets (chooseLevels: the magnification filter, d = clamp(λ, 0, q) =
+// 0, or minLod when that is above 0), so such a quad skips the logarithm;
+// the samples are the same bit for bit.
+float implicitLambda(float rho2, bool noRaise, LodPrecision precision, float bias) {
+  return (noRaise && rho2 <= 1.0f ? 0.0f : lodOfRho2(rho2, precision)) + bias;
+}
+
+#if defined(__AVX2__)
+// Whether the batch path serves choice c: LINEAR on levels that are both
+// REPEAT on power-of-two sizes and served (samplePairFast<true>), from the
+// decoded copy.
+bool batchServes(const TextureView& view, const SamplePlan& plan, const LevelChoice& c) {
+  return c.filter == VK_FILTER_LINEAR && view.levels[c.hi].decoded != nullptr &&
+         ((plan.fastLevels >> c.hi) & (plan.fastLevels >> c.lo) & (plan.repeatLevels >> c.hi) & (plan.repeatLevels >> c.lo) & 1u) != 0;
+}
+#endif
+
 }  // namespace
 
 SamplePlan planSampling(const TextureView& view, const SamplerState& smp) {
@@ -881,16 +901,11 @@ Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& s
                                   const QuadPair& t, float bias) {
   if (!plan.ready) return samplePairImplicit(view, smp, planSampling(view, smp), s, t, bias);
   if (plan.empty) return {QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f), QuadPair(0.0f)};
-  // A quad with ρ² ≤ 1 has λ ≤ 0 in both precisions (both logarithms are
-  // monotone and 0 at 1). When neither bias can raise λ, every λ ≤ 0 gets
-  // the level choice λ = 0 gets (chooseLevels: the magnification filter,
-  // d = clamp(λ, 0, q) = 0, or minLod when that is above 0), so such a quad
-  // skips the logarithm; the samples are the same bit for bit.
   const bool noRaise = bias <= 0.0f && plan.noRaise;
   float rho2[2];
   pairRho2(view, s, t, rho2);
-  auto lambda = [&](int h) { return (noRaise && rho2[h] <= 1.0f ? 0.0f : lodOfRho2(rho2[h], smp.lodPrecision)) + bias; };
-  return samplePairPlanned(view, smp, plan, s, t, lambda(0), lambda(1));
+  return samplePairPlanned(view, smp, plan, s, t, implicitLambda(rho2[0], noRaise, smp.lodPrecision, bias),
+                           implicitLambda(rho2[1], noRaise, smp.lodPrecision, bias));
 }
 
 Vec4<QuadPair> samplePairImplicit(const TextureView& view, const SamplerState& smp, const QuadPair& s, const QuadPair& t, float bias) {
@@ -919,9 +934,7 @@ namespace {
     if (magnified) {
       const LevelChoice& z = plan.atZero;
       Rgba8x2 values[K];
-      if (z.filter == VK_FILTER_LINEAR && view.levels[z.hi].decoded != nullptr &&
-          ((plan.fastLevels >> z.hi) & (plan.fastLevels >> z.lo) & (plan.repeatLevels >> z.hi) & (plan.repeatLevels >> z.lo) & 1u) != 0 &&
-          !mixesLevels(z, z) && bilinear8RepeatBatch<K>(view.levels[z.hi], s, t, values)) {
+      if (batchServes(view, plan, z) && !mixesLevels(z, z) && bilinear8RepeatBatch<K>(view.levels[z.hi], s, t, values)) {
         for (int k = 0; k < K; ++k) out[k] = pairValue(values[k]);
         return;
       }
@@ -929,7 +942,7 @@ namespace {
     LevelChoice c[K][2];
     for (int k = 0; k < K; ++k) {
       for (int h = 0; h < 2; ++h) {
-        const float lambda = (noRaise && rho2[k][h] <= 1.0f ? 0.0f : lodOfRho2(rho2[k][h], smp.lodPrecision)) + bias;
+        const float lambda = implicitLambda(rho2[k][h], noRaise, smp.lodPrecision, bias);
         c[k][h] = lambda == 0.0f ? plan.atZero : chooseLevels(view, smp, lambda);
       }
     }
@@ -938,8 +951,7 @@ namespace {
     // lane's columns wrapping on either level (bilinear8Repeat's adjacent
     // case). Anything else goes pair by pair.
     const uint32_t hi = c[0][0].hi, lo = c[0][0].lo;
-    bool batch = c[0][0].filter == VK_FILTER_LINEAR && view.levels[hi].decoded != nullptr &&
-                 ((plan.fastLevels >> hi) & (plan.fastLevels >> lo) & (plan.repeatLevels >> hi) & (plan.repeatLevels >> lo) & 1u) != 0;
+    bool batch = batchServes(view, plan, c[0][0]);
     bool mix = false;
     for (int k = 0; k < K && batch; ++k) {
       for (int h = 0; h < 2; ++h) batch = batch && c[k][h].filter == VK_FILTER_LINEAR && c[k][h].hi == hi && c[k][h].lo == lo;

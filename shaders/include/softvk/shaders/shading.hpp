@@ -53,13 +53,8 @@ void passTexCoords(const VertexInput<T>& in, V& v) {
 
 // The texture stages on the base colour when the varyings carry texture
 // coordinates; without them every stage is Off (the pipelines' contract).
-// The stages' firstTexture (for varyings with texture coordinates):
-// texturedColor's first lookup, when it makes one.
-template <class T, class V>
-[[gnu::always_inline]] inline bool texturedColorLookup(const ShaderResources& res, const V& v, TextureLookup<T>& l) {
-  return firstTextureLookup(res, v.uv, l);
-}
-
+// The textured stages' firstTexture names its first lookup
+// (firstTextureLookup).
 template <class T, class R, class V>
 Vec4<T> texturedColor(const R& res, const ObjectUniforms& o, const Vec3<T>& base, T alpha, const V& v) {
   if constexpr (requires { v.uv; }) {
@@ -269,7 +264,7 @@ Vec3<T> shadingNormal(const SurfaceVaryings<T, kTexCoords>& v, const FrameUnifor
 struct UnlitFS {
   template <class V>
     requires requires(const V& v) { v.uv; }
-  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return firstTextureLookup(r, v.uv, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
@@ -282,7 +277,7 @@ struct UnlitFS {
 struct FlatFS {
   template <class V>
     requires requires(const V& v) { v.uv; }
-  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return firstTextureLookup(r, v.uv, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const FlatVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
@@ -295,7 +290,7 @@ struct GouraudFS {
   bool shadows = false;
   template <class V>
     requires requires(const V& v) { v.uv; }
-  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return firstTextureLookup(r, v.uv, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const GouraudVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
@@ -324,7 +319,7 @@ struct PhongFS {
   bool shadows = false;
   template <class V>
     requires requires(const V& v) { v.uv; }
-  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return texturedColorLookup(r, v, l); }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return firstTextureLookup(r, v.uv, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
