@@ -126,10 +126,12 @@ std::vector<std::string> planFeatures(const scene::FramePlan& plan) {
   std::vector<std::string> f;
   const bool unorm8 = plan.image.format == VK_FORMAT_R8G8B8A8_UNORM || plan.image.format == VK_FORMAT_B8G8R8A8_UNORM ||
                       plan.image.format == VK_FORMAT_R8G8B8A8_SRGB || plan.image.format == VK_FORMAT_B8G8R8A8_SRGB;
-  bool blend = false, lighting = false;
+  bool blend = false, lighting = false, cel = false, shadows = false;
   for (const scene::PlanPipeline& p : plan.pipelines) {
     for (const VkPipelineColorBlendAttachmentState& a : p.info.colorBlendAttachments) blend = blend || a.blendEnable;
     lighting = lighting || (p.shaders != scene::ShaderPair::Unlit && p.shaders != scene::ShaderPair::Constant);
+    cel = cel || p.shaders == scene::ShaderPair::Cel;
+    shadows = shadows || (p.shadows && p.shaders != scene::ShaderPair::Shadow);
   }
   bool linear = false, mipmaps = false, srgb = false;
   for (const scene::PlanObject& o : plan.objects) {
@@ -148,6 +150,8 @@ std::vector<std::string> planFeatures(const scene::FramePlan& plan) {
   if (unorm8) f.push_back("[unorm8]");
   if (plan.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT) f.push_back("[d24]");
   if (lighting) f.push_back("[lighting]");
+  if (cel) f.push_back("[cel]");
+  if (shadows) f.push_back("[shadows]");
   return f;
 }
 

@@ -134,14 +134,17 @@ bool setupTriangle(const float* v0, const float* v1, const float* v2, const Setu
   buildEdges(X, Y, 3, out);
   if (!setBounds(X, Y, 3, ctx, out)) return false;
 
-  // Attribute planes from the unsnapped positions (lavapipe's init_args/calc_coef).
-  const float x0c = v[0][kWinX] - 0.5f, y0c = v[0][kWinY] - 0.5f;
+  // Attribute planes from the unsnapped positions, in lavapipe's operation
+  // order (init_args/calc_coef). Depth is set up exactly as lavapipe does,
+  // at pixel (0, 0)'s centre; 1/w and the varyings at the centre of the
+  // bounds' first pixel (setup.hpp: a value extrapolated to the framebuffer
+  // origin loses the low bits of a small triangle far from it).
   const float dx01 = v[0][kWinX] - v[1][kWinX], dy01 = v[0][kWinY] - v[1][kWinY];
   const float dx20 = v[2][kWinX] - v[0][kWinX], dy20 = v[2][kWinY] - v[0][kWinY];
   float ooa = 1.0f / (dx01 * dy20 - dy01 * dx20);
   if (!std::isfinite(ooa)) ooa = 0.0f;  // sub-float-precision area: constant planes
   const float dx20o = dx20 * ooa, dy20o = dy20 * ooa, dx01o = dx01 * ooa, dy01o = dy01 * ooa;
-  auto coef = [&](float a0, float a1, float a2) {
+  auto coef = [&](float a0, float a1, float a2, float x0c, float y0c) {
     const float da01 = a0 - a1, da20 = a2 - a0;
     Plane p;
     p.dadx = da01 * dy20o - da20 * dy01o;
@@ -149,14 +152,17 @@ bool setupTriangle(const float* v0, const float* v1, const float* v2, const Setu
     p.a0 = a0 - (p.dadx * x0c + p.dady * y0c);
     return p;
   };
-  out.z = coef(v[0][kWinZ], v[1][kWinZ], v[2][kWinZ]);
-  out.w = coef(v[0][kWinOOW], v[1][kWinOOW], v[2][kWinOOW]);
+  out.z = coef(v[0][kWinZ], v[1][kWinZ], v[2][kWinZ], v[0][kWinX] - 0.5f, v[0][kWinY] - 0.5f);
+  // v0 from the origin pixel's centre (ox + 0.5 is exact below 2^22).
+  const float x0o = v[0][kWinX] - (static_cast<float>(out.bounds.x0) + 0.5f);
+  const float y0o = v[0][kWinY] - (static_cast<float>(out.bounds.y0) + 0.5f);
+  out.w = coef(v[0][kWinOOW], v[1][kWinOOW], v[2][kWinOOW], x0o, y0o);
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
     const Interpolation mode = (*ctx.interpolation)[j];
     if (mode == Interpolation::Flat) {
       planes[j] = {0.0f, 0.0f, v[0][kVaryingBase + j]};
     } else {
-      planes[j] = coef(perspectiveInput(v[0], j, mode), perspectiveInput(v[1], j, mode), perspectiveInput(v[2], j, mode));
+      planes[j] = coef(perspectiveInput(v[0], j, mode), perspectiveInput(v[1], j, mode), perspectiveInput(v[2], j, mode), x0o, y0o);
     }
   }
   out.depthOffset = ctx.depthBiasEnable ? triangleDepthOffset(v[0], v[1], v[2], ooa, ctx) : 0.0f;
@@ -207,19 +213,23 @@ bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, Primit
   if (!setBounds(X, Y, 4, ctx, out)) return false;
   out.frontFacing = true;
   out.depthOffset = 0.0f;
-  // Attributes vary along the segment: t = ((p - p0)·d)/|d|² at pixel centres.
+  // Attributes vary along the segment: t = ((p - p0)·d)/|d|² at pixel
+  // centres; depth from pixel (0, 0), the rest from the bounds' first pixel
+  // (as for triangles).
   const float kx = dx / len2, ky = dy / len2;
   const float t00 = (0.5f - v0[kWinX]) * kx + (0.5f - v0[kWinY]) * ky;
-  auto along = [&](float a0, float a1) {
+  const float tOrigin = ((static_cast<float>(out.bounds.x0) + 0.5f) - v0[kWinX]) * kx +
+                        ((static_cast<float>(out.bounds.y0) + 0.5f) - v0[kWinY]) * ky;
+  auto along = [&](float a0, float a1, float t) {
     const float da = a1 - a0;
-    return Plane{da * kx, da * ky, a0 + da * t00};
+    return Plane{da * kx, da * ky, a0 + da * t};
   };
-  out.z = along(v0[kWinZ], v1[kWinZ]);
-  out.w = along(v0[kWinOOW], v1[kWinOOW]);
+  out.z = along(v0[kWinZ], v1[kWinZ], t00);
+  out.w = along(v0[kWinOOW], v1[kWinOOW], tOrigin);
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
     const Interpolation mode = (*ctx.interpolation)[j];
     planes[j] = mode == Interpolation::Flat ? Plane{0.0f, 0.0f, v0[kVaryingBase + j]}
-                                            : along(perspectiveInput(v0, j, mode), perspectiveInput(v1, j, mode));
+                                            : along(perspectiveInput(v0, j, mode), perspectiveInput(v1, j, mode), tOrigin);
   }
   return true;
 }

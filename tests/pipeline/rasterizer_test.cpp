@@ -358,6 +358,92 @@ TEST(Rasterizer, RectangularLinesFollowLavapipeProbes) {
   EXPECT_EQ(rows(8.25f, 3.0f), (std::vector<int>{7, 8, 9}));
 }
 
+// 1/w and the varyings are interpolated from each primitive's origin pixel
+// (setup.hpp): small triangles and lines far from pixel (0, 0) keep their
+// values to a few float ULPs of the exact linear interpolation of the same
+// float inputs. From the framebuffer origin (lavapipe's A0) a 4-pixel
+// triangle at x = 4000 is off by about 5e-5.
+TEST(Rasterizer, InterpolationStaysExactFarFromTheOrigin) {
+  std::array<Interpolation, kMaxVaryingFloats> modes{};
+  modes[0] = Interpolation::NoPerspective;
+  SetupContext ctx = context(4096, 4096);
+  ctx.varyingCount = 1;
+  ctx.interpolation = &modes;
+  struct Vertex {
+    std::array<float, kVaryingBase + 1> v{};
+  };
+  auto vertex = [](float x, float y, float oow, float a) {
+    Vertex r;
+    r.v[kClipW] = 1.0f / oow;
+    r.v[kWinX] = x;
+    r.v[kWinY] = y;
+    r.v[kWinZ] = 0.5f;
+    r.v[kWinOOW] = oow;
+    r.v[kVaryingBase] = a;
+    return r;
+  };
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> pos(0.0f, 4088.0f), size(0.5f, 8.0f), unit(0.0f, 1.0f), oow(0.2f, 1.0f);
+  double worst = 0;
+  uint64_t checked = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const float x = pos(rng), y = pos(rng), s = size(rng);
+    const Vertex v[3] = {vertex(x, y, oow(rng), unit(rng)), vertex(x + s * unit(rng), y + s * unit(rng), oow(rng), unit(rng)),
+                         vertex(x + s * unit(rng), y + s * unit(rng), oow(rng), unit(rng))};
+    PrimitiveSetup ps;
+    Plane plane;
+    if (!setupTriangle(v[0].v.data(), v[1].v.data(), v[2].v.data(), ctx, ps, &plane)) continue;
+    // Exact barycentrics (in double) of the float window positions.
+    const double x0 = v[0].v[kWinX], y0 = v[0].v[kWinY], x1 = v[1].v[kWinX], y1 = v[1].v[kWinY];
+    const double x2 = v[2].v[kWinX], y2 = v[2].v[kWinY];
+    const double area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+    if (std::fabs(area) < 0.05) continue;  // slivers: float set-up itself is the limit there
+    std::vector<QuadCoverage> quads;
+    rasterizePrimitive(ps, ctx.drawRect, quads);
+    for (const QuadCoverage& q : quads) {
+      for (uint32_t lane = 0; lane < 4; ++lane) {
+        if (!(q.mask & (1u << lane))) continue;
+        const int32_t px = q.x + int32_t(lane & 1), py = q.y + int32_t(lane >> 1);
+        const double cx = px + 0.5, cy = py + 0.5;
+        const double b1 = ((cx - x0) * (y2 - y0) - (x2 - x0) * (cy - y0)) / area;
+        const double b2 = ((x1 - x0) * (cy - y0) - (cx - x0) * (y1 - y0)) / area;
+        const double b0 = 1 - b1 - b2;
+        for (int k = 0; k < 2; ++k) {
+          const int slot = k == 0 ? int(kVaryingBase) : int(kWinOOW);
+          const double exact = b0 * v[0].v[size_t(slot)] + b1 * v[1].v[size_t(slot)] + b2 * v[2].v[size_t(slot)];
+          const float got = evalFromOrigin(ps, k == 0 ? plane : ps.w, px, py);
+          worst = std::max(worst, std::fabs(double(got) - exact));
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GT(checked, 10000u);
+  EXPECT_LT(worst, 1e-6) << "over " << checked << " values";
+  // A short line near the far corner: the value along it, from t.
+  Plane linePlane;
+  PrimitiveSetup ls;
+  const Vertex a = vertex(4000.3f, 3990.6f, 1.0f, 0.25f), b = vertex(4007.9f, 3993.1f, 1.0f, 0.75f);
+  ASSERT_TRUE(setupLine(a.v.data(), b.v.data(), ctx, ls, &linePlane));
+  std::vector<QuadCoverage> quads;
+  rasterizePrimitive(ls, ctx.drawRect, quads);
+  const double dx = double(b.v[kWinX]) - a.v[kWinX], dy = double(b.v[kWinY]) - a.v[kWinY];
+  double lineWorst = 0;
+  uint32_t lineChecked = 0;
+  for (const QuadCoverage& q : quads) {
+    for (uint32_t lane = 0; lane < 4; ++lane) {
+      if (!(q.mask & (1u << lane))) continue;
+      const int32_t px = q.x + int32_t(lane & 1), py = q.y + int32_t(lane >> 1);
+      const double t = ((px + 0.5 - a.v[kWinX]) * dx + (py + 0.5 - a.v[kWinY]) * dy) / (dx * dx + dy * dy);
+      const double exact = 0.25 + t * 0.5;
+      lineWorst = std::max(lineWorst, std::fabs(double(evalFromOrigin(ls, linePlane, px, py)) - exact));
+      ++lineChecked;
+    }
+  }
+  EXPECT_GT(lineChecked, 5u);
+  EXPECT_LT(lineWorst, 1e-6);
+}
+
 TEST(Rasterizer, ViewportRectangleRounding) {
   const PixelRect r = viewportRect({4.0f, 4.0f, 8.0f, 8.0f, 0.0f, 1.0f});
   EXPECT_EQ(r.x0, 4);

@@ -41,7 +41,8 @@ bool parseAcceptedDifference(const std::string& line, AcceptedDifference& out, s
 // The features of a plan that accepted differences can key on: [blend]
 // (blending on a UNORM target), [linear-filter], [mipmaps] (linear between
 // levels), [srgb-texture], [unorm8] (8-bit UNORM colour target), [d24],
-// [lighting] (shader pairs that light).
+// [lighting] (shader pairs that light), [cel] (cel shading's thresholds),
+// [shadows] (shadow-map lookups in the colour pass).
 std::vector<std::string> planFeatures(const scene::FramePlan& plan);
 
 // The rules that apply to `sceneName` with `features`.

@@ -4,8 +4,9 @@
 // QuadPair for fragments); everything around them is ordinary compiled code.
 //
 // Per quad the fragment entry point interpolates z, 1/w and the varyings
-// (a = fma(dady, py, fma(dadx, px, A0)); smooth values multiplied by
-// 1/(interpolated 1/w), LAVAPIPE-RULES.md §3.6), runs the depth/stencil test
+// (a = fma(dady, y, fma(dadx, x, A0)), x and y from each plane's origin,
+// setup.hpp; smooth values multiplied by 1/(interpolated 1/w),
+// LAVAPIPE-RULES.md §3.6), runs the depth/stencil test
 // before the shader unless the shader may discard, runs the shader on the
 // whole quad (helper lanes included), and hands covered lanes to the output
 // merger. The shader runs on two quads at once (QuadPair: 8 lanes, one
@@ -149,6 +150,13 @@ template <class VS, class FS, bool kWide = false>
     pxs.v += kLaneX;
     pys.v += kLaneY;
   };
+  // The same from the primitive's origin pixel, for 1/w and the varyings
+  // (setup.hpp; exact too).
+  const QuadPair originX(static_cast<float>(p.bounds.x0)), originY(static_cast<float>(p.bounds.y0));
+  auto originLanes = [&](const QuadPair& pxs, const QuadPair& pys, QuadPair& oxs, QuadPair& oys) __attribute__((always_inline)) {
+    oxs = pxs - originX;
+    oys = pys - originY;
+  };
   // The varyings at a pair's lanes.
   auto interpolate = [&](const QuadPair& pxs, const QuadPair& pys, const QuadPair& invW, VP& v) __attribute__((always_inline)) {
     if constexpr (kN > 0) {
@@ -178,11 +186,12 @@ template <class VS, class FS, bool kWide = false>
       for (uint32_t k = 0; k < kBatch; ++k) {
         const QuadCoverage* qs[2] = {&job.quads[qi + 2 * k], &job.quads[qi + 2 * k + 1]};
         if (qs[0]->mask == 0 || qs[1]->mask == 0) return false;
-        QuadPair pxs, pys;
+        QuadPair pxs, pys, oxs, oys;
         pixelLanes(qs, pxs, pys);
-        const QuadPair invW = QuadPair(1.0f) / evalPlane(p.w, pxs, pys);
+        originLanes(pxs, pys, oxs, oys);
+        const QuadPair invW = QuadPair(1.0f) / evalPlane(p.w, oxs, oys);
         VP v;
-        interpolate(pxs, pys, invW, v);
+        interpolate(oxs, oys, invW, v);
         TextureLookup<QuadPair> l;
         if (!fs.firstTexture(v, *job.resources, l)) return false;
         // In registers: compared as one 8-byte load, the two 4-byte fields
@@ -230,10 +239,12 @@ template <class VS, class FS, bool kWide = false>
       if ((mask[0] | mask[1]) == 0 || depthOnly) continue;
     }
     const uint32_t live = (mask[0] != 0 ? 1u : 0u) | (mask[1] != 0 ? 2u : 0u);
-    const QuadPair w = evalPlane(p.w, pxs, pys);
+    QuadPair oxs, oys;
+    originLanes(pxs, pys, oxs, oys);
+    const QuadPair w = evalPlane(p.w, oxs, oys);
     const QuadPair invW = QuadPair(1.0f) / w;
     VP v;  // every float is written by interpolate (zeroing it showed in profiles as rep stos)
-    interpolate(pxs, pys, invW, v);
+    interpolate(oxs, oys, invW, v);
     const Vec4<QuadPair> fragCoord{pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
     FragmentContext<QuadPair> ctx(*job.resources, fragCoord, p.frontFacing, live);
     if constexpr (kPrefetch) {

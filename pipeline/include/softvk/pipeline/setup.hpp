@@ -6,9 +6,18 @@
 // centres sit at integer multiples of 256. Coverage is E_i > 0 for every edge
 // function E_i = c_i + dcdy_i·(256·py) - dcdx_i·(256·px), evaluated in int64,
 // where c_i already carries the top-left bias (left and top edges inclusive).
-// Zero-area triangles are dropped. Attribute planes a(px,py) =
-// A0 + dadx·px + dady·py are set up in float from the unsnapped positions,
-// in lavapipe's operation order (LAVAPIPE-RULES.md §3.5).
+// Zero-area triangles are dropped. Attribute planes a = A0 + dadx·x + dady·y
+// are set up in float from the unsnapped positions, in lavapipe's operation
+// order (LAVAPIPE-RULES.md §3.5), but not all from the same origin:
+// - depth (z) from pixel (0, 0), as lavapipe: x = px, y = py, so stored
+//   depth is lavapipe's bit for bit;
+// - 1/w and the varyings from the primitive's origin pixel, the first of
+//   its bounds: x = px - bounds.x0, y = py - bounds.y0 (evalFromOrigin).
+//   lavapipe's A0 is the value extrapolated to the framebuffer origin, so a
+//   small triangle at x = 1000 carries dadx·1000 in A0 and cancels it
+//   again per pixel, losing the low bits of the value (§3.5's FIXME).
+//   From the origin pixel the terms stay as small as the triangle: bunny
+//   Gouraud's mean error against the double reference halves (docs/accuracy.md).
 #pragma once
 
 #include <array>
@@ -40,7 +49,9 @@ struct EdgeFunction {
   int32_t dcdy = 0;
 };
 
-// A plane a(px, py) = a0 + dadx·px + dady·py over pixel indices.
+// A plane a(x, y) = a0 + dadx·x + dady·y over pixel indices (x, y) from the
+// plane's origin (above: pixel (0, 0) for depth, the primitive's origin
+// pixel for 1/w and the varyings).
 struct Plane {
   float dadx = 0, dady = 0, a0 = 0;
 };
@@ -128,6 +139,11 @@ inline Quad evalPlane(const Plane& p, const Quad& px, const Quad& py) {
 }
 inline QuadPair evalPlane(const Plane& p, const QuadPair& px, const QuadPair& py) {
   return fma(QuadPair(p.dady), py, fma(QuadPair(p.dadx), px, QuadPair(p.a0)));
+}
+// 1/w or a varying of primitive `s` at pixel (px, py) (for references and
+// tests; the fragment entry does the same on a pair's lanes).
+inline float evalFromOrigin(const PrimitiveSetup& s, const Plane& p, int32_t px, int32_t py) {
+  return evalPlane(p, static_cast<float>(px - s.bounds.x0), static_cast<float>(py - s.bounds.y0));
 }
 
 }  // namespace softvk
