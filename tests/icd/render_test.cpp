@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <functional>
 #include <random>
@@ -178,6 +179,36 @@ TEST(Render, InterpolationMatchesTheSpecFormulas) {
     }
   }
   EXPECT_GT(checked, 1000);
+}
+
+// A flat varying is the provoking vertex's value bit for bit, -0 included
+// (evaluating its plane, 0·x + a0, would give +0).
+TEST(Render, FlatVaryingsKeepTheProvokingValueBitForBit) {
+  Harness h;
+  auto t = h.target(64, 64, {VK_FORMAT_R32G32B32A32_SFLOAT});
+  const float values[2] = {-0.0f, 0.1f};
+  for (const float value : values) {
+    std::vector<ColorVertex> v = {pixelVertex(4, 6, 64, 64, 0.5f, {value, 0, 0, 1}, 1.0f),
+                                  pixelVertex(60, 20, 64, 64, 0.5f, {5.0f, 0, 0, 1}, 2.0f),
+                                  pixelVertex(10, 58, 64, 64, 0.5f, {-7.0f, 0, 0, 1}, 3.0f)};
+    Buffer vb = h.buffer(v);
+    Pipeline p = h.pipeline<MixedVS, MixedFS>(withColorVertexInput(h.pipelineInfo(t)));
+    h.render(t, [&](CommandBuffer& cb) {
+      h.check(cb.bindPipeline(p), "bind");
+      VkDeviceSize off = 0;
+      h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
+      h.check(cb.draw(3), "draw");
+    });
+    const auto raw = h.readColor(t);
+    const float* f = reinterpret_cast<const float*>(raw.data());
+    int checked = 0;
+    for (int i = 0; i < 64 * 64; ++i) {
+      if (f[i * 4 + 3] == 0.0f) continue;  // not covered
+      EXPECT_EQ(std::bit_cast<uint32_t>(f[i * 4 + 2]), std::bit_cast<uint32_t>(value)) << "pixel " << i;
+      ++checked;
+    }
+    EXPECT_GT(checked, 1000);
+  }
 }
 
 struct DepthCase {

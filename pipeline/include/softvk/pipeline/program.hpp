@@ -162,7 +162,9 @@ template <class VS, class FS, bool kWide = false>
     if constexpr (kN > 0) {
       typename QuadPair::Vector values[kN];  // a vector type: not zeroed either
       for (uint32_t k = 0; k < kN; ++k) {
-        const QuadPair a = evalPlane(job.planes[k], pxs, pys);
+        // A flat varying is its plane's a0 (the provoking vertex's value;
+        // evaluating the plane would also turn -0 into +0).
+        const QuadPair a = kInterp[k] == Interpolation::Flat ? QuadPair(job.planes[k].a0) : evalPlane(job.planes[k], pxs, pys);
         values[k] = (kInterp[k] == Interpolation::Smooth ? a * invW : a).v;
       }
       static_assert(sizeof(VP) == sizeof(values));
