@@ -41,12 +41,13 @@ Pipeline depthTestedColorPipeline(Harness& h, Harness::Target& t) {
   return h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
 }
 
-// Draws `v` as `topology` with the basic colour shaders into `t`.
+// Draws `v` as `topology` with the basic colour shaders (or VS and FS) into `t`.
+template <class VS = ClipSpaceColorVS<>, class FS = ColorFS>
 void drawColored(Harness& h, Harness::Target& t, const std::vector<ColorVertex>& v,
                  GraphicsPipelineCreateInfo info, const Harness::Clear& clear = {}) {
   info = withColorVertexInput(info);
   Buffer vb = h.buffer(v);
-  Pipeline p = h.pipeline<ClipSpaceColorVS<>, ColorFS>(info);
+  Pipeline p = h.pipeline<VS, FS>(info);
   h.render(t, [&](CommandBuffer& cb) {
     h.check(cb.bindPipeline(p), "bindPipeline");
     VkDeviceSize off = 0;
@@ -144,14 +145,7 @@ TEST(Render, InterpolationMatchesTheSpecFormulas) {
     ColorVertex c = pixelVertex(px[i], py[i], 64, 64, 0.5f, {float(i), 0, 0, 1}, w[i]);
     v.push_back(c);
   }
-  Buffer vb = h.buffer(v);
-  Pipeline p = h.pipeline<MixedVS, MixedFS>(withColorVertexInput(h.pipelineInfo(t)));
-  h.render(t, [&](CommandBuffer& cb) {
-    h.check(cb.bindPipeline(p), "bind");
-    VkDeviceSize off = 0;
-    h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
-    h.check(cb.draw(3), "draw");
-  });
+  drawColored<MixedVS, MixedFS>(h, t, v, h.pipelineInfo(t));
   const auto raw = h.readColor(t);
   const float* f = reinterpret_cast<const float*>(raw.data());
   int checked = 0;
@@ -191,14 +185,7 @@ TEST(Render, FlatVaryingsKeepTheProvokingValueBitForBit) {
     std::vector<ColorVertex> v = {pixelVertex(4, 6, 64, 64, 0.5f, {value, 0, 0, 1}, 1.0f),
                                   pixelVertex(60, 20, 64, 64, 0.5f, {5.0f, 0, 0, 1}, 2.0f),
                                   pixelVertex(10, 58, 64, 64, 0.5f, {-7.0f, 0, 0, 1}, 3.0f)};
-    Buffer vb = h.buffer(v);
-    Pipeline p = h.pipeline<MixedVS, MixedFS>(withColorVertexInput(h.pipelineInfo(t)));
-    h.render(t, [&](CommandBuffer& cb) {
-      h.check(cb.bindPipeline(p), "bind");
-      VkDeviceSize off = 0;
-      h.check(cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1}), "vb");
-      h.check(cb.draw(3), "draw");
-    });
+    drawColored<MixedVS, MixedFS>(h, t, v, h.pipelineInfo(t));
     const auto raw = h.readColor(t);
     const float* f = reinterpret_cast<const float*>(raw.data());
     int checked = 0;
