@@ -114,10 +114,11 @@ if(SOFTVK_SANITIZE STREQUAL "")
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 900 FAIL_REGULAR_EXPRESSION "FAILED")
   # A scene that writes no depth (alpha-16's blended layers) has its error
   # against the reference counted where the reference drew: numbers, not
-  # the "0 / 0" of no compared pixel.
+  # the "0 / 0" of no compared pixel. († marks a row whose CPU speed probe
+  # saw a slow CPU, as the tests running beside it make likely.)
   add_test(NAME bench_error_without_depth
            COMMAND ${cli} bench --smoke --out ${CMAKE_CURRENT_BINARY_DIR}/bench-no-depth ${PROJECT_SOURCE_DIR}/bench/scenes/alpha-16.json)
   set_tests_properties(bench_error_without_depth PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "FAILED| 0 / 0 |not measured"
-                       PASS_REGULAR_EXPRESSION "\\| alpha-16 \\|.*\\| [0-9][0-9.e+-]* / [0-9][0-9.e+-]* \\|")
+                       PASS_REGULAR_EXPRESSION "\\| alpha-16( †)? \\|.*\\| [0-9][0-9.e+-]* / [0-9][0-9.e+-]* \\|")
 endif()
 

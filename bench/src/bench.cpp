@@ -198,6 +198,7 @@ struct Machine {
   bool avx2 = false, avx512 = false;
   double bandwidthGBs = 0;  // memcpy, bytes read + written per second
   double roundTripNs = 0;   // coreRoundTripNs() at the start of the run
+  std::vector<double> cpuMs;  // cpuSpeedMs() at the start of the run
 };
 
 // The clock the cores run at: a chain of dependent adds (one cycle each),
@@ -274,6 +275,47 @@ double coreRoundTripNs() {
   return ns[kRuns / 2];
 }
 
+// How fast each of the first two CPUs runs arithmetic right now: ms for a
+// fixed amount of independent vector multiply-adds (throughput-bound, as
+// the drivers' shading is), on a thread pinned to each CPU in turn, median
+// of 3 runs of about 2.5 ms. On the benchmark machine one vCPU has run such
+// work 1.4 times slower than the other for minutes at a time, which the
+// round trip does not show and which slows any two-thread figure; the
+// probe runs before and after each scene (Row::cpuMs). Empty with fewer
+// than two CPUs.
+std::vector<double> cpuSpeedMs() {
+  int cpus[2];
+  if (!firstTwoCpus(cpus)) return {};
+  std::vector<double> out;
+  for (const int cpu : cpus) {
+    double ms = 0;
+    std::thread t([&] {
+      pinThisThread(cpu);
+      typedef float V __attribute__((vector_size(32)));
+      const V mul = V{} + 0.999999f, add = V{} + 1e-7f;
+      std::vector<double> runs;
+      for (int r = 0; r < 3; ++r) {
+        // Started afresh in each run: live across the clock calls, GCC kept them on the stack.
+        V a0 = V{} + 1, a1 = V{} + 2, a2 = V{} + 3, a3 = V{} + 4, a4 = V{} + 5, a5 = V{} + 6, a6 = V{} + 7, a7 = V{} + 8;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < 1000000; ++i) {
+          a0 = a0 * mul + add, a1 = a1 * mul + add, a2 = a2 * mul + add, a3 = a3 * mul + add;
+          a4 = a4 * mul + add, a5 = a5 * mul + add, a6 = a6 * mul + add, a7 = a7 * mul + add;
+          asm volatile("" : "+v"(a0), "+v"(a1), "+v"(a2), "+v"(a3), "+v"(a4), "+v"(a5), "+v"(a6), "+v"(a7));  // kept in registers, not folded
+        }
+        const auto t1 = std::chrono::steady_clock::now();
+        asm volatile("" : : "v"(a0), "v"(a1), "v"(a2), "v"(a3), "v"(a4), "v"(a5), "v"(a6), "v"(a7));
+        runs.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      }
+      std::sort(runs.begin(), runs.end());
+      ms = runs[1];
+    });
+    t.join();
+    out.push_back(ms);
+  }
+  return out;
+}
+
 std::string placementNote(double roundTripNs) {
   if (roundTripNs <= 0) return "not measured";
   char b[96];
@@ -308,6 +350,7 @@ Machine probeMachine() {
   m.bandwidthGBs = 2.0 * double(n) / best / 1e9;
   m.measuredGHz = measuredClockGHz();
   m.roundTripNs = coreRoundTripNs();
+  m.cpuMs = cpuSpeedMs();
   return m;
 }
 
@@ -338,7 +381,27 @@ struct Row {
   ErrorPair errSoftvk, errLavapipe, errFastLod;
   std::string referenceNote;
   std::string error;
+  std::vector<double> cpuBefore, cpuAfter;  // cpuSpeedMs() before and after the scene's runs
 };
+
+// Whether a CPU probe of the row ran more than 15% slower than the fastest
+// probe at the start of the run, or than the other CPU in the same probe.
+bool cpusUnequal(const Row& r, const Machine& m) {
+  if (m.cpuMs.empty()) return false;
+  const double base = *std::min_element(m.cpuMs.begin(), m.cpuMs.end());
+  for (const std::vector<double>* probe : {&r.cpuBefore, &r.cpuAfter}) {
+    if (probe->empty()) continue;
+    const auto [lo, hi] = std::minmax_element(probe->begin(), probe->end());
+    if (*hi > 1.15 * base || *hi > 1.15 * *lo) return true;
+  }
+  return false;
+}
+
+std::string cpuProbeText(const std::vector<double>& ms) {
+  std::string t;
+  for (size_t i = 0; i < ms.size(); ++i) t += (i ? " / " : "") + fmt(ms[i]);
+  return t.empty() ? "not measured" : t;
+}
 
 double ratio(const Row& r) { return r.lavapipe.median > 0 ? r.softvk.median / r.lavapipe.median : 0; }
 
@@ -395,15 +458,23 @@ std::string table(const std::vector<Row>& rows, const Options& o, const Machine&
   t << "| scene | size | triangles | softvk ms (min–max) | lavapipe ms (min–max) | ratio | softvk 1→" << o.threads
     << " threads | peak RSS softvk / lavapipe MB | vs lavapipe: max diff LSB, within 1 LSB | mean error vs reference softvk / lavapipe | softvk cycles/px | softvk Mtri/s |\n"
     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  std::string unequal;
   for (const Row& r : rows) {
     if (!r.error.empty()) {
       t << "| " << shortName(r.scene) << " | | | FAILED: " << r.error << " | | | | | | | | |\n";
       continue;
     }
+    const bool flagged = cpusUnequal(r, m);
+    if (flagged) {
+      unequal += "\n† " + shortName(r.scene) + ": CPU speed probe (ms, first / second CPU) before " + cpuProbeText(r.cpuBefore) +
+                 ", after " + cpuProbeText(r.cpuAfter) + ", at the start of the run " + cpuProbeText(m.cpuMs) +
+                 ": a CPU ran over 15% slower than at the start or than the other, so this row's times (two-thread ones above all) "
+                 "are not comparable with the others; measure the scene again.\n";
+    }
     const double px = double(r.width) * r.height;
     const double clockHz = m.measuredGHz > 0 ? m.measuredGHz * 1e9 : m.mhz * 1e6;
     const double cyclesPerPx = r.softvk.median * 1e-3 * clockHz * o.threads / px;
-    t << "| " << shortName(r.scene) << " | " << r.width << "×" << r.height << " | " << r.triangles << " | " << fmt(r.softvk.median) << " ("
+    t << "| " << shortName(r.scene) << (flagged ? " †" : "") << " | " << r.width << "×" << r.height << " | " << r.triangles << " | " << fmt(r.softvk.median) << " ("
       << fmt(r.softvk.min) << "–" << fmt(r.softvk.max) << ") | " << fmt(r.lavapipe.median) << " (" << fmt(r.lavapipe.min) << "–"
       << fmt(r.lavapipe.max) << ") | **" << fmt(ratio(r)) << "** | "
       << (r.softvk1.ok ? fmt(r.softvk1.median / r.softvk.median) + "×" : std::string("–")) << " | " << fmt(double(r.softvk.peakRssKb) / 1024.0, 0)
@@ -418,6 +489,7 @@ std::string table(const std::vector<Row>& rows, const Options& o, const Machine&
         << (r.errFastLod.ok ? sci(r.errFastLod.stats.mean) : r.referenceNote) << " | | |\n";
     }
   }
+  t << unequal;
   return t.str();
 }
 
@@ -498,6 +570,8 @@ int run(const Options& o) {
               m.cpu.c_str(), m.cores, m.mhz, m.measuredGHz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs,
               cpuHasX86_64V4() ? "their x86-64-v4 (AVX-512) code" : "the build's own target code");
   std::printf("core-to-core cache-line round trip at the start: %s\n", placementNote(m.roundTripNs).c_str());
+  std::printf("CPU speed probe (ms of vector multiply-adds pinned to each of the first two CPUs; again before and after each scene, "
+              "† marks a scene where a CPU ran over 15%% slower): %s\n", cpuProbeText(m.cpuMs).c_str());
   if (o.mallocTunables) {
     std::printf("both drivers run with GLIBC_TUNABLES=%s, so that lavapipe's per-frame allocations reuse memory instead of page-faulting "
                 "it in every frame (--no-malloc-tunables to measure without)\n", kMallocTunables);
@@ -519,12 +593,14 @@ int run(const Options& o) {
       const std::string stem = (fs::path(o.outDir) / ("scene" + std::to_string(i))).string();
       const std::vector<std::string> features = conformance::planFeatures(plan.plan);
       r.hasFastLod = std::find(features.begin(), features.end(), "[mipmaps]") != features.end();
+      r.cpuBefore = cpuSpeedMs();
       for (uint32_t round = 0; round < std::max(1u, o.rounds); ++round) {
         pool(r.softvk, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::Exact}, stem));
         pool(r.lavapipe, runConfig(o, r.scene, {"lavapipe", o.threads, LodPrecision::Exact}, stem));
         if (o.scaling && o.threads > 1) pool(r.softvk1, runConfig(o, r.scene, {"softvk", 1, LodPrecision::Exact}, stem));
         if (r.hasFastLod) pool(r.fastLod, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::FastLog2}, stem));
       }
+      r.cpuAfter = cpuSpeedMs();
       for (const Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod}) {
         if (!t->error.empty() && r.error.empty()) r.error = t->error;
       }
@@ -567,7 +643,7 @@ int run(const Options& o) {
   nlohmann::json j;
   j["machine"] = {{"cpu", m.cpu}, {"mhz", m.mhz}, {"measuredGHz", m.measuredGHz}, {"logicalCpus", m.cores}, {"avx2", m.avx2},
                   {"avx512", m.avx512}, {"memcpyGBs", m.bandwidthGBs},
-                  {"coreRoundTripNs", {{"start", m.roundTripNs}, {"end", roundTripAtEnd}}}};
+                  {"coreRoundTripNs", {{"start", m.roundTripNs}, {"end", roundTripAtEnd}}}, {"cpuProbeMs", m.cpuMs}};
   j["settings"] = {{"threads", o.threads}, {"warmup", o.warmup}, {"frames", o.frames}, {"rounds", std::max(1u, o.rounds)}, {"mallocTunables", o.mallocTunables ? kMallocTunables : ""}};
   j["scenes"] = nlohmann::json::array();
   for (const Row& r : rows) {
@@ -578,7 +654,8 @@ int run(const Options& o) {
                                            {"withinOneLsb", r.vsLavapipe.withinOneLsbShareOfCovered()},
                                            {"coverageMismatches", r.vsLavapipe.coverageMismatches}}},
                            {"errorSoftvk", errorJson(r.errSoftvk)}, {"errorLavapipe", errorJson(r.errLavapipe)},
-                           {"errorSoftvkFastLod", errorJson(r.errFastLod)}, {"referenceNote", r.referenceNote}});
+                           {"errorSoftvkFastLod", errorJson(r.errFastLod)}, {"referenceNote", r.referenceNote},
+                           {"cpuProbeMs", {{"before", r.cpuBefore}, {"after", r.cpuAfter}}}, {"cpusUnequal", cpusUnequal(r, m)}});
   }
   std::ofstream(fs::path(o.outDir) / "results.json") << j.dump(2) << "\n";
   std::ofstream(fs::path(o.outDir) / "table.md") << md;
