@@ -81,7 +81,33 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
       out.resize(at + cols * lines);
       for (int32_t qy = by0; qy < r.y1; qy += 2) {
         const uint32_t rowMask = rows(qy);
-        for (int32_t qx = bx0; qx < r.x1; qx += 2) out[at++] = {qx, qy, columns(qx) & rowMask};
+        int32_t qx = bx0;
+#if defined(__AVX2__)
+        // Eight quads (24 ints) per three stores, x stepping by 2; the first
+        // and last columns' masks are set after (they may be partial).
+        static_assert(sizeof(QuadCoverage) == 12);
+        const int32_t m = static_cast<int32_t>(rowMask);
+        __m256i v0 = _mm256_setr_epi32(qx, qy, m, qx + 2, qy, m, qx + 4, qy);
+        __m256i v1 = _mm256_setr_epi32(m, qx + 6, qy, m, qx + 8, qy, m, qx + 10);
+        __m256i v2 = _mm256_setr_epi32(qy, m, qx + 12, qy, m, qx + 14, qy, m);
+        const __m256i i0 = _mm256_setr_epi32(16, 0, 0, 16, 0, 0, 16, 0), i1 = _mm256_setr_epi32(0, 16, 0, 0, 16, 0, 0, 16);
+        const __m256i i2 = _mm256_setr_epi32(0, 0, 16, 0, 0, 16, 0, 0);
+        const size_t rowStart = at;
+        for (; qx + 14 < r.x1; qx += 16, at += 8) {
+          auto* d = reinterpret_cast<__m256i*>(out.data() + at);
+          _mm256_storeu_si256(d, v0);
+          _mm256_storeu_si256(d + 1, v1);
+          _mm256_storeu_si256(d + 2, v2);
+          v0 = _mm256_add_epi32(v0, i0);
+          v1 = _mm256_add_epi32(v1, i1);
+          v2 = _mm256_add_epi32(v2, i2);
+        }
+        if (at > rowStart) {
+          out[rowStart].mask = columns(bx0) & rowMask;
+          out[at - 1].mask = columns(qx - 2) & rowMask;
+        }
+#endif
+        for (; qx < r.x1; qx += 2) out[at++] = {qx, qy, columns(qx) & rowMask};
       }
       return;
     }
