@@ -122,7 +122,11 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
     laneOffset[k] = _mm256_setr_epi64x(0, dx[k], dy[k], dx[k] + dy[k]);
     quadStep[k] = _mm256_set1_epi64x(2 * dx[k]);
   }
-  auto walkQuads = [&](int32_t bx, int32_t by, int32_t xEnd, int32_t yEnd, const int64_t* base, bool inside, bool clipped) {
+  // N: the edge count (3 for triangles, 4 for lines and points) known to
+  // the compiler, so the per-edge loops unroll and the edge values stay in
+  // registers (with n at run time they went through the stack: a fifth of
+  // bunny-gouraud's rasterizer time on one add).
+  auto walkQuadsOf = [&]<uint32_t N>(int32_t bx, int32_t by, int32_t xEnd, int32_t yEnd, const int64_t* base, bool inside, bool clipped) {
     auto regionMask = [&](int32_t qx, int32_t qy) {
       const uint32_t cols = (qx >= r.x0 && qx < r.x1 ? 0x5u : 0u) | (qx + 1 >= r.x0 && qx + 1 < r.x1 ? 0xau : 0u);
       const uint32_t rows = (qy >= r.y0 && qy < r.y1 ? 0x3u : 0u) | (qy + 1 >= r.y0 && qy + 1 < r.y1 ? 0xcu : 0u);
@@ -131,18 +135,22 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
     const __m256i zero = _mm256_setzero_si256();
     for (int32_t qy = by; qy < yEnd; qy += 2) {
       __m256i e[4];
-      for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(_mm256_set1_epi64x(base[k] + dy[k] * (qy - by)), laneOffset[k]);
+      for (uint32_t k = 0; k < N; ++k) e[k] = _mm256_add_epi64(_mm256_set1_epi64x(base[k] + dy[k] * (qy - by)), laneOffset[k]);
       for (int32_t qx = bx; qx < xEnd; qx += 2) {
         uint32_t mask = clipped ? regionMask(qx, qy) : 0xfu;
         if (!inside) {
           __m256i covered = _mm256_cmpgt_epi64(e[0], zero);
-          for (uint32_t k = 1; k < n; ++k) covered = _mm256_and_si256(covered, _mm256_cmpgt_epi64(e[k], zero));
+          for (uint32_t k = 1; k < N; ++k) covered = _mm256_and_si256(covered, _mm256_cmpgt_epi64(e[k], zero));
           mask &= static_cast<uint32_t>(_mm256_movemask_pd(_mm256_castsi256_pd(covered)));
-          for (uint32_t k = 0; k < n; ++k) e[k] = _mm256_add_epi64(e[k], quadStep[k]);
+          for (uint32_t k = 0; k < N; ++k) e[k] = _mm256_add_epi64(e[k], quadStep[k]);
         }
         if (mask != 0) out.push_back({qx, qy, mask});
       }
     }
+  };
+  auto walkQuads = [&](int32_t bx, int32_t by, int32_t xEnd, int32_t yEnd, const int64_t* base, bool inside, bool clipped) {
+    if (n == 3) walkQuadsOf.template operator()<3>(bx, by, xEnd, yEnd, base, inside, clipped);
+    else walkQuadsOf.template operator()<4>(bx, by, xEnd, yEnd, base, inside, clipped);
   };
   if (r.x1 - bx0 <= kBlock && r.y1 - by0 <= kBlock) {
     // Within one block (most primitives of a dense mesh): the block loop
