@@ -278,11 +278,11 @@ double coreRoundTripNs() {
 // How fast each of the first two CPUs runs arithmetic right now: ms for a
 // fixed amount of independent vector multiply-adds (throughput-bound, as
 // the drivers' shading is), on a thread pinned to each CPU in turn, median
-// of 3 runs of about 2.5 ms. On the benchmark machine one vCPU has run such
+// of 3 runs of about 2.2 ms. On the benchmark machine one vCPU has run such
 // work 1.4 times slower than the other for minutes at a time, which the
 // round trip does not show and which slows any two-thread figure; the
-// probe runs before and after each scene (Row::cpuMs). Empty with fewer
-// than two CPUs.
+// probe runs at the start (Machine::cpuMs) and before and after each scene
+// (Row::cpuBefore, cpuAfter). Empty with fewer than two CPUs.
 std::vector<double> cpuSpeedMs() {
   int cpus[2];
   if (!firstTwoCpus(cpus)) return {};

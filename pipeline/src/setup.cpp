@@ -48,6 +48,12 @@ bool setBounds(const int32_t* X, const int32_t* Y, uint32_t n, const SetupContex
   return !out.bounds.empty();
 }
 
+// The centre of the primitive's origin pixel, the first of its bounds,
+// from which 1/w and the varyings are set up (setup.hpp; ox + 0.5 is exact
+// below 2^22).
+float originCentreX(const PrimitiveSetup& s) { return static_cast<float>(s.bounds.x0) + 0.5f; }
+float originCentreY(const PrimitiveSetup& s) { return static_cast<float>(s.bounds.y0) + 0.5f; }
+
 float perspectiveInput(const float* v, uint32_t j, Interpolation mode) {
   const float a = v[kVaryingBase + j];
   return mode == Interpolation::Smooth ? a * v[kWinOOW] : a;
@@ -153,9 +159,7 @@ bool setupTriangle(const float* v0, const float* v1, const float* v2, const Setu
     return p;
   };
   out.z = coef(v[0][kWinZ], v[1][kWinZ], v[2][kWinZ], v[0][kWinX] - 0.5f, v[0][kWinY] - 0.5f);
-  // v0 from the origin pixel's centre (ox + 0.5 is exact below 2^22).
-  const float x0o = v[0][kWinX] - (static_cast<float>(out.bounds.x0) + 0.5f);
-  const float y0o = v[0][kWinY] - (static_cast<float>(out.bounds.y0) + 0.5f);
+  const float x0o = v[0][kWinX] - originCentreX(out), y0o = v[0][kWinY] - originCentreY(out);
   out.w = coef(v[0][kWinOOW], v[1][kWinOOW], v[2][kWinOOW], x0o, y0o);
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
     const Interpolation mode = (*ctx.interpolation)[j];
@@ -218,8 +222,7 @@ bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, Primit
   // (as for triangles).
   const float kx = dx / len2, ky = dy / len2;
   const float t00 = (0.5f - v0[kWinX]) * kx + (0.5f - v0[kWinY]) * ky;
-  const float tOrigin = ((static_cast<float>(out.bounds.x0) + 0.5f) - v0[kWinX]) * kx +
-                        ((static_cast<float>(out.bounds.y0) + 0.5f) - v0[kWinY]) * ky;
+  const float tOrigin = (originCentreX(out) - v0[kWinX]) * kx + (originCentreY(out) - v0[kWinY]) * ky;
   auto along = [&](float a0, float a1, float t) {
     const float da = a1 - a0;
     return Plane{da * kx, da * ky, a0 + da * t};
