@@ -219,6 +219,9 @@ class Planner {
     u.specular = {mat.specular, mat.shininess};
     u.params = {mat.vertexColors ? 1.0f : 0.0f, 0.0f, 0.0f, 0.0f};
     if (mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine) u.params.x = 0.0f;
+    // Unlit modes show their texture: the first stage gives B = T (shading.md §3).
+    const bool unlit = mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine || mode == ShadingMode::Constant;
+    u.params.w = unlit ? 1.0f : 0.0f;
     for (size_t k = 0; k < mat.stages.size(); ++k) {
       plan_.textures.push_back(stageTexture(scene_, mat.stages[k]));
       plan_.textures.back().sampler.lodPrecision = opt_.lodPrecision;
@@ -257,7 +260,7 @@ class Planner {
       ld.attenuation = {l.attenuation, l.shadows ? 1.0f : 0.0f};
       ld.shadowViewProj = Mat4<float>::identity();
       if (!l.shadows) continue;
-      // SHADING.md §5: the light looks at the scene's bounding sphere.
+      // shading.md §5: the light looks at the scene's bounding sphere.
       const float delta = length(l.position - centre);
       const float fovy = delta > radius ? 2.0f * std::asin(std::min(radius / delta, 1.0f)) : 120.0f * std::numbers::pi_v<float> / 180.0f;
       const float nearPlane = std::max(delta - radius, 0.01f), farPlane = delta + radius;
@@ -290,7 +293,8 @@ class Planner {
       pass.pushConstants = plan_.frame.lights[i].shadowViewProj;
       for (uint32_t k = 0; k < scene_.objects.size(); ++k) {
         const Object& o = scene_.objects[k];
-        if (!o.castsShadows || transparent_[k]) continue;
+        // Casters (shading.md §5): opaque, and drawing surfaces (a wireframe hides nothing).
+        if (!o.castsShadows || transparent_[k] || modes_[k] == ShadingMode::Wireframe) continue;
         pass.draws.push_back({k, pipeline({modes_[k], 2, o.cull, false, true, true, false})});
       }
       plan_.passes.push_back(std::move(pass));
@@ -316,10 +320,9 @@ class Planner {
   void addMainDraws(PlanPass& pass, uint32_t k, bool shadows, bool transparent) {
     const Object& o = scene_.objects[k];
     const ShadingMode mode = modes_[k];
-    // Cel shading takes no textures (SHADING.md §3); otherwise the
-    // coordinates are interpolated only for a material with a stage on.
-    const bool texCoords = mode != ShadingMode::Cel && std::any_of(o.material.stages.begin(), o.material.stages.end(),
-                                                                   [](const TextureStage& t) { return t.mode != 0; });
+    // The coordinates are interpolated only for a material with a stage on.
+    const bool texCoords = std::any_of(o.material.stages.begin(), o.material.stages.end(),
+                                       [](const TextureStage& t) { return t.mode != 0; });
     switch (mode) {
       case ShadingMode::Wireframe:  // every edge, no hidden-surface removal
         pass.draws.push_back({k, pipeline({mode, 0, false, transparent, false, false, false, texCoords})});

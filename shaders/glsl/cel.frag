@@ -1,4 +1,4 @@
-// Twin of shaders::CelFS.
+// Twin of shaders::CelFS: bands, highlight and edges; texture stages on the banded B.
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"
@@ -13,7 +13,7 @@ void main() {
   SurfaceColors s = surfaceColors(inColor);
   vec3 N = shadingNormal(inPosition, inNormal);
   vec3 V = normalizeOr(frame.eye.xyz - inPosition, N);
-  vec3 sum = vec3(0.0);
+  vec3 base = vec3(0.0), specular = vec3(0.0);
   uint count = uint(frame.params.x);
   for (uint i = 0u; i < count && i < kMaxLights; ++i) {
     LightData light = frame.lights[i];
@@ -25,8 +25,9 @@ void main() {
     float spec = (dif <= 0.0 || rv <= 0.0) ? 0.0 : pow(rv, s.shininess);
     float specBand = spec < 0.7 ? 0.0 : 1.0;
     float vis = SHADOWS ? shadowVisibility(i, inPosition) : 1.0;
-    sum += light.color.rgb * (s.diffuse * difBand + s.specular * specBand) * vis;
+    base += light.color.rgb * s.diffuse * difBand * vis;
+    specular += light.color.rgb * s.specular * specBand * vis;
   }
   float edge = max(dot(V, N), 0.0) < 0.3 ? 0.0 : 1.0;
-  outColor = clampColor(sum * edge, s.alpha);
+  outColor = shadedColor(clamp(base * edge + specular * edge, 0.0, 1.0), clamp(base * edge, 0.0, 1.0), s.alpha, inUv);
 }

@@ -1,6 +1,6 @@
 // Shared by the GLSL twins: the uniform blocks (std140, the same bytes as
 // shaders/lighting.hpp) and the lighting model, with the same arithmetic as
-// the C++ functors (SHADING.md). Included by the .vert/.frag files.
+// the C++ functors (docs/shading.md). Included by the .vert/.frag files.
 
 const uint kMaxLights = 8u;
 
@@ -110,19 +110,35 @@ void litColor(vec3 P, vec3 N, SurfaceColors s, bool shadows, out vec3 base, out 
   }
 }
 
-// Texture stages (SHADING.md §6); mesh coordinates have a bottom-left origin.
+// Texture stages (shading.md §6); mesh coordinates have a bottom-left
+// origin. Every stage multiplies alpha by the texel's; on an unlit object
+// (params.w) the first stage gives B = T.
+bool anyTextureStage() { return object.params.y != 0.0 || object.params.z != 0.0; }
+
 vec4 applyTextures(vec3 base, float alpha, vec2 uv) {
   vec2 st = vec2(uv.x, 1.0 - uv.y);
+  bool first = object.params.w != 0.0;
   for (int stage = 0; stage < 2; ++stage) {
     int mode = int(stage == 0 ? object.params.y : object.params.z);
     if (mode == 0) continue;
+    if (first) mode = 1;
+    first = false;
     vec4 t = stage == 0 ? texture(stage0, st) : texture(stage1, st);
-    if (mode == 1) { base = t.rgb; alpha = alpha * t.w; }
-    else if (mode == 2) { base = base * t.rgb; alpha = alpha * t.w; }
-    else if (mode == 3) { base = base + t.rgb; }
-    else if (mode == 4) { base = base + (t.rgb - base) * t.w; }
+    if (mode == 1) base = t.rgb;
+    else if (mode == 2) base = base * t.rgb;
+    else if (mode == 3) base = base + t.rgb;
+    else if (mode == 4) base = base + (t.rgb - base) * t.w;
+    alpha = alpha * t.w;
   }
   return vec4(base, alpha);
 }
 
 vec4 clampColor(vec3 c, float alpha) { return vec4(clamp(c, 0.0, 1.0), clamp(alpha, 0.0, 1.0)); }
+
+// The fragment's colour from C = clamp(base + specular) and B = clamp(base)
+// (shading.md §2): clamp(stages(B) + (C - B)) with stages on, else C.
+vec4 shadedColor(vec3 color, vec3 base, float alpha, vec2 uv) {
+  if (!anyTextureStage()) return clampColor(color, alpha);
+  vec4 b = applyTextures(base, alpha, uv);
+  return clamp(vec4(b.rgb + (color - base), b.w), 0.0, 1.0);
+}

@@ -6,11 +6,13 @@ layout(location = 0) in vec3 inPosition;
 layout(location = 2) in vec4 inColor;
 layout(location = 3) in vec2 inUv;
 layout(location = 0) flat out vec4 outColor;
-layout(location = 1) out vec2 outUv;
+layout(location = 1) flat out vec3 outBase;
+layout(location = 2) out vec2 outUv;
 void main() {
   SurfaceColors s = surfaceColors(inColor);
   gl_Position = frame.viewProj * (object.model * vec4(inPosition, 1.0));
-  outColor = clampColor(s.diffuse, s.alpha);
+  outColor = vec4(clamp(s.diffuse + vec3(0.0), 0.0, 1.0), clamp(s.alpha, 0.0, 1.0));
+  outBase = clamp(s.diffuse, 0.0, 1.0);
   outUv = inUv;
   gl_PointSize = 1.0;  // ConstantVS's default point size
 }

@@ -9,8 +9,9 @@ layout(location = 3) in vec2 inUv;
 layout(location = 4) in vec3 inCorner0;
 layout(location = 5) in vec3 inCorner1;
 layout(location = 6) in vec3 inCorner2;
-layout(location = 0) flat out vec4 outColor;
-layout(location = 1) out vec2 outUv;
+layout(location = 0) flat out vec4 outColor;  // C, alpha
+layout(location = 1) flat out vec3 outBase;   // B
+layout(location = 2) out vec2 outUv;
 void main() {
   vec3 p0 = (object.model * vec4(inCorner0, 1.0)).xyz;
   vec3 p1 = (object.model * vec4(inCorner1, 1.0)).xyz;
@@ -21,6 +22,7 @@ void main() {
   vec3 base, spec;
   litColor(c, n, s, SHADOWS, base, spec);
   gl_Position = frame.viewProj * (object.model * vec4(inPosition, 1.0));
-  outColor = clampColor(base + spec, s.alpha);
+  outColor = vec4(clamp(base + spec, 0.0, 1.0), clamp(s.alpha, 0.0, 1.0));
+  outBase = clamp(base, 0.0, 1.0);
   outUv = inUv;
 }

@@ -13,6 +13,5 @@ void main() {
   SurfaceColors s = surfaceColors(inColor);
   vec3 base, spec;
   litColor(inPosition, shadingNormal(inPosition, inNormal), s, SHADOWS, base, spec);
-  vec4 b = applyTextures(base, s.alpha, inUv);
-  outColor = clampColor(b.rgb + spec, b.w);
+  outColor = shadedColor(clamp(base + spec, 0.0, 1.0), clamp(base, 0.0, 1.0), s.alpha, inUv);
 }

@@ -9,6 +9,5 @@ layout(location = 3) in vec2 inUv;
 layout(location = 0) out vec4 outColor;
 void main() {
   SurfaceColors s = surfaceColors(inColor);
-  vec4 c = applyTextures(s.diffuse, s.alpha, inUv);
-  outColor = clampColor(c.rgb, c.w);
+  outColor = shadedColor(clamp(s.diffuse + vec3(0.0), 0.0, 1.0), clamp(s.diffuse, 0.0, 1.0), s.alpha, inUv);
 }

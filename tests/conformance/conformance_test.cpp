@@ -988,7 +988,7 @@ TEST(HardCasesOnBothDrivers, ExtremeLightingStaysFiniteAndClamped) {
   // Light exactly at a vertex (d = 0), shininess 0 and 10000, attenuation
   // making the light 1e12 times brighter, emission above 1, flipped and
   // zero-length normals: on a float target both drivers must write finite
-  // colours in [0,1] (SHADING.md's clamp).
+  // colours in [0,1] (shading.md's clamp).
   const fs::path dir = fs::path(SOFTVK_CONFORMANCE_REPORT_DIR) / "hard-case-inputs";
   fs::create_directories(dir);
   {

@@ -369,7 +369,7 @@ TEST(ScenePlan, UntexturedMaterialsDropTextureCoordinatesWithTheSameImage) {
   textured.material.stages = {t};
   textured.transform.translate = {0, 1.2f, 0};
   s.objects.push_back(textured);
-  Object celTextured = s.objects[4];  // cel ignores textures
+  Object celTextured = s.objects[4];  // cel takes texture stages too (shading.md §3)
   celTextured.material.stages = {t};
   celTextured.transform.translate = {0, -1.2f, 0};
   s.objects.push_back(celTextured);
@@ -389,7 +389,7 @@ TEST(ScenePlan, UntexturedMaterialsDropTextureCoordinatesWithTheSameImage) {
     };
     for (uint32_t k = 0; k < untextured; ++k) EXPECT_FALSE(texCoordsOf(k)) << shadingModeName(modes[k]);
     EXPECT_TRUE(texCoordsOf(untextured));
-    EXPECT_FALSE(texCoordsOf(untextured + 1));
+    EXPECT_TRUE(texCoordsOf(untextured + 1));
 
     FramePlan withCoords = plan;
     for (PlanPipeline& p : withCoords.pipelines) p.texCoords = true;

@@ -81,12 +81,21 @@ TEST(Texture, StageModesFollowTheFormulas) {
     EXPECT_FLOAT_EQ(mod.w, 0.8f * a);
     const Vec4<float> add = apply(shaders::TextureMode::Add);
     EXPECT_FLOAT_EQ(add.z, 1.6f);  // clamped later, by the shader
-    EXPECT_FLOAT_EQ(add.w, 0.8f);
+    EXPECT_FLOAT_EQ(add.w, 0.8f * a);  // every stage multiplies alpha (shading.md §4)
     const Vec4<float> dec = apply(shaders::TextureMode::Decal);
     EXPECT_FLOAT_EQ(dec.x, 0.2f + (0.5f - 0.2f) * a);
-    EXPECT_FLOAT_EQ(dec.w, 0.8f);
+    EXPECT_FLOAT_EQ(dec.w, 0.8f * a);
     const Vec4<float> off = apply(shaders::TextureMode::Off);
     EXPECT_FLOAT_EQ(off.x, 0.2f);
+    // Unlit: the first stage gives B = T whatever its mode (shading.md §3).
+    o.params.w = 1.0f;
+    for (shaders::TextureMode m : {shaders::TextureMode::Modulate, shaders::TextureMode::Add, shaders::TextureMode::Decal}) {
+      const Vec4<float> u = apply(m);
+      EXPECT_FLOAT_EQ(u.x, 0.5f);
+      EXPECT_FLOAT_EQ(u.y, 0.25f);
+      EXPECT_FLOAT_EQ(u.w, 0.8f * a);
+    }
+    o.params.w = 0.0f;
   }
 }
 

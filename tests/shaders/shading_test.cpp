@@ -1,4 +1,4 @@
-// The lit shaders called directly at chosen inputs, against SHADING.md's
+// The lit shaders called directly at chosen inputs, against shading.md's
 // formulas evaluated here in double.
 #include <gtest/gtest.h>
 
@@ -24,7 +24,7 @@ D3 sub(const D3& a, const D3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]
 D3 scale(const D3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 D3 norm(const D3& a) { return scale(a, 1.0 / std::sqrt(dot3(a, a))); }
 
-// SHADING.md §2 for one light, no shadows, clamped.
+// shading.md §2 for one light, no shadows, clamped.
 D3 phongReference(const D3& P, const D3& N, const D3& eye, const D3& lpos, const D3& lcol, const D3& att, const D3& La,
                   const D3& Le, const D3& Ca, const D3& Cd, const D3& Cs, double ns) {
   const D3 V = norm(sub(eye, P));
@@ -178,7 +178,7 @@ TEST(Shading, GouraudSplitsShadowingLights) {
   s.frame.lights[0].attenuation.w = 1.0f;
   s.bind();
   const auto split = GouraudVS{}(in, s.res);
-  EXPECT_GT(split.varyings.direct[0].x, 0.0);
+  EXPECT_GT(split.varyings.diffuse[0].x, 0.0);
   EXPECT_NEAR(split.varyings.base.x, 0.05 + 0.3 * 0.2, 1e-6);
 }
 
@@ -208,7 +208,7 @@ TEST(Shading, UnshadowedGouraudIsBitIdenticalWithoutShadowingLights) {
     for (int k = 0; k < 4; ++k) ASSERT_EQ(full.position[k], compact.position[k]);
   }
   static_assert(sizeof(GouraudUnshadowedVaryings<float>) == 9 * sizeof(float));
-  static_assert(sizeof(GouraudUnshadowedVaryings<float, false>) == 7 * sizeof(float));  // without texture coordinates
+  static_assert(sizeof(GouraudUnshadowedVaryings<float, false>) == 4 * sizeof(float));  // without texture coordinates: C and alpha
   static_assert(sizeof(SurfaceVaryings<float, false>) == 10 * sizeof(float));
   static_assert(sizeof(FlatVaryings<float, false>) == 4 * sizeof(float));
 }

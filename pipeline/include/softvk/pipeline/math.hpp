@@ -422,7 +422,7 @@ template <class T> constexpr Vec3<T> cross(const Vec3<T>& a, const Vec3<T>& b) {
 }
 template <class T> T length(const Vec3<T>& a) { return sqrt(dot(a, a)); }
 // GLSL normalize. A zero-length input gives NaN, as in GLSL; callers that can
-// meet zero vectors use normalize_or (SHADING.md fixes the fallbacks).
+// meet zero vectors use normalize_or (shading.md fixes the fallbacks).
 template <class T> Vec3<T> normalize(const Vec3<T>& a) { return a * (T(1) / length(a)); }
 template <class T> Vec3<T> normalize_or(const Vec3<T>& a, const Vec3<T>& fallback) {
   T len2 = dot(a, a);

@@ -37,18 +37,18 @@ struct Mesh {
 
 // Area-weighted vertex normals: each triangle adds its unnormalized face
 // normal (twice its area) to its corners; zero-length results fall back to
-// (0,0,1), as SHADING.md §2 says for a degenerate face normal.
+// (0,0,1), as shading.md §2 says for a degenerate face normal.
 void computeNormals(Mesh& mesh);
 
 enum class TexGen { None, Planar, Spherical, Cylindrical };
 
 // Texture coordinates generated per vertex in object space relative to the
-// bounding box (SHADING.md §6): planar (projection along `axis`, 0 x 1 y 2 z,
+// bounding box (shading.md §6): planar (projection along `axis`, 0 x 1 y 2 z,
 // the box mapped to [0,1]), spherical (u = 0.5 + atan2(z,x)/2π, v = 0.5 +
 // asin(y/|p|)/π), cylindrical (u as spherical, v = (y - lo.y)/(hi.y - lo.y)).
 void generateTexcoords(Mesh& mesh, TexGen gen, int axis = 1);
 
-// SHADING.md §1 unit fit: P' = (P - centre)/largest side.
+// shading.md §1 unit fit: P' = (P - centre)/largest side.
 void unitFit(Mesh& mesh);
 
 // Procedural meshes, centred at the origin, outward counter-clockwise

@@ -32,7 +32,7 @@ struct TextureStage {
   VkSamplerMipmapMode mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;
   VkSamplerAddressMode addressU = VK_SAMPLER_ADDRESS_MODE_REPEAT, addressV = VK_SAMPLER_ADDRESS_MODE_REPEAT;
   bool mipmaps = true;
-  bool srgb = true;  // colour textures are sRGB-encoded (SHADING.md §6)
+  bool srgb = true;  // colour textures are sRGB-encoded (shading.md §6)
 };
 
 struct Material {
@@ -106,10 +106,10 @@ struct Scene {
 
 // The built-in demo: procedural meshes and texture only (no data files).
 Scene demoScene();
-// A bare PLY with SHADING.md's unit fit and a default camera and light.
+// A bare PLY with shading.md's unit fit and a default camera and light.
 Scene meshScene(const std::string& plyPath, ShadingMode mode);
 
-// Matrices per SHADING.md §1.
+// Matrices per shading.md §1.
 Mat4<float> lookAt(const Vec3<float>& eye, const Vec3<float>& target, const Vec3<float>& up);
 Mat4<float> perspective(float fovyRadians, float aspect, float nearPlane, float farPlane);
 Mat4<float> normalMatrix(const Mat4<float>& model);  // inverse-transpose of the upper 3x3

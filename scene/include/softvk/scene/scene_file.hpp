@@ -18,7 +18,7 @@ struct SceneFileResult {
 SceneFileResult parseSceneJson(const std::string& text, const std::string& name, const std::string& baseDir);
 SceneFileResult loadSceneFile(const std::string& path);
 // A scene named on a command line: "demo" (the built-in scene), a PLY file
-// (lit Phong, SHADING.md §1 framing), or a scene file.
+// (lit Phong, shading.md §1 framing), or a scene file.
 SceneFileResult loadSceneArgument(const std::string& arg);
 
 }  // namespace softvk::scene

@@ -1,6 +1,6 @@
 // Texture images: decoded from files (PNG, JPEG, TGA, BMP through stb_image;
 // Radiance HDR as float), or procedural; with mip chains made by a 2x2 box
-// filter in linear space (SHADING.md §6).
+// filter in linear space (shading.md §6).
 #pragma once
 
 #include <cstddef>

@@ -1,7 +1,7 @@
 // Basic functor shaders: positions already in clip space, with a colour or
 // texture coordinates. They are the smallest complete stages and what the
 // driver-core examples and tests draw with. (The lit shading models of
-// SHADING.md live beside them in this folder.)
+// shading.md live beside them in this folder.)
 //
 // Vertex input: location 0 = clip-space position (vec4, or vec2/vec3 with the
 // missing components filled (0,0,0,1)), location 1 = colour (vec4) or

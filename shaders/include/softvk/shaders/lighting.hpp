@@ -1,5 +1,5 @@
 // Uniform blocks and the lighting model shared by every lit shader
-// (SHADING.md §2, §5, §6). Blocks use std140 layout so the GLSL twins read
+// (docs/shading.md §2, §5, §6). Blocks use std140 layout so the GLSL twins read
 // the same bytes: every member is a vec4 or mat4 (16-byte aligned).
 //
 // Descriptor layout of the renderer's pipelines:
@@ -34,7 +34,7 @@ struct FrameUniforms {
   std::array<LightData, kMaxLights> lights;
 };
 
-// Texture stage modes (SHADING.md §6).
+// Texture stage modes (shading.md §6).
 enum class TextureMode : int { Off = 0, Replace = 1, Modulate = 2, Add = 3, Decal = 4 };
 
 struct ObjectUniforms {
@@ -44,7 +44,7 @@ struct ObjectUniforms {
   Vec4<float> ambient;       // Ca
   Vec4<float> diffuse;       // Cd; w: material alpha
   Vec4<float> specular;      // Cs; w: shininess ns
-  Vec4<float> params;        // x: use vertex colours, y: stage 0 mode, z: stage 1 mode, w: unlit (1)
+  Vec4<float> params;        // x: use vertex colours, y: stage 0 mode, z: stage 1 mode, w: unlit (1: the first stage gives B = T)
 };
 
 static_assert(sizeof(LightData) == 112 && sizeof(FrameUniforms) == 64 + 3 * 16 + 8 * 112);
@@ -63,7 +63,7 @@ template <class T> Vec3<T> toVec3(const Vec3<float>& v) { return {T(v.x), T(v.y)
 template <class T> Vec4<T> transformPoint(const Mat4<float>& m, const Vec3<T>& p) { return m * Vec4<T>(p, T(1)); }
 template <class T> Vec3<T> transformNormal(const Mat4<float>& m, const Vec3<T>& n) { return (m * Vec4<T>(n, T(0))).xyz(); }
 
-// Material colours after the per-vertex colour modulation (SHADING.md §2).
+// Material colours after the per-vertex colour modulation (shading.md §2).
 template <class T>
 struct SurfaceColors {
   Vec3<T> emission, ambient, diffuse, specular;
@@ -114,7 +114,7 @@ LightTerm<T> lightTerm(const LightData& light, const Vec3<T>& P, const Vec3<T>& 
   return {c * s.diffuse * diff, c * s.specular * spec};
 }
 
-// Shadow visibility of light i at world position P (SHADING.md §5). `res`
+// Shadow visibility of light i at world position P (shading.md §5). `res`
 // (here and below) is the ShaderResources, or a fragment stage's
 // FragmentContext, which skips the lookups of a quad with nothing to write.
 template <class T, class R>
@@ -131,8 +131,8 @@ T shadowVisibility(const R& res, const FrameUniforms& f, uint32_t i, const Vec3<
   return select(inside, vis, T(1));
 }
 
-// The lit colour split as SHADING.md §6 needs it: base = Le + Ca∘La + Σ
-// vis·att·Ci∘Cd·max(N·L,0), specular = Σ vis·att·Ci∘Cs·max(R·V,0)^ns.
+// The lit colour as computed: base = Le + Ca∘La + Σ vis·att·Ci∘Cd·max(N·L,0),
+// specular = Σ vis·att·Ci∘Cs·max(R·V,0)^ns (shading.md §2), unclamped.
 template <class T>
 struct LitColor {
   Vec3<T> base, specular;
@@ -153,33 +153,65 @@ LitColor<T> litColor(const R& res, const FrameUniforms& f, const Vec3<T>& P, con
   return c;
 }
 
-// Texture stages combined with the base colour (SHADING.md §6). Mesh
-// coordinates have a bottom-left origin: sampled at (u, 1 - v). Replace and
-// modulate multiply the alpha by the texture's (SHADING.md §4); decal uses
-// the texture's alpha as its mix factor and add leaves alpha alone.
+template <class T> Vec4<T> clampColor(const Vec3<T>& c, T alpha) {
+  const Vec3<T> s = saturate(c);
+  return {s.x, s.y, s.z, saturate(alpha)};
+}
+
+// The lit colour clamped where it is computed (shading.md §2): C =
+// clamp(base + specular), and B = clamp(base), which the texture stages
+// combine with; C − B is the highlight added after them.
+template <class T>
+struct ClampedLit {
+  Vec3<T> color, base;  // C, B
+};
+template <class T> ClampedLit<T> clampLit(const Vec3<T>& base, const Vec3<T>& specular) {
+  return {saturate(base + specular), saturate(base)};
+}
+
+// Texture stages combined with B (shading.md §6). Mesh coordinates have a
+// bottom-left origin: sampled at (u, 1 - v). Every stage multiplies alpha by
+// the texel's alpha (shading.md §4); decal also mixes by it. On an unlit
+// object (params.w) the first stage gives B = T whatever its mode.
 template <class T>
 [[gnu::always_inline]] inline Vec2<T> textureCoordinates(const Vec2<T>& uv) { return {uv.x, T(1) - uv.y}; }
 inline TextureMode textureStageMode(const ObjectUniforms& o, uint32_t stage) {
   return static_cast<TextureMode>(static_cast<int>(stage == 0 ? o.params.y : o.params.z));
 }
+inline bool anyTextureStage(const ObjectUniforms& o) { return o.params.y != 0.0f || o.params.z != 0.0f; }
 
 template <class T, class R>
 [[gnu::always_inline]] inline Vec4<T> applyTextures(const R& res, const ObjectUniforms& o, Vec3<T> base, T alpha, const Vec2<T>& uv) {
   const Vec2<T> st = textureCoordinates(uv);
+  bool first = o.params.w != 0.0f;
   for (uint32_t stage = 0; stage < 2; ++stage) {
-    const TextureMode mode = textureStageMode(o, stage);
+    TextureMode mode = textureStageMode(o, stage);
     if (mode == TextureMode::Off) continue;
+    if (first) mode = TextureMode::Replace;
+    first = false;
     const Vec4<T> t = res.texture(kObjectSet, kTextureBinding + stage, st);
     const Vec3<T> trgb{t.x, t.y, t.z};
     switch (mode) {
-      case TextureMode::Replace: base = trgb; alpha = alpha * t.w; break;
-      case TextureMode::Modulate: base = base * trgb; alpha = alpha * t.w; break;
+      case TextureMode::Replace: base = trgb; break;
+      case TextureMode::Modulate: base = base * trgb; break;
       case TextureMode::Add: base = base + trgb; break;
-      case TextureMode::Decal: base = base + (trgb - base) * t.w; break;  // T.a is the mix factor
+      case TextureMode::Decal: base = base + (trgb - base) * t.w; break;
       default: break;
     }
+    alpha = alpha * t.w;
   }
   return {base.x, base.y, base.z, alpha};
+}
+
+// The fragment's colour from C and B: clamp(stages(B) + (C − B)) with the
+// texture stages on, C itself without them (shading.md §2, §6).
+template <class T, class R>
+[[gnu::always_inline]] inline Vec4<T> texturedLit(const R& res, const ObjectUniforms& o, const ClampedLit<T>& lit, T alpha,
+                                                  const Vec2<T>& uv) {
+  if (!anyTextureStage(o)) return clampColor(lit.color, alpha);
+  const Vec4<T> b = applyTextures(res, o, lit.base, alpha, uv);
+  return {saturate(b.x + (lit.color.x - lit.base.x)), saturate(b.y + (lit.color.y - lit.base.y)),
+          saturate(b.z + (lit.color.z - lit.base.z)), saturate(b.w)};
 }
 
 // The first lookup applyTextures makes (its first stage that is not Off),
@@ -198,9 +230,5 @@ template <class T>
   return false;
 }
 
-template <class T> Vec4<T> clampColor(const Vec3<T>& c, T alpha) {
-  const Vec3<T> s = saturate(c);
-  return {s.x, s.y, s.z, saturate(alpha)};
-}
 
 }  // namespace softvk::shaders

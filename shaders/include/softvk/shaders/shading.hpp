@@ -1,6 +1,6 @@
-// The shading modes of SHADING.md §3 as vertex/fragment functor pairs:
+// The shading modes of docs/shading.md §3 as vertex/fragment functor pairs:
 // unlit (constant and wireframe), flat, Gouraud, Phong, cel, and the shadow
-// depth pass. Each follows SHADING.md's formulas exactly; the GLSL twins in
+// depth pass. Each follows shading.md's formulas exactly; the GLSL twins in
 // shaders/glsl/ do the same arithmetic.
 #pragma once
 
@@ -28,12 +28,16 @@ struct SurfaceVaryings<T, false> {
   Vec4<T> color;
 };
 
+// Lit once per triangle at the provoking vertex: C and alpha, and B for the
+// texture stages (shading.md §2).
 template <class T, bool kTexCoords = true>
-struct FlatVaryings {  // lit once per triangle at the provoking vertex
+struct FlatVaryings {
   Vec4<T> color;
+  Vec3<T> base;
   Vec2<T> uv;
-  static constexpr std::array<Interpolation, 6> interpolation = {Interpolation::Flat, Interpolation::Flat, Interpolation::Flat,
-                                                                 Interpolation::Flat, Interpolation::Smooth, Interpolation::Smooth};
+  static constexpr std::array<Interpolation, 9> interpolation = {
+      Interpolation::Flat, Interpolation::Flat, Interpolation::Flat, Interpolation::Flat,  Interpolation::Flat,
+      Interpolation::Flat, Interpolation::Flat, Interpolation::Smooth, Interpolation::Smooth};
 };
 template <class T>
 struct FlatVaryings<T, false> {
@@ -51,55 +55,64 @@ void passTexCoords(const VertexInput<T>& in, V& v) {
   }
 }
 
-// The texture stages on the base colour when the varyings carry texture
-// coordinates; without them every stage is Off (the pipelines' contract).
-// The textured stages' firstTexture names its first lookup
-// (firstTextureLookup).
+// The fragment's colour from C and B: the texture stages when the varyings
+// carry texture coordinates; without them every stage is Off (the
+// pipelines' contract) and the colour is C. The textured stages'
+// firstTexture names its first lookup (firstTextureLookup).
 template <class T, class R, class V>
-Vec4<T> texturedColor(const R& res, const ObjectUniforms& o, const Vec3<T>& base, T alpha, const V& v) {
+Vec4<T> texturedColor(const R& res, const ObjectUniforms& o, const ClampedLit<T>& lit, T alpha, const V& v) {
   if constexpr (requires { v.uv; }) {
-    return applyTextures(res, o, base, alpha, v.uv);
+    return texturedLit(res, o, lit, alpha, v.uv);
   } else {
-    return {base.x, base.y, base.z, alpha};
+    return clampColor(lit.color, alpha);
   }
 }
 
-// Gouraud keeps the unshadowed part and each light's direct term apart, so
-// shadows can be applied per fragment (SHADING.md §3).
+// Gouraud with shadowing lights: visibility is per fragment, so the vertex
+// keeps, unclamped, the part no shadow affects and each shadowing light's
+// terms apart (shading.md §3); the fragment weights, sums and clamps.
+// Textured: diffuse and specular apart, as the stages need B.
 template <class T, bool kTexCoords = true>
 struct GouraudVaryings {
-  Vec3<T> base;      // Le + Ca∘La + the terms of lights without shadows
-  Vec3<T> specular;  // specular of lights without shadows
-  std::array<Vec3<T>, kMaxLights> direct;  // per shadowing light: diffuse + specular
+  Vec3<T> base;      // Le + Ca∘La + the diffuse terms of lights without shadows
+  Vec3<T> specular;  // the specular terms of lights without shadows
+  std::array<Vec3<T>, kMaxLights> diffuse;   // per shadowing light
+  std::array<Vec3<T>, kMaxLights> specularDirect;
   Vec3<T> position;
   Vec2<T> uv;
   T alpha;
 };
 template <class T>
 struct GouraudVaryings<T, false> {
-  Vec3<T> base;
-  Vec3<T> specular;
-  std::array<Vec3<T>, kMaxLights> direct;
+  Vec3<T> base;  // Le + Ca∘La + both terms of lights without shadows
+  std::array<Vec3<T>, kMaxLights> direct;  // per shadowing light: diffuse + specular
   Vec3<T> position;
   T alpha;
 };
 
-// The same when no light of the frame casts shadows (every direct term would
-// be zero): 9 floats instead of 36, so set-up and interpolation do a
-// quarter of the work, with bit-identical results.
+// The same when no light of the frame casts shadows: each vertex's C (and B,
+// textured), clamped there and interpolated (shading.md §3).
 template <class T, bool kTexCoords = true>
 struct GouraudUnshadowedVaryings {
+  Vec3<T> color;
   Vec3<T> base;
-  Vec3<T> specular;
   Vec2<T> uv;
   T alpha;
 };
 template <class T>
 struct GouraudUnshadowedVaryings<T, false> {
-  Vec3<T> base;
-  Vec3<T> specular;
+  Vec3<T> color;
   T alpha;
 };
+
+// C and B into varyings that carry them (B only with texture coordinates).
+template <class T, class V>
+void passLit(const ClampedLit<T>& lit, V& v) {
+  v.color.x = lit.color.x;
+  v.color.y = lit.color.y;
+  v.color.z = lit.color.z;
+  if constexpr (requires { v.base; }) v.base = lit.base;
+}
 
 template <class T>
 Vec3<T> worldNormal(const ObjectUniforms& o, const Vec3<T>& n) {
@@ -149,7 +162,8 @@ struct FlatStage {
     const LitColor<T> lit = litColor(res, f, c, n, s, shadows);
     VertexOutput<T, Varyings<T>> out;
     out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
-    out.varyings.color = clampColor(lit.base + lit.specular, s.alpha);
+    passLit(clampLit(lit.base, lit.specular), out.varyings);
+    out.varyings.color.w = saturate(s.alpha);
     passTexCoords(in, out.varyings);
     return out;
   }
@@ -170,7 +184,8 @@ struct ConstantStage {
     const SurfaceColors<T> s = surfaceColors(o, in.attribute(kColorLocation));
     VertexOutput<T, Varyings<T>> out;
     out.position = f.viewProj * transformPoint(o.model, in.attribute(kPositionLocation).xyz());
-    out.varyings.color = clampColor(s.diffuse, s.alpha);
+    passLit(clampLit(s.diffuse, Vec3<T>(T(0))), out.varyings);
+    out.varyings.color.w = saturate(s.alpha);
     passTexCoords(in, out.varyings);
     return out;
   }
@@ -198,20 +213,37 @@ struct GouraudVertexStage {
     const Vec3<T> V = normalize_or(toVec3<T>(f.eye.xyz()) - P, N);
     VertexOutput<T, Varyings<T>> out;
     Varyings<T>& v = out.varyings;
-    v.base = s.emission + s.ambient * rgb<T>(f.ambient);
-    v.specular = Vec3<T>(T(0));
-    if constexpr (kShadowing) v.direct.fill(Vec3<T>(T(0)));
+    Vec3<T> base = s.emission + s.ambient * rgb<T>(f.ambient), specular(T(0));
+    if constexpr (kShadowing && kTexCoords) {
+      v.diffuse.fill(Vec3<T>(T(0)));
+      v.specularDirect.fill(Vec3<T>(T(0)));
+    } else if constexpr (kShadowing) {
+      v.direct.fill(Vec3<T>(T(0)));
+    }
     const auto count = static_cast<uint32_t>(f.params.x);
     for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
       const LightTerm<T> t = lightTerm(f.lights[i], P, N, V, s);
       if constexpr (kShadowing) {
         if (f.lights[i].attenuation.w != 0.0f) {
-          v.direct[i] = t.diffuse + t.specular;
+          if constexpr (kTexCoords) {
+            v.diffuse[i] = t.diffuse;
+            v.specularDirect[i] = t.specular;
+          } else {
+            v.direct[i] = t.diffuse + t.specular;
+          }
           continue;
         }
       }
-      v.base += t.diffuse;
-      v.specular += t.specular;
+      base += t.diffuse;
+      specular += t.specular;
+    }
+    if constexpr (kShadowing && kTexCoords) {
+      v.base = base;
+      v.specular = specular;
+    } else if constexpr (kShadowing) {
+      v.base = base + specular;
+    } else {
+      passLit(clampLit(base, specular), v);
     }
     out.position = f.viewProj * world;
     if constexpr (kShadowing) v.position = P;
@@ -269,8 +301,7 @@ struct UnlitFS {
   [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
-    const Vec4<T> c = texturedColor(ctx, o, s.diffuse, s.alpha, v);
-    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+    return texturedColor(ctx, o, clampLit(s.diffuse, Vec3<T>(T(0))), s.alpha, v);
   }
 };
 
@@ -281,8 +312,9 @@ struct FlatFS {
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const FlatVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
-    const Vec4<T> c = texturedColor(ctx, o, Vec3<T>{v.color.x, v.color.y, v.color.z}, v.color.w, v);
-    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+    ClampedLit<T> lit{{v.color.x, v.color.y, v.color.z}, {}};
+    if constexpr (kTexCoords) lit.base = v.base;
+    return texturedColor(ctx, o, lit, v.color.w, v);
   }
 };
 
@@ -295,23 +327,28 @@ struct GouraudFS {
   [[gnu::always_inline]] Vec4<T> operator()(const GouraudVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
-    Vec3<T> sum = v.base + v.specular;
+    Vec3<T> base = v.base;
+    Vec3<T> specular(T(0));
+    if constexpr (kTexCoords) specular = v.specular;
     const auto count = static_cast<uint32_t>(f.params.x);
     for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
       if (f.lights[i].attenuation.w == 0.0f) continue;
       const T vis = shadows ? shadowVisibility(ctx, f, i, v.position) : T(1);
-      sum += v.direct[i] * vis;
+      if constexpr (kTexCoords) {
+        base += v.diffuse[i] * vis;
+        specular += v.specularDirect[i] * vis;
+      } else {
+        base += v.direct[i] * vis;
+      }
     }
-    const Vec3<T> clamped = saturate(sum);  // per vertex lighting is clamped (SHADING.md §3)
-    const Vec4<T> c = texturedColor(ctx, o, clamped, v.alpha, v);
-    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+    return texturedColor(ctx, o, clampLit(base, specular), v.alpha, v);
   }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const GouraudUnshadowedVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
-    const Vec3<T> clamped = saturate(v.base + v.specular);
-    const Vec4<T> c = texturedColor(ctx, o, clamped, v.alpha, v);
-    return clampColor(Vec3<T>{c.x, c.y, c.z}, c.w);
+    ClampedLit<T> lit{v.color, {}};
+    if constexpr (kTexCoords) lit.base = v.base;
+    return texturedColor(ctx, o, lit, v.alpha, v);
   }
 };
 
@@ -326,14 +363,17 @@ struct PhongFS {
     const ObjectUniforms& o = ctx.template uniform<ObjectUniforms>(kObjectSet, 0);
     const SurfaceColors<T> s = surfaceColors(o, v.color);
     const LitColor<T> lit = litColor(ctx, f, v.position, shadingNormal(v, f), s, shadows);
-    const Vec4<T> b = texturedColor(ctx, o, lit.base, s.alpha, v);
-    return clampColor(Vec3<T>{b.x, b.y, b.z} + lit.specular, b.w);
+    return texturedColor(ctx, o, clampLit(lit.base, lit.specular), s.alpha, v);
   }
 };
 
-// Cel (SHADING.md §3): two diffuse bands, a binary highlight, dark edges.
+// Cel (shading.md §3): two diffuse bands, a binary highlight, dark edges;
+// texture stages combine with the banded diffuse part.
 struct CelFS {
   bool shadows = false;
+  template <class V>
+    requires requires(const V& v) { v.uv; }
+  bool firstTexture(const V& v, const ShaderResources& r, TextureLookup<QuadPair>& l) const { return firstTextureLookup(r, v.uv, l); }
   template <class T, bool kTexCoords>
   [[gnu::always_inline]] Vec4<T> operator()(const SurfaceVaryings<T, kTexCoords>& v, FragmentContext<T>& ctx) const {
     const FrameUniforms& f = ctx.template uniform<FrameUniforms>(kFrameSet, 0);
@@ -341,7 +381,7 @@ struct CelFS {
     const SurfaceColors<T> s = surfaceColors(o, v.color);
     const Vec3<T> N = shadingNormal(v, f);
     const Vec3<T> V = normalize_or(toVec3<T>(f.eye.xyz()) - v.position, N);
-    Vec3<T> sum(T(0));
+    Vec3<T> base(T(0)), specular(T(0));
     const auto count = static_cast<uint32_t>(f.params.x);
     for (uint32_t i = 0; i < count && i < kMaxLights; ++i) {
       const LightData& light = f.lights[i];
@@ -353,10 +393,11 @@ struct CelFS {
       const T spec = powWhere(!(dif <= T(0) || rv <= T(0)), max(rv, T(0)), s.shininess);
       const T specBand = select(spec < T(0.7f), T(0), T(1));
       const T vis = shadows ? shadowVisibility(ctx, f, i, v.position) : T(1);
-      sum += rgb<T>(light.color) * (s.diffuse * difBand + s.specular * specBand) * vis;
+      base += rgb<T>(light.color) * s.diffuse * difBand * vis;
+      specular += rgb<T>(light.color) * s.specular * specBand * vis;
     }
     const T edge = select(max(dot(V, N), T(0)) < T(0.3f), T(0), T(1));
-    return clampColor(sum * edge, s.alpha);
+    return texturedColor(ctx, o, clampLit(base * edge, specular * edge), s.alpha, v);
   }
 };
 
