@@ -29,6 +29,7 @@ add_library(softvk_conformance
   src/compare.cpp
   src/lavapipe.cpp
   src/reference.cpp
+  src/oracle.cpp
   src/report.cpp
   ${spirv_cpp})
 add_library(softvk::conformance ALIAS softvk_conformance)

@@ -99,7 +99,8 @@ set_tests_properties(cli_malformed_ply PROPERTIES PASS_REGULAR_EXPRESSION "Git L
 # when it is missing). Release builds only: lavapipe's LLVM JIT is not
 # instrumented, so its behaviour under ASan/TSan says nothing about softvk.
 if(SOFTVK_SANITIZE STREQUAL "")
-  softvk_add_test(conformance_tests SOURCES conformance/conformance_test.cpp conformance/accuracy_test.cpp LIBS softvk_conformance)
+  softvk_add_test(conformance_tests SOURCES conformance/conformance_test.cpp conformance/accuracy_test.cpp conformance/oracle_test.cpp
+                  LIBS softvk_conformance)
   target_compile_definitions(conformance_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
                              SOFTVK_CONFORMANCE_REPORT_DIR="${CMAKE_CURRENT_BINARY_DIR}/conformance-report"
                              SOFTVK_EXPECTED_DIFFS="${PROJECT_SOURCE_DIR}/conformance/expected_diffs.txt"

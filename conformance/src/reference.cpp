@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "raster_rules.hpp"
 #include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/format.hpp"
 #include "softvk/pipeline/vertex_record.hpp"
@@ -266,56 +267,27 @@ class Reference {
   void rasterize(const FS& fs, const PlanPipeline& pp, const ShaderResources& res, std::array<Vertex, 3> tri,
                  const std::array<Interpolation, kMaxVaryingFloats>& interp, Target& t) {
     const double W = t.width, H = t.height;
-    struct Win {
-      double x, y, z, oow;
-    };
-    std::array<Win, 3> w;
+    std::array<rules::WindowVertex, 3> w;
     for (int i = 0; i < 3; ++i) {
       const auto& c = tri[size_t(i)].v;
       if (!(c[3] != 0) || !std::isfinite(c[0] / c[3])) return;
       const double oow = 1.0 / c[3];
       w[size_t(i)] = {(c[0] * oow + 1) * W / 2, (c[1] * oow + 1) * H / 2, c[2] * oow, oow};
     }
-    int64_t X[3], Y[3];
-    for (int i = 0; i < 3; ++i) {
-      X[i] = static_cast<int64_t>(std::nearbyint((w[size_t(i)].x - 0.5) * 256.0));
-      Y[i] = static_cast<int64_t>(std::nearbyint((w[size_t(i)].y - 0.5) * 256.0));
-    }
-    const int64_t area = (X[0] - X[1]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[0] - Y[1]);
-    if (area == 0) return;
-    const bool front = (area > 0) == (pp.info.rasterization.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
+    rules::Edges edges = rules::Edges::snap(w);
+    if (edges.area == 0) return;
+    const bool front = (edges.area > 0) == (pp.info.rasterization.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
     const VkCullModeFlags cull = pp.info.rasterization.cullMode;
     if (((cull & VK_CULL_MODE_FRONT_BIT) && front) || ((cull & VK_CULL_MODE_BACK_BIT) && !front)) return;
-    if (area < 0) {  // ccw, provoking vertex first
+    if (edges.area < 0) {  // ccw, provoking vertex first
       std::swap(tri[1], tri[2]);
       std::swap(w[1], w[2]);
-      std::swap(X[1], X[2]);
-      std::swap(Y[1], Y[2]);
+      edges.swap12();
     }
-    // Edge functions with the top-left bias.
-    int64_t c[3], dcdx[3], dcdy[3];
-    for (int i = 0; i < 3; ++i) {
-      const int j = (i + 1) % 3;
-      dcdx[i] = Y[i] - Y[j];
-      dcdy[i] = X[i] - X[j];
-      c[i] = dcdx[i] * X[i] - dcdy[i] * Y[i];
-      if (dcdx[i] < 0 || (dcdx[i] == 0 && dcdy[i] > 0)) c[i] += 1;
-    }
-    auto covered = [&](int64_t px, int64_t py) {
-      for (int i = 0; i < 3; ++i) {
-        if (c[i] + dcdy[i] * (py * 256) - dcdx[i] * (px * 256) <= 0) return false;
-      }
-      return true;
-    };
+    edges.setUp();
     // Exact screen-space barycentrics from the unsnapped positions.
-    const double A = (w[1].x - w[0].x) * (w[2].y - w[0].y) - (w[2].x - w[0].x) * (w[1].y - w[0].y);
+    const double A = rules::screenArea(w);
     if (A == 0) return;
-    auto bary = [&](double x, double y) {
-      const double b1 = ((x - w[0].x) * (w[2].y - w[0].y) - (w[2].x - w[0].x) * (y - w[0].y)) / A;
-      const double b2 = ((w[1].x - w[0].x) * (y - w[0].y) - (x - w[0].x) * (w[1].y - w[0].y)) / A;
-      return std::array<double, 3>{1 - b1 - b2, b1, b2};
-    };
-    // Depth bias (D32 rule: r = 2^(e - 23) of the largest |z|).
     double offset = 0;
     if (pp.info.rasterization.depthBiasEnable) {
       const bool dynamic = std::find(pp.info.dynamicStates.begin(), pp.info.dynamicStates.end(), VK_DYNAMIC_STATE_DEPTH_BIAS) !=
@@ -323,19 +295,10 @@ class Reference {
       const double constant = dynamic ? bias_[0] : pp.info.rasterization.depthBiasConstantFactor;
       const double clampV = dynamic ? bias_[1] : pp.info.rasterization.depthBiasClamp;
       const double slope = dynamic ? bias_[2] : pp.info.rasterization.depthBiasSlopeFactor;
-      const double dzdx = ((w[1].z - w[0].z) * (w[2].y - w[0].y) - (w[2].z - w[0].z) * (w[1].y - w[0].y)) / A;
-      const double dzdy = ((w[1].x - w[0].x) * (w[2].z - w[0].z) - (w[2].x - w[0].x) * (w[1].z - w[0].z)) / A;
-      const double zmax = std::max({std::fabs(w[0].z), std::fabs(w[1].z), std::fabs(w[2].z)});
-      int e = 0;
-      std::frexp(zmax, &e);  // zmax = f·2^e, f in [0.5, 1): the float exponent is e - 1
-      offset = std::max(std::fabs(dzdx), std::fabs(dzdy)) * slope + std::ldexp(1.0, std::max(e - 1 - 23, -149)) * constant;
-      if (clampV > 0) offset = std::min(clampV, offset);
-      else if (clampV < 0) offset = std::max(clampV, offset);
+      offset = rules::depthBias(w, A, constant, clampV, slope);
     }
-    const int64_t minX = std::max<int64_t>(0, (std::min({X[0], X[1], X[2]}) >> 8) - 1);
-    const int64_t maxX = std::min<int64_t>(t.width - 1, (std::max({X[0], X[1], X[2]}) >> 8) + 1);
-    const int64_t minY = std::max<int64_t>(0, (std::min({Y[0], Y[1], Y[2]}) >> 8) - 1);
-    const int64_t maxY = std::min<int64_t>(t.height - 1, (std::max({Y[0], Y[1], Y[2]}) >> 8) + 1);
+    int64_t minX, maxX, minY, maxY;
+    edges.bounds(t.width, t.height, minX, maxX, minY, maxY);
     const auto& depthState = pp.info.depthStencil;
     for (int64_t qy = minY & ~int64_t{1}; qy <= maxY; qy += 2) {
       for (int64_t qx = minX & ~int64_t{1}; qx <= maxX; qx += 2) {
@@ -345,8 +308,8 @@ class Reference {
         std::array<std::array<double, kN + 1>, 4> vals{};
         for (int l = 0; l < 4; ++l) {
           const int64_t px = qx + (l & 1), py = qy + (l >> 1);
-          mask[l] = px < t.width && py < t.height && px >= 0 && py >= 0 && covered(px, py);
-          const auto b = bary(double(px) + 0.5, double(py) + 0.5);
+          mask[l] = px < t.width && py < t.height && px >= 0 && py >= 0 && edges.covers(px, py);
+          const auto b = rules::barycentrics(w, A, double(px) + 0.5, double(py) + 0.5);
           z[size_t(l)] = b[0] * w[0].z + b[1] * w[1].z + b[2] * w[2].z + offset;
           const double invW = b[0] * w[0].oow + b[1] * w[1].oow + b[2] * w[2].oow;
           for (uint32_t k = 0; k < kN; ++k) {
@@ -422,23 +385,7 @@ class Reference {
     }
   }
 
-  // What the target holds after a store: exact rounding to its format (the
-  // next blend reads this value, as Vulkan blends with the stored colour).
-  double stored(double c, bool alpha) const {
-    const VkFormat f = plan_.image.format;
-    const FormatInfo& info = formatInfo(f);
-    if (info.numeric == NumericType::Unorm || (info.numeric == NumericType::Srgb && alpha)) {
-      return std::nearbyint(std::clamp(c, 0.0, 1.0) * 255.0) / 255.0;
-    }
-    if (info.numeric == NumericType::Srgb) {
-      const double x = std::clamp(c, 0.0, 1.0);
-      const double enc = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1.0 / 2.4) - 0.055;
-      const double q = std::nearbyint(enc * 255.0) / 255.0;
-      return q <= 0.04045 ? q / 12.92 : std::pow((q + 0.055) / 1.055, 2.4);
-    }
-    if (f == VK_FORMAT_R16G16B16A16_SFLOAT) return halfToFloat(floatToHalf(static_cast<float>(c)));
-    return static_cast<float>(c);
-  }
+  double stored(double c, bool alpha) const { return rules::storedValue(plan_.image.format, c, alpha); }
 
   const FramePlan& plan_;
   ShaderResources frameRes_;
