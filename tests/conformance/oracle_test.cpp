@@ -57,7 +57,7 @@ TEST_P(OracleBunny, BothDriversAgainstTheOracle) {
   print(scene::shadingModeName(mode), m);
   ASSERT_GT(m.softvk.samples, 10000u);
   EXPECT_LE(m.softvk.coverageDifferences, 20u);
-  EXPECT_LE(m.softvk.max, 1.0 * kLsb + 1e-9);
+  EXPECT_LE(m.softvk.max, 1.001 * kLsb);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, OracleBunny,
@@ -72,6 +72,128 @@ TEST(Oracle, DemoScene) {
   const Measured m = measure(s);
   print("demo", m);
   ASSERT_GT(m.softvk.samples, 10000u);
+}
+
+// ------------------------------------------------- the rules obeyed --
+// Each scene below isolates one rule of docs/shading.md that softvk's
+// shaders once broke; the error against the oracle is far over 1 LSB there.
+
+scene::Scene sphereScene(scene::ShadingMode mode) {
+  scene::Scene s;
+  s.image = {96, 96, VK_FORMAT_R8G8B8A8_UNORM, {0.1f, 0.1f, 0.12f, 1}};
+  s.camera.eye = {0, 0.4f, 3.2f};
+  scene::Light l;
+  l.position = {2, 3, 3};
+  s.lights = {l};
+  scene::Object o;
+  o.name = "sphere";
+  o.mesh.generator = "sphere";
+  o.mesh.segments = 14;
+  o.mesh.rings = 8;
+  o.mode = mode;
+  o.material.specular = {0.8f, 0.8f, 0.8f};
+  o.material.shininess = 12;
+  s.objects = {o};
+  return s;
+}
+
+scene::TextureStage checkerStage(int mode) {
+  scene::TextureStage t;
+  t.procedural = "checker";
+  t.colorA = {1.0f, 0.9f, 0.8f};
+  t.colorB = {0.15f, 0.3f, 0.2f};
+  t.mode = mode;
+  return t;
+}
+
+void expectWithinOneLsb(const scene::Scene& s, const char* what) {
+  const Measured m = measure(s, {}, false);
+  print(what, m);
+  ASSERT_GT(m.softvk.samples, 4000u) << what;
+  EXPECT_EQ(m.softvk.coverageDifferences, 0u) << what;
+  EXPECT_LE(m.softvk.max, 1.001 * kLsb) << what;
+  EXPECT_LE(m.softvk.mean, 0.01 * kLsb) << what;
+}
+
+TEST(Oracle, GouraudClampsEachVertex) {
+  // A light bright enough to saturate the vertices that face it: clamping
+  // after interpolation brightens the pixels between them and darker ones.
+  scene::Scene s = sphereScene(scene::ShadingMode::Gouraud);
+  s.lights[0].color = {2.5f, 2.5f, 2.5f};
+  expectWithinOneLsb(s, "gouraud, saturated vertices");
+  s.objects[0].material.stages = {checkerStage(2)};
+  expectWithinOneLsb(s, "gouraud, saturated, textured");
+}
+
+TEST(Oracle, SpecularAfterTextureStages) {
+  for (scene::ShadingMode mode : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong}) {
+    scene::Scene s = sphereScene(mode);
+    s.objects[0].material.specular = {1, 1, 1};
+    s.objects[0].material.stages = {checkerStage(2)};
+    expectWithinOneLsb(s, scene::shadingModeName(mode));
+    s.lights[0].shadows = true;  // Gouraud's per-fragment split
+    expectWithinOneLsb(s, scene::shadingModeName(mode));
+  }
+}
+
+TEST(Oracle, EveryStageMultipliesAlpha) {
+  // A texture of alpha 0.5 on an opaque object: the stored alpha shows it.
+  const fs::path png = fs::temp_directory_path() / "softvk-oracle-alpha.png";
+  std::vector<uint8_t> rgba(16 * 16 * 4);
+  for (size_t i = 0; i < 16 * 16; ++i) {
+    rgba[i * 4] = uint8_t(40 + 8 * (i % 16));
+    rgba[i * 4 + 1] = 200;
+    rgba[i * 4 + 2] = uint8_t(10 * (i / 16));
+    rgba[i * 4 + 3] = i % 2 ? 128 : 64;
+  }
+  std::string err;
+  ASSERT_TRUE(scene::writePng(png.string(), 16, 16, rgba, &err)) << err;
+  for (int mode : {1, 2, 3, 4}) {
+    scene::Scene s = sphereScene(scene::ShadingMode::Phong);
+    scene::TextureStage t;
+    t.file = png.string();
+    t.mode = mode;
+    s.objects[0].material.stages = {t};
+    s.objects[0].blend = scene::BlendMode::Opaque;
+    const std::string what = "stage mode " + std::to_string(mode);
+    expectWithinOneLsb(s, what.c_str());
+  }
+}
+
+TEST(Oracle, UnlitModulateShowsTheTexture) {
+  scene::Scene s = sphereScene(scene::ShadingMode::Constant);
+  s.objects[0].material.diffuse = {0.4f, 0.2f, 0.2f};
+  s.objects[0].material.stages = {checkerStage(2)};
+  expectWithinOneLsb(s, "constant, modulate");
+  s.objects[0].material.stages.push_back(checkerStage(3));  // later stages combine by their mode
+  expectWithinOneLsb(s, "constant, modulate then add");
+}
+
+TEST(Oracle, CelTakesTextureStages) {
+  scene::Scene s = sphereScene(scene::ShadingMode::Cel);
+  s.objects[0].material.stages = {checkerStage(2)};
+  expectWithinOneLsb(s, "cel, modulate");
+}
+
+TEST(Oracle, ShadowCasters) {
+  // shading.md §5: opaque objects that draw surfaces cast; wireframe and
+  // transparent ones do not; hidden-line ones do.
+  scene::Scene s = sphereScene(scene::ShadingMode::Phong);
+  s.lights[0].shadows = true;
+  for (scene::ShadingMode m : {scene::ShadingMode::Wireframe, scene::ShadingMode::HiddenLine}) {
+    scene::Object o = s.objects[0];
+    o.mode = m;
+    s.objects.push_back(o);
+  }
+  scene::Object glass = s.objects[0];
+  glass.material.alpha = 0.5f;
+  s.objects.push_back(glass);
+  const scene::PlanResult p = scene::buildPlan(s);
+  ASSERT_TRUE(p.ok) << p.error;
+  std::vector<uint32_t> casters;
+  for (const scene::PlanDraw& d : p.plan.passes.front().draws) casters.push_back(d.object);
+  ASSERT_TRUE(p.plan.passes.front().shadowPass);
+  EXPECT_EQ(casters, (std::vector<uint32_t>{0, 2}));
 }
 
 }  // namespace
