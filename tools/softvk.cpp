@@ -16,6 +16,7 @@
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
+#include "softvk/conformance/oracle.hpp"
 #include "softvk/conformance/reference.hpp"
 #include "softvk/bench/bench.hpp"
 #include "softvk/conformance/report.hpp"
@@ -100,29 +101,38 @@ bool sceneFromArgument(const std::string& arg, scene::Scene& s, std::string& err
   return true;
 }
 
-// Errors of both drivers against the double reference, on the plan's own
-// format and on R32G32B32A32_SFLOAT.
-void measureAccuracy(const scene::FramePlan& plan, uint32_t threads, conformance::SceneReport& r) {
+// Errors of both drivers against the oracle and the functor reference, on
+// the plan's own format and on R32G32B32A32_SFLOAT.
+void measureAccuracy(const scene::Scene& scene, const scene::RenderOptions& options, const scene::FramePlan& plan, uint32_t threads,
+                     conformance::SceneReport& r) {
+  r.oracle.measured = r.functorReference.measured = true;
   for (int pass = 0; pass < 2; ++pass) {
     scene::FramePlan p = plan;
     if (pass == 1) p.image.format = VK_FORMAT_R32G32B32A32_SFLOAT;
     for (scene::PlanPipeline& pp : p.pipelines) {
       if (!pp.info.rendering.colorAttachmentFormats.empty()) pp.info.rendering.colorAttachmentFormats = {p.image.format};
     }
-    const conformance::ReferenceOutput ref = conformance::renderReference(p);
-    if (!ref.ok) {
-      std::fprintf(stderr, "  reference: %s\n", ref.error.c_str());
-      return;
-    }
     const scene::RenderOutput ours = scene::executePlan(p, threads);
     conformance::LavapipeOptions lo;
     lo.threads = threads;
     const conformance::LavapipeOutput theirs = conformance::renderOnLavapipe(p, lo);
-    if (!ours.ok || !theirs.image.ok) return;
-    (pass == 0 ? r.softvk8 : r.softvkFloat) = conformance::errorAgainstReference(ours, ref);
-    (pass == 0 ? r.lavapipe8 : r.lavapipeFloat) = conformance::errorAgainstReference(theirs.image, ref);
+    if (!ours.ok || !theirs.image.ok) {
+      r.oracle = r.functorReference = {false, "a driver failed", {}, {}, {}, {}};
+      return;
+    }
+    const conformance::ReferenceOutput truth[2] = {conformance::renderOracle(scene, p, options), conformance::renderReference(p)};
+    conformance::SceneReport::Accuracy* into[2] = {&r.oracle, &r.functorReference};
+    for (int k = 0; k < 2; ++k) {
+      if (!into[k]->measured) continue;
+      if (!truth[k].ok) {
+        *into[k] = {false, truth[k].error, {}, {}, {}, {}};
+        std::fprintf(stderr, "  %s\n", truth[k].error.c_str());
+        continue;
+      }
+      (pass == 0 ? into[k]->softvk8 : into[k]->softvkFloat) = conformance::errorAgainstReference(ours, truth[k]);
+      (pass == 0 ? into[k]->lavapipe8 : into[k]->lavapipeFloat) = conformance::errorAgainstReference(theirs.image, truth[k]);
+    }
   }
-  r.hasReference = true;
 }
 
 struct CompareArgs {
@@ -198,7 +208,7 @@ int compare(const CompareArgs& a) {
       if (!ours.ok) r.error = "softvk: " + ours.error;
       else if (!theirs.image.ok) r.error = theirs.image.error;
       if (theirs.validationErrors) std::fprintf(stderr, "  first validation error: %s\n", theirs.firstValidationError.c_str());
-      if (r.error.empty() && reference) measureAccuracy(plan.plan, threads, r);
+      if (r.error.empty() && reference) measureAccuracy(s, options, plan.plan, threads, r);
       if (r.error.empty()) {
         r.comparison = conformance::compareRenders(ours, theirs.image);
         const std::string stem = "scene" + std::to_string(i);
@@ -317,7 +327,7 @@ int main(int argc, char** argv) {
   c->add_option("--max-coverage-mismatch", ca.maxMismatch, "tolerance: coverage mismatches per covered pixel")->capture_default_str();
   c->add_flag("--allow-unexplained", ca.allowUnexplained,
               "pass scenes whose coverage, depth, stencil or >1 LSB colour mismatches no rule in conformance/expected_diffs.txt explains");
-  c->add_flag("--reference", ca.reference, "also measure both drivers against the double-precision reference (8-bit and float targets)");
+  c->add_flag("--reference", ca.reference, "also measure both drivers against the oracle and the functor reference, in double (8-bit and float targets)");
   c->add_option("--accuracy-table", ca.accuracyOut, "with --reference: write the accuracy table (Markdown) to this file");
   c->add_option("--lod", compareLod, "softvk's texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
       ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));
@@ -334,7 +344,7 @@ int main(int argc, char** argv) {
       ->capture_default_str()->check(CLI::Range(1u, 100u));
   b->add_option("--out", bo.outDir, "folder for results.json, table.md and speed-vs-error.svg")->capture_default_str();
   b->add_flag("--smoke", smoke, "one frame per driver, no warm-up, no thread scaling (CI: keeps the command working)");
-  b->add_flag("--no-reference", noReference, "skip the error against the double reference");
+  b->add_flag("--no-reference", noReference, "skip the error against the oracle");
   b->add_flag("--no-scaling", noScaling, "skip the 1-thread softvk run");
   b->add_flag("--no-malloc-tunables", noTunables, "run both drivers without the GLIBC_TUNABLES allocator settings");
   // Internal: one driver on one scene in a child process.

@@ -22,7 +22,7 @@
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
-#include "softvk/conformance/reference.hpp"
+#include "softvk/conformance/oracle.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/pipeline/draw.hpp"
 #include "softvk/scene/plan.hpp"
@@ -411,7 +411,7 @@ std::string shortName(const std::string& scene) {
 }
 
 // Speed (ms per frame) against error (mean absolute error against the
-// reference), log-log, one marker per driver and precision mode.
+// oracle), log-log, one marker per driver and precision mode.
 std::string speedVsErrorSvg(const std::vector<Row>& rows) {
   const double W = 760, H = 460, L = 70, R = 20, T = 30, B = 50;
   double emin = 1e-9, emax = 1e-1, tmin = 0.1, tmax = 10000;
@@ -420,7 +420,7 @@ std::string speedVsErrorSvg(const std::vector<Row>& rows) {
   std::ostringstream s;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H << "\" font-family=\"sans-serif\" font-size=\"11\">"
     << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>"
-    << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\">ms per frame against mean absolute error (vs the double reference)</text>";
+    << "<text x=\"" << W / 2 << "\" y=\"18\" text-anchor=\"middle\" font-size=\"13\">ms per frame against mean absolute error (vs the oracle)</text>";
   for (int e = -9; e <= -1; ++e) {
     s << "<line x1=\"" << x(std::pow(10, e)) << "\" y1=\"" << T << "\" x2=\"" << x(std::pow(10, e)) << "\" y2=\"" << H - B
       << "\" stroke=\"#eee\"/><text x=\"" << x(std::pow(10, e)) << "\" y=\"" << H - B + 15 << "\" text-anchor=\"middle\">1e" << e << "</text>";
@@ -456,7 +456,7 @@ std::string speedVsErrorSvg(const std::vector<Row>& rows) {
 std::string table(const std::vector<Row>& rows, const Options& o, const Machine& m) {
   std::ostringstream t;
   t << "| scene | size | triangles | softvk ms (min–max) | lavapipe ms (min–max) | ratio | softvk 1→" << o.threads
-    << " threads | peak RSS softvk / lavapipe MB | vs lavapipe: max diff LSB, within 1 LSB | mean error vs reference softvk / lavapipe | softvk cycles/px | softvk Mtri/s |\n"
+    << " threads | peak RSS softvk / lavapipe MB | vs lavapipe: max diff LSB, within 1 LSB | mean error vs oracle softvk / lavapipe | softvk cycles/px | softvk Mtri/s |\n"
     << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string unequal;
   for (const Row& r : rows) {
@@ -608,7 +608,7 @@ int run(const Options& o) {
         r.vsLavapipe = conformance::compareRenders(r.softvk.image, r.lavapipe.image);
         if (r.hasFastLod) r.fastVsLavapipe = conformance::compareRenders(r.fastLod.image, r.lavapipe.image);
         if (o.reference) {
-          const conformance::ReferenceOutput ref = conformance::renderReference(plan.plan);
+          const conformance::ReferenceOutput ref = conformance::renderOracle(s.scene, plan.plan);
           if (ref.ok) {
             r.errSoftvk = {true, conformance::errorAgainstReference(r.softvk.image, ref)};
             r.errLavapipe = {true, conformance::errorAgainstReference(r.lavapipe.image, ref)};
@@ -620,7 +620,7 @@ int run(const Options& o) {
               r.referenceNote = "not measured (no pixel to compare)";
             }
           } else {
-            r.referenceNote = "no reference (" + ref.error + ")";
+            r.referenceNote = "no oracle (" + ref.error + ")";
           }
         } else {
           r.referenceNote = "not measured";

@@ -766,7 +766,7 @@ std::array<Texel, 4> Oracle::shadeQuad(const OracleObject& o, uint32_t tri, cons
         break;
       }
       case ShadingMode::Gouraud: {
-        LaneColor sum{};
+        LaneColor sum{{}, {}, 0.0};
         Lit shadowed{};
         for (size_t k = 0; k < 3; ++k) {
           const Surface s = surfaceOf(o, v[k]->color);

@@ -162,13 +162,23 @@ class Reference {
     return r;
   }
 
+  bool anyShadowingLight() const {
+    const auto count = static_cast<uint32_t>(plan_.frame.params.x);
+    for (uint32_t i = 0; i < count && i < shaders::kMaxLights; ++i) {
+      if (plan_.frame.lights[i].attenuation.w != 0.0f) return true;
+    }
+    return false;
+  }
+
   template <class F>
   void withShaders(const PlanPipeline& pp, F f) {
     switch (pp.shaders) {
       case ShaderPair::Unlit: return f(shaders::SurfaceVS{}, shaders::UnlitFS{});
       case ShaderPair::Constant: return f(shaders::ConstantVS{}, shaders::FlatFS{});
       case ShaderPair::Flat: return f(shaders::FlatVS{pp.shadows}, shaders::FlatFS{});
-      case ShaderPair::Gouraud: return f(shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows});
+      case ShaderPair::Gouraud:  // as the renderer: each vertex clamped when no light casts shadows
+        if (!anyShadowingLight()) return f(shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows});
+        return f(shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows});
       case ShaderPair::Phong: return f(shaders::SurfaceVS{}, shaders::PhongFS{pp.shadows});
       case ShaderPair::Cel: return f(shaders::SurfaceVS{}, shaders::CelFS{pp.shadows});
       case ShaderPair::Shadow: return f(shaders::ShadowVS{}, shaders::ShadowFS{});
@@ -179,10 +189,10 @@ class Reference {
     const PlanPipeline& pp = plan_.pipelines[d.pipeline];
     const scene::PlanObject& o = plan_.objects[d.object];
     if (pp.info.inputAssembly.topology != VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST || pp.info.rasterization.polygonMode != VK_POLYGON_MODE_FILL) {
-      throw Failed("reference: only filled triangle lists are supported (draw of object '" + o.name + "')");
+      throw Failed("functor reference: only filled triangle lists are supported (draw of object '" + o.name + "')");
     }
     if (pp.info.depthStencil.stencilTestEnable) {
-      throw Failed("reference: the stencil test is not supported (draw of object '" + o.name + "')");
+      throw Failed("functor reference: the stencil test is not supported (draw of object '" + o.name + "')");
     }
     const ShaderResources res = resourcesFor(o, pass.shadowPass);
     withShaders(pp, [&](const auto& vs, const auto& fs) { drawWith(vs, fs, pp, o, res, t); });

@@ -272,6 +272,11 @@ nlohmann::json attributionJson(const Attribution& a) {
             {"colourOverOneLsb", a.unexplainedColourOverOneLsb}, {"maxColour", a.maxUnexplainedColour},
             {"depth", a.unexplainedDepth}, {"stencil", a.unexplainedStencil}}}};
 }
+nlohmann::json accuracyJson(const SceneReport::Accuracy& a) {
+  if (!a.measured) return {{"note", a.note}};
+  return {{"softvk", errorJson(a.softvk8)}, {"lavapipe", errorJson(a.lavapipe8)}, {"softvkFloat", errorJson(a.softvkFloat)},
+          {"lavapipeFloat", errorJson(a.lavapipeFloat)}};
+}
 std::string cell(const ErrorStats& e) {
   return fmt(e.mean, 3) + " / " + fmt(e.p99, 3) + " / " + fmt(e.max, 3) + " / " + fmt(100 * e.withinHalfLsb, 5) + "% / " +
          std::to_string(e.coverageDifferences);
@@ -280,12 +285,20 @@ std::string cell(const ErrorStats& e) {
 
 std::string accuracyMarkdown(const std::vector<SceneReport>& scenes) {
   std::ostringstream m;
-  m << "| scene | target | softvk mean / p99 / max / within ½ LSB / coverage diff | lavapipe mean / p99 / max / within ½ LSB / coverage diff |\n";
-  m << "|---|---|---|---|\n";
+  m << "| scene | target | softvk vs oracle: mean / p99 / max / within ½ LSB / coverage diff | lavapipe vs oracle | "
+       "mean vs functor reference: softvk / lavapipe |\n";
+  m << "|---|---|---|---|---|\n";
+  auto oracleCell = [](const SceneReport::Accuracy& a, const ErrorStats& e) { return a.measured ? cell(e) : "not measured: " + a.note; };
+  auto functorCell = [](const SceneReport::Accuracy& a, const ErrorStats& s, const ErrorStats& l) {
+    return a.measured ? fmt(s.mean, 3) + " / " + fmt(l.mean, 3) : "not measured: " + a.note;
+  };
   for (const SceneReport& r : scenes) {
-    if (!r.hasReference) continue;
-    m << "| " << r.name << " | UNORM8 | " << cell(r.softvk8) << " | " << cell(r.lavapipe8) << " |\n";
-    m << "| " << r.name << " | RGBA32F | " << cell(r.softvkFloat) << " | " << cell(r.lavapipeFloat) << " |\n";
+    if (!r.hasAccuracy()) continue;
+    const SceneReport::Accuracy &o = r.oracle, &f = r.functorReference;
+    m << "| " << r.name << " | UNORM8 | " << oracleCell(o, o.softvk8) << " | " << oracleCell(o, o.lavapipe8) << " | "
+      << functorCell(f, f.softvk8, f.lavapipe8) << " |\n";
+    m << "| " << r.name << " | RGBA32F | " << oracleCell(o, o.softvkFloat) << " | " << oracleCell(o, o.lavapipeFloat) << " | "
+      << functorCell(f, f.softvkFloat, f.lavapipeFloat) << " |\n";
   }
   return m.str();
 }
@@ -316,10 +329,8 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
                  {"validationErrors", r.validationErrors},
                  {"acceptedDifferences", r.acceptedRules},
                  {"attribution", attributionJson(r.attribution)},
-                 {"reference", r.hasReference ? nlohmann::json{{"softvk", errorJson(r.softvk8)}, {"lavapipe", errorJson(r.lavapipe8)},
-                                                               {"softvkFloat", errorJson(r.softvkFloat)},
-                                                               {"lavapipeFloat", errorJson(r.lavapipeFloat)}}
-                                              : nlohmann::json()},
+                 {"oracle", accuracyJson(r.oracle)},
+                 {"functorReference", accuracyJson(r.functorReference)},
                  {"images", {{"softvk", r.softvkPng}, {"lavapipe", r.lavapipePng}, {"difference", r.heatmapPng}}}});
   }
   std::ofstream js(dir + "/report.json");
@@ -340,14 +351,19 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
       << fmt(c.maxDepthDifference) << "</td><td>" << fmt(r.softvkMs) << "</td><td>" << fmt(r.lavapipeMs) << "</td></tr>";
   }
   h << "</table>";
-  if (std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& r) { return r.hasReference; })) {
-    h << "<h2>Error against the double-precision reference</h2><p>Absolute error per channel (mean / p99 / max / share within "
-         "0.5/255 / pixels whose coverage differs from the exact one).</p><table><tr><th>scene</th><th>target</th><th>softvk</th>"
-         "<th>lavapipe</th></tr>";
+  if (std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& r) { return r.hasAccuracy(); })) {
+    h << "<h2>Error against the oracle</h2><p>Absolute error per channel against docs/shading.md computed in double "
+         "(mean / p99 / max / share within 0.5/255 / pixels whose coverage differs from the oracle's).</p>"
+         "<table><tr><th>scene</th><th>target</th><th>softvk</th><th>lavapipe</th></tr>";
     for (const SceneReport& r : scenes) {
-      if (!r.hasReference) continue;
-      h << "<tr><td>" << r.name << "</td><td>UNORM8</td><td>" << cell(r.softvk8) << "</td><td>" << cell(r.lavapipe8) << "</td></tr>";
-      h << "<tr><td>" << r.name << "</td><td>RGBA32F</td><td>" << cell(r.softvkFloat) << "</td><td>" << cell(r.lavapipeFloat) << "</td></tr>";
+      if (!r.hasAccuracy()) continue;
+      const SceneReport::Accuracy& o = r.oracle;
+      if (!o.measured) {
+        h << "<tr><td>" << r.name << "</td><td colspan=\"3\">not measured: " << o.note << "</td></tr>";
+        continue;
+      }
+      h << "<tr><td>" << r.name << "</td><td>UNORM8</td><td>" << cell(o.softvk8) << "</td><td>" << cell(o.lavapipe8) << "</td></tr>";
+      h << "<tr><td>" << r.name << "</td><td>RGBA32F</td><td>" << cell(o.softvkFloat) << "</td><td>" << cell(o.lavapipeFloat) << "</td></tr>";
     }
     h << "</table>";
   }

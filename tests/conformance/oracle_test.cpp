@@ -175,6 +175,28 @@ TEST(Oracle, CelTakesTextureStages) {
   expectWithinOneLsb(s, "cel, modulate");
 }
 
+TEST(Oracle, TransparentObjectsBlendBackToFront) {
+  // Every filled mode as a transparent layer over an opaque back plane,
+  // given in front-to-back order: drawn back to front, blended (shading.md §4).
+  scene::Scene s = sphereScene(scene::ShadingMode::Constant);
+  s.objects[0].mesh = {};
+  s.objects[0].mesh.generator = "plane";
+  s.objects[0].mesh.size = 6;
+  s.objects[0].transform.rotateDegrees = {90, 0, 0};
+  s.objects[0].transform.translate = {0, 0, -1};
+  const scene::ShadingMode modes[] = {scene::ShadingMode::Cel, scene::ShadingMode::Phong, scene::ShadingMode::Gouraud,
+                                      scene::ShadingMode::Flat, scene::ShadingMode::Constant};
+  for (size_t k = 0; k < std::size(modes); ++k) {
+    scene::Object o = sphereScene(modes[k]).objects[0];
+    o.material.alpha = 0.4f;
+    o.material.diffuse = {0.9f - 0.15f * float(k), 0.3f + 0.1f * float(k), 0.5f};
+    o.transform.scale = {0.6f, 0.6f, 0.6f};
+    o.transform.translate = {-0.5f + 0.25f * float(k), 0.1f * float(k), 0.4f - 0.2f * float(k)};
+    s.objects.push_back(o);
+  }
+  expectWithinOneLsb(s, "transparent layers");
+}
+
 TEST(Oracle, ShadowCasters) {
   // shading.md §5: opaque objects that draw surfaces cast; wireframe and
   // transparent ones do not; hidden-line ones do.

@@ -84,11 +84,19 @@ struct SceneReport {
   std::string verdict;    // why it passed or failed
   std::vector<std::string> acceptedRules;  // "rule: reason" for the differences that are understood
   Attribution attribution;                 // which rule each mismatching pixel falls under
-  bool hasReference = false;  // errors against the double reference (softvk compare --reference)
-  ErrorStats softvk8, lavapipe8, softvkFloat, lavapipeFloat;
+  // Both drivers' errors against a double check (softvk compare --reference):
+  // the oracle (oracle.hpp) and the functor reference (reference.hpp), each
+  // on the scene's 8-bit target and on RGBA32F.
+  struct Accuracy {
+    bool measured = false;
+    std::string note;  // why not, when not measured
+    ErrorStats softvk8, lavapipe8, softvkFloat, lavapipeFloat;
+  };
+  Accuracy oracle, functorReference;
+  bool hasAccuracy() const { return oracle.measured || functorReference.measured; }
 };
 
-// The accuracy table (docs/accuracy.md) for scenes measured with a reference.
+// The accuracy table (docs/accuracy.md) for the scenes measured against the double checks.
 std::string accuracyMarkdown(const std::vector<SceneReport>& scenes);
 
 // Applies the tolerance and fills passed/verdict.
