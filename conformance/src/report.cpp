@@ -4,6 +4,7 @@
 #include <fstream>
 #include <iterator>
 #include <algorithm>
+#include <cstdlib>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -63,14 +64,25 @@ bool parseEffects(AcceptedDifference& d, std::string& error) {
     return false;
   }
   for (const std::string& e : items) {
-    if (e == "depth") d.depth = true;
+    if (e == "depth") {
+      d.depth = true;
+    } else if (e.rfind("share<=", 0) == 0 && e.size() > 8 && e.back() == '%') {
+      char* end = nullptr;
+      const std::string number = e.substr(7, e.size() - 8);
+      const double v = std::strtod(number.c_str(), &end);
+      if (end != number.c_str() + number.size() || !(v >= 0 && v <= 100)) {
+        error = "share cap \"" + e + "\" is not a percentage in [0, 100]";
+        return false;
+      }
+      d.maxShare = v / 100;
+    }
     else if (e == "coverage") d.coverage = true;
     else if (e == "stencil") d.stencil = true;
     else if (e.rfind("colour<=", 0) == 0 && e.size() > 8 && e.size() <= 11 &&
              e.find_first_not_of("0123456789", 8) == std::string::npos) {
       d.colourLsb = uint32_t(std::stoul(e.substr(8)));
     } else {
-      error = "unknown effect \"" + e + "\" (expected colour<=N, depth, coverage or stencil)";
+      error = "unknown effect \"" + e + "\" (expected colour<=N, depth, coverage, stencil or share<=X%)";
       return false;
     }
   }
@@ -164,8 +176,7 @@ std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDiffer
       if (key.front() == '[') {
         match = match || std::find(features.begin(), features.end(), key) != features.end();
       } else {
-        const std::string word = key.substr(0, key.find_first_of(" *("));
-        match = match || (!word.empty() && sceneName.find(word) != std::string::npos);
+        match = match || key == sceneName;
       }
     }
     if (match) out.push_back(&d);
@@ -176,9 +187,11 @@ std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDiffer
 Attribution attribute(const Comparison& c, const std::vector<const AcceptedDifference*>& rules) {
   Attribution a;
   for (const AcceptedDifference* d : rules) a.rules.push_back({d->rule});
+  a.pixels = c.pixelFlags.size();
+  const double pixels = double(a.pixels);
   auto first = [&](auto explains) -> RuleCount* {
     for (size_t k = 0; k < rules.size(); ++k) {
-      if (explains(*rules[k])) return &a.rules[k];
+      if (explains(*rules[k]) && double(a.rules[k].total() + 1) <= rules[k]->maxShare * pixels) return &a.rules[k];
     }
     return nullptr;
   };
@@ -192,6 +205,7 @@ Attribution attribute(const Comparison& c, const std::vector<const AcceptedDiffe
     } else if (diff > 0) {  // colour of a pixel both cover (or neither)
       if (RuleCount* r = first([&](const AcceptedDifference& d) { return d.colourLsb >= diff; })) {
         ++r->colour;
+        r->maxColour = std::max(r->maxColour, diff);
       } else {
         ++(diff > 1 ? a.unexplainedColourOverOneLsb : a.unexplainedColourOneLsb);
         a.maxUnexplainedColour = std::max(a.maxUnexplainedColour, diff);
@@ -221,6 +235,8 @@ std::string describe(const Attribution& a) {
     s += ":";
     add("coverage", r.coverage);
     add("colour", r.colour);
+    if (r.colour) s += " (max " + std::to_string(r.maxColour) + " LSB)";
+    if (a.pixels) s += " = " + fmt(100.0 * double(r.total()) / double(a.pixels), 3) + "%";
     add("depth", r.depth);
     add("stencil", r.stencil);
   }

@@ -1319,5 +1319,28 @@ TEST(AcceptedDifferences, EachMismatchFallsUnderTheFirstRuleThatExplainsIt) {
   EXPECT_EQ(none.unexplainedDepth, 1u);
 }
 
+// A rule names its scenes exactly, and explains no more pixels than its share cap.
+TEST(AcceptedDifferences, ScenesMatchExactlyAndSharesAreCapped) {
+  AcceptedDifference nan, capped;
+  std::string error;
+  ASSERT_TRUE(parseAcceptedDifference("nan-normals-uv-phong | nan | colour<=255 | r", nan, error)) << error;
+  ASSERT_TRUE(parseAcceptedDifference("[blend] | capped | colour<=2, share<=25% | r", capped, error)) << error;
+  EXPECT_DOUBLE_EQ(capped.maxShare, 0.25);
+  EXPECT_EQ(rulesFor({nan}, "nan-normals-uv-phong").size(), 1u);
+  EXPECT_EQ(rulesFor({nan}, "nan-inf").size(), 0u);  // no longer a keyword match
+  EXPECT_EQ(rulesFor({nan}, "nan-normals-uv").size(), 0u);
+  AcceptedDifference bad;
+  EXPECT_FALSE(parseAcceptedDifference("[blend] | x | colour<=1, share<=150% | r", bad, error));
+  EXPECT_NE(error.find("share cap"), std::string::npos) << error;
+  // 8 pixels, 4 of them 1 LSB apart: a 25% cap explains 2, the rest is unexplained.
+  Comparison c;
+  c.pixelDifference = {1, 1, 1, 1, 0, 0, 0, 0};
+  c.pixelFlags.assign(8, 0);
+  const Attribution a = attribute(c, {&capped});
+  EXPECT_EQ(a.rules[0].colour, 2u);
+  EXPECT_EQ(a.unexplainedColourOneLsb, 2u);
+  EXPECT_NE(describe(a).find("capped: colour 2 (max 1 LSB) = 25%"), std::string::npos) << describe(a);
+}
+
 }  // namespace
 }  // namespace softvk::conformance

@@ -29,11 +29,14 @@ struct AcceptedDifference {
   bool depth = false;      // depth differences over 1 ULP
   bool coverage = false;   // pixels covered by one driver only
   bool stencil = false;    // stencil values
+  double maxShare = 1.0;   // share<=X%: explains at most this share of the image's pixels
   uint32_t line = 0;       // in the file
 };
 // Reads "scenes | rule | effects | reason" lines; effects is a comma list of
-// "colour<=N", "depth", "coverage", "stencil". A malformed line is an error
-// naming the file and line.
+// "colour<=N", "depth", "coverage", "stencil" and "share<=X%" (the cap on
+// the pixels it explains, as a share of the image's pixels).
+// scenes lists scene names, matched exactly, and plan features in brackets.
+// A malformed line is an error naming the file and line.
 bool loadAcceptedDifferences(const std::string& path, std::vector<AcceptedDifference>& out, std::string& error);
 // One such line; false with `error` saying what is wrong.
 bool parseAcceptedDifference(const std::string& line, AcceptedDifference& out, std::string& error);
@@ -51,15 +54,20 @@ std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDiffer
 
 // Each mismatching pixel attributed to the first applicable rule that can
 // explain it (per kind: coverage, colour, depth, stencil). A rule explains a
-// colour difference of d steps if d <= its colourLsb. Attribution is by kind
-// and size, not a proof of cause: the rules are the measured behaviours of
-// LAVAPIPE-RULES.md, and what no rule covers is counted as unexplained.
+// colour difference of d steps if d <= its colourLsb, and no more pixels
+// than its share cap; past the cap the next rule, or none, takes them.
+// Attribution is by kind and size, not a proof of cause: the rules are the
+// measured behaviours of docs/lavapipe-rules.md, and what no rule covers is
+// counted as unexplained.
 struct RuleCount {
   std::string rule;
   uint64_t coverage = 0, colour = 0, depth = 0, stencil = 0;
+  uint32_t maxColour = 0;  // the largest colour difference it explained, in 8-bit steps
+  uint64_t total() const { return coverage + colour + depth + stencil; }
 };
 struct Attribution {
   std::vector<RuleCount> rules;  // one per applicable rule, in file order
+  uint64_t pixels = 0;            // in the image (share caps and shares are of these)
   uint64_t unexplainedCoverage = 0, unexplainedDepth = 0, unexplainedStencil = 0;
   uint64_t unexplainedColourOneLsb = 0, unexplainedColourOverOneLsb = 0;
   uint32_t maxUnexplainedColour = 0;
