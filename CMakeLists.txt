@@ -8,6 +8,7 @@ option(SOFTVK_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
 set(SOFTVK_SHARED_DATA "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PATH
     "Real-world test data (meshes, malformed files, textures); the tests need it")
 set(SOFTVK_SANITIZE "" CACHE STRING "Sanitizers: empty, address (ASan+UBSan), thread (TSan) or fuzzer (libFuzzer+ASan+UBSan, clang)")
+option(SOFTVK_MUTANTS "Compile the planted bugs of mutation testing, switched on by SOFTVK_MUTANT (scripts/mutate)" OFF)
 option(SOFTVK_BUILD_FUZZERS "Build the libFuzzer targets (needs clang and SOFTVK_SANITIZE=fuzzer)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")

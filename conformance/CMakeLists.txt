@@ -5,6 +5,10 @@ find_package(Vulkan REQUIRED)
 
 # GLSL twins -> SPIR-V, each validated; a shader error fails the build.
 set(glsl_dir ${PROJECT_SOURCE_DIR}/shaders/glsl)
+set(glsl_defines "")
+if(SOFTVK_MUTANTS)
+  set(glsl_defines -DSOFTVK_MUTANTS)
+endif()
 file(GLOB glsl_sources CONFIGURE_DEPENDS ${glsl_dir}/*.vert ${glsl_dir}/*.frag)
 file(GLOB glsl_includes CONFIGURE_DEPENDS ${glsl_dir}/*.glsl)
 set(spirv_files "")
@@ -13,7 +17,7 @@ foreach(src IN LISTS glsl_sources)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/spirv/${name}.spv)
   add_custom_command(OUTPUT ${out}
     COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/spirv
-    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -I${glsl_dir} -o ${out} ${src}
+    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -I${glsl_dir} ${glsl_defines} -o ${out} ${src}
     COMMAND ${SPIRV_VAL} --target-env vulkan1.3 ${out}
     DEPENDS ${src} ${glsl_includes}
     COMMENT "GLSL twin ${name} -> SPIR-V (validated)" VERBATIM)

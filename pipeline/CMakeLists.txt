@@ -5,6 +5,7 @@ add_library(softvk_pipeline
   src/depth_stencil.cpp
   src/draw.cpp
   src/format.cpp
+  src/mutation.cpp
   src/output_merger.cpp
   src/primitive_assembly.cpp
   src/rasterizer.cpp
@@ -19,5 +20,8 @@ target_include_directories(softvk_pipeline PUBLIC
 target_compile_features(softvk_pipeline PUBLIC cxx_std_20)
 target_link_libraries(softvk_pipeline PUBLIC Vulkan::Headers Threads::Threads)
 set_target_properties(softvk_pipeline PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME pipeline)
+if(SOFTVK_MUTANTS)
+  target_compile_definitions(softvk_pipeline PUBLIC SOFTVK_MUTANTS=1)
+endif()
 softvk_configure_target(softvk_pipeline)
 softvk_optimize_hot(softvk_pipeline)

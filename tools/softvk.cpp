@@ -17,6 +17,7 @@
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
 #include "softvk/conformance/oracle.hpp"
+#include "softvk/pipeline/mutation.hpp"
 #include "softvk/conformance/reference.hpp"
 #include "softvk/bench/bench.hpp"
 #include "softvk/conformance/report.hpp"
@@ -279,6 +280,7 @@ int info() {
   std::printf("maxBoundDescriptorSets    %u\n", l.maxBoundDescriptorSets);
   std::printf("maxPushConstantsSize      %u\n", l.maxPushConstantsSize);
   std::printf("maxUniformBufferRange     %u\n", l.maxUniformBufferRange);
+  if (mutation::kBuilt) std::printf("mutant                    %s (a mutation-testing build: SOFTVK_MUTANT)\n", mutation::name(mutation::active()));
   std::printf("minUniformBufferOffsetAlignment %llu\n", static_cast<unsigned long long>(l.minUniformBufferOffsetAlignment));
   std::printf("maxDrawCount              %u\n", l.maxDrawCount);
   std::printf("maxInstanceCount          %u\n", l.maxInstanceCount);

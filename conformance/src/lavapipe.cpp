@@ -1,6 +1,7 @@
 // The lavapipe driver (lavapipe.hpp): the same frame plan as softvk's
 // executor, through the Vulkan loader, with the GLSL twins.
 #include "softvk/conformance/lavapipe.hpp"
+#include "softvk/pipeline/mutation.hpp"
 
 #include <cstdlib>
 #include <chrono>
@@ -523,9 +524,10 @@ class Driver {
     for (const scene::PlanPipeline& pp : plan_.pipelines) {
       const GraphicsPipelineCreateInfo& s = pp.info;
       const auto [vsName, fsName] = twinNames(pp.shaders);
-      const VkBool32 shadowsOn = pp.shadows ? VK_TRUE : VK_FALSE;
-      const VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
-      VkSpecializationInfo spec{1, &entry, sizeof(VkBool32), &shadowsOn};
+      // Constant 0: the shadow lookups; 1: the planted bug of a mutants build.
+      const int32_t constants[2] = {pp.shadows ? 1 : 0, static_cast<int32_t>(mutation::active())};
+      const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)}, {1, 4, sizeof(int32_t)}};
+      VkSpecializationInfo spec{mutation::kBuilt ? 2u : 1u, entries, sizeof(constants), constants};
       VkPipelineShaderStageCreateInfo stages[2] = {make<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO),
                                                    make<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO)};
       stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;

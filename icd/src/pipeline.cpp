@@ -1,4 +1,5 @@
 // Graphics pipelines: create-info validation and normalization.
+#include "softvk/pipeline/mutation.hpp"
 #include <cmath>
 
 #include "device_core.hpp"
@@ -101,6 +102,10 @@ Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, Sh
     return core_->fail(ValidationId::PipelineDepthStencilInvalid, fn, "");
   }
   st.depthStencil = ds;
+  if (mutation::on(mutation::Mutant::DepthCompareSwapped)) {
+    VkCompareOp& op = st.depthStencil.depthCompareOp;
+    op = op == VK_COMPARE_OP_LESS ? VK_COMPARE_OP_LESS_OR_EQUAL : op == VK_COMPARE_OP_LESS_OR_EQUAL ? VK_COMPARE_OP_LESS : op;
+  }
   if (!ds.depthTestEnable) {  // normalize what the disabled tests never read
     st.depthStencil.depthWriteEnable = false;
     st.depthStencil.depthCompareOp = VK_COMPARE_OP_ALWAYS;
@@ -150,6 +155,12 @@ Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, Sh
       a.srcColorBlendFactor = a.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
       a.dstColorBlendFactor = a.dstAlphaBlendFactor = VK_BLEND_FACTOR_ZERO;
       a.colorBlendOp = a.alphaBlendOp = VK_BLEND_OP_ADD;
+    }
+    if (mutation::on(mutation::Mutant::BlendFactorSwapped)) {
+      VkBlendFactor& f = a.dstColorBlendFactor;
+      f = f == VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA   ? VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA
+          : f == VK_BLEND_FACTOR_ONE_MINUS_DST_ALPHA ? VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA
+                                                     : f;
     }
     a.colorWriteMask &= 0xf;
     st.colorBlend.attachments[i] = a;

@@ -1,3 +1,4 @@
+#include "softvk/pipeline/mutation.hpp"
 #include "softvk/pipeline/clipper.hpp"
 
 #include <algorithm>
@@ -63,7 +64,7 @@ void interpolate(T* dst, T t, const T* out, const T* in, const ClipContext& ctx)
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
     const uint32_t k = kVaryingBase + j;
     const T tj = (*ctx.interpolation)[j] == Interpolation::NoPerspective ? tScreen : t;
-    dst[k] = out[k] + tj * (in[k] - out[k]);
+    dst[k] = mutation::on(mutation::Mutant::ClipOtherEndpoint) ? in[k] + tj * (out[k] - in[k]) : out[k] + tj * (in[k] - out[k]);
   }
 }
 

@@ -1,4 +1,5 @@
 // The draw executor (see draw.hpp for the overall flow).
+#include "softvk/pipeline/mutation.hpp"
 #include "softvk/pipeline/draw.hpp"
 
 #include <algorithm>
@@ -205,7 +206,8 @@ void emitUnfilled(const FrontEnd& fe, Chunk& chunk, const float* const* v, uint3
   if (count < 3) return;
   const int64_t area = snappedArea(v[0], v[1], v[2]);
   if (area == 0) return;
-  const bool front = (area > 0) == (fe.setup.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
+  const bool front = ((area > 0) == (fe.setup.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE)) !=
+                     mutation::on(mutation::Mutant::FrontFaceFlipped);
   if ((fe.setup.cullMode & VK_CULL_MODE_FRONT_BIT) && front) return;
   if ((fe.setup.cullMode & VK_CULL_MODE_BACK_BIT) && !front) return;
   for (uint32_t i = 0; i < count; ++i) {

@@ -1,4 +1,5 @@
 // Format table and conversions. See format.hpp for the rules.
+#include "softvk/pipeline/mutation.hpp"
 #include "softvk/pipeline/format.hpp"
 
 #include <algorithm>
@@ -109,11 +110,13 @@ uint32_t floatToUnorm(float f, int bits) {
   const double maxv = static_cast<double>((1u << bits) - 1u);
   if (!(f > 0.0f)) return 0;  // also NaN
   if (f >= 1.0f) return static_cast<uint32_t>(maxv);
+  if (bits == 24 && mutation::on(mutation::Mutant::D24Truncates)) return static_cast<uint32_t>(static_cast<double>(f) * maxv);
   // f·maxv in double is exact for bits <= 24, so the rounding is the only one.
   return static_cast<uint32_t>(std::nearbyint(static_cast<double>(f) * maxv));
 }
 
 uint8_t linearToSrgb8(float linear) {
+  if (mutation::on(mutation::Mutant::SrgbEncodeOff)) return static_cast<uint8_t>(floatToUnorm(linear, 8));
   if (!(linear > 0.0f)) return 0;
   const auto& t = srgbTables().encodeThreshold;
   return static_cast<uint8_t>(std::upper_bound(t.begin(), t.end(), linear) - t.begin());

@@ -1,4 +1,5 @@
 // Texture sampling per the Vulkan spec's "Textures and Samplers" chapter.
+#include "softvk/pipeline/mutation.hpp"
 #include "softvk/pipeline/sampler.hpp"
 
 #include <algorithm>
@@ -844,7 +845,8 @@ void pairRho2(const TextureView& view, const QuadPair& s, const QuadPair& t, flo
 float lodOfRho2(float rho2, LodPrecision precision) {
   if (std::isnan(rho2)) return 0.0f;
   if (precision == LodPrecision::FastLog2 && rho2 > 0.0f && std::isfinite(rho2)) return 0.5f * fastLog2(rho2);
-  return 0.5f * std::log2(rho2);  // log2(ρmax); -inf for a constant coordinate (magnification)
+  const float planted = mutation::on(mutation::Mutant::LodBiasUp) ? 0.1f : mutation::on(mutation::Mutant::LodBiasDown) ? -0.1f : 0.0f;
+  return 0.5f * std::log2(rho2) + planted;  // log2(ρmax); -inf for a constant coordinate (magnification)
 }
 
 // samplePairImplicit's λ for a quad of ρmax² rho2. A quad with ρ² ≤ 1 has

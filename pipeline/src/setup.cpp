@@ -1,3 +1,4 @@
+#include "softvk/pipeline/mutation.hpp"
 #include "softvk/pipeline/setup.hpp"
 
 #include <algorithm>
@@ -34,7 +35,8 @@ void buildEdges(const int32_t* X, const int32_t* Y, uint32_t n, PrimitiveSetup& 
     e.dcdx = static_cast<int32_t>(dcdx);  // |dcdx|, |dcdy| < 2^31 (EdgeFunction)
     e.dcdy = static_cast<int32_t>(dcdy);
     e.c = dcdx * X[i] - dcdy * Y[i];
-    if (dcdx < 0 || (dcdx == 0 && dcdy > 0)) e.c += 1;  // left or top edge: inclusive
+    const bool topEdge = mutation::on(mutation::Mutant::TopLeftRule) ? dcdy < 0 : dcdy > 0;
+    if (dcdx < 0 || (dcdx == 0 && topEdge)) e.c += 1;  // left or top edge: inclusive
   }
 }
 
@@ -56,7 +58,8 @@ float originCentreY(const PrimitiveSetup& s) { return static_cast<float>(s.bound
 
 float perspectiveInput(const float* v, uint32_t j, Interpolation mode) {
   const float a = v[kVaryingBase + j];
-  return mode == Interpolation::Smooth ? a * v[kWinOOW] : a;
+  const bool perspective = mode == Interpolation::Smooth && !(j == 0 && mutation::on(mutation::Mutant::PerspectiveOff));
+  return perspective ? a * v[kWinOOW] : a;
 }
 
 // The depth-bias offset of a filled triangle (lavapipe's lp_do_offset_tri).
@@ -130,6 +133,7 @@ bool setupTriangle(const float* v0, const float* v1, const float* v2, const Setu
                        (static_cast<int64_t>(X[2]) - X[0]) * (static_cast<int64_t>(Y[0]) - Y[1]);
   if (area == 0) return false;
   out.frontFacing = (area > 0) == (ctx.frontFace == VK_FRONT_FACE_COUNTER_CLOCKWISE);
+  if (mutation::on(mutation::Mutant::FrontFaceFlipped)) out.frontFacing = !out.frontFacing;
   if ((ctx.cullMode & VK_CULL_MODE_FRONT_BIT) && out.frontFacing) return false;
   if ((ctx.cullMode & VK_CULL_MODE_BACK_BIT) && !out.frontFacing) return false;
   if (area < 0) {  // make it ccw, keeping the provoking vertex first

@@ -28,6 +28,6 @@ void main() {
     base += light.color.rgb * s.diffuse * difBand * vis;
     specular += light.color.rgb * s.specular * specBand * vis;
   }
-  float edge = max(dot(V, N), 0.0) < 0.3 ? 0.0 : 1.0;
+  float edge = max(dot(V, N), 0.0) < (MUTANT == kMutantCelEdgeThreshold ? 0.25 : 0.3) ? 0.0 : 1.0;
   outColor = shadedColor(clamp(base * edge + specular * edge, 0.0, 1.0), clamp(base * edge, 0.0, 1.0), s.alpha, inUv);
 }

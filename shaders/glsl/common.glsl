@@ -4,6 +4,15 @@
 
 const uint kMaxLights = 8u;
 
+// Mutation testing (softvk/pipeline/mutation.hpp): the planted bug a
+// -DSOFTVK_MUTANTS build switches on; always 0 otherwise.
+#ifdef SOFTVK_MUTANTS
+layout(constant_id = 1) const int MUTANT = 0;
+#else
+const int MUTANT = 0;
+#endif
+const int kMutantCelEdgeThreshold = 6, kMutantGouraudClampLate = 7;
+
 struct LightData {
   vec4 position;     // xyz
   vec4 color;        // rgb

@@ -26,8 +26,9 @@ void main() {
     base += dt;
     specular += st;
   }
-  outColor = clamp(base + specular, 0.0, 1.0);
-  outBase = clamp(base, 0.0, 1.0);
+  bool late = MUTANT == kMutantGouraudClampLate;
+  outColor = late ? base + specular : clamp(base + specular, 0.0, 1.0);
+  outBase = late ? base : clamp(base, 0.0, 1.0);
   gl_Position = frame.viewProj * world;
   outUv = inUv;
   outAlpha = s.alpha;

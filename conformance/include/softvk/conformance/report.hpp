@@ -57,7 +57,7 @@ std::vector<const AcceptedDifference*> rulesFor(const std::vector<AcceptedDiffer
 // colour difference of d steps if d <= its colourLsb, and no more pixels
 // than its share cap; past the cap the next rule, or none, takes them.
 // Attribution is by kind and size, not a proof of cause: the rules are the
-// measured behaviours of docs/lavapipe-rules.md, and what no rule covers is
+// measured behaviours of lavapipe listed in conformance/expected_diffs.txt, and what no rule covers is
 // counted as unexplained.
 struct RuleCount {
   std::string rule;

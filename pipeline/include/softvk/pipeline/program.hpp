@@ -15,6 +15,7 @@
 // stops after the depth/stencil test.
 #pragma once
 
+#include "softvk/pipeline/mutation.hpp"
 #include <algorithm>
 #include <array>
 #include <cstring>
@@ -165,7 +166,8 @@ template <class VS, class FS, bool kWide = false>
         // A flat varying is its plane's a0 (the provoking vertex's value;
         // evaluating the plane would also turn -0 into +0).
         const QuadPair a = kInterp[k] == Interpolation::Flat ? QuadPair(job.planes[k].a0) : evalPlane(job.planes[k], pxs, pys);
-        values[k] = (kInterp[k] == Interpolation::Smooth ? a * invW : a).v;
+        const bool perspective = kInterp[k] == Interpolation::Smooth && !(k == 0 && mutation::on(mutation::Mutant::PerspectiveOff));
+        values[k] = (perspective ? a * invW : a).v;
       }
       static_assert(sizeof(VP) == sizeof(values));
       std::memcpy(static_cast<void*>(&v), values, sizeof(VP));

@@ -20,6 +20,7 @@
 //   Gouraud's mean error against the double reference halves (docs/accuracy.md).
 #pragma once
 
+#include "softvk/pipeline/mutation.hpp"
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -99,6 +100,7 @@ PixelRect viewportRect(const VkViewport& vp);
 // window positions setup accepts). Inline: setup snaps six per triangle.
 inline int32_t snapCoordinate(float windowCoord) {
   const float scaled = (windowCoord - 0.5f) * static_cast<float>(kSubpixelOne);
+  if (mutation::on(mutation::Mutant::SnapTruncates)) return static_cast<int32_t>(scaled);
 #if defined(__SSE__)
   return _mm_cvtss_si32(_mm_set_ss(scaled));  // the current rounding mode (RNE), as lrintf
 #else

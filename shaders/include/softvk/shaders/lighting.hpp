@@ -7,6 +7,7 @@
 //   set 1 binding 0: ObjectUniforms      bindings 1..2: texture stages 0 and 1
 #pragma once
 
+#include "softvk/pipeline/mutation.hpp"
 #include <array>
 #include <cstdint>
 
@@ -109,7 +110,9 @@ LightTerm<T> lightTerm(const LightData& light, const Vec3<T>& P, const Vec3<T>& 
   const T diff = max(nl, T(0));
   const Vec3<T> R = N * (T(2) * nl) - L;
   const T rv = dot(R, V);
-  const T spec = powWhere(rv > T(0), rv, s.shininess);  // max(rv, 0)^ns where rv > 0, else 0
+  auto lit = rv > T(0);
+  if (mutation::on(mutation::Mutant::SpecularGatedByNL)) lit = lit && nl > T(0);
+  const T spec = powWhere(lit, rv, s.shininess);  // max(rv, 0)^ns where rv > 0, else 0
   const Vec3<T> c = rgb<T>(light.color) * att;
   return {c * s.diffuse * diff, c * s.specular * spec};
 }
@@ -125,7 +128,8 @@ T shadowVisibility(const R& res, const FrameUniforms& f, uint32_t i, const Vec3<
   const auto inFront = q.w > T(0);
   const T w = select(inFront, q.w, T(1));
   const Vec3<T> ndc{q.x / w, q.y / w, q.z / w};
-  const Vec2<T> uv{ndc.x * T(0.5) + T(0.5), ndc.y * T(0.5) + T(0.5)};
+  const T planted(mutation::on(mutation::Mutant::ShadowTexelOff) ? 1.0f / 1024.0f : 0.0f);
+  const Vec2<T> uv{ndc.x * T(0.5) + T(0.5) + planted, ndc.y * T(0.5) + T(0.5)};
   const auto inside = inFront && uv.x >= T(0) && uv.x <= T(1) && uv.y >= T(0) && uv.y <= T(1);
   const T vis = res.textureCompare(kFrameSet, kShadowMapBinding + i, uv, ndc.z);
   return select(inside, vis, T(1));

@@ -4,6 +4,7 @@
 // shaders/glsl/ do the same arithmetic.
 #pragma once
 
+#include "softvk/pipeline/mutation.hpp"
 #include <type_traits>
 
 #include "softvk/shaders/basic.hpp"
@@ -242,6 +243,8 @@ struct GouraudVertexStage {
       v.specular = specular;
     } else if constexpr (kShadowing) {
       v.base = base + specular;
+    } else if (mutation::on(mutation::Mutant::GouraudClampLate)) {
+      passLit(ClampedLit<T>{base + specular, base}, v);  // clamped by the fragment stage only
     } else {
       passLit(clampLit(base, specular), v);
     }
@@ -396,7 +399,8 @@ struct CelFS {
       base += rgb<T>(light.color) * s.diffuse * difBand * vis;
       specular += rgb<T>(light.color) * s.specular * specBand * vis;
     }
-    const T edge = select(max(dot(V, N), T(0)) < T(0.3f), T(0), T(1));
+    const T edgeThreshold(mutation::on(mutation::Mutant::CelEdgeThreshold) ? 0.25f : 0.3f);
+    const T edge = select(max(dot(V, N), T(0)) < edgeThreshold, T(0), T(1));
     return texturedColor(ctx, o, clampLit(base * edge, specular * edge), s.alpha, v);
   }
 };
