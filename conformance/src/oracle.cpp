@@ -450,6 +450,18 @@ struct OracleObject {
   std::vector<Texture> textures;
 };
 
+// exactShadows: casters binned by their projection from a light.
+constexpr int64_t kCasterGrid = 256;
+int64_t cellOf(double ndc) { return std::clamp<int64_t>(int64_t(std::floor((ndc * 0.5 + 0.5) * kCasterGrid)), 0, kCasterGrid - 1); }
+struct CasterTriangle {
+  std::array<V3, 3> world;
+  std::array<std::array<double, 2>, 3> ndc;
+};
+struct CasterGrid {
+  std::vector<CasterTriangle> triangles;
+  std::vector<std::vector<uint32_t>> cells;
+};
+
 struct ShadowMap {
   uint32_t size = 0;
   M4 viewProj;
@@ -460,7 +472,8 @@ struct ShadowMap {
 
 class Oracle {
  public:
-  Oracle(const scene::Scene& s, const scene::FramePlan& p, const scene::RenderOptions& o) : scene_(s), plan_(p), opt_(o) {}
+  Oracle(const scene::Scene& s, const scene::FramePlan& p, const scene::RenderOptions& o, const OracleOptions& oo)
+      : scene_(s), plan_(p), opt_(o), oracle_(oo) {}
   ReferenceOutput run();
 
  private:
@@ -471,6 +484,8 @@ class Oracle {
   std::array<Texel, 4> shadeQuad(const OracleObject& o, uint32_t tri, const Quad& q) const;
   Surface surfaceOf(const OracleObject& o, const std::array<double, 4>& vc) const;
   double visibility(size_t light, V3 P) const;
+  double rayVisibility(size_t light, V3 P) const;
+  void collectCasters();
   Lit lightTerm(size_t light, V3 P, V3 N, const Surface& s) const;
   Lit lighting(V3 P, V3 N, const Surface& s, bool onlyUnshadowed = false) const;
   Lit cel(V3 P, V3 N, const Surface& s) const;
@@ -479,7 +494,9 @@ class Oracle {
   const scene::Scene& scene_;
   const scene::FramePlan& plan_;
   scene::RenderOptions opt_;
+  OracleOptions oracle_;
   std::vector<OracleObject> objects_;
+  std::vector<CasterGrid> casters_;  // per light (exactShadows)
   V3 eye_;
   M4 viewProj_;
   std::vector<ShadowMap> shadows_;
@@ -611,6 +628,7 @@ void Oracle::renderShadowMap(size_t light) {
 
 // shading.md §5: nearest, or 2×2 PCF; 1 outside the light's frustum.
 double Oracle::visibility(size_t light, V3 P) const {
+  if (oracle_.exactShadows) return rayVisibility(light, P);
   const ShadowMap& m = shadows_[light];
   if (m.size == 0) return 1;
   const V4 q = m.viewProj.apply(P, 1);
@@ -628,6 +646,69 @@ double Oracle::visibility(size_t light, V3 P) const {
   const double a = u * double(S) - 0.5 - fu, b = v * double(S) - 0.5 - fv;
   const auto i = int64_t(fu), j = int64_t(fv);
   return (1 - a) * (1 - b) * lit(i, j) + a * (1 - b) * lit(i + 1, j) + (1 - a) * b * lit(i, j + 1) + a * b * lit(i + 1, j + 1);
+}
+
+// exactShadows: the casters' triangles seen from each shadowing light, in a
+// grid over its image plane. A ray from the light through P crosses the
+// plane at P's projection, so only the triangles of that cell can hide P.
+void Oracle::collectCasters() {
+  std::vector<std::array<V3, 3>> tris;
+  for (const OracleObject& o : objects_) {
+    if (!o.src->castsShadows || o.transparent || o.mode == ShadingMode::Wireframe) continue;
+    for (size_t k = 0; k + 2 < o.indices.size(); k += 3) {
+      tris.push_back({o.vertices[o.indices[k]].P, o.vertices[o.indices[k + 1]].P, o.vertices[o.indices[k + 2]].P});
+    }
+  }
+  casters_.resize(shadows_.size());
+  for (size_t i = 0; i < shadows_.size(); ++i) {
+    if (shadows_[i].size == 0) continue;
+    CasterGrid& g = casters_[i];
+    g.cells.assign(size_t{kCasterGrid} * kCasterGrid, {});
+    for (const auto& t : tris) {
+      CasterTriangle c{t, {}};
+      double lo[2] = {1e300, 1e300}, hi[2] = {-1e300, -1e300};
+      bool inFront = true;
+      for (size_t k = 0; k < 3; ++k) {
+        const V4 q = shadows_[i].viewProj.apply(t[k], 1);
+        inFront = inFront && q.w > 0;
+        c.ndc[k] = {q.x / q.w, q.y / q.w};
+        for (int a = 0; a < 2; ++a) lo[a] = std::min(lo[a], c.ndc[k][size_t(a)]), hi[a] = std::max(hi[a], c.ndc[k][size_t(a)]);
+      }
+      if (!inFront) continue;  // the light's frustum holds the whole scene (shading.md §5)
+      const auto index = uint32_t(g.triangles.size());
+      g.triangles.push_back(c);
+      const int64_t x0 = cellOf(lo[0]), x1 = cellOf(hi[0]), y0 = cellOf(lo[1]), y1 = cellOf(hi[1]);
+      for (int64_t y = y0; y <= y1; ++y)
+        for (int64_t x = x0; x <= x1; ++x) g.cells[size_t(y * kCasterGrid + x)].push_back(index);
+    }
+  }
+}
+
+// 1 unless a caster's triangle crosses the segment from P to the light
+// (shading.md §5 with an exact, bias-free visibility); hits within 1e-5 of
+// P are P's own surface.
+double Oracle::rayVisibility(size_t light, V3 P) const {
+  const CasterGrid& g = casters_[light];
+  const V4 q = shadows_[light].viewProj.apply(P, 1);
+  if (!(q.w > 0)) return 1;
+  const double px = q.x / q.w, py = q.y / q.w;
+  if (!(std::fabs(px) <= 1 && std::fabs(py) <= 1)) return 1;
+  const V3 L = toV3(scene_.lights[light].position);
+  const double toP = length(P - L);
+  for (uint32_t index : g.cells[size_t(cellOf(py) * kCasterGrid + cellOf(px))]) {
+    const CasterTriangle& c = g.triangles[index];
+    auto side = [&](size_t a, size_t b) {
+      return (c.ndc[b][0] - c.ndc[a][0]) * (py - c.ndc[a][1]) - (c.ndc[b][1] - c.ndc[a][1]) * (px - c.ndc[a][0]);
+    };
+    const double s0 = side(0, 1), s1 = side(1, 2), s2 = side(2, 0);
+    if (!((s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0))) continue;
+    const V3 n = cross(c.world[1] - c.world[0], c.world[2] - c.world[0]);
+    const double den = dot(n, P - L);
+    if (den == 0) continue;
+    const double t = dot(n, c.world[0] - L) / den;  // along the ray from the light: 1 at P
+    if (t > 0 && (1 - t) * toP > 1e-5) return 0;
+  }
+  return 1;
 }
 
 Surface Oracle::surfaceOf(const OracleObject& o, const std::array<double, 4>& vc) const {
@@ -828,8 +909,9 @@ ReferenceOutput Oracle::run() {
   if (plan_.depthFormat != VK_FORMAT_D32_SFLOAT) throw Failed("oracle: only D32_SFLOAT main passes are covered");
   addObjects();
   computeFrame();
+  if (oracle_.exactShadows) collectCasters();
   for (size_t i = 0; i < shadows_.size(); ++i) {
-    if (shadows_[i].size) renderShadowMap(i);
+    if (shadows_[i].size && !oracle_.exactShadows) renderShadowMap(i);
   }
   Target t;
   t.width = scene_.image.width;
@@ -862,9 +944,10 @@ ReferenceOutput Oracle::run() {
   return out;
 }
 
-ReferenceOutput renderOracle(const scene::Scene& scene, const scene::FramePlan& plan, const scene::RenderOptions& options) {
+ReferenceOutput renderOracle(const scene::Scene& scene, const scene::FramePlan& plan, const scene::RenderOptions& options,
+                             const OracleOptions& oracle) {
   try {
-    return Oracle(scene, plan, options).run();
+    return Oracle(scene, plan, options, oracle).run();
   } catch (const std::exception& e) {
     ReferenceOutput out;
     out.error = e.what();

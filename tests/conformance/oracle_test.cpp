@@ -10,6 +10,7 @@
 #include "softvk/pipeline/format.hpp"
 #include "softvk/scene/image_file.hpp"
 #include "softvk/scene/plan.hpp"
+#include "softvk/scene/scene_file.hpp"
 
 namespace softvk::conformance {
 namespace {
@@ -195,6 +196,53 @@ TEST(Oracle, TransparentObjectsBlendBackToFront) {
     s.objects.push_back(o);
   }
   expectWithinOneLsb(s, "transparent layers");
+}
+
+// Acne: pixels the shadow map darkens although nothing lies between them and
+// the light. Against the oracle with exact visibility (a ray to the light),
+// count the pixels more than 8 LSB darker in softvk's image.
+uint64_t acnePixels(const scene::Scene& s, uint64_t& covered) {
+  const scene::PlanResult p = scene::buildPlan(s);
+  EXPECT_TRUE(p.ok) << p.error;
+  OracleOptions exact;
+  exact.exactShadows = true;
+  const ReferenceOutput truth = renderOracle(s, p.plan, {}, exact);
+  EXPECT_TRUE(truth.ok) << truth.error;
+  const scene::RenderOutput ours = scene::executePlan(p.plan, 2);
+  EXPECT_TRUE(ours.ok) << ours.error;
+  uint64_t darker = 0;
+  covered = 0;
+  for (size_t i = 0; i < size_t{ours.width} * ours.height && truth.ok && ours.ok; ++i) {
+    if (!(ours.depth[i] < 1 && truth.depth[i] < 1)) continue;
+    ++covered;
+    const Vec4<float> c = loadColor(ours.format, ours.color.data() + i * 4);
+    double d = 0;
+    for (int k = 0; k < 3; ++k) d = std::max(d, truth.color[i * 4 + size_t(k)] - double(c[k]));
+    darker += d > 8 * kLsb ? 1 : 0;
+  }
+  return darker;
+}
+
+TEST(Oracle, DefaultBiasShowsNoAcne) {
+  scene::SceneFileResult bunny = scene::loadSceneFile(std::string(SOFTVK_CONFORMANCE_SCENES) + "/bunny.json");
+  ASSERT_TRUE(bunny.ok) << bunny.error;
+  const std::pair<const char*, scene::Scene> scenes[] = {{"demo", scene::demoScene()}, {"bunny", bunny.scene}};
+  for (auto [name, s] : scenes) {
+    s.image.width = 256;
+    s.image.height = 192;
+    for (scene::Light& l : s.lights) l.biasConstant = 2, l.biasSlope = 2.5f, l.biasClamp = 0;  // the defaults
+    uint64_t covered = 0;
+    const uint64_t acne = acnePixels(s, covered);
+    for (scene::Light& l : s.lights) l.biasConstant = l.biasSlope = 0;
+    uint64_t unbiasedCovered = 0;
+    const uint64_t unbiased = acnePixels(s, unbiasedCovered);
+    std::printf("%-6s darker than exact visibility: default bias %llu of %llu covered, no bias %llu\n", name,
+                static_cast<unsigned long long>(acne), static_cast<unsigned long long>(covered),
+                static_cast<unsigned long long>(unbiased));
+    ASSERT_GT(covered, 10000u) << name;
+    EXPECT_LE(acne, covered / 200) << name;  // shadow-map edges only
+    EXPECT_GE(unbiased, covered / 20) << name << ": without bias the test should see acne";
+  }
 }
 
 TEST(Oracle, ShadowCasters) {

@@ -24,6 +24,13 @@ namespace softvk::conformance {
 // main pass format it takes (the image format may be changed in `plan`).
 // The output is compared with errorAgainstReference like the functor
 // reference's.
-ReferenceOutput renderOracle(const scene::Scene& scene, const scene::FramePlan& plan, const scene::RenderOptions& options = {});
+// exactShadows: shadow visibility by casting a ray from the shaded point to
+// the light against every caster's triangles, instead of shading.md §5's
+// shadow map (for testing that the map and its bias show no acne).
+struct OracleOptions {
+  bool exactShadows = false;
+};
+ReferenceOutput renderOracle(const scene::Scene& scene, const scene::FramePlan& plan, const scene::RenderOptions& options = {},
+                             const OracleOptions& oracle = {});
 
 }  // namespace softvk::conformance
