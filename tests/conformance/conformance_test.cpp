@@ -497,6 +497,119 @@ TEST(Conformance, TopLeftAndSnappingProbes) {
   EXPECT_EQ(r.c.maxDifference, 0.0);
 }
 
+// dEQP-VK.rasterization.culling-style matrix: cull mode × topology ×
+// winding × polygon mode, each case in its own 16×16 cell of one image: a
+// counter-clockwise and a clockwise triangle as a list or a fan, two
+// counter-clockwise ones as a strip. Both drivers must agree exactly, and a
+// cell is empty exactly when all its triangles are culled.
+TEST(Conformance, CullingMatrix) {
+  const VkCullModeFlags culls[] = {VK_CULL_MODE_NONE, VK_CULL_MODE_FRONT_BIT, VK_CULL_MODE_BACK_BIT, VK_CULL_MODE_FRONT_AND_BACK};
+  const VkPrimitiveTopology topologies[] = {VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP,
+                                            VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN};
+  const VkFrontFace faces[] = {VK_FRONT_FACE_COUNTER_CLOCKWISE, VK_FRONT_FACE_CLOCKWISE};
+  const VkPolygonMode modes[] = {VK_POLYGON_MODE_FILL, VK_POLYGON_MODE_LINE, VK_POLYGON_MODE_POINT};
+  constexpr uint32_t kCell = 16, kSize = 192;  // a 12×6 grid of 72 cases in 192×96 (as 192²)
+  std::vector<DrawSpec> draws;
+  std::vector<bool> drawsSomething;
+  uint32_t cell = 0;
+  for (VkCullModeFlags cull : culls)
+    for (VkPrimitiveTopology topo : topologies)
+      for (VkFrontFace face : faces)
+        for (VkPolygonMode mode : modes) {
+          const float x0 = float(cell % 12 * kCell) + 1.3f, y0 = float(cell / 12 * kCell) + 1.2f;
+          auto at = [&](float x, float y) { return Vec3<float>{clipOf(x0 + x, kSize), clipOf(y0 + y, kSize), 0.5f}; };
+          // In the image (y down) a -> b -> c is counter-clockwise and b -> c -> d clockwise.
+          const Vec3<float> a = at(1, 1), b = at(1, 12.6f), c = at(12.7f, 1.4f), d = at(13, 13);
+          DrawSpec ds;
+          if (topo == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST) ds.primitives = {{{a, b, c, b, c, d}, {1, 1, 1, 1}}};
+          else if (topo == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP) ds.primitives = {{{a, b, c, d}, {1, 1, 1, 1}}};  // abc, cbd: both ccw
+          else ds.primitives = {{{b, c, a, d}, {1, 1, 1, 1}}};  // around b: bca ccw, bad cw
+          ds.state = [cull, topo, face, mode](GraphicsPipelineCreateInfo& i) {
+            i.inputAssembly.topology = topo;
+            i.rasterization.cullMode = cull;
+            i.rasterization.frontFace = face;
+            i.rasterization.polygonMode = mode;
+          };
+          draws.push_back(ds);
+          const bool ccwFront = face == VK_FRONT_FACE_COUNTER_CLOCKWISE;
+          const bool anyFront = ccwFront || topo != VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP;
+          const bool anyBack = !ccwFront || topo != VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP;
+          drawsSomething.push_back((anyFront && !(cull & VK_CULL_MODE_FRONT_BIT)) || (anyBack && !(cull & VK_CULL_MODE_BACK_BIT)));
+          ++cell;
+        }
+  const DriverPair r = runBoth(customPlan(kSize, draws), "culling-matrix");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+  ASSERT_TRUE(r.ours.ok);
+  for (uint32_t k = 0; k < cell; ++k) {
+    uint32_t lit = 0;
+    for (uint32_t y = k / 12 * kCell; y < (k / 12 + 1) * kCell; ++y)
+      for (uint32_t x = k % 12 * kCell; x < (k % 12 + 1) * kCell; ++x) lit += r.ours.color[(size_t{y} * kSize + x) * 4] != std::byte{0} ? 1 : 0;
+    EXPECT_EQ(lit > 0, drawsSomething[k]) << "cell " << k << ": " << lit << " pixels";
+  }
+}
+
+// Flat shading takes the provoking vertex: the first vertex of each
+// triangle of a list or strip, the second of each triangle of a fan
+// (Vulkan's vertex i + 1), and the first of each line, with a colour per
+// vertex.
+TEST(Conformance, FlatShadingTakesTheProvokingVertex) {
+  const VkPrimitiveTopology topologies[] = {VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP,
+                                            VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN, VK_PRIMITIVE_TOPOLOGY_LINE_LIST,
+                                            VK_PRIMITIVE_TOPOLOGY_LINE_STRIP};
+  std::vector<DrawSpec> draws;
+  for (size_t t = 0; t < std::size(topologies); ++t) {
+    DrawSpec d;
+    const float y0 = 2.5f + 12.0f * float(t);
+    Primitive p;
+    for (int k = 0; k < 6; ++k) {
+      const float x = 3.3f + 10.0f * float(k / 2), y = y0 + (k % 2 ? 9.1f : 0.2f);
+      p.vertices.push_back({clipOf(x, 64), clipOf(y, 64), 0.5f});
+    }
+    if (topologies[t] == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN) p.vertices[0] = {clipOf(30, 64), clipOf(y0 + 4.5f, 64), 0.5f};
+    d.primitives = {p};
+    const VkPrimitiveTopology topo = topologies[t];
+    d.state = [topo](GraphicsPipelineCreateInfo& i) { i.inputAssembly.topology = topo; };
+    draws.push_back(d);
+  }
+  scene::FramePlan plan = customPlan(64, draws);
+  for (scene::PlanObject& o : plan.objects) {  // a distinct colour per vertex
+    for (size_t v = 0; v < o.vertices.size(); ++v) {
+      const float c[4] = {0.15f * float(v + 1), 1.0f - 0.12f * float(v), 0.5f, 1.0f};
+      std::memcpy(o.vertices[v].color, c, 16);
+    }
+  }
+  const DriverPair r = runBoth(plan, "provoking-vertex");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_LE(r.c.maxDifference, 1.0);  // 1 LSB: lavapipe's double rounding (runBoth); another vertex's colour is 30 away
+}
+
+// Primitive restart in strips and fans of 32-bit indices: 0xFFFFFFFF ends a
+// strip and starts the next.
+TEST(Conformance, PrimitiveRestart) {
+  std::vector<DrawSpec> draws;
+  for (VkPrimitiveTopology topo : {VK_PRIMITIVE_TOPOLOGY_TRIANGLE_STRIP, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN,
+                                   VK_PRIMITIVE_TOPOLOGY_LINE_STRIP}) {
+    DrawSpec d;
+    Primitive p;
+    const float y0 = draws.empty() ? 3.5f : draws.size() == 1 ? 24.5f : 46.5f;
+    for (int k = 0; k < 8; ++k) p.vertices.push_back({clipOf(4.2f + 7.3f * float(k), 64), clipOf(y0 + (k % 2 ? 13.0f : 0.4f), 64), 0.5f});
+    p.color = {0.3f + 0.2f * float(draws.size()), 0.8f, 0.4f, 1.0f};
+    d.primitives = {p};
+    d.state = [topo](GraphicsPipelineCreateInfo& i) {
+      i.inputAssembly.topology = topo;
+      i.inputAssembly.primitiveRestartEnable = VK_TRUE;
+    };
+    draws.push_back(d);
+  }
+  scene::FramePlan plan = customPlan(64, draws);
+  for (scene::PlanObject& o : plan.objects) o.indices = {0, 1, 2, 3, 0xFFFFFFFFu, 4, 5, 6, 7, 0xFFFFFFFFu, 0xFFFFFFFFu};
+  const DriverPair r = runBoth(plan, "primitive-restart");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_LE(r.c.maxDifference, 1.0);  // 1 LSB: lavapipe's double rounding (runBoth); another vertex's colour is 30 away
+  EXPECT_GT(r.c.coveredBoth, 200u);
+}
+
 // `count` seeded random triangles, x and y in [-extent, extent], z in
 // [z0, z1], each adding 1/255 with additive blending (a pixel hit twice or
 // missed shows).
