@@ -4,10 +4,38 @@
 #include <bit>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 
 #include "softvk/scene/image_file.hpp"
 
 namespace softvk::conformance {
+namespace {
+
+// Floats as integers in the order of their values (-0 and +0 alike).
+int64_t orderedBits(float f) {
+  const auto b = std::bit_cast<int32_t>(f);
+  return b < 0 ? -int64_t(b & 0x7fffffff) : int64_t(b);
+}
+
+void compareUlps(const scene::RenderOutput& a, const scene::RenderOutput& b, Comparison& c) {
+  if (a.format != VK_FORMAT_R32G32B32A32_SFLOAT || b.format != VK_FORMAT_R32G32B32A32_SFLOAT ||
+      a.color.size() != c.pixels * 16 || b.color.size() != c.pixels * 16) {
+    return;
+  }
+  c.ulpsCompared = true;
+  for (uint64_t i = 0; i < c.pixels; ++i) {
+    if (!(i < a.depth.size() && a.depth[i] < 1.0f && i < b.depth.size() && b.depth[i] < 1.0f)) continue;
+    float fa[4], fb[4];
+    std::memcpy(fa, a.color.data() + i * 16, 16);
+    std::memcpy(fb, b.color.data() + i * 16, 16);
+    uint64_t worst = 0;
+    for (int k = 0; k < 4; ++k) worst = std::max<uint64_t>(worst, uint64_t(std::llabs(orderedBits(fa[k]) - orderedBits(fb[k]))));
+    c.maxColourUlps = std::max(c.maxColourUlps, worst);
+    c.overOneUlp += worst > 1 ? 1 : 0;
+  }
+}
+
+}  // namespace
 
 Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b) {
   Comparison c;
@@ -69,6 +97,7 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
   c.meanDifference = c.pixels ? sumAbs / (4.0 * double(c.pixels)) : 0;
   const double mse = c.pixels ? sumSq / (3.0 * double(c.pixels)) : 0;
   c.psnr = mse > 0 ? 10.0 * std::log10(255.0 * 255.0 / mse) : 999.0;
+  compareUlps(a, b, c);
   return c;
 }
 

@@ -268,7 +268,9 @@ void judge(SceneReport& r, const Tolerance& t) {
              (unexplained == 0 || !t.requireExplained);
   r.verdict = "coverage mismatches " + std::to_string(c.coverageMismatches) + " (" + fmt(mismatch * 100, 3) + "% of covered, limit " +
               fmt(t.maxCoverageMismatchShare * 100, 3) + "%), within 1 LSB " + fmt(within * 100, 5) + "% (limit " +
-              fmt(t.minWithinOneLsbShare * 100, 4) + "%); " + describe(r.attribution) +
+              fmt(t.minWithinOneLsbShare * 100, 4) + "%)" +
+              (c.ulpsCompared ? ", float colour max " + std::to_string(c.maxColourUlps) + " ULPs (" + std::to_string(c.overOneUlp) +
+                                    " px over 1)" : "") + "; " + describe(r.attribution) +
               (unexplained && t.requireExplained ? " (every mismatch beyond 1 LSB must fall under a rule)" : "") + (r.validationErrors ? ", validation errors " + std::to_string(r.validationErrors) : "");
 }
 
@@ -337,6 +339,8 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
                  {"psnr", c.psnr},
                  {"maxDepthDifference", c.maxDepthDifference},
                  {"depthOverOneUlp", c.depthUlpsOverOne},
+                 {"colourMaxUlps", c.ulpsCompared ? nlohmann::json(c.maxColourUlps) : nlohmann::json(nullptr)},
+                 {"colourOverOneUlp", c.ulpsCompared ? nlohmann::json(c.overOneUlp) : nlohmann::json(nullptr)},
                  {"stencilMismatches", c.stencilCompared ? nlohmann::json(c.stencilMismatches) : nlohmann::json(nullptr)},
                  {"histogram", std::vector<uint64_t>(c.histogram.begin(), c.histogram.begin() + 17)},
                  {"softvkMs", r.softvkMs},

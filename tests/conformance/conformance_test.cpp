@@ -1432,6 +1432,30 @@ TEST(AcceptedDifferences, EachMismatchFallsUnderTheFirstRuleThatExplainsIt) {
   EXPECT_EQ(none.unexplainedDepth, 1u);
 }
 
+// Float targets are also compared in ULPs, where 8-bit steps show nothing.
+TEST(Compare, FloatTargetsInUlps) {
+  scene::RenderOutput a;
+  a.width = 2;
+  a.height = 1;
+  a.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  const float colours[8] = {0.25f, 0.5f, 0.75f, 1.0f, 0.0f, -0.0f, 0.1f, 1.0f};
+  a.color.resize(32);
+  std::memcpy(a.color.data(), colours, 32);
+  a.depth = {0.5f, 0.5f};
+  scene::RenderOutput b = a;
+  float* bc = reinterpret_cast<float*>(b.color.data());
+  bc[1] = std::nextafter(std::nextafter(std::nextafter(0.5f, 1.0f), 1.0f), 1.0f);  // 3 ULPs up
+  bc[5] = 0.0f;  // -0 and +0 are 0 ULPs apart
+  const Comparison c = compareRenders(a, b);
+  EXPECT_EQ(c.maxDifference, 0.0);  // the same 8-bit values
+  ASSERT_TRUE(c.ulpsCompared);
+  EXPECT_EQ(c.maxColourUlps, 3u);
+  EXPECT_EQ(c.overOneUlp, 1u);
+  b.format = VK_FORMAT_R8G8B8A8_UNORM;
+  b.color.resize(8);
+  EXPECT_FALSE(compareRenders(a, b).ulpsCompared);
+}
+
 // A rule names its scenes exactly, and explains no more pixels than its share cap.
 TEST(AcceptedDifferences, ScenesMatchExactlyAndSharesAreCapped) {
   AcceptedDifference nan, capped;

@@ -26,6 +26,12 @@ struct Comparison {
   uint64_t depthUlpsOverOne = 0;    // pixels covered by both whose depths differ by more than 1 ULP
   bool stencilCompared = false;     // both renders carry a stencil aspect
   uint64_t stencilMismatches = 0;   // pixels whose stencil values differ (over all pixels)
+  // Both renders R32G32B32A32_SFLOAT: colour channels also compared in float
+  // ULPs (the distance between the bit patterns as ordered integers), where
+  // both cover, so differences below one 8-bit step show.
+  bool ulpsCompared = false;
+  uint64_t maxColourUlps = 0;
+  uint64_t overOneUlp = 0;          // pixels covered by both with a channel more than 1 ULP apart
   std::vector<uint8_t> heatmap;     // RGBA8: black equal, blue..red growing difference, magenta coverage mismatch
   // Per pixel: the max channel difference (8-bit steps, clamped to 255) and
   // the mismatch kinds below, for attributing each mismatch to a rule.
@@ -40,7 +46,7 @@ struct Comparison {
 };
 
 // Both images must have the same size; colours are compared as 8-bit RGBA
-// (float formats are quantized first).
+// (float formats are quantized first), and float targets also in ULPs.
 Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b);
 
 }  // namespace softvk::conformance
