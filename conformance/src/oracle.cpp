@@ -309,29 +309,15 @@ struct ClipVertex {
   std::array<double, 3> b;  // barycentrics of the original corners
 };
 
-// Sutherland-Hodgman against the view volume, in double.
 std::vector<ClipVertex> clipPolygon(std::vector<ClipVertex> poly) {
-  const double planes[6][4] = {{-1, 0, 0, 1}, {1, 0, 0, 1}, {0, -1, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}};
-  for (const auto& pl : planes) {
-    auto dist = [&](const ClipVertex& v) { return v.c[0] * pl[0] + v.c[1] * pl[1] + v.c[2] * pl[2] + v.c[3] * pl[3]; };
-    std::vector<ClipVertex> out;
-    for (size_t i = 0; i < poly.size(); ++i) {
-      const ClipVertex& a = poly[i];
-      const ClipVertex& b = poly[(i + 1) % poly.size()];
-      const double da = dist(a), db = dist(b);
-      if (da >= 0) out.push_back(a);
-      if ((da >= 0) != (db >= 0)) {
-        const double s = da / (da - db);
+  return rules::clipToViewVolume(
+      std::move(poly), [](const ClipVertex& v) -> const std::array<double, 4>& { return v.c; },
+      [](const ClipVertex& a, const ClipVertex& b, double s) {
         ClipVertex c;
         for (size_t k = 0; k < 4; ++k) c.c[k] = a.c[k] + s * (b.c[k] - a.c[k]);
         for (size_t k = 0; k < 3; ++k) c.b[k] = a.b[k] + s * (b.b[k] - a.b[k]);
-        out.push_back(c);
-      }
-    }
-    poly = std::move(out);
-    if (poly.size() < 3) return {};
-  }
-  return poly;
+        return c;
+      });
 }
 
 void writeFragment(Target& t, const DrawState& ds, size_t i, const Texel& s) {

@@ -10,12 +10,38 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
 
 #include <vulkan/vulkan_core.h>
 
 #include "softvk/pipeline/format.hpp"
 
 namespace softvk::conformance::rules {
+
+// Sutherland-Hodgman against the view volume (−w ≤ x, y ≤ w, 0 ≤ z ≤ w),
+// in double. clipOf(v) gives v's clip position (indexable 0..3); cut(a, b,
+// s) the vertex at a + s·(b − a) where an edge crosses a plane.
+template <class V, class ClipOf, class Cut>
+std::vector<V> clipToViewVolume(std::vector<V> poly, ClipOf clipOf, Cut cut) {
+  static constexpr double kPlanes[6][4] = {{-1, 0, 0, 1}, {1, 0, 0, 1}, {0, -1, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}};
+  for (const auto& pl : kPlanes) {
+    auto dist = [&](const V& v) {
+      const auto& c = clipOf(v);
+      return c[0] * pl[0] + c[1] * pl[1] + c[2] * pl[2] + c[3] * pl[3];
+    };
+    std::vector<V> out;
+    for (size_t i = 0; i < poly.size(); ++i) {
+      const V& a = poly[i];
+      const V& b = poly[(i + 1) % poly.size()];
+      const double da = dist(a), db = dist(b);
+      if (da >= 0) out.push_back(a);
+      if ((da >= 0) != (db >= 0)) out.push_back(cut(a, b, da / (da - db)));
+    }
+    poly = std::move(out);
+    if (poly.size() < 3) return {};
+  }
+  return poly;
+}
 
 // A vertex after the perspective division and the viewport.
 struct WindowVertex {

@@ -242,17 +242,9 @@ class Reference {
         for (Vertex& v : poly) v.v[kVaryingBase + j] = poly[0].v[kVaryingBase + j];
       }
     }
-    const double planes[6][4] = {{-1, 0, 0, 1}, {1, 0, 0, 1}, {0, -1, 0, 1}, {0, 1, 0, 1}, {0, 0, 1, 0}, {0, 0, -1, 1}};
-    for (const auto& pl : planes) {
-      auto dist = [&](const Vertex& v) { return v.v[0] * pl[0] + v.v[1] * pl[1] + v.v[2] * pl[2] + v.v[3] * pl[3]; };
-      std::vector<Vertex> out;
-      for (size_t i = 0; i < poly.size(); ++i) {
-        const Vertex& a = poly[i];
-        const Vertex& b = poly[(i + 1) % poly.size()];
-        const double da = dist(a), db = dist(b);
-        if (da >= 0) out.push_back(a);
-        if ((da >= 0) != (db >= 0)) {
-          const double s = da / (da - db);
+    return rules::clipToViewVolume(
+        std::move(poly), [](const Vertex& v) -> const std::array<double, kMaxFloats>& { return v.v; },
+        [&](const Vertex& a, const Vertex& b, double s) {
           Vertex c;
           for (uint32_t k = 0; k < kVaryingBase + n; ++k) c.v[k] = a.v[k] + s * (b.v[k] - a.v[k]);
           // noperspective varyings: the screen-space parameter.
@@ -264,13 +256,8 @@ class Reference {
               c.v[kVaryingBase + j] = a.v[kVaryingBase + j] + ss * (b.v[kVaryingBase + j] - a.v[kVaryingBase + j]);
             }
           }
-          out.push_back(c);
-        }
-      }
-      poly = std::move(out);
-      if (poly.size() < 3) return {};
-    }
-    return poly;
+          return c;
+        });
   }
 
   template <class VS, class FS, class V, uint32_t kN>
