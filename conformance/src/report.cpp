@@ -321,6 +321,28 @@ std::string accuracyMarkdown(const std::vector<SceneReport>& scenes) {
   return m.str();
 }
 
+namespace {
+// The oracle's figures as an HTML table, when any scene was measured.
+template <class Out>
+void accuracyHtml(Out& h, const std::vector<SceneReport>& scenes) {
+  if (!std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& r) { return r.hasAccuracy(); })) return;
+  h << "<h2>Error against the oracle</h2><p>Absolute error per channel against docs/shading.md computed in double "
+       "(mean / p99 / max / share within 0.5/255 / pixels whose coverage differs from the oracle's).</p>"
+       "<table><tr><th>scene</th><th>target</th><th>softvk</th><th>lavapipe</th></tr>";
+  for (const SceneReport& r : scenes) {
+    if (!r.hasAccuracy()) continue;
+    const SceneReport::Accuracy& o = r.oracle;
+    if (!o.measured) {
+      h << "<tr><td>" << r.name << "</td><td colspan=\"3\">not measured: " << o.note << "</td></tr>";
+      continue;
+    }
+    h << "<tr><td>" << r.name << "</td><td>UNORM8</td><td>" << cell(o.softvk8) << "</td><td>" << cell(o.lavapipe8) << "</td></tr>";
+    h << "<tr><td>" << r.name << "</td><td>RGBA32F</td><td>" << cell(o.softvkFloat) << "</td><td>" << cell(o.lavapipeFloat) << "</td></tr>";
+  }
+  h << "</table>";
+}
+}  // namespace
+
 bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes, std::string& error) {
   nlohmann::json j = nlohmann::json::array();
   for (const SceneReport& r : scenes) {
@@ -371,22 +393,7 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
       << fmt(c.maxDepthDifference) << "</td><td>" << fmt(r.softvkMs) << "</td><td>" << fmt(r.lavapipeMs) << "</td></tr>";
   }
   h << "</table>";
-  if (std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& r) { return r.hasAccuracy(); })) {
-    h << "<h2>Error against the oracle</h2><p>Absolute error per channel against docs/shading.md computed in double "
-         "(mean / p99 / max / share within 0.5/255 / pixels whose coverage differs from the oracle's).</p>"
-         "<table><tr><th>scene</th><th>target</th><th>softvk</th><th>lavapipe</th></tr>";
-    for (const SceneReport& r : scenes) {
-      if (!r.hasAccuracy()) continue;
-      const SceneReport::Accuracy& o = r.oracle;
-      if (!o.measured) {
-        h << "<tr><td>" << r.name << "</td><td colspan=\"3\">not measured: " << o.note << "</td></tr>";
-        continue;
-      }
-      h << "<tr><td>" << r.name << "</td><td>UNORM8</td><td>" << cell(o.softvk8) << "</td><td>" << cell(o.lavapipe8) << "</td></tr>";
-      h << "<tr><td>" << r.name << "</td><td>RGBA32F</td><td>" << cell(o.softvkFloat) << "</td><td>" << cell(o.lavapipeFloat) << "</td></tr>";
-    }
-    h << "</table>";
-  }
+  accuracyHtml(h, scenes);
   for (const SceneReport& r : scenes) {
     h << "<h2>" << r.name << "</h2><p>" << r.verdict << "</p>";
     if (!r.acceptedRules.empty()) {
