@@ -236,9 +236,9 @@ std::string describe(const Attribution& a) {
     add("coverage", r.coverage);
     add("colour", r.colour);
     if (r.colour) s += " (max " + std::to_string(r.maxColour) + " LSB)";
-    if (a.pixels) s += " = " + fmt(100.0 * double(r.total()) / double(a.pixels), 3) + "%";
     add("depth", r.depth);
     add("stencil", r.stencil);
+    if (a.pixels) s += " = " + fmt(100.0 * double(r.total()) / double(a.pixels), 3) + "%";
   }
   if (!s.empty()) s += "; ";
   s += "unexplained:";

@@ -610,6 +610,68 @@ TEST(Conformance, PrimitiveRestart) {
   EXPECT_GT(r.c.coveredBoth, 200u);
 }
 
+// Depth ordering with far/near ratios of 1e6 to 1e8 (near 0.01): squares at
+// distances 1 to 1000 drawn far to near and near to far with LESS. Both
+// drivers agree, and where they overlap the nearest square shows.
+TEST(Conformance, DepthOrderingAtExtremeFarNearRatios) {
+  for (double ratio : {1e6, 1e7, 1e8}) {
+    const float nearPlane = 0.01f, farPlane = float(0.01 * ratio);
+    const Mat4<float> vp = scene::perspective(1.0f, 1.0f, nearPlane, farPlane) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+    const float distances[] = {1000, 100, 10, 1};
+    std::vector<DrawSpec> draws;
+    for (int order = 0; order < 2; ++order) {  // far to near in the left half, near to far in the right
+      for (int k = 0; k < 4; ++k) {
+        const int i = order == 0 ? k : 3 - k;
+        const float z = -distances[i], h = 0.3f * distances[i];  // each square covers the same part of the image
+        const float x0 = order == 0 ? -0.9f : 0.1f, x1 = order == 0 ? -0.1f : 0.9f;
+        Primitive p{{{x0 * h, -h, z}, {x0 * h, h, z}, {x1 * h, -h, z}, {x1 * h, -h, z}, {x0 * h, h, z}, {x1 * h, h, z}},
+                    {0.2f + 0.25f * float(i), 0.9f - 0.2f * float(i), 0.5f, 1.0f}};
+        DrawSpec d;
+        d.primitives = {p};
+        d.state = [](GraphicsPipelineCreateInfo& info) {
+          info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+          info.rasterization.cullMode = VK_CULL_MODE_NONE;
+        };
+        draws.push_back(d);
+      }
+    }
+    const std::string name = "depth-ratio-1e" + std::to_string(int(std::log10(ratio) + 0.5));
+    const DriverPair r = runBoth(customPlan(64, draws, vp), name);
+    EXPECT_EQ(r.c.coverageMismatches, 0u) << name;
+    EXPECT_EQ(r.c.maxDifference, 0.0) << name;
+    EXPECT_EQ(r.c.depthUlpsOverOne, 0u) << name;
+    ASSERT_TRUE(r.ours.ok);
+    // The nearest square (distance 1, i = 3) is the colour of both halves' centres.
+    for (uint32_t x : {23u, 40u}) {
+      const std::byte* px = &r.ours.color[(size_t{32} * 64 + x) * 4];
+      EXPECT_EQ(std::to_integer<int>(px[0]), int(std::lround((0.2f + 0.75f) * 255))) << name << " x " << x;
+    }
+  }
+}
+
+// Denormal inputs: positions, colours and the depth of a few triangles
+// carry denormal floats (about 1e-40). Both drivers cover the same pixels
+// with the same colours; lavapipe stores a denormal depth as 0 where softvk
+// keeps it (rule lavapipe-flushes-denormal-depth).
+TEST(Conformance, DenormalInputs) {
+  const float tiny = 1e-40f;  // denormal
+  ASSERT_LT(tiny, std::numeric_limits<float>::min());
+  DrawSpec d;
+  d.primitives = {rect(4.5f, 4.5f, 30.5f, 30.5f, 64, tiny, {0.5f, tiny, 0.25f, 1}),
+                  {{{tiny, tiny, 0.5f}, {clipOf(60, 64), tiny, 0.5f}, {tiny, clipOf(60, 64), 0.5f}}, {tiny, 0.75f, tiny, 1}},
+                  {{{clipOf(40, 64), clipOf(8, 64), tiny}, {clipOf(40, 64) + tiny, clipOf(28, 64), tiny}, {clipOf(60, 64), clipOf(8, 64) - tiny, tiny}},
+                   {1, 1, tiny, 1}}};
+  d.state = [](GraphicsPipelineCreateInfo& info) { info.rasterization.cullMode = VK_CULL_MODE_NONE; };
+  const DriverPair r = runBoth(customPlan(64, {d}), "denormals");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+  ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+  const size_t i = 10 * 64 + 10;  // inside the square at depth 1e-40
+  EXPECT_EQ(r.ours.depth[i], tiny);
+  EXPECT_EQ(r.theirs.depth[i], 0.0f);
+  EXPECT_GT(r.c.coveredBoth, 1000u);
+}
+
 // `count` seeded random triangles, x and y in [-extent, extent], z in
 // [z0, z1], each adding 1/255 with additive blending (a pixel hit twice or
 // missed shows).
