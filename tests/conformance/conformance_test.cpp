@@ -610,6 +610,38 @@ TEST(Conformance, PrimitiveRestart) {
   EXPECT_GT(r.c.coveredBoth, 200u);
 }
 
+// The clip volume: wide lines crossing the target's edges and corners, and
+// triangles crossing the near and far planes drawn with depth clamp on
+// (clamped to [0, 1] instead of clipped) and off. Both drivers agree.
+TEST(Conformance, ClipVolumeWideLinesAndDepthClamp) {
+  DrawSpec lines;
+  lines.primitives = {{{{clipOf(-6, 64), clipOf(10.3f, 64), 0.5f}, {clipOf(30, 64), clipOf(-4.2f, 64), 0.5f}}, {1, 1, 1, 1}},
+                      {{{clipOf(50.5f, 64), clipOf(70, 64), 0.5f}, {clipOf(70.2f, 64), clipOf(40.7f, 64), 0.5f}}, {1, 0.5f, 0, 1}},
+                      {{{clipOf(-3, 64), clipOf(-3, 64), 0.5f}, {clipOf(67, 64), clipOf(67, 64), 0.5f}}, {0, 1, 1, 1}}};
+  lines.state = [](GraphicsPipelineCreateInfo& i) {
+    i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+    i.rasterization.lineWidth = 5.0f;
+  };
+  std::vector<DrawSpec> draws = {lines};
+  for (bool clamp : {true, false}) {
+    DrawSpec d;
+    const float x0 = clamp ? 4.5f : 34.5f;
+    // z from -0.6 to 1.7 across the triangle (w = 1): both planes crossed.
+    d.primitives = {{{{clipOf(x0, 64), clipOf(40, 64), -0.6f}, {clipOf(x0 + 26, 64), clipOf(42, 64), 1.7f}, {clipOf(x0 + 12, 64), clipOf(62, 64), 0.4f}},
+                     {clamp ? 0.9f : 0.3f, 0.6f, 0.2f, 1}}};
+    d.state = [clamp](GraphicsPipelineCreateInfo& i) {
+      i.rasterization.depthClampEnable = clamp;
+      i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+    };
+    draws.push_back(d);
+  }
+  const DriverPair r = runBoth(customPlan(64, draws), "clip-volume");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_LE(r.c.maxDifference, 1.0);
+  EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
+  EXPECT_GT(r.c.coveredBoth, 600u);
+}
+
 // Depth ordering with far/near ratios of 1e6 to 1e8 (near 0.01): squares at
 // distances 1 to 1000 drawn far to near and near to far with LESS. Both
 // drivers agree, and where they overlap the nearest square shows.
