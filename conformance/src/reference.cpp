@@ -1,4 +1,4 @@
-// The double-precision reference executor (reference.hpp).
+// The functor reference: the double-precision executor of reference.hpp.
 #include "softvk/conformance/reference.hpp"
 
 #include <algorithm>

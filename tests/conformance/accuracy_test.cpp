@@ -1,4 +1,4 @@
-// Accuracy: softvk and lavapipe against the double-precision reference, on
+// Accuracy: softvk and lavapipe against the functor reference (double), on
 // float and 8-bit targets. softvk's error must be no larger than lavapipe's.
 #include <gtest/gtest.h>
 

@@ -7,7 +7,7 @@
 // everything once, submits the frame `warmup` times untimed and `frames`
 // times timed (submit to fence wait), and writes the frame times and the last
 // image. The parent compares the images (softvk against lavapipe) and, when
-// the reference can render the scene, both against the double reference.
+// the oracle can render the scene, both against the oracle (oracle.hpp).
 #pragma once
 
 #include <cstdint>
@@ -27,7 +27,7 @@ struct Options {
   // round's frames: a machine whose speed drifts over minutes then slows
   // both drivers alike instead of whichever ran during the slow spell.
   uint32_t rounds = 3;
-  bool reference = true;      // error against the double reference (slow on big scenes)
+  bool reference = true;      // error against the oracle (slow on big scenes)
   bool scaling = true;        // softvk at 1 thread as well, for the 1 -> N speedup
   bool mallocTunables = true; // GLIBC_TUNABLES for both drivers' processes (see bench.cpp)
   std::string outDir = "bench-results";  // results.json, table.md, speed-vs-error.svg
