@@ -228,7 +228,10 @@ int compare(const CompareArgs& a) {
     const std::vector<const conformance::AcceptedDifference*> rules =
         conformance::rulesFor(accepted, inputs[i], plan.ok ? conformance::planFeatures(plan.plan) : std::vector<std::string>{});
     for (const conformance::AcceptedDifference* d : rules) r.acceptedRules.push_back(d->rule + ": " + d->reason);
-    if (r.error.empty()) r.attribution = conformance::attribute(r.comparison, rules);
+    if (r.error.empty()) {
+      r.comparison.pixelBlended = conformance::blendedPixels(plan.plan);
+      r.attribution = conformance::attribute(r.comparison, rules);
+    }
     conformance::judge(r, tol);
     std::fprintf(stderr, "  %s: %s\n", r.passed ? "pass" : "FAIL", r.verdict.c_str());
     allPassed = allPassed && r.passed;

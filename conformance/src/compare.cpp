@@ -101,4 +101,47 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
   return c;
 }
 
+std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan) {
+  bool any = false;
+  for (const scene::PlanPipeline& pp : plan.pipelines) {
+    for (const VkPipelineColorBlendAttachmentState& a : pp.info.colorBlendAttachments) any = any || a.blendEnable;
+  }
+  if (!any || plan.passes.empty()) return {};
+  scene::FramePlan p;
+  p.image = plan.image;
+  p.image.clear = {0, 0, 0, 0};
+  p.depthFormat = plan.depthFormat;
+  p.frame = plan.frame;
+  p.frame.params.x = 0;  // no lights: nothing reads a shadow map
+  scene::PlanPass pass = plan.passes.back();
+  pass.clear = {0, 0, 0, 0};
+  for (scene::PlanDraw& d : pass.draws) {
+    scene::PlanPipeline pp = plan.pipelines[d.pipeline];
+    bool blended = false;
+    for (VkPipelineColorBlendAttachmentState& a : pp.info.colorBlendAttachments) {
+      blended = blended || a.blendEnable;
+      a.blendEnable = VK_FALSE;
+    }
+    pp.shaders = scene::ShaderPair::Constant;
+    pp.shadows = pp.texCoords = false;
+    scene::PlanObject o = plan.objects[d.object];
+    const float f = blended ? 1.0f : 0.0f;  // in every channel the draw writes
+    o.uniforms.diffuse = {f, f, f, f};
+    o.uniforms.params = {0, 0, 0, 0};
+    o.textures = {-1, -1};
+    p.objects.push_back(std::move(o));
+    p.pipelines.push_back(std::move(pp));
+    d = {static_cast<uint32_t>(p.objects.size() - 1), static_cast<uint32_t>(p.pipelines.size() - 1)};
+  }
+  p.passes = {pass};
+  const scene::RenderOutput r = scene::executePlan(p, 2);
+  if (!r.ok) return {};
+  const std::vector<uint8_t> rgba = scene::toRgba8(r.format, r.color, r.width, r.height);
+  std::vector<uint8_t> out(size_t{r.width} * r.height);
+  for (size_t i = 0; i < out.size(); ++i) {
+    out[i] = (rgba[i * 4] | rgba[i * 4 + 1] | rgba[i * 4 + 2] | rgba[i * 4 + 3]) > 127 ? 1 : 0;
+  }
+  return out;
+}
+
 }  // namespace softvk::conformance

@@ -127,6 +127,8 @@ bool parseAcceptedDifference(const std::string& line, AcceptedDifference& d, std
     return false;
   }
   d = {columns[0], columns[1], columns[2], columns[3]};
+  const std::vector<std::string> keys = splitList(d.scenes);
+  d.blendKeyed = std::find(keys.begin(), keys.end(), "[blend]") != keys.end();
   if (d.scenes.empty() || d.rule.empty() || d.reason.empty()) {
     error = "empty scenes, rule or reason column";
     return false;
@@ -189,13 +191,15 @@ Attribution attribute(const Comparison& c, const std::vector<const AcceptedDiffe
   for (const AcceptedDifference* d : rules) a.rules.push_back({d->rule});
   a.pixels = c.pixelFlags.size();
   const double pixels = double(a.pixels);
+  size_t i = 0;  // the pixel being attributed
   auto first = [&](auto explains) -> RuleCount* {
     for (size_t k = 0; k < rules.size(); ++k) {
-      if (explains(*rules[k]) && double(a.rules[k].total() + 1) <= rules[k]->maxShare * pixels) return &a.rules[k];
+      const bool here = !rules[k]->blendKeyed || c.pixelBlended.size() != c.pixelFlags.size() || c.pixelBlended[i] != 0;
+      if (here && explains(*rules[k]) && double(a.rules[k].total() + 1) <= rules[k]->maxShare * pixels) return &a.rules[k];
     }
     return nullptr;
   };
-  for (size_t i = 0; i < c.pixelFlags.size(); ++i) {
+  for (; i < c.pixelFlags.size(); ++i) {
     const uint8_t flags = c.pixelFlags[i];
     const uint32_t diff = c.pixelDifference[i];
     if (flags == 0 && diff == 0) continue;

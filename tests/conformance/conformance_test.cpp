@@ -95,6 +95,7 @@ DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
               static_cast<unsigned long long>(r.c.depthUlpsOverOne));
   // Every mismatch beyond 1 LSB (and every coverage, depth or stencil one)
   // must fall under a rule of conformance/expected_diffs.txt.
+  r.c.pixelBlended = blendedPixels(plan);
   r.attribution = attribute(r.c, rulesFor(acceptedDifferences(), name, planFeatures(plan)));
   std::printf("%-28s %s\n", "", describe(r.attribution).c_str());
   EXPECT_EQ(r.attribution.unexplainedBeyondTolerance(), 0u) << name << ": " << describe(r.attribution);
@@ -1571,6 +1572,38 @@ TEST(AcceptedDifferences, ScenesMatchExactlyAndSharesAreCapped) {
   EXPECT_EQ(a.rules[0].colour, 2u);
   EXPECT_EQ(a.unexplainedColourOneLsb, 2u);
   EXPECT_NE(describe(a).find("capped: colour 2 (max 1 LSB) = 25%"), std::string::npos) << describe(a);
+}
+
+// A [blend] rule explains only the pixels a blended draw wrote last, when
+// the comparison knows them (blendedPixels).
+TEST(AcceptedDifferences, BlendRulesExplainOnlyBlendedPixels) {
+  AcceptedDifference blend;
+  std::string error;
+  ASSERT_TRUE(parseAcceptedDifference("[blend], blend | b | colour<=2 | r", blend, error)) << error;
+  EXPECT_TRUE(blend.blendKeyed);
+  Comparison c;
+  c.pixelDifference = {1, 2, 1, 2};
+  c.pixelFlags.assign(4, 0);
+  c.pixelBlended = {1, 1, 0, 0};
+  const Attribution a = attribute(c, {&blend});
+  EXPECT_EQ(a.rules[0].colour, 2u);
+  EXPECT_EQ(a.unexplainedColourOneLsb, 1u);
+  EXPECT_EQ(a.unexplainedColourOverOneLsb, 1u);
+  // A plan: an opaque square, then a blended one over its right half.
+  DrawSpec opaque, glass;
+  opaque.primitives = {rect(4, 4, 28, 28, 32, 0.5f, {0.2f, 0.4f, 0.6f, 1})};
+  glass.primitives = {rect(16, 4, 28, 28, 32, 0.4f, {1, 1, 1, 0.5f})};
+  glass.state = [](GraphicsPipelineCreateInfo& i) {
+    i.colorBlendAttachments[0].blendEnable = VK_TRUE;
+    i.colorBlendAttachments[0].srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+    i.colorBlendAttachments[0].dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+  };
+  const std::vector<uint8_t> mask = blendedPixels(customPlan(32, {opaque, glass}));
+  ASSERT_EQ(mask.size(), 32u * 32u);
+  EXPECT_EQ(mask[10 * 32 + 10], 0);  // the opaque square only
+  EXPECT_EQ(mask[10 * 32 + 20], 1);  // under the glass
+  EXPECT_EQ(mask[2 * 32 + 2], 0);    // nothing drawn
+  EXPECT_TRUE(blendedPixels(customPlan(32, {opaque})).empty());
 }
 
 }  // namespace

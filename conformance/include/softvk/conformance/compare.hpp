@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "softvk/scene/plan.hpp"
 #include "softvk/scene/scene.hpp"
 
 namespace softvk::conformance {
@@ -37,6 +38,9 @@ struct Comparison {
   // the mismatch kinds below, for attributing each mismatch to a rule.
   std::vector<uint8_t> pixelDifference;
   std::vector<uint8_t> pixelFlags;
+  // Per pixel, when the caller set it (blendedPixels): 1 where the final
+  // colour came from a blended draw; the [blend] rules explain only those.
+  std::vector<uint8_t> pixelBlended;
   static constexpr uint8_t kCoverageMismatch = 1, kDepthOverOneUlp = 2, kStencilMismatch = 4;
 
   double identicalShare() const { return pixels ? double(identical) / double(pixels) : 1.0; }
@@ -48,5 +52,11 @@ struct Comparison {
 // Both images must have the same size; colours are compared as 8-bit RGBA
 // (float formats are quantized first), and float targets also in ULPs.
 Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b);
+
+// Which pixels of `plan`'s image a blended draw wrote last, in some
+// channel: the main pass drawn on softvk with each draw's colour replaced
+// by 1 (blended) or 0 in every channel, blending off, the write masks and
+// the depth state kept. Empty when the plan blends nothing.
+std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan);
 
 }  // namespace softvk::conformance

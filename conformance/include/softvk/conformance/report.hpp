@@ -30,6 +30,7 @@ struct AcceptedDifference {
   bool coverage = false;   // pixels covered by one driver only
   bool stencil = false;    // stencil values
   double maxShare = 1.0;   // share<=X%: explains at most this share of the image's pixels
+  bool blendKeyed = false; // listed under [blend]: explains only blended pixels where Comparison::pixelBlended is known
   uint32_t line = 0;       // in the file
 };
 // Reads "scenes | rule | effects | reason" lines; effects is a comma list of
