@@ -495,18 +495,8 @@ class Driver {
     return m;
   }
 
-  // Frames without a shadowing light use the Gouraud twin that clamps each
-  // vertex (as softvk's renderer picks GouraudUnshadowedVS).
-  bool anyShadowingLight() const {
-    const auto count = static_cast<uint32_t>(plan_.frame.params.x);
-    for (uint32_t i = 0; i < count && i < shaders::kMaxLights; ++i) {
-      if (plan_.frame.lights[i].attenuation.w != 0.0f) return true;
-    }
-    return false;
-  }
-
   std::pair<const char*, const char*> twinNames(scene::ShaderPair p) const {
-    if (p == scene::ShaderPair::Gouraud && !anyShadowingLight()) return {"gouraud_unshadowed.vert", "gouraud_unshadowed.frag"};
+    if (p == scene::ShaderPair::Gouraud && !scene::anyShadowingLight(plan_)) return {"gouraud_unshadowed.vert", "gouraud_unshadowed.frag"};
     switch (p) {
       case scene::ShaderPair::Unlit: return {"surface.vert", "unlit.frag"};
       case scene::ShaderPair::Constant: return {"constant.vert", "flat.frag"};

@@ -162,14 +162,6 @@ class Reference {
     return r;
   }
 
-  bool anyShadowingLight() const {
-    const auto count = static_cast<uint32_t>(plan_.frame.params.x);
-    for (uint32_t i = 0; i < count && i < shaders::kMaxLights; ++i) {
-      if (plan_.frame.lights[i].attenuation.w != 0.0f) return true;
-    }
-    return false;
-  }
-
   template <class F>
   void withShaders(const PlanPipeline& pp, F f) {
     switch (pp.shaders) {
@@ -177,7 +169,7 @@ class Reference {
       case ShaderPair::Constant: return f(shaders::ConstantVS{}, shaders::FlatFS{});
       case ShaderPair::Flat: return f(shaders::FlatVS{pp.shadows}, shaders::FlatFS{});
       case ShaderPair::Gouraud:  // as the renderer: each vertex clamped when no light casts shadows
-        if (!anyShadowingLight()) return f(shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows});
+        if (!scene::anyShadowingLight(plan_)) return f(shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows});
         return f(shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows});
       case ShaderPair::Phong: return f(shaders::SurfaceVS{}, shaders::PhongFS{pp.shadows});
       case ShaderPair::Cel: return f(shaders::SurfaceVS{}, shaders::CelFS{pp.shadows});

@@ -379,6 +379,14 @@ std::string checkPlanDepthFormat(const FramePlan& plan) {
          "; a plan's main depth attachment must be D32_SFLOAT or D24_UNORM_S8_UINT";
 }
 
+bool anyShadowingLight(const FramePlan& plan) {
+  const auto count = static_cast<uint32_t>(plan.frame.params.x);
+  for (uint32_t i = 0; i < count && i < shaders::kMaxLights; ++i) {
+    if (plan.frame.lights[i].attenuation.w != 0.0f) return true;
+  }
+  return false;
+}
+
 std::vector<float> depthAsFloat(VkFormat format, std::span<const std::byte> copied) {
   std::vector<float> out(copied.size() / 4);
   for (size_t i = 0; i < out.size(); ++i) {

@@ -231,14 +231,6 @@ class Executor {
     }
   }
 
-  bool anyShadowingLight() const {
-    const auto count = static_cast<uint32_t>(plan_.frame.params.x);
-    for (uint32_t i = 0; i < count && i < shaders::kMaxLights; ++i) {
-      if (plan_.frame.lights[i].attenuation.w != 0.0f) return true;
-    }
-    return false;
-  }
-
   void createPipelines() {
     Device& d = *device_;
     for (const PlanPipeline& pp : plan_.pipelines) {
@@ -260,7 +252,7 @@ class Executor {
           break;
         case ShaderPair::Gouraud:
           // Without shadowing lights the compact varyings give the same image, faster.
-          r = anyShadowingLight()
+          r = anyShadowingLight(plan_)
                   ? create(shaders::GouraudVS{}, shaders::GouraudUntexturedVS{}, shaders::GouraudFS{pp.shadows})
                   : create(shaders::GouraudUnshadowedVS{}, shaders::GouraudUnshadowedUntexturedVS{}, shaders::GouraudFS{pp.shadows});
           break;

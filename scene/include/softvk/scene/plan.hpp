@@ -108,6 +108,9 @@ inline constexpr uint32_t kPlanPushConstantBytes = sizeof(Mat4<float>);
 // not; and a depth aspect copied to a buffer (D32: floats; D24: the low 24
 // bits of each 32-bit word) as floats in [0,1].
 std::string checkPlanDepthFormat(const FramePlan& plan);
+// Whether a light of the frame casts shadows (Gouraud's shadowing
+// varyings, and its twin, serve only then).
+bool anyShadowingLight(const FramePlan& plan);
 std::vector<float> depthAsFloat(VkFormat format, std::span<const std::byte> copied);
 
 // Runs a plan on softvk (what renderScene does after buildPlan).
