@@ -418,6 +418,19 @@ struct Lit {
   V3 base, specular;
 };
 
+// C and B (shading.md §2) and alpha at one lane.
+struct LaneColor {
+  V3 C, B;
+  double alpha = 1;
+};
+
+struct TriangleLighting {
+  LaneColor face;                           // flat
+  std::array<LaneColor, 3> vertex;          // Gouraud: C, B (no shadowing light) and alpha
+  std::array<Lit, 3> unshadowed;            // Gouraud with shadowing lights: the part no shadow affects
+  std::vector<std::array<Lit, 3>> direct;   // and per light (the shadowing ones) its terms
+};
+
 struct OracleVertex {
   V3 P, N;
   std::array<double, 4> color;
@@ -467,7 +480,8 @@ class Oracle {
   void computeFrame();
   void renderShadowMap(size_t light);
   void drawObject(Target& t, const OracleObject& o, const M4& viewProj);
-  std::array<Texel, 4> shadeQuad(const OracleObject& o, uint32_t tri, const Quad& q) const;
+  TriangleLighting triangleLighting(const OracleObject& o, uint32_t tri) const;
+  std::array<Texel, 4> shadeQuad(const OracleObject& o, uint32_t tri, const TriangleLighting& t, const Quad& q) const;
   Surface surfaceOf(const OracleObject& o, const std::array<double, 4>& vc) const;
   double visibility(size_t light, V3 P) const;
   double rayVisibility(size_t light, V3 P) const;
@@ -768,11 +782,6 @@ V3 Oracle::shadingNormal(const OracleObject& o, uint32_t tri, V3 P, V3 n) const 
 
 namespace {
 
-// C and B (shading.md §2) and alpha at one lane.
-struct LaneColor {
-  V3 C, B;
-  double alpha = 1;
-};
 LaneColor split(const Lit& l, double alpha) { return {clamp01(l.base + l.specular), clamp01(l.base), alpha}; }
 
 // shading.md §6, §4: the stages on B, alpha times each texel's alpha; an
@@ -809,7 +818,33 @@ std::array<Texel, 4> applyStages(const std::vector<Texture>& textures, bool unli
 
 }  // namespace
 
-std::array<Texel, 4> Oracle::shadeQuad(const OracleObject& o, uint32_t tri, const Quad& q) const {
+// What flat and Gouraud light once per triangle, not per pixel: the face's
+// C and B; each corner's C, B and alpha, and with shadowing lights its
+// unshadowed part and each shadowing light's terms (shading.md §3).
+TriangleLighting Oracle::triangleLighting(const OracleObject& o, uint32_t tri) const {
+  const OracleVertex* v[3] = {&o.vertices[o.indices[tri]], &o.vertices[o.indices[tri + 1]], &o.vertices[o.indices[tri + 2]]};
+  TriangleLighting t;
+  if (o.mode == ShadingMode::Flat) {
+    const V3 c = (v[0]->P + v[1]->P + v[2]->P) * (1.0 / 3.0);
+    const V3 n = normalizeOr(cross(v[1]->P - v[0]->P, v[2]->P - v[0]->P), {0, 0, 1});
+    const Surface s = surfaceOf(o, v[0]->color);
+    t.face = split(lighting(c, n, s), s.alpha);
+  }
+  if (o.mode != ShadingMode::Gouraud) return t;
+  t.direct.resize(scene_.lights.size());
+  for (size_t k = 0; k < 3; ++k) {
+    const Surface s = surfaceOf(o, v[k]->color);
+    if (!anyShadows_) t.vertex[k] = split(lighting(v[k]->P, v[k]->N, s), s.alpha);
+    else t.unshadowed[k] = lighting(v[k]->P, v[k]->N, s, true);
+    t.vertex[k].alpha = s.alpha;
+    for (size_t i = 0; i < scene_.lights.size() && anyShadows_; ++i) {
+      if (scene_.lights[i].shadows) t.direct[i][k] = lightTerm(i, v[k]->P, v[k]->N, s);
+    }
+  }
+  return t;
+}
+
+std::array<Texel, 4> Oracle::shadeQuad(const OracleObject& o, uint32_t tri, const TriangleLighting& t, const Quad& q) const {
   const OracleVertex* v[3] = {&o.vertices[o.indices[tri]], &o.vertices[o.indices[tri + 1]], &o.vertices[o.indices[tri + 2]]};
   std::array<LaneColor, 4> lanes;
   std::array<std::array<double, 2>, 4> st;
@@ -825,28 +860,19 @@ std::array<Texel, 4> Oracle::shadeQuad(const OracleObject& o, uint32_t tri, cons
         lanes[l] = split({s.diffuse, {}}, s.alpha);
         break;
       }
-      case ShadingMode::Flat: {
-        const V3 c = (v[0]->P + v[1]->P + v[2]->P) * (1.0 / 3.0);
-        const V3 n = normalizeOr(cross(v[1]->P - v[0]->P, v[2]->P - v[0]->P), {0, 0, 1});
-        const Surface s = surfaceOf(o, v[0]->color);
-        lanes[l] = split(lighting(c, n, s), s.alpha);
-        break;
-      }
+      case ShadingMode::Flat: lanes[l] = t.face; break;
       case ShadingMode::Gouraud: {
         LaneColor sum{{}, {}, 0.0};
         Lit shadowed{};
         for (size_t k = 0; k < 3; ++k) {
-          const Surface s = surfaceOf(o, v[k]->color);
           if (!anyShadows_) {  // clamped at each vertex, then interpolated (shading.md §3)
-            const LaneColor c = split(lighting(v[k]->P, v[k]->N, s), s.alpha);
-            sum.C += c.C * lam[k];
-            sum.B += c.B * lam[k];
+            sum.C += t.vertex[k].C * lam[k];
+            sum.B += t.vertex[k].B * lam[k];
           } else {
-            const Lit c = lighting(v[k]->P, v[k]->N, s, true);
-            shadowed.base += c.base * lam[k];
-            shadowed.specular += c.specular * lam[k];
+            shadowed.base += t.unshadowed[k].base * lam[k];
+            shadowed.specular += t.unshadowed[k].specular * lam[k];
           }
-          sum.alpha += s.alpha * lam[k];
+          sum.alpha += t.vertex[k].alpha * lam[k];
         }
         if (anyShadows_) {
           // The shadowing lights' terms, interpolated from the vertices and weighted by vis at P.
@@ -854,9 +880,8 @@ std::array<Texel, 4> Oracle::shadeQuad(const OracleObject& o, uint32_t tri, cons
             if (!scene_.lights[i].shadows) continue;
             const double vis = visibility(i, P);
             for (size_t k = 0; k < 3; ++k) {
-              const Lit c = lightTerm(i, v[k]->P, v[k]->N, surfaceOf(o, v[k]->color));
-              shadowed.base += c.base * (lam[k] * vis);
-              shadowed.specular += c.specular * (lam[k] * vis);
+              shadowed.base += t.direct[i][k].base * (lam[k] * vis);
+              shadowed.specular += t.direct[i][k].specular * (lam[k] * vis);
             }
           }
           sum = split(shadowed, sum.alpha);
@@ -887,7 +912,8 @@ void Oracle::drawObject(Target& t, const OracleObject& o, const M4& viewProj) {
   for (size_t k = 0; k + 2 < o.indices.size(); k += 3) {
     std::array<V4, 3> c;
     for (size_t j = 0; j < 3; ++j) c[j] = viewProj.apply(o.vertices[o.indices[k + j]].P, 1);
-    r.triangle(c, [&](const Quad& q) { return shadeQuad(o, uint32_t(k), q); });
+    const TriangleLighting lit = triangleLighting(o, uint32_t(k));
+    r.triangle(c, [&](const Quad& q) { return shadeQuad(o, uint32_t(k), lit, q); });
   }
 }
 
