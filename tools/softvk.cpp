@@ -211,7 +211,10 @@ int compare(const CompareArgs& a) {
       if (theirs.validationErrors) std::fprintf(stderr, "  first validation error: %s\n", theirs.firstValidationError.c_str());
       if (r.error.empty() && reference) measureAccuracy(s, options, plan.plan, threads, r);
       if (r.error.empty()) {
-        r.comparison = conformance::compareRenders(ours, theirs.image);
+        const conformance::CoverageImages coverage = conformance::renderCoverage(plan.plan, lo);
+        if (!coverage.error.empty()) r.error = coverage.error;
+        r.validationErrors += coverage.validationErrors;
+        r.comparison = conformance::compareRenders(ours, theirs.image, &coverage);
         const std::string stem = "scene" + std::to_string(i);
         r.softvkPng = stem + "-softvk.png";
         r.lavapipePng = stem + "-lavapipe.png";

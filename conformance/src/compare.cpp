@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <functional>
 
 #include "softvk/scene/image_file.hpp"
 
@@ -24,7 +25,7 @@ void compareUlps(const scene::RenderOutput& a, const scene::RenderOutput& b, Com
   }
   c.ulpsCompared = true;
   for (uint64_t i = 0; i < c.pixels; ++i) {
-    if (!(i < a.depth.size() && a.depth[i] < 1.0f && i < b.depth.size() && b.depth[i] < 1.0f)) continue;
+    if (!c.pixelCovered[i]) continue;
     float fa[4], fb[4];
     std::memcpy(fa, a.color.data() + i * 16, 16);
     std::memcpy(fb, b.color.data() + i * 16, 16);
@@ -37,7 +38,7 @@ void compareUlps(const scene::RenderOutput& a, const scene::RenderOutput& b, Com
 
 }  // namespace
 
-Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b) {
+Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b, const CoverageImages* coverage) {
   Comparison c;
   if (a.width != b.width || a.height != b.height) return c;
   c.width = a.width;
@@ -49,9 +50,13 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
   c.pixelDifference.assign(c.pixels, 0);
   c.pixelFlags.assign(c.pixels, 0);
   c.stencilCompared = a.stencil.size() == c.pixels && b.stencil.size() == c.pixels;
+  c.coverageFromPass = coverage != nullptr && coverage->softvk.size() == c.pixels && coverage->lavapipe.size() == c.pixels;
+  c.pixelCovered.assign(c.pixels, 0);
   double sumAbs = 0, sumSq = 0;
   for (uint64_t i = 0; i < c.pixels; ++i) {
-    const bool ca = i < a.depth.size() && a.depth[i] < 1.0f, cb = i < b.depth.size() && b.depth[i] < 1.0f;
+    const bool ca = c.coverageFromPass ? coverage->softvk[i] != 0 : i < a.depth.size() && a.depth[i] < 1.0f;
+    const bool cb = c.coverageFromPass ? coverage->lavapipe[i] != 0 : i < b.depth.size() && b.depth[i] < 1.0f;
+    c.pixelCovered[i] = ca && cb ? 1 : 0;
     uint8_t* h = &c.heatmap[i * 4];
     h[3] = 255;
     if (ca != cb) {
@@ -60,8 +65,8 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
       h[0] = 255;
       h[2] = 255;
     }
-    if (ca && cb) {
-      ++c.coveredBoth;
+    if (ca && cb) ++c.coveredBoth;
+    if (ca && cb && i < a.depth.size() && i < b.depth.size()) {
       const double dz = std::fabs(double(a.depth[i]) - double(b.depth[i]));
       c.maxDepthDifference = std::max(c.maxDepthDifference, dz);
       const auto ua = std::bit_cast<int32_t>(a.depth[i]), ub = std::bit_cast<int32_t>(b.depth[i]);
@@ -101,12 +106,14 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
   return c;
 }
 
-std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan) {
-  bool any = false;
-  for (const scene::PlanPipeline& pp : plan.pipelines) {
-    for (const VkPipelineColorBlendAttachmentState& a : pp.info.colorBlendAttachments) any = any || a.blendEnable;
-  }
-  if (!any || plan.passes.empty()) return {};
+namespace {
+
+// `plan`'s main pass with each draw drawn by the constant pair in the grey
+// colourOf(its pipeline), blending off, no lights, no textures; the
+// rasterization, depth and stencil state kept. allChannels: every draw
+// writes all four channels (a depth-only draw too).
+scene::FramePlan constantColourPass(const scene::FramePlan& plan, const std::function<float(const scene::PlanPipeline&)>& colourOf,
+                                    bool allChannels) {
   scene::FramePlan p;
   p.image = plan.image;
   p.image.clear = {0, 0, 0, 0};
@@ -117,15 +124,19 @@ std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan) {
   pass.clear = {0, 0, 0, 0};
   for (scene::PlanDraw& d : pass.draws) {
     scene::PlanPipeline pp = plan.pipelines[d.pipeline];
-    bool blended = false;
+    const float f = colourOf(pp);
     for (VkPipelineColorBlendAttachmentState& a : pp.info.colorBlendAttachments) {
-      blended = blended || a.blendEnable;
       a.blendEnable = VK_FALSE;
+      if (allChannels) a.colorWriteMask = 0xf;
+    }
+    if (allChannels && pp.info.colorBlendAttachments.empty()) {
+      VkPipelineColorBlendAttachmentState a{};
+      a.colorWriteMask = 0xf;
+      pp.info.colorBlendAttachments.assign(pp.info.rendering.colorAttachmentFormats.size(), a);
     }
     pp.shaders = scene::ShaderPair::Constant;
     pp.shadows = pp.texCoords = false;
     scene::PlanObject o = plan.objects[d.object];
-    const float f = blended ? 1.0f : 0.0f;  // in every channel the draw writes
     o.uniforms.diffuse = {f, f, f, f};
     o.uniforms.params = {0, 0, 0, 0};
     o.textures = {-1, -1};
@@ -134,14 +145,65 @@ std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan) {
     d = {static_cast<uint32_t>(p.objects.size() - 1), static_cast<uint32_t>(p.pipelines.size() - 1)};
   }
   p.passes = {pass};
-  const scene::RenderOutput r = scene::executePlan(p, 2);
-  if (!r.ok) return {};
+  p.triangles = plan.triangles;
+  return p;
+}
+
+// 1 where some channel of `r` is over half its range.
+std::vector<uint8_t> litPixels(const scene::RenderOutput& r) {
   const std::vector<uint8_t> rgba = scene::toRgba8(r.format, r.color, r.width, r.height);
   std::vector<uint8_t> out(size_t{r.width} * r.height);
   for (size_t i = 0; i < out.size(); ++i) {
     out[i] = (rgba[i * 4] | rgba[i * 4 + 1] | rgba[i * 4 + 2] | rgba[i * 4 + 3]) > 127 ? 1 : 0;
   }
   return out;
+}
+
+bool blends(const scene::PlanPipeline& pp) {
+  for (const VkPipelineColorBlendAttachmentState& a : pp.info.colorBlendAttachments) {
+    if (a.blendEnable) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan) {
+  bool any = false;
+  for (const scene::PlanPipeline& pp : plan.pipelines) any = any || blends(pp);
+  if (!any || plan.passes.empty()) return {};
+  const scene::RenderOutput r =
+      scene::executePlan(constantColourPass(plan, [](const scene::PlanPipeline& pp) { return blends(pp) ? 1.0f : 0.0f; }, false), 2);
+  if (!r.ok) return {};
+  return litPixels(r);
+}
+
+scene::FramePlan coveragePlan(const scene::FramePlan& plan) {
+  if (plan.passes.empty()) return plan;
+  return constantColourPass(plan, [](const scene::PlanPipeline&) { return 1.0f; }, true);
+}
+
+CoverageImages renderCoverage(const scene::FramePlan& plan, const LavapipeOptions& options) {
+  CoverageImages c;
+  if (plan.passes.empty()) return c;
+  const scene::FramePlan p = coveragePlan(plan);
+  const scene::RenderOutput ours = scene::executePlan(p, options.threads);
+  if (!ours.ok) {
+    c.error = "softvk's coverage pass: " + ours.error;
+    return c;
+  }
+  LavapipeOptions o = options;
+  o.warmupFrames = 0;
+  o.frames = 1;
+  const LavapipeOutput theirs = renderOnLavapipe(p, o);
+  if (!theirs.image.ok) {
+    c.error = "lavapipe's coverage pass: " + theirs.image.error;
+    return c;
+  }
+  c.validationErrors = theirs.validationErrors;
+  c.softvk = litPixels(ours);
+  c.lavapipe = litPixels(theirs.image);
+  return c;
 }
 
 }  // namespace softvk::conformance

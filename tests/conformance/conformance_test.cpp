@@ -80,7 +80,11 @@ DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
   DriverPair r;
   r.validationErrors = theirs.validationErrors;
   if (!ours.ok || !theirs.image.ok) return r;
-  r.c = compareRenders(ours, theirs.image);
+  const CoverageImages coverage = renderCoverage(plan, o);
+  EXPECT_TRUE(coverage.error.empty()) << name << ": " << coverage.error;
+  EXPECT_EQ(coverage.validationErrors, 0u) << name << "'s coverage pass";
+  r.c = compareRenders(ours, theirs.image, &coverage);
+  EXPECT_TRUE(r.c.coverageFromPass) << name;
   r.ours = ours;
   r.theirs = theirs.image;
   fs::create_directories(kReportDir);
@@ -1549,6 +1553,42 @@ TEST(Compare, FloatTargetsInUlps) {
   b.format = VK_FORMAT_R8G8B8A8_UNORM;
   b.color.resize(8);
   EXPECT_FALSE(compareRenders(a, b).ulpsCompared);
+}
+
+// Coverage comes from each driver's coverage pass: a line that writes no
+// depth and a depth-only square are covered although their depth stays 1,
+// and a pixel one coverage image has and the other lacks is a mismatch.
+TEST(Compare, CoverageComesFromTheCoveragePass) {
+  DrawSpec line, depthOnly;
+  line.primitives = {{{{clipOf(2, 32), clipOf(5.5f, 32), 0.5f}, {clipOf(30, 32), clipOf(5.5f, 32), 0.5f}}, {1, 1, 1, 1}}};
+  line.state = [](GraphicsPipelineCreateInfo& i) {
+    i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+    i.depthStencil.depthWriteEnable = false;
+  };
+  depthOnly.primitives = {rect(4, 12, 12, 20, 32, 0.5f, {1, 1, 1, 1})};
+  depthOnly.state = [](GraphicsPipelineCreateInfo& i) {
+    i.colorBlendAttachments[0].colorWriteMask = 0;
+    i.depthStencil.depthWriteEnable = false;
+  };
+  const scene::FramePlan plan = customPlan(32, {line, depthOnly});
+  const CoverageImages coverage = renderCoverage(plan);
+  ASSERT_TRUE(coverage.error.empty()) << coverage.error;
+  ASSERT_EQ(coverage.softvk.size(), 32u * 32u);
+  EXPECT_EQ(coverage.softvk, coverage.lavapipe);
+  EXPECT_EQ(coverage.softvk[5 * 32 + 10], 1);   // on the line
+  EXPECT_EQ(coverage.softvk[15 * 32 + 8], 1);   // in the depth-only square
+  EXPECT_EQ(coverage.softvk[25 * 32 + 25], 0);  // nothing drawn
+  const scene::RenderOutput ours = scene::executePlan(plan, 2);
+  ASSERT_TRUE(ours.ok) << ours.error;
+  EXPECT_EQ(ours.depth[5 * 32 + 10], 1.0f);  // depth alone sees nothing
+  EXPECT_EQ(compareRenders(ours, ours).coveredBoth, 0u);
+  const Comparison c = compareRenders(ours, ours, &coverage);
+  EXPECT_TRUE(c.coverageFromPass);
+  EXPECT_EQ(c.coveredBoth, uint64_t(std::count(coverage.softvk.begin(), coverage.softvk.end(), 1)));
+  EXPECT_EQ(c.coverageMismatches, 0u);
+  CoverageImages planted = coverage;
+  planted.lavapipe[5 * 32 + 10] = 0;
+  EXPECT_EQ(compareRenders(ours, ours, &planted).coverageMismatches, 1u);
 }
 
 // A rule names its scenes exactly, and explains no more pixels than its share cap.

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "softvk/conformance/lavapipe.hpp"
 #include "softvk/scene/plan.hpp"
 #include "softvk/scene/scene.hpp"
 
@@ -15,7 +16,10 @@ namespace softvk::conformance {
 struct Comparison {
   uint32_t width = 0, height = 0;
   uint64_t pixels = 0;
-  uint64_t coveredBoth = 0;         // depth < 1 in both
+  // Covered: where a fragment passed the per-fragment tests in the driver's
+  // coverage pass (coverageFromPass), else where its depth is below 1.
+  bool coverageFromPass = false;
+  uint64_t coveredBoth = 0;         // covered in both
   uint64_t coverageMismatches = 0;  // covered by one and not the other
   uint64_t identical = 0;           // all four 8-bit channels equal (over all pixels)
   uint64_t overOneLsb = 0;          // some channel differs by more than 1 LSB
@@ -41,6 +45,7 @@ struct Comparison {
   // Per pixel, when the caller set it (blendedPixels): 1 where the final
   // colour came from a blended draw; the [blend] rules explain only those.
   std::vector<uint8_t> pixelBlended;
+  std::vector<uint8_t> pixelCovered;  // 1 where both cover
   static constexpr uint8_t kCoverageMismatch = 1, kDepthOverOneUlp = 2, kStencilMismatch = 4;
 
   double identicalShare() const { return pixels ? double(identical) / double(pixels) : 1.0; }
@@ -49,9 +54,27 @@ struct Comparison {
   }
 };
 
+// Each driver's coverage of a plan's image: 1 where some fragment of the
+// main pass passed the per-fragment tests (scissor, depth, stencil),
+// whether or not it wrote colour or depth, so lines, depth-only draws and
+// scenes that write no depth have their coverage checked too.
+struct CoverageImages {
+  std::vector<uint8_t> softvk, lavapipe;  // empty when the plan has no pass
+  uint32_t validationErrors = 0;          // lavapipe's, under options.validation
+  std::string error;
+};
+
+// The coverage pass of `plan`: its main pass with every draw drawn by the
+// constant pair in white, blending off and all channels written, the
+// rasterization, depth and stencil state kept.
+scene::FramePlan coveragePlan(const scene::FramePlan& plan);
+CoverageImages renderCoverage(const scene::FramePlan& plan, const LavapipeOptions& options = {});
+
 // Both images must have the same size; colours are compared as 8-bit RGBA
 // (float formats are quantized first), and float targets also in ULPs.
-Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b);
+// With `coverage` (a = softvk, b = lavapipe) coverage comes from it, else
+// from depth < 1.
+Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b, const CoverageImages* coverage = nullptr);
 
 // Which pixels of `plan`'s image a blended draw wrote last, in some
 // channel: the main pass drawn on softvk with each draw's colour replaced
