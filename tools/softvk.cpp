@@ -233,6 +233,7 @@ int compare(const CompareArgs& a) {
     for (const conformance::AcceptedDifference* d : rules) r.acceptedRules.push_back(d->rule + ": " + d->reason);
     if (r.error.empty()) {
       r.comparison.pixelBlended = conformance::blendedPixels(plan.plan);
+      r.comparison.pixelAtThreshold = conformance::thresholdPixels(s, plan.plan, options);
       r.attribution = conformance::attribute(r.comparison, rules);
     }
     conformance::judge(r, tol);

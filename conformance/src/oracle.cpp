@@ -286,6 +286,7 @@ struct Target {
   VkFormat format = VK_FORMAT_UNDEFINED;  // UNDEFINED: depth only
   std::vector<double> color, depth;
   std::vector<uint8_t> covered;
+  std::vector<uint8_t> atThreshold;  // empty unless OracleOptions::thresholdPixels
 };
 
 struct DrawState {
@@ -302,7 +303,13 @@ struct Quad {
   std::array<bool, 4> live;
   std::array<int64_t, 4> px, py;
 };
-using ShadeFn = std::function<std::array<Texel, 4>(const Quad&)>;
+// Each lane's colour, and whether a thresholded quantity of its shading lay
+// within the margins of OracleOptions::thresholdPixels.
+struct ShadedQuad {
+  std::array<Texel, 4> color;
+  std::array<bool, 4> atThreshold{};
+};
+using ShadeFn = std::function<ShadedQuad(const Quad&)>;
 
 struct ClipVertex {
   std::array<double, 4> c;
@@ -389,9 +396,12 @@ class Rasterizer {
       any = any || q.live[l];
     }
     if (!any || t_.color.empty()) return;
-    const std::array<Texel, 4> colors = shade(q);
+    const ShadedQuad s = shade(q);
     for (size_t l = 0; l < 4; ++l) {
-      if (q.live[l]) writeFragment(t_, ds_, size_t(q.py[l] * t_.width + q.px[l]), colors[l]);
+      if (!q.live[l]) continue;
+      const size_t i = size_t(q.py[l] * t_.width + q.px[l]);
+      writeFragment(t_, ds_, i, s.color[l]);
+      if (!t_.atThreshold.empty()) t_.atThreshold[i] = (ds_.blend && t_.atThreshold[i]) || s.atThreshold[l];  // a blend keeps what shows through
     }
   }
 
@@ -429,6 +439,7 @@ struct TriangleLighting {
   std::array<LaneColor, 3> vertex;          // Gouraud: C, B (no shadowing light) and alpha
   std::array<Lit, 3> unshadowed;            // Gouraud with shadowing lights: the part no shadow affects
   std::vector<std::array<Lit, 3>> direct;   // and per light (the shadowing ones) its terms
+  bool atThreshold = false;                 // a shadow lookup of the face's centroid was (flat)
 };
 
 struct OracleVertex {
@@ -481,7 +492,8 @@ class Oracle {
   void renderShadowMap(size_t light);
   void drawObject(Target& t, const OracleObject& o, const M4& viewProj);
   TriangleLighting triangleLighting(const OracleObject& o, uint32_t tri) const;
-  std::array<Texel, 4> shadeQuad(const OracleObject& o, uint32_t tri, const TriangleLighting& t, const Quad& q) const;
+  ShadedQuad shadeQuad(const OracleObject& o, uint32_t tri, const TriangleLighting& t, const Quad& q) const;
+  void nearThreshold(double value, double threshold, double margin) const;
   Surface surfaceOf(const OracleObject& o, const std::array<double, 4>& vc) const;
   double visibility(size_t light, V3 P) const;
   double rayVisibility(size_t light, V3 P) const;
@@ -501,6 +513,9 @@ class Oracle {
   M4 viewProj_;
   std::vector<ShadowMap> shadows_;
   bool anyShadows_ = false;
+  // Set by the shading of one lane (or face) when a thresholded quantity
+  // lies within its margin of the threshold; reset before each.
+  mutable bool atThreshold_ = false;
 };
 
 namespace {
@@ -636,12 +651,29 @@ double Oracle::visibility(size_t light, V3 P) const {
   const double z = q.z / q.w, u = (q.x / q.w) * 0.5 + 0.5, v = (q.y / q.w) * 0.5 + 0.5;
   if (!(u >= 0 && u <= 1 && v >= 0 && v <= 1)) return 1;
   const auto S = int64_t{m.size};
+  const ThresholdMargins& tm = oracle_.margins;
   auto lit = [&](int64_t x, int64_t y) {
     x = std::clamp<int64_t>(x, 0, S - 1);
     y = std::clamp<int64_t>(y, 0, S - 1);
-    return z <= double(m.depth[size_t(y * S + x)]) ? 1.0 : 0.0;
+    const double stored = double(m.depth[size_t(y * S + x)]);
+    nearThreshold(z, stored, tm.shadowDepth);
+    return z <= stored ? 1.0 : 0.0;
   };
-  if (!scene_.pcf) return lit(int64_t(std::floor(u * double(S))), int64_t(std::floor(v * double(S))));
+  for (double c : {u, v}) {
+    nearThreshold(c, 0.0, tm.shadowTexels / double(S));
+    nearThreshold(c, 1.0, tm.shadowTexels / double(S));
+  }
+  if (!scene_.pcf) {
+    const double su = u * double(S), sv = v * double(S);
+    const auto x = int64_t(std::floor(su)), y = int64_t(std::floor(sv));
+    const double here = lit(x, y);
+    // Next to a texel edge the lookup may take the neighbour across it.
+    if (su - double(x) < tm.shadowTexels && lit(x - 1, y) != here) atThreshold_ = true;
+    if (double(x + 1) - su < tm.shadowTexels && lit(x + 1, y) != here) atThreshold_ = true;
+    if (sv - double(y) < tm.shadowTexels && lit(x, y - 1) != here) atThreshold_ = true;
+    if (double(y + 1) - sv < tm.shadowTexels && lit(x, y + 1) != here) atThreshold_ = true;
+    return here;
+  }
   const double fu = std::floor(u * double(S) - 0.5), fv = std::floor(v * double(S) - 0.5);
   const double a = u * double(S) - 0.5 - fu, b = v * double(S) - 0.5 - fv;
   const auto i = int64_t(fu), j = int64_t(fv);
@@ -764,10 +796,13 @@ Lit Oracle::cel(V3 P, V3 N, const Surface& s) const {
     const double dif = std::max(dot(N, L), 0.0);
     const double rv = dot(N * (2 * dot(N, L)) - L, V);
     const double spec = (dif <= 0 || rv <= 0) ? 0 : std::pow(rv, s.shininess);
+    nearThreshold(dif, 0.5, oracle_.margins.cel);
+    if (dif > 0 && rv > 0) nearThreshold(rv, std::pow(0.7, 1.0 / s.shininess), oracle_.margins.cel);  // spec < 0.7
     const double vis = l.shadows ? visibility(i, P) : 1;
     r.base += toV3(l.color) * s.diffuse * ((dif < 0.5 ? 0.3 : 0.7) * vis);
     r.specular += toV3(l.color) * s.specular * ((spec < 0.7 ? 0.0 : 1.0) * vis);
   }
+  nearThreshold(std::max(dot(V, N), 0.0), 0.3, oracle_.margins.cel);
   const double edge = std::max(dot(V, N), 0.0) < 0.3 ? 0 : 1;
   return {r.base * edge, r.specular * edge};
 }
@@ -828,7 +863,9 @@ TriangleLighting Oracle::triangleLighting(const OracleObject& o, uint32_t tri) c
     const V3 c = (v[0]->P + v[1]->P + v[2]->P) * (1.0 / 3.0);
     const V3 n = normalizeOr(cross(v[1]->P - v[0]->P, v[2]->P - v[0]->P), {0, 0, 1});
     const Surface s = surfaceOf(o, v[0]->color);
+    atThreshold_ = false;
     t.face = split(lighting(c, n, s), s.alpha);
+    t.atThreshold = atThreshold_;
   }
   if (o.mode != ShadingMode::Gouraud) return t;
   t.direct.resize(scene_.lights.size());
@@ -844,12 +881,18 @@ TriangleLighting Oracle::triangleLighting(const OracleObject& o, uint32_t tri) c
   return t;
 }
 
-std::array<Texel, 4> Oracle::shadeQuad(const OracleObject& o, uint32_t tri, const TriangleLighting& t, const Quad& q) const {
+void Oracle::nearThreshold(double value, double threshold, double margin) const {
+  if (std::fabs(value - threshold) <= margin) atThreshold_ = true;
+}
+
+ShadedQuad Oracle::shadeQuad(const OracleObject& o, uint32_t tri, const TriangleLighting& t, const Quad& q) const {
   const OracleVertex* v[3] = {&o.vertices[o.indices[tri]], &o.vertices[o.indices[tri + 1]], &o.vertices[o.indices[tri + 2]]};
   std::array<LaneColor, 4> lanes;
   std::array<std::array<double, 2>, 4> st;
+  std::array<bool, 4> atThreshold{};
   for (size_t l = 0; l < 4; ++l) {
     const auto& lam = q.lambda[l];
+    atThreshold_ = t.atThreshold;
     st[l] = {interp(lam, v[0]->uv[0], v[1]->uv[0], v[2]->uv[0]), 1 - interp(lam, v[0]->uv[1], v[1]->uv[1], v[2]->uv[1])};
     const V3 P = interp(lam, v[0]->P, v[1]->P, v[2]->P);
     std::array<double, 4> vc;
@@ -898,8 +941,10 @@ std::array<Texel, 4> Oracle::shadeQuad(const OracleObject& o, uint32_t tri, cons
       }
       default: throw Failed("oracle: unsupported mode");
     }
+    atThreshold[l] = atThreshold_;
   }
-  return applyStages(o.textures, o.mode == ShadingMode::Constant, lanes, st);
+  ShadedQuad out{applyStages(o.textures, o.mode == ShadingMode::Constant, lanes, st), atThreshold};
+  return out;
 }
 
 void Oracle::drawObject(Target& t, const OracleObject& o, const M4& viewProj) {
@@ -932,6 +977,7 @@ ReferenceOutput Oracle::run() {
   const size_t n = size_t{t.width} * t.height;
   t.depth.assign(n, 1.0);
   t.covered.assign(n, 0);
+  if (oracle_.thresholdPixels) t.atThreshold.assign(n, 0);
   t.color.resize(n * 4);
   const Vec4<float>& clear = scene_.image.clear;
   for (size_t i = 0; i < n; ++i) {
@@ -953,6 +999,7 @@ ReferenceOutput Oracle::run() {
   out.color = std::move(t.color);
   out.depth = std::move(t.depth);
   out.covered = std::move(t.covered);
+  out.atThreshold = std::move(t.atThreshold);
   return out;
 }
 
@@ -965,6 +1012,14 @@ ReferenceOutput renderOracle(const scene::Scene& scene, const scene::FramePlan& 
     out.error = e.what();
     return out;
   }
+}
+
+std::vector<uint8_t> thresholdPixels(const scene::Scene& scene, const scene::FramePlan& plan, const scene::RenderOptions& options) {
+  if (scene.objects.empty() || plan.passes.empty()) return {};
+  OracleOptions o;
+  o.thresholdPixels = true;
+  ReferenceOutput r = renderOracle(scene, plan, options, o);
+  return r.ok ? std::move(r.atThreshold) : std::vector<uint8_t>{};
 }
 
 }  // namespace softvk::conformance

@@ -77,12 +77,13 @@ bool parseEffects(AcceptedDifference& d, std::string& error) {
       d.maxShare = v / 100;
     }
     else if (e == "coverage") d.coverage = true;
+    else if (e == "at-threshold") d.atThreshold = true;
     else if (e == "stencil") d.stencil = true;
     else if (e.rfind("colour<=", 0) == 0 && e.size() > 8 && e.size() <= 11 &&
              e.find_first_not_of("0123456789", 8) == std::string::npos) {
       d.colourLsb = uint32_t(std::stoul(e.substr(8)));
     } else {
-      error = "unknown effect \"" + e + "\" (expected colour<=N, depth, coverage, stencil or share<=X%)";
+      error = "unknown effect \"" + e + "\" (expected colour<=N, depth, coverage, stencil, at-threshold or share<=X%)";
       return false;
     }
   }
@@ -194,7 +195,9 @@ Attribution attribute(const Comparison& c, const std::vector<const AcceptedDiffe
   size_t i = 0;  // the pixel being attributed
   auto first = [&](auto explains) -> RuleCount* {
     for (size_t k = 0; k < rules.size(); ++k) {
-      const bool here = !rules[k]->blendKeyed || c.pixelBlended.size() != c.pixelFlags.size() || c.pixelBlended[i] != 0;
+      const bool blendHere = !rules[k]->blendKeyed || c.pixelBlended.size() != c.pixelFlags.size() || c.pixelBlended[i] != 0;
+      const bool thresholdHere = !rules[k]->atThreshold || (c.pixelAtThreshold.size() == c.pixelFlags.size() && c.pixelAtThreshold[i] != 0);
+      const bool here = blendHere && thresholdHere;
       if (here && explains(*rules[k]) && double(a.rules[k].total() + 1) <= rules[k]->maxShare * pixels) return &a.rules[k];
     }
     return nullptr;

@@ -17,6 +17,7 @@
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
+#include "softvk/conformance/oracle.hpp"
 #include "softvk/conformance/reference.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/scene/image_file.hpp"
@@ -67,7 +68,9 @@ void expectSameForEveryWorkerCount(const scene::FramePlan& plan, const std::stri
 // Runs `plan` on both drivers, writes the images into the report folder,
 // prints the figures and attributes each mismatch to an accepted rule. Also
 // checks that softvk's image does not depend on its worker count.
-DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
+// atThreshold: the oracle's thresholdPixels for a plan built from a scene
+// (the at-threshold rules explain only those pixels; none without it).
+DriverPair runBoth(const scene::FramePlan& plan, const std::string& name, std::vector<uint8_t> atThreshold = {}) {
   const scene::RenderOutput ours = scene::executePlan(plan, 2);
   EXPECT_TRUE(ours.ok) << ours.error;
   if (ours.ok) expectSameForEveryWorkerCount(plan, name, ours);
@@ -100,6 +103,11 @@ DriverPair runBoth(const scene::FramePlan& plan, const std::string& name) {
   // Every mismatch beyond 1 LSB (and every coverage, depth or stencil one)
   // must fall under a rule of conformance/expected_diffs.txt.
   r.c.pixelBlended = blendedPixels(plan);
+  r.c.pixelAtThreshold = std::move(atThreshold);
+  if (!r.c.pixelAtThreshold.empty()) {
+    std::printf("%-28s oracle: %lld px at a threshold\n", "",
+                static_cast<long long>(std::count(r.c.pixelAtThreshold.begin(), r.c.pixelAtThreshold.end(), 1)));
+  }
   r.attribution = attribute(r.c, rulesFor(acceptedDifferences(), name, planFeatures(plan)));
   std::printf("%-28s %s\n", "", describe(r.attribution).c_str());
   EXPECT_EQ(r.attribution.unexplainedBeyondTolerance(), 0u) << name << ": " << describe(r.attribution);
@@ -112,6 +120,14 @@ scene::FramePlan planOf(const scene::Scene& s, std::optional<scene::ShadingMode>
   scene::PlanResult p = scene::buildPlan(s, o);
   EXPECT_TRUE(p.ok) << p.error;
   return std::move(p.plan);
+}
+
+// runBoth on a scene's plan, with the oracle's threshold pixels.
+DriverPair runScene(const scene::Scene& s, const std::string& name, std::optional<scene::ShadingMode> mode = {}) {
+  scene::RenderOptions o;
+  o.modeOverride = mode;
+  const scene::FramePlan plan = planOf(s, mode);
+  return runBoth(plan, name, thresholdPixels(s, plan, o));
 }
 
 struct Primitive {
@@ -292,7 +308,7 @@ TEST(Conformance, SceneFilesOfTheRepository) {
     if (e.path().extension() != ".json") continue;
     const scene::SceneFileResult s = scene::loadSceneFile(e.path().string());
     ASSERT_TRUE(s.ok) << s.error;
-    const DriverPair r = runBoth(planOf(s.scene), "scene-" + e.path().stem().string());
+    const DriverPair r = runScene(s.scene, "scene-" + e.path().stem().string());
     EXPECT_EQ(r.c.coverageMismatches, 0u) << e.path();
     ++files;
   }
@@ -328,7 +344,7 @@ TEST(Conformance, DemoScene) {
   scene::Scene s = scene::demoScene();
   s.image.width = 512;
   s.image.height = 384;
-  const DriverPair r = runBoth(planOf(s), "demo");
+  const DriverPair r = runScene(s, "demo");
   EXPECT_EQ(r.c.coverageMismatches, 0u);
   EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.995);
   // Blending, LOD and sRGB decode rules: at most 2 LSB, but for pixels at a
@@ -367,7 +383,7 @@ class ModeTest : public ::testing::TestWithParam<scene::ShadingMode> {};
 TEST_P(ModeTest, BunnyInEveryMode) {
   scene::Scene s = scene::meshScene((kData / "meshes/stanford_bunny/bun_zipper.ply").string(), GetParam());
   s.image = {256, 256, VK_FORMAT_R8G8B8A8_UNORM, {0, 0, 0, 1}};
-  const DriverPair r = runBoth(planOf(s, GetParam()), std::string("bunny-") + scene::shadingModeName(GetParam()));
+  const DriverPair r = runScene(s, std::string("bunny-") + scene::shadingModeName(GetParam()), GetParam());
   const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
   EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
   // Unlit, constant, flat and Gouraud within 1 LSB everywhere; Phong and cel
@@ -1032,7 +1048,7 @@ TEST(Conformance, ShadowsAndAlphaStack) {
   for (bool pcf : {false, true}) {
     s.pcf = pcf;
     for (scene::ShadingMode m : {scene::ShadingMode::Phong, scene::ShadingMode::Gouraud, scene::ShadingMode::Cel}) {
-      const DriverPair r = runBoth(planOf(s, m), std::string("shadows-") + scene::shadingModeName(m) + (pcf ? "-pcf" : ""));
+      const DriverPair r = runScene(s, std::string("shadows-") + scene::shadingModeName(m) + (pcf ? "-pcf" : ""), m);
       const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
       EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
       EXPECT_GE(r.c.withinOneLsbShareOfCovered(), 0.995);
@@ -1240,7 +1256,7 @@ TEST(HardCasesOnBothDrivers, ExtremeLightingStaysFiniteAndClamped) {
     s.lights = {atVertex, blinding};
     for (scene::ShadingMode m : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong, scene::ShadingMode::Cel}) {
       const std::string name = std::string("lighting-") + scene::shadingModeName(m) + "-n" + std::to_string(int(shininess));
-      const DriverPair r = runBoth(planOf(s, m), name);
+      const DriverPair r = runScene(s, name, m);
       if (!r.ours.ok || !r.theirs.ok) continue;
       auto check = [](const scene::RenderOutput& o, uint64_t& bad) {
         const auto* f = reinterpret_cast<const float*>(o.color.data());
@@ -1385,7 +1401,7 @@ TEST(HardCasesOnBothDrivers, NaNAndInfiniteUniformsNeverReachTheFramebuffer) {
   s.lights = {l1, l2};
   for (scene::ShadingMode m : {scene::ShadingMode::Flat, scene::ShadingMode::Gouraud, scene::ShadingMode::Phong, scene::ShadingMode::Cel}) {
     const std::string name = std::string("nan-uniforms-") + scene::shadingModeName(m);
-    const DriverPair r = runBoth(planOf(s, m), name);
+    const DriverPair r = runScene(s, name, m);
     ASSERT_TRUE(r.ours.ok && r.theirs.ok);
     const uint64_t ours = nonFiniteChannels(r.ours), theirs = nonFiniteChannels(r.theirs);
     std::printf("hard-case %-26s softvk: %llu non-finite channels | lavapipe: %llu; coverage mismatches %llu\n", name.c_str(),
@@ -1612,6 +1628,24 @@ TEST(AcceptedDifferences, ScenesMatchExactlyAndSharesAreCapped) {
   EXPECT_EQ(a.rules[0].colour, 2u);
   EXPECT_EQ(a.unexplainedColourOneLsb, 2u);
   EXPECT_NE(describe(a).find("capped: colour 2 (max 1 LSB) = 25%"), std::string::npos) << describe(a);
+}
+
+// An at-threshold rule explains only the pixels the oracle shows at a
+// threshold, and none when the comparison does not know them.
+TEST(AcceptedDifferences, ThresholdRulesExplainOnlyPixelsAtAThreshold) {
+  AcceptedDifference rule;
+  std::string error;
+  ASSERT_TRUE(parseAcceptedDifference("[cel] | t | colour<=24, at-threshold | r", rule, error)) << error;
+  EXPECT_TRUE(rule.atThreshold);
+  Comparison c;
+  c.pixelDifference = {19, 19, 0, 1};
+  c.pixelFlags.assign(4, 0);
+  EXPECT_EQ(attribute(c, {&rule}).rules[0].colour, 0u);  // unknown: nothing proven
+  c.pixelAtThreshold = {1, 0, 0, 0};
+  const Attribution a = attribute(c, {&rule});
+  EXPECT_EQ(a.rules[0].colour, 1u);
+  EXPECT_EQ(a.unexplainedColourOverOneLsb, 1u);
+  EXPECT_EQ(a.unexplainedColourOneLsb, 1u);
 }
 
 // A [blend] rule explains only the pixels a blended draw wrote last, when

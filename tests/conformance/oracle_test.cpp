@@ -2,6 +2,8 @@
 // computed in double, and each rule of shading.md that softvk once broke.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 
@@ -264,6 +266,49 @@ TEST(Oracle, ShadowCasters) {
   for (const scene::PlanDraw& d : p.plan.passes.front().draws) casters.push_back(d.object);
   ASSERT_TRUE(p.plan.passes.front().shadowPass);
   EXPECT_EQ(casters, (std::vector<uint32_t>{0, 2}));
+}
+
+// The pixels the oracle shows at a threshold are few, and lie on the edges
+// of what the threshold decides: a cel bunny's band and outline edges, where
+// a 4-neighbour's colour differs by a band (over 8 LSB). A Phong bunny
+// without shadows compares nothing with a threshold.
+TEST(Oracle, ThresholdPixelsLieOnBandEdges) {
+  scene::Scene s = scene::meshScene((kData / "meshes/stanford_bunny/bun_zipper.ply").string(), scene::ShadingMode::Cel);
+  s.image.width = s.image.height = 256;
+  scene::PlanResult p = scene::buildPlan(s, {});
+  ASSERT_TRUE(p.ok) << p.error;
+  OracleOptions oo;
+  oo.thresholdPixels = true;
+  const ReferenceOutput r = renderOracle(s, p.plan, {}, oo);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.atThreshold.size(), r.covered.size());
+  const uint32_t w = r.width, h = r.height;
+  uint64_t marked = 0, onEdge = 0, covered = 0;
+  for (uint32_t y = 1; y + 1 < h; ++y) {
+    for (uint32_t x = 1; x + 1 < w; ++x) {
+      const size_t i = size_t{y} * w + x;
+      covered += r.covered[i];
+      if (!r.atThreshold[i]) continue;
+      ++marked;
+      double worst = 0;
+      for (size_t j : {i - 1, i + 1, i - w, i + w}) {
+        for (size_t c = 0; c < 3; ++c) worst = std::max(worst, std::fabs(r.color[i * 4 + c] - r.color[j * 4 + c]));
+      }
+      onEdge += worst > 8 * kLsb ? 1 : 0;
+    }
+  }
+  std::printf("cel bunny: %llu of %llu covered px at a threshold, %llu beside a band edge\n", static_cast<unsigned long long>(marked),
+              static_cast<unsigned long long>(covered), static_cast<unsigned long long>(onEdge));
+  EXPECT_GT(marked, 0u);
+  EXPECT_LT(double(marked), 0.005 * double(covered));
+  EXPECT_GE(double(onEdge), 0.8 * double(marked));
+  scene::Scene phong = scene::meshScene((kData / "meshes/stanford_bunny/bun_zipper.ply").string(), scene::ShadingMode::Phong);
+  phong.image.width = phong.image.height = 128;
+  scene::PlanResult pp = scene::buildPlan(phong, {});
+  ASSERT_TRUE(pp.ok) << pp.error;
+  const std::vector<uint8_t> none = thresholdPixels(phong, pp.plan);
+  ASSERT_FALSE(none.empty());
+  EXPECT_EQ(std::count(none.begin(), none.end(), 1), 0);
 }
 
 }  // namespace

@@ -46,6 +46,10 @@ struct Comparison {
   // colour came from a blended draw; the [blend] rules explain only those.
   std::vector<uint8_t> pixelBlended;
   std::vector<uint8_t> pixelCovered;  // 1 where both cover
+  // Per pixel, when the caller set it (the oracle's atThreshold): 1 where
+  // the shading compared a quantity with a threshold it lies at; the
+  // at-threshold rules explain only those.
+  std::vector<uint8_t> pixelAtThreshold;
   static constexpr uint8_t kCoverageMismatch = 1, kDepthOverOneUlp = 2, kStencilMismatch = 4;
 
   double identicalShare() const { return pixels ? double(identical) / double(pixels) : 1.0; }

@@ -27,10 +27,28 @@ namespace softvk::conformance {
 // exactShadows: shadow visibility by casting a ray from the shaded point to
 // the light against every caster's triangles, instead of shading.md §5's
 // shadow map (for testing that the map and its bias show no acne).
+// thresholdPixels: also mark, in ReferenceOutput::atThreshold, the pixels
+// whose last fragment (or one a blend shows through) compared a quantity
+// with a threshold it lies within `margins` of: a cel band or edge
+// (shading.md §3), a shadow-map depth, or a nearest lookup beside a texel
+// edge whose neighbour decides otherwise (§5). Two float evaluations of
+// such a quantity, each within the margin of the exact one, can fall on
+// either side; anywhere else they cannot.
+struct ThresholdMargins {
+  double cel = 1e-4;           // N·L, R·V and V·N (unit vectors)
+  double shadowDepth = 1e-5;   // the light's depth against the stored depth
+  double shadowTexels = 1e-2;  // lookup coordinates, in texels
+};
 struct OracleOptions {
   bool exactShadows = false;
+  bool thresholdPixels = false;
+  ThresholdMargins margins;
 };
 ReferenceOutput renderOracle(const scene::Scene& scene, const scene::FramePlan& plan, const scene::RenderOptions& options = {},
                              const OracleOptions& oracle = {});
+
+// The oracle's atThreshold pixels for `scene` (empty when it cannot render
+// the scene: lines, stencil, a D24 main pass), for Comparison::pixelAtThreshold.
+std::vector<uint8_t> thresholdPixels(const scene::Scene& scene, const scene::FramePlan& plan, const scene::RenderOptions& options = {});
 
 }  // namespace softvk::conformance

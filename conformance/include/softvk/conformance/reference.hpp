@@ -22,6 +22,7 @@ struct ReferenceOutput {
   std::vector<double> color;  // RGBA per pixel, unclamped (targets are float), row 0 at the top
   std::vector<double> depth;  // 1.0 where nothing was drawn
   std::vector<uint8_t> covered;  // 1 where a fragment passed the depth test
+  std::vector<uint8_t> atThreshold;  // the oracle's, with OracleOptions::thresholdPixels
 };
 
 ReferenceOutput renderReference(const scene::FramePlan& plan);

@@ -31,11 +31,14 @@ struct AcceptedDifference {
   bool stencil = false;    // stencil values
   double maxShare = 1.0;   // share<=X%: explains at most this share of the image's pixels
   bool blendKeyed = false; // listed under [blend]: explains only blended pixels where Comparison::pixelBlended is known
+  bool atThreshold = false; // at-threshold: explains only pixels the oracle shows at a threshold (Comparison::pixelAtThreshold), none when unknown
   uint32_t line = 0;       // in the file
 };
 // Reads "scenes | rule | effects | reason" lines; effects is a comma list of
-// "colour<=N", "depth", "coverage", "stencil" and "share<=X%" (the cap on
-// the pixels it explains, as a share of the image's pixels).
+// "colour<=N", "depth", "coverage", "stencil", "share<=X%" (the cap on
+// the pixels it explains, as a share of the image's pixels) and
+// "at-threshold" (only pixels whose shading the oracle found at a
+// threshold).
 // scenes lists scene names, matched exactly, and plan features in brackets.
 // A malformed line is an error naming the file and line.
 bool loadAcceptedDifferences(const std::string& path, std::vector<AcceptedDifference>& out, std::string& error);
