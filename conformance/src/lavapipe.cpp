@@ -69,7 +69,7 @@ struct Image {
 
 VkImageAspectFlags aspectOf(VkFormat f) {
   if (f == VK_FORMAT_D24_UNORM_S8_UINT) return VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT;
-  return f == VK_FORMAT_D32_SFLOAT ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
+  return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D16_UNORM ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
 }
 
 class Driver {
@@ -190,7 +190,11 @@ class Driver {
     q.queueFamilyIndex = 0;
     q.queueCount = 1;
     q.pQueuePriorities = &priority;
+    // Bresenham lines (LineMode::Bresenham) through VK_EXT_line_rasterization.
+    auto lines = make<VkPhysicalDeviceLineRasterizationFeaturesEXT>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_LINE_RASTERIZATION_FEATURES_EXT);
+    lines.bresenhamLines = VK_TRUE;
     auto v13 = make<VkPhysicalDeviceVulkan13Features>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_VULKAN_1_3_FEATURES);
+    v13.pNext = &lines;
     v13.dynamicRendering = VK_TRUE;
     auto features = make<VkPhysicalDeviceFeatures2>(VK_STRUCTURE_TYPE_PHYSICAL_DEVICE_FEATURES_2);
     features.pNext = &v13;
@@ -203,6 +207,9 @@ class Driver {
     ci.pNext = &features;
     ci.queueCreateInfoCount = 1;
     ci.pQueueCreateInfos = &q;
+    const char* extensions[] = {VK_EXT_LINE_RASTERIZATION_EXTENSION_NAME};
+    ci.enabledExtensionCount = 1;
+    ci.ppEnabledExtensionNames = extensions;
     vk(vkCreateDevice(physical_, &ci, nullptr, &device_), "vkCreateDevice");
     vkGetDeviceQueue(device_, 0, 0, &queue_);
     auto pool = make<VkCommandPoolCreateInfo>(VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO);
@@ -553,6 +560,9 @@ class Driver {
       rs.depthBiasClamp = s.rasterization.depthBiasClamp;
       rs.depthBiasSlopeFactor = s.rasterization.depthBiasSlopeFactor;
       rs.lineWidth = s.rasterization.lineWidth;
+      auto line = make<VkPipelineRasterizationLineStateCreateInfoEXT>(VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_LINE_STATE_CREATE_INFO_EXT);
+      line.lineRasterizationMode = VK_LINE_RASTERIZATION_MODE_BRESENHAM_EXT;
+      if (s.rasterization.lineMode == LineMode::Bresenham) rs.pNext = &line;
       auto ms = make<VkPipelineMultisampleStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO);
       ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
       auto ds = make<VkPipelineDepthStencilStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO);

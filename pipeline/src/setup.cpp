@@ -177,6 +177,103 @@ bool setupTriangle(const float* v0, const float* v1, const float* v2, const Setu
   return true;
 }
 
+namespace {
+
+// A Bresenham line's end in (major, minor) axes: its offsets from its
+// pixel's centre, in [-0.5, 0.5), and its minor coordinate's fraction.
+struct LineEnd {
+  float majD, minD, minFrac;
+};
+
+bool nonNegative(float f) { return f >= 0.0f; }
+
+// The diamond-exit rule as lavapipe evaluates it (docs/lavapipe-rules.md,
+// lines): a line fills its start's pixel when it starts inside the pixel's
+// diamond |x| + |y| < 0.5 or leaves through it, and its end's pixel only
+// when it crosses the diamond before ending outside it. d: start minus end
+// (the reverse heading); slope: minor per major. The x- and y-major tests
+// differ where an offset is 0, as lavapipe's do.
+bool fillsStart(const LineEnd& e, bool xMajor, float dMaj, float dMin, float slope) {
+  if (std::fabs(e.majD) + std::fabs(e.minD) < 0.5f) return true;
+  if (xMajor ? nonNegative(e.majD) == nonNegative(-dMaj) : nonNegative(-e.majD) == nonNegative(dMaj)) return false;
+  if (xMajor ? nonNegative(-e.minD) != nonNegative(dMin) : nonNegative(e.minD) != nonNegative(-dMin)) return true;
+  const float crossing = e.minFrac + e.majD * slope;
+  return crossing > 0.0f && crossing < 1.0f;
+}
+
+bool fillsEnd(const LineEnd& e, bool xMajor, float dMaj, float dMin, float slope) {
+  if (std::fabs(e.majD) + std::fabs(e.minD) < 0.5f) return false;
+  if (xMajor ? nonNegative(e.majD) != nonNegative(-dMaj) : nonNegative(-e.majD) != nonNegative(dMaj)) return false;
+  if (xMajor ? nonNegative(-e.minD) == nonNegative(dMin) : nonNegative(e.minD) == nonNegative(-dMin)) return true;
+  const float crossing = e.minFrac + e.majD * slope;
+  return (xMajor ? crossing > 0.0f : crossing >= 0.0f) && crossing < 1.0f;
+}
+
+// lavapipe's Bresenham line: a parallelogram round(width) pixels across
+// the minor axis, each end moved along the major axis so that the
+// parallelogram holds the end's pixel exactly when the diamond-exit rule
+// fills it. X, Y: the corners (start, end, end, start) in 1/256 pixel.
+void bresenhamCorners(const float* v0, const float* v1, float lineWidth, int32_t* X, int32_t* Y) {
+  const bool xMajor = std::fabs(v0[kWinX] - v1[kWinX]) >= std::fabs(v0[kWinY] - v1[kWinY]);
+  const uint32_t maj = xMajor ? kWinX : kWinY, mn = xMajor ? kWinY : kWinX;
+  const float dMaj = v0[maj] - v1[maj], dMin = v0[mn] - v1[mn];
+  const float slope = dMin / dMaj;
+  auto endOf = [&](const float* v) {
+    return LineEnd{v[maj] - std::floor(v[maj]) - 0.5f, v[mn] - std::floor(v[mn]) - 0.5f, v[mn] - std::floor(v[mn])};
+  };
+  const LineEnd a = endOf(v0);
+  LineEnd b = endOf(v1);
+  if (b.minD == -0.5f && dMin < 0.0f) b.minD = 0.5f;  // an end on a pixel edge, heading down it
+  const bool drawStart = fillsStart(a, xMajor, dMaj, dMin, slope), drawEnd = fillsEnd(b, xMajor, dMaj, dMin, slope);
+  // Unmoved, an end edge through the end's position holds its pixel when
+  // the position lies past the pixel's centre in the heading; otherwise the
+  // end moves to the pixel's far (near) edge.
+  // (As lavapipe decides it, x- and y-major differ again where an offset is 0.)
+  const bool startHeld = xMajor ? nonNegative(-a.majD) != nonNegative(dMaj) : nonNegative(a.majD) == nonNegative(dMaj);
+  const bool endHeld = b.majD == 0.0f || (xMajor ? nonNegative(b.majD) == nonNegative(-dMaj) : nonNegative(-b.majD) == nonNegative(dMaj));
+  const float edge = dMaj < 0.0f ? -0.5f : 0.5f;
+  const float startMove = startHeld != drawStart ? -a.majD + edge : 0.0f, endMove = endHeld != drawEnd ? -b.majD + edge : 0.0f;
+  auto snap = [](float f) { return roundHalfAway((f - 0.5f) * kSubpixelOne); };
+  const int32_t half = std::max(1, roundHalfAway(std::max(1.0f, lineWidth))) * kSubpixelOne / 2;
+  const int32_t aMaj = snap(v0[maj] + startMove), bMaj = snap(v1[maj] + endMove);
+  const int32_t aMin = snap(v0[mn] + startMove * slope), bMin = snap(v1[mn] + endMove * slope);
+  const int32_t M[4] = {aMaj, bMaj, bMaj, aMaj}, N[4] = {aMin - half, bMin - half, bMin + half, aMin + half};
+  for (int i = 0; i < 4; ++i) {
+    X[i] = xMajor ? M[i] : N[i];
+    Y[i] = xMajor ? N[i] : M[i];
+  }
+}
+
+// A Bresenham line's planes: its attributes vary along the major axis only,
+// at a_i's change per pixel of it, evaluated as lavapipe does: gradient
+// (a0 − a1)·g/|d|² with g = d·(1 + slope²) on the major axis, depth from
+// pixel (0, 0), 1/w and the varyings from the bounds' first pixel.
+void bresenhamPlanes(const float* v0, const float* v1, const SetupContext& ctx, PrimitiveSetup& out, Plane* planes) {
+  const float dx = v0[kWinX] - v1[kWinX], dy = v0[kWinY] - v1[kWinY];
+  const float ooa = 1.0f / (dx * dx + dy * dy);
+  const bool xMajor = std::fabs(dx) >= std::fabs(dy);
+  const float gx = xMajor ? dx * (1.0f + (dy / dx) * (dy / dx)) : 0.0f;
+  const float gy = xMajor ? 0.0f : dy * (1.0f + (dx / dy) * (dx / dy));
+  auto coef = [&](float a0, float a1, float xRef, float yRef) {
+    const float da = a0 - a1;
+    Plane p;
+    p.dadx = da * gx * ooa;
+    p.dady = da * gy * ooa;
+    p.a0 = a0 - (p.dadx * xRef + p.dady * yRef);
+    return p;
+  };
+  out.z = coef(v0[kWinZ], v1[kWinZ], v0[kWinX] - 0.5f, v0[kWinY] - 0.5f);
+  const float xo = v0[kWinX] - originCentreX(out), yo = v0[kWinY] - originCentreY(out);
+  out.w = coef(v0[kWinOOW], v1[kWinOOW], xo, yo);
+  for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
+    const Interpolation mode = (*ctx.interpolation)[j];
+    planes[j] = mode == Interpolation::Flat ? Plane{0.0f, 0.0f, v0[kVaryingBase + j]}
+                                            : coef(perspectiveInput(v0, j, mode), perspectiveInput(v1, j, mode), xo, yo);
+  }
+}
+
+}  // namespace
+
 bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, PrimitiveSetup& out, Plane* planes) {
   if (!usableWindowPosition(v0) || !usableWindowPosition(v1)) return false;
   const float dx = v1[kWinX] - v0[kWinX], dy = v1[kWinY] - v0[kWinY];
@@ -193,18 +290,7 @@ bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, Primit
     std::copy(px, px + 4, X);
     std::copy(py, py + 4, Y);
   } else {
-    // Bresenham-style: a parallelogram of round(width) pixels along the minor axis.
-    const int32_t w = std::max(1, roundHalfAway(ctx.lineWidth));
-    const int32_t half = w * kSubpixelOne / 2;
-    if (std::fabs(dx) >= std::fabs(dy)) {
-      const int32_t px[4] = {x0, x1, x1, x0}, py[4] = {y0 - half, y1 - half, y1 + w * kSubpixelOne - half, y0 + w * kSubpixelOne - half};
-      std::copy(px, px + 4, X);
-      std::copy(py, py + 4, Y);
-    } else {
-      const int32_t px[4] = {x0 - half, x1 - half, x1 + w * kSubpixelOne - half, x0 + w * kSubpixelOne - half}, py[4] = {y0, y1, y1, y0};
-      std::copy(px, px + 4, X);
-      std::copy(py, py + 4, Y);
-    }
+    bresenhamCorners(v0, v1, ctx.lineWidth, X, Y);
   }
   // Orient ccw (positive area in the triangle convention).
   int64_t area2 = 0;
@@ -231,6 +317,10 @@ bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, Primit
     const float da = a1 - a0;
     return Plane{da * kx, da * ky, a0 + da * t};
   };
+  if (ctx.lineMode == LineMode::Bresenham) {
+    bresenhamPlanes(v0, v1, ctx, out, planes);
+    return true;
+  }
   out.z = along(v0[kWinZ], v1[kWinZ], t00);
   out.w = along(v0[kWinOOW], v1[kWinOOW], tOrigin);
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {

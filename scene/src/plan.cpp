@@ -374,9 +374,12 @@ PlanResult buildPlan(const Scene& scene, const RenderOptions& options) {
 }
 
 std::string checkPlanDepthFormat(const FramePlan& plan) {
-  if (plan.depthFormat == VK_FORMAT_D32_SFLOAT || plan.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT) return {};
+  if (plan.depthFormat == VK_FORMAT_D32_SFLOAT || plan.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT ||
+      plan.depthFormat == VK_FORMAT_D16_UNORM) {
+    return {};
+  }
   return "FramePlan::depthFormat is " + std::string(formatInfo(plan.depthFormat).name) +
-         "; a plan's main depth attachment must be D32_SFLOAT or D24_UNORM_S8_UINT";
+         "; a plan's main depth attachment must be D32_SFLOAT, D24_UNORM_S8_UINT or D16_UNORM";
 }
 
 bool anyShadowingLight(const FramePlan& plan) {
@@ -390,7 +393,11 @@ bool anyShadowingLight(const FramePlan& plan) {
 std::vector<float> depthAsFloat(VkFormat format, std::span<const std::byte> copied) {
   std::vector<float> out(copied.size() / 4);
   for (size_t i = 0; i < out.size(); ++i) {
-    if (format == VK_FORMAT_D24_UNORM_S8_UINT) {
+    if (format == VK_FORMAT_D16_UNORM) {  // two bytes per texel at the buffer's start
+      uint16_t v;
+      std::memcpy(&v, copied.data() + i * 2, 2);
+      out[i] = static_cast<float>(static_cast<double>(v) / 65535.0);
+    } else if (format == VK_FORMAT_D24_UNORM_S8_UINT) {
       uint32_t word;
       std::memcpy(&word, copied.data() + i * 4, 4);
       out[i] = static_cast<float>(static_cast<double>(word & 0xffffffu) / 16777215.0);

@@ -33,7 +33,7 @@ layout(set = 0, binding = 1) uniform sampler2DShadow shadowMaps[kMaxLights];
 layout(std140, set = 1, binding = 0) uniform ObjectUniforms {
   mat4 model;
   mat4 normalMatrix;
-  vec4 emission;
+  vec4 emission;  // w: the constant pair's point size (0: 1 pixel)
   vec4 ambientColor;
   vec4 diffuse;   // w: alpha
   vec4 specular;  // w: shininess

@@ -14,5 +14,5 @@ void main() {
   outColor = vec4(clamp(s.diffuse + vec3(0.0), 0.0, 1.0), clamp(s.alpha, 0.0, 1.0));
   outBase = clamp(s.diffuse, 0.0, 1.0);
   outUv = inUv;
-  gl_PointSize = 1.0;  // ConstantVS's default point size
+  gl_PointSize = object.emission.w > 0.0 ? object.emission.w : 1.0;  // as ConstantVS
 }

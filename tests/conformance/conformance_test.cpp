@@ -3,6 +3,7 @@
 // tests need lavapipe; without it they fail with what to install.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -661,6 +662,199 @@ TEST(Conformance, ClipVolumeWideLinesAndDepthClamp) {
   EXPECT_LE(r.c.maxDifference, 1.0);
   EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
   EXPECT_GT(r.c.coveredBoth, 600u);
+}
+
+// Counts each pixel's fragments: every draw adds 1/255 (additive blending),
+// so a pixel drawn twice or missed by one driver shows as a colour
+// difference, not only as coverage.
+DrawSpec counted(std::vector<Primitive> primitives, std::function<void(GraphicsPipelineCreateInfo&)> state) {
+  DrawSpec d;
+  const float step = 1.0f / 255.0f;
+  for (Primitive& p : primitives) p.color = {step, step, step, step};
+  d.primitives = std::move(primitives);
+  d.state = [state](GraphicsPipelineCreateInfo& i) {
+    i.colorBlendAttachments = {additiveBlend()};
+    if (state) state(i);
+  };
+  return d;
+}
+
+// Static viewports and scissors (the pipeline's, not dynamic): viewports at
+// fractional offsets, flipped (negative height), reaching past the target,
+// with a depth sub-range; scissors cutting triangles, lines and points.
+TEST(Conformance, ScissorAndViewportSubRectangles) {
+  struct Case {
+    VkViewport viewport;
+    VkRect2D scissor;
+    VkPrimitiveTopology topology;
+  };
+  const Case cases[] = {
+      {{3.25f, 5.5f, 20.5f, 17.75f, 0.2f, 0.6f}, {{0, 0}, {64, 64}}, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST},
+      {{0, 0, 64, 64, 0, 1}, {{37, 3}, {19, 23}}, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST},
+      {{30.5f, 60.0f, 26.0f, -24.25f, 0, 1}, {{33, 40}, {40, 16}}, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST},  // flipped
+      {{50.0f, 28.0f, 30.0f, 9.5f, 0.9f, 0.1f}, {{0, 0}, {64, 64}}, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST},  // past the right edge, depth reversed
+      {{2.0f, 30.0f, 24.0f, 30.0f, 0, 1}, {{5, 33}, {17, 21}}, VK_PRIMITIVE_TOPOLOGY_LINE_LIST},
+      {{2.0f, 30.0f, 24.0f, 30.0f, 0, 1}, {{4, 34}, {20, 20}}, VK_PRIMITIVE_TOPOLOGY_POINT_LIST},
+  };
+  std::vector<DrawSpec> draws;
+  for (const Case& c : cases) {
+    std::vector<Primitive> p;
+    if (c.topology == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST) {
+      p = {{{{-1.2f, -0.9f, 0.1f}, {0.95f, -1.3f, 0.5f}, {0.1f, 1.4f, 0.9f}}}, {{{-1, 1, 0.3f}, {1, 1, 0.3f}, {1, 0.4f, 0.3f}}}};
+    } else if (c.topology == VK_PRIMITIVE_TOPOLOGY_LINE_LIST) {
+      p = {{{{-0.9f, -0.8f, 0.5f}, {0.95f, 0.7f, 0.5f}}}, {{{-1.0f, 0.6f, 0.5f}, {1.0f, -0.35f, 0.5f}}}};
+    } else {
+      Primitive pts;
+      for (int k = 0; k < 49; ++k) pts.vertices.push_back({-0.95f + 0.27f * float(k % 7) + 0.013f * float(k), -0.9f + 0.29f * float(k / 7), 0.5f});
+      p = {pts};
+    }
+    draws.push_back(counted(p, [c](GraphicsPipelineCreateInfo& i) {
+      i.dynamicStates.clear();
+      i.viewport = c.viewport;
+      i.scissor = c.scissor;
+      i.inputAssembly.topology = c.topology;
+    }));
+  }
+  const DriverPair r = runBoth(customPlan(64, draws), "viewport-scissor");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+  EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
+  EXPECT_GT(r.c.coveredBoth, 1000u);
+  ASSERT_TRUE(r.ours.ok);
+  // Nothing outside the second case's scissor on the right (x >= 56, y < 26, outside case 4's viewport rows).
+  for (uint32_t y = 0; y < 26; ++y)
+    for (uint32_t x = 56; x < 64; ++x) EXPECT_EQ(r.ours.color[(size_t{y} * 64 + x) * 4], std::byte{0}) << x << "," << y;
+}
+
+// Large points (1 to 9 pixels) whose squares cross the target's edges and
+// corners, with their centres inside and just outside the clip volume: both
+// drivers draw the same pixels. A point is dropped when its centre is
+// outside the view volume, and drawn in full up to the framebuffer edges
+// otherwise.
+TEST(Conformance, LargePointsAtTheClipVolume) {
+  std::vector<DrawSpec> draws;
+  const float sizes[] = {1.0f, 2.0f, 3.0f, 4.5f, 9.0f};
+  for (size_t k = 0; k < std::size(sizes); ++k) {
+    Primitive p;
+    const float o = 0.7f * float(k);
+    // Near the four edges, centres 0.3 px inside and 0.3 px outside.
+    for (float c : {0.3f, -0.3f, 63.7f, 64.3f}) {
+      p.vertices.push_back({clipOf(c, 64), clipOf(6.2f + 11 * float(k) + o, 64), 0.5f});
+      p.vertices.push_back({clipOf(5.4f + 11 * float(k) + o, 64), clipOf(c, 64), 0.5f});
+    }
+    p.vertices.push_back({clipOf(12.5f + 10 * float(k), 64), clipOf(30.25f + 3 * float(k), 64), 0.5f});  // inside
+    DrawSpec d = counted({p}, [](GraphicsPipelineCreateInfo& i) { i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST; });
+    draws.push_back(d);
+  }
+  scene::FramePlan plan = customPlan(64, draws);
+  for (size_t k = 0; k < std::size(sizes); ++k) plan.objects[k].uniforms.emission.w = sizes[k];
+  const DriverPair r = runBoth(plan, "large-points");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_LE(r.c.maxDifference, 1.0);  // overlapping points' sums: lavapipe-8bit-blend
+  ASSERT_TRUE(r.ours.ok);
+  // The 9-pixel point inside, centred on (52.5, 42.25), covers x 48..56, y 38..46.
+  for (uint32_t y = 37; y <= 47; ++y) {
+    for (uint32_t x = 47; x <= 57; ++x) {
+      const bool inside = x >= 48 && x <= 56 && y >= 38 && y <= 46;
+      EXPECT_EQ(r.ours.color[(size_t{y} * 64 + x) * 4] != std::byte{0}, inside) << x << "," << y;
+    }
+  }
+}
+
+// Bresenham lines (LineMode::Bresenham; lavapipe through
+// VK_EXT_line_rasterization): x- and y-major, every octant, widths 1 to 3,
+// endpoints at fractional positions and crossing the target's edges.
+TEST(Conformance, BresenhamLines) {
+  std::vector<DrawSpec> draws;
+  for (float width : {1.0f, 2.0f, 3.0f}) {
+    std::vector<Primitive> lines;
+    const float y0 = 4.3f + 21 * (width - 1);
+    for (int k = 0; k < 8; ++k) {
+      const double a = 2 * M_PI * (k + 0.37) / 8;
+      const float cx = 6.6f + 7.9f * float(k), cy = y0 + 8;
+      lines.push_back({{{clipOf(cx, 64), clipOf(cy, 64), 0.5f},
+                        {clipOf(cx + 7.3f * float(std::cos(a)), 64), clipOf(cy + 7.1f * float(std::sin(a)), 64), 0.5f}}});
+    }
+    lines.push_back({{{clipOf(-3.2f, 64), clipOf(y0, 64), 0.5f}, {clipOf(66.1f, 64), clipOf(y0 + 3.4f, 64), 0.5f}}});
+    draws.push_back(counted(lines, [width](GraphicsPipelineCreateInfo& i) {
+      i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+      i.rasterization.lineWidth = width;
+      i.rasterization.lineMode = LineMode::Bresenham;
+    }));
+  }
+  const DriverPair r = runBoth(customPlan(64, draws), "bresenham-lines");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_EQ(r.c.maxDifference, 0.0);
+  EXPECT_GT(r.c.coveredBoth, 300u);
+  // Seeded random segments, endpoints anywhere (quarter-pixel and pixel-edge
+  // ties included), depth along each from 0.1 to 0.9 tested with LESS.
+  std::mt19937 rng(1234);
+  std::uniform_real_distribution<float> pos(-4.0f, 68.0f), z(0.1f, 0.9f);
+  std::uniform_int_distribution<int> tie(0, 3);
+  std::vector<DrawSpec> random;
+  for (float width : {1.0f, 2.0f, 3.0f}) {
+    std::vector<Primitive> lines;
+    for (int k = 0; k < 120; ++k) {
+      auto coord = [&] { return tie(rng) == 0 ? std::round(pos(rng) * 4) / 4 : pos(rng); };
+      lines.push_back({{{clipOf(coord(), 64), clipOf(coord(), 64), z(rng)}, {clipOf(coord(), 64), clipOf(coord(), 64), z(rng)}}});
+    }
+    random.push_back(counted(lines, [width](GraphicsPipelineCreateInfo& i) {
+      i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+      i.rasterization.lineWidth = width;
+      i.rasterization.lineMode = LineMode::Bresenham;
+      i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+    }));
+  }
+  const DriverPair rr = runBoth(customPlan(64, random), "bresenham-random");
+  EXPECT_EQ(rr.c.coverageMismatches, 0u);
+  EXPECT_EQ(rr.c.maxDifference, 0.0);
+  EXPECT_EQ(rr.c.depthUlpsOverOne, 0u);
+  EXPECT_GT(rr.c.coveredBoth, 2000u);
+}
+
+// D16: the depth compare ops against a slope, coplanar and crossing
+// triangles, depth exactly on and beside D16 rounding ties, and constant and
+// slope depth bias (r = 2^-16). Both drivers store the same 16-bit values.
+TEST(Conformance, D16DepthSuite) {
+  std::vector<DrawSpec> draws;
+  DrawSpec base;
+  base.primitives = {rect(0, 0, 64, 32, 64, 0.5f, {0.2f, 0.2f, 0.8f, 1})};
+  draws.push_back(base);
+  for (int op = VK_COMPARE_OP_NEVER; op <= VK_COMPARE_OP_ALWAYS; ++op) {
+    DrawSpec d;
+    const float x0 = 8.0f * float(op);
+    // Depth across the strip from 0.5 - 3/65535 to 0.5 + 3/65535: D16 ties included.
+    const float lo = 0.5f - 3.0f / 65535, hi = 0.5f + 3.0f / 65535;
+    d.primitives = {{{{clipOf(x0, 64), clipOf(0, 64), lo}, {clipOf(x0, 64), clipOf(32, 64), lo}, {clipOf(x0 + 8, 64), clipOf(0, 64), hi},
+                      {clipOf(x0 + 8, 64), clipOf(0, 64), hi}, {clipOf(x0, 64), clipOf(32, 64), lo}, {clipOf(x0 + 8, 64), clipOf(32, 64), hi}},
+                     {0.9f, 0.1f * float(op), 0.2f, 1}}};
+    d.state = [op](GraphicsPipelineCreateInfo& i) { i.depthStencil.depthCompareOp = VkCompareOp(op); };
+    draws.push_back(d);
+  }
+  DrawSpec a, b, biased;  // crossing triangles, then a coplanar square pushed forward by bias
+  a.primitives = {{{{clipOf(2, 64), clipOf(34, 64), 0.2f}, {clipOf(2, 64), clipOf(62, 64), 0.2f}, {clipOf(62, 64), clipOf(48, 64), 0.8f}}, {1, 0, 0, 1}}};
+  b.primitives = {{{{clipOf(62, 64), clipOf(34, 64), 0.2f}, {clipOf(62, 64), clipOf(62, 64), 0.2f}, {clipOf(2, 64), clipOf(48, 64), 0.8f}}, {0, 1, 0, 1}}};
+  biased.primitives = {rect(20, 36, 44, 60, 64, 0.5f, {1, 1, 0, 1})};
+  for (DrawSpec* d : {&a, &b}) d->state = [](GraphicsPipelineCreateInfo& i) { i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS; };
+  biased.state = [](GraphicsPipelineCreateInfo& i) {
+    i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+    i.rasterization.depthBiasEnable = true;
+    i.rasterization.depthBiasConstantFactor = -1.0f;
+    i.rasterization.depthBiasSlopeFactor = -0.5f;
+  };
+  draws.insert(draws.end(), {a, b, a, biased});
+  scene::FramePlan plan = customPlan(64, draws);
+  plan.depthFormat = VK_FORMAT_D16_UNORM;
+  for (scene::PlanPipeline& p : plan.pipelines) p.info.rendering.depthAttachmentFormat = VK_FORMAT_D16_UNORM;
+  const DriverPair r = runBoth(plan, "d16");
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_LE(r.c.maxDifference, 1.0);  // lavapipe-unorm-double-rounding of the colours
+  EXPECT_EQ(r.c.depthUlpsOverOne, 0u);
+  ASSERT_TRUE(r.ours.ok && r.theirs.ok);
+  for (float z : r.ours.depth) {  // every stored depth is a 16-bit value
+    const double k = double(z) * 65535.0;
+    EXPECT_NEAR(k, std::round(k), 1e-3);
+  }
 }
 
 // Depth ordering with far/near ratios of 1e6 to 1e8 (near 0.01): squares at

@@ -111,6 +111,8 @@ std::string checkPlanDepthFormat(const FramePlan& plan);
 // Whether a light of the frame casts shadows (Gouraud's shadowing
 // varyings, and its twin, serve only then).
 bool anyShadowingLight(const FramePlan& plan);
+// The depth aspect as copied into a buffer of 4 bytes per texel (D16 fills
+// its first half), as floats: one per 4 bytes.
 std::vector<float> depthAsFloat(VkFormat format, std::span<const std::byte> copied);
 
 // Runs a plan on softvk (what renderScene does after buildPlan).

@@ -41,7 +41,7 @@ enum class TextureMode : int { Off = 0, Replace = 1, Modulate = 2, Add = 3, Deca
 struct ObjectUniforms {
   Mat4<float> model;
   Mat4<float> normalMatrix;  // inverse-transpose of mat3(model), in the upper 3x3
-  Vec4<float> emission;      // Le
+  Vec4<float> emission;      // Le; w: the constant pair's point size (0: 1 pixel)
   Vec4<float> ambient;       // Ca
   Vec4<float> diffuse;       // Cd; w: material alpha
   Vec4<float> specular;      // Cs; w: shininess ns

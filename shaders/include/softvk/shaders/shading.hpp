@@ -173,7 +173,8 @@ using FlatVS = FlatStage<true>;
 using FlatUntexturedVS = FlatStage<false>;
 
 // Constant: unlit, one colour per face (material diffuse, times the
-// provoking vertex's colour, which carries the face colour when the mesh has one).
+// provoking vertex's colour, which carries the face colour when the mesh has
+// one). Points are emission.w pixels wide (1 when it is 0).
 template <bool kTexCoords>
 struct ConstantStage {
   static constexpr bool kQuadVertices = true;  // also runs four vertices at once
@@ -188,6 +189,7 @@ struct ConstantStage {
     passLit(clampLit(s.diffuse, Vec3<T>(T(0))), out.varyings);
     out.varyings.color.w = saturate(s.alpha);
     passTexCoords(in, out.varyings);
+    out.pointSize = T(o.emission.w > 0.0f ? o.emission.w : 1.0f);
     return out;
   }
 };
