@@ -232,7 +232,7 @@ int compare(const CompareArgs& a) {
         conformance::rulesFor(accepted, inputs[i], plan.ok ? conformance::planFeatures(plan.plan) : std::vector<std::string>{});
     for (const conformance::AcceptedDifference* d : rules) r.acceptedRules.push_back(d->rule + ": " + d->reason);
     if (r.error.empty()) {
-      r.comparison.pixelBlended = conformance::blendedPixels(plan.plan);
+      r.comparison.pixelFeatures = conformance::featurePixels(plan.plan);
       r.comparison.pixelAtThreshold = conformance::thresholdPixels(s, plan.plan, options);
       r.attribution = conformance::attribute(r.comparison, rules);
     }

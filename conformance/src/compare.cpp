@@ -108,12 +108,13 @@ Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutpu
 
 namespace {
 
-// `plan`'s main pass with each draw drawn by the constant pair in the grey
-// colourOf(its pipeline), blending off, no lights, no textures; the
-// rasterization, depth and stencil state kept. allChannels: every draw
-// writes all four channels (a depth-only draw too).
-scene::FramePlan constantColourPass(const scene::FramePlan& plan, const std::function<float(const scene::PlanPipeline&)>& colourOf,
-                                    bool allChannels) {
+// `plan`'s main pass with each draw drawn by the constant pair in the
+// colour colourOf(draw), no lights, no textures; the rasterization, depth
+// and stencil state kept. A draw that writes colour writes all four
+// channels (allChannels: every draw does, a depth-only one too). Blended
+// draws blend with MAX (maxBlended) or not at all.
+scene::FramePlan constantColourPass(const scene::FramePlan& plan, const std::function<Vec4<float>(const scene::PlanDraw&)>& colourOf,
+                                    bool allChannels, bool maxBlended) {
   scene::FramePlan p;
   p.image = plan.image;
   p.image.clear = {0, 0, 0, 0};
@@ -124,10 +125,12 @@ scene::FramePlan constantColourPass(const scene::FramePlan& plan, const std::fun
   pass.clear = {0, 0, 0, 0};
   for (scene::PlanDraw& d : pass.draws) {
     scene::PlanPipeline pp = plan.pipelines[d.pipeline];
-    const float f = colourOf(pp);
     for (VkPipelineColorBlendAttachmentState& a : pp.info.colorBlendAttachments) {
-      a.blendEnable = VK_FALSE;
-      if (allChannels) a.colorWriteMask = 0xf;
+      const bool max = maxBlended && a.blendEnable;
+      a.blendEnable = max;
+      a.srcColorBlendFactor = a.dstColorBlendFactor = a.srcAlphaBlendFactor = a.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      a.colorBlendOp = a.alphaBlendOp = VK_BLEND_OP_MAX;
+      if (allChannels || a.colorWriteMask != 0) a.colorWriteMask = 0xf;
     }
     if (allChannels && pp.info.colorBlendAttachments.empty()) {
       VkPipelineColorBlendAttachmentState a{};
@@ -137,7 +140,7 @@ scene::FramePlan constantColourPass(const scene::FramePlan& plan, const std::fun
     pp.shaders = scene::ShaderPair::Constant;
     pp.shadows = pp.texCoords = false;
     scene::PlanObject o = plan.objects[d.object];
-    o.uniforms.diffuse = {f, f, f, f};
+    o.uniforms.diffuse = colourOf(d);
     o.uniforms.params = {0, 0, 0, 0};
     o.textures = {-1, -1};
     p.objects.push_back(std::move(o));
@@ -149,38 +152,73 @@ scene::FramePlan constantColourPass(const scene::FramePlan& plan, const std::fun
   return p;
 }
 
-// 1 where some channel of `r` is over half its range.
-std::vector<uint8_t> litPixels(const scene::RenderOutput& r) {
+// Per pixel, the channels of `r` over half their range, as bits 0..3.
+std::vector<uint8_t> litChannels(const scene::RenderOutput& r) {
   const std::vector<uint8_t> rgba = scene::toRgba8(r.format, r.color, r.width, r.height);
   std::vector<uint8_t> out(size_t{r.width} * r.height);
   for (size_t i = 0; i < out.size(); ++i) {
-    out[i] = (rgba[i * 4] | rgba[i * 4 + 1] | rgba[i * 4 + 2] | rgba[i * 4 + 3]) > 127 ? 1 : 0;
+    for (size_t c = 0; c < 4; ++c) out[i] |= rgba[i * 4 + c] > 127 ? uint8_t(1u << c) : uint8_t(0);
   }
   return out;
 }
 
-bool blends(const scene::PlanPipeline& pp) {
-  for (const VkPipelineColorBlendAttachmentState& a : pp.info.colorBlendAttachments) {
-    if (a.blendEnable) return true;
-  }
-  return false;
+bool unorm8(VkFormat f) {
+  return f == VK_FORMAT_R8G8B8A8_UNORM || f == VK_FORMAT_B8G8R8A8_UNORM || f == VK_FORMAT_R8G8B8A8_SRGB || f == VK_FORMAT_B8G8R8A8_SRGB;
 }
 
 }  // namespace
 
-std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan) {
-  bool any = false;
-  for (const scene::PlanPipeline& pp : plan.pipelines) any = any || blends(pp);
-  if (!any || plan.passes.empty()) return {};
-  const scene::RenderOutput r =
-      scene::executePlan(constantColourPass(plan, [](const scene::PlanPipeline& pp) { return blends(pp) ? 1.0f : 0.0f; }, false), 2);
-  if (!r.ok) return {};
-  return litPixels(r);
+uint16_t frameFeatures(const scene::FramePlan& plan) {
+  uint16_t f = 0;
+  if (unorm8(plan.image.format)) f |= kFeatureUnorm8;
+  if (plan.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT) f |= kFeatureD24;
+  return f;
+}
+
+uint16_t drawFeatures(const scene::FramePlan& plan, const scene::PlanDraw& d) {
+  const scene::PlanPipeline& p = plan.pipelines[d.pipeline];
+  uint16_t f = 0;
+  for (const VkPipelineColorBlendAttachmentState& a : p.info.colorBlendAttachments) {
+    if (a.blendEnable && unorm8(plan.image.format)) f |= kFeatureBlend;
+  }
+  if (p.shaders != scene::ShaderPair::Unlit && p.shaders != scene::ShaderPair::Constant && p.shaders != scene::ShaderPair::Shadow) {
+    f |= kFeatureLighting;
+  }
+  if (p.shaders == scene::ShaderPair::Cel) f |= kFeatureCel;
+  if (p.shadows && p.shaders != scene::ShaderPair::Shadow) f |= kFeatureShadows;
+  for (int t : plan.objects[d.object].textures) {
+    if (t < 0 || size_t(t) >= plan.textures.size()) continue;
+    const scene::PlanTexture& tex = plan.textures[size_t(t)];
+    if (tex.sampler.magFilter == VK_FILTER_LINEAR || tex.sampler.minFilter == VK_FILTER_LINEAR) f |= kFeatureLinearFilter;
+    if (tex.sampler.mipmapMode == VK_SAMPLER_MIPMAP_MODE_LINEAR && tex.image.levels.size() > 1) f |= kFeatureMipmaps;
+    if (tex.image.format == VK_FORMAT_R8G8B8A8_SRGB) f |= kFeatureSrgbTexture;
+  }
+  return f;
+}
+
+std::vector<uint16_t> featurePixels(const scene::FramePlan& plan) {
+  if (plan.passes.empty()) return {};
+  std::vector<uint16_t> out;
+  for (uint32_t group = 0; group < 2; ++group) {  // four feature bits per pass, one per channel
+    auto colourOf = [&](const scene::PlanDraw& d) {
+      const uint16_t bits = uint16_t(drawFeatures(plan, d) >> (4 * group));
+      return Vec4<float>{bits & 1 ? 1.0f : 0.0f, bits & 2 ? 1.0f : 0.0f, bits & 4 ? 1.0f : 0.0f, bits & 8 ? 1.0f : 0.0f};
+    };
+    scene::FramePlan p = constantColourPass(plan, colourOf, false, true);
+    p.image.format = VK_FORMAT_R8G8B8A8_UNORM;
+    for (scene::PlanPipeline& pp : p.pipelines) pp.info.rendering.colorAttachmentFormats = {VK_FORMAT_R8G8B8A8_UNORM};
+    const scene::RenderOutput r = scene::executePlan(p, 2);
+    if (!r.ok) return {};
+    const std::vector<uint8_t> lit = litChannels(r);
+    out.resize(lit.size(), frameFeatures(plan));
+    for (size_t i = 0; i < lit.size(); ++i) out[i] |= uint16_t(lit[i] << (4 * group));
+  }
+  return out;
 }
 
 scene::FramePlan coveragePlan(const scene::FramePlan& plan) {
   if (plan.passes.empty()) return plan;
-  return constantColourPass(plan, [](const scene::PlanPipeline&) { return 1.0f; }, true);
+  return constantColourPass(plan, [](const scene::PlanDraw&) { return Vec4<float>{1, 1, 1, 1}; }, true, false);
 }
 
 CoverageImages renderCoverage(const scene::FramePlan& plan, const LavapipeOptions& options) {
@@ -201,8 +239,11 @@ CoverageImages renderCoverage(const scene::FramePlan& plan, const LavapipeOption
     return c;
   }
   c.validationErrors = theirs.validationErrors;
-  c.softvk = litPixels(ours);
-  c.lavapipe = litPixels(theirs.image);
+  c.softvk = litChannels(ours);
+  c.lavapipe = litChannels(theirs.image);
+  for (auto* image : {&c.softvk, &c.lavapipe}) {
+    for (uint8_t& v : *image) v = v != 0 ? 1 : 0;
+  }
   return c;
 }
 

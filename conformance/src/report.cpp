@@ -129,7 +129,15 @@ bool parseAcceptedDifference(const std::string& line, AcceptedDifference& d, std
   }
   d = {columns[0], columns[1], columns[2], columns[3]};
   const std::vector<std::string> keys = splitList(d.scenes);
-  d.blendKeyed = std::find(keys.begin(), keys.end(), "[blend]") != keys.end();
+  for (const std::string& key : keys) {
+    if (key.front() != '[') continue;
+    const auto named = std::find_if(std::begin(kFeatureNames), std::end(kFeatureNames), [&](const FeatureName& n) { return key == n.name; });
+    if (named == std::end(kFeatureNames)) {
+      error = "unknown feature " + key + " (expected [blend], [linear-filter], [mipmaps], [srgb-texture], [unorm8], [d24], [lighting], [cel] or [shadows])";
+      return false;
+    }
+    d.features |= named->bit;
+  }
   if (d.scenes.empty() || d.rule.empty() || d.reason.empty()) {
     error = "empty scenes, rule or reason column";
     return false;
@@ -138,35 +146,15 @@ bool parseAcceptedDifference(const std::string& line, AcceptedDifference& d, std
 }
 
 std::vector<std::string> planFeatures(const scene::FramePlan& plan) {
+  uint16_t bits = frameFeatures(plan);
+  for (const scene::PlanPass& pass : plan.passes) {
+    if (pass.shadowPass) continue;
+    for (const scene::PlanDraw& d : pass.draws) bits |= drawFeatures(plan, d);
+  }
   std::vector<std::string> f;
-  const bool unorm8 = plan.image.format == VK_FORMAT_R8G8B8A8_UNORM || plan.image.format == VK_FORMAT_B8G8R8A8_UNORM ||
-                      plan.image.format == VK_FORMAT_R8G8B8A8_SRGB || plan.image.format == VK_FORMAT_B8G8R8A8_SRGB;
-  bool blend = false, lighting = false, cel = false, shadows = false;
-  for (const scene::PlanPipeline& p : plan.pipelines) {
-    for (const VkPipelineColorBlendAttachmentState& a : p.info.colorBlendAttachments) blend = blend || a.blendEnable;
-    lighting = lighting || (p.shaders != scene::ShaderPair::Unlit && p.shaders != scene::ShaderPair::Constant);
-    cel = cel || p.shaders == scene::ShaderPair::Cel;
-    shadows = shadows || (p.shadows && p.shaders != scene::ShaderPair::Shadow);
+  for (const FeatureName& n : kFeatureNames) {
+    if (bits & n.bit) f.push_back(n.name);
   }
-  bool linear = false, mipmaps = false, srgb = false;
-  for (const scene::PlanObject& o : plan.objects) {
-    for (int t : o.textures) {
-      if (t < 0 || size_t(t) >= plan.textures.size()) continue;
-      const scene::PlanTexture& tex = plan.textures[size_t(t)];
-      linear = linear || tex.sampler.magFilter == VK_FILTER_LINEAR || tex.sampler.minFilter == VK_FILTER_LINEAR;
-      mipmaps = mipmaps || (tex.sampler.mipmapMode == VK_SAMPLER_MIPMAP_MODE_LINEAR && tex.image.levels.size() > 1);
-      srgb = srgb || tex.image.format == VK_FORMAT_R8G8B8A8_SRGB;
-    }
-  }
-  if (blend && unorm8) f.push_back("[blend]");
-  if (linear) f.push_back("[linear-filter]");
-  if (mipmaps) f.push_back("[mipmaps]");
-  if (srgb) f.push_back("[srgb-texture]");
-  if (unorm8) f.push_back("[unorm8]");
-  if (plan.depthFormat == VK_FORMAT_D24_UNORM_S8_UINT) f.push_back("[d24]");
-  if (lighting) f.push_back("[lighting]");
-  if (cel) f.push_back("[cel]");
-  if (shadows) f.push_back("[shadows]");
   return f;
 }
 
@@ -195,9 +183,10 @@ Attribution attribute(const Comparison& c, const std::vector<const AcceptedDiffe
   size_t i = 0;  // the pixel being attributed
   auto first = [&](auto explains) -> RuleCount* {
     for (size_t k = 0; k < rules.size(); ++k) {
-      const bool blendHere = !rules[k]->blendKeyed || c.pixelBlended.size() != c.pixelFlags.size() || c.pixelBlended[i] != 0;
+      const bool featureHere = rules[k]->features == 0 || c.pixelFeatures.size() != c.pixelFlags.size() ||
+                               (c.pixelFeatures[i] & rules[k]->features) != 0;
       const bool thresholdHere = !rules[k]->atThreshold || (c.pixelAtThreshold.size() == c.pixelFlags.size() && c.pixelAtThreshold[i] != 0);
-      const bool here = blendHere && thresholdHere;
+      const bool here = featureHere && thresholdHere;
       if (here && explains(*rules[k]) && double(a.rules[k].total() + 1) <= rules[k]->maxShare * pixels) return &a.rules[k];
     }
     return nullptr;

@@ -103,7 +103,7 @@ DriverPair runBoth(const scene::FramePlan& plan, const std::string& name, std::v
               static_cast<unsigned long long>(r.c.depthUlpsOverOne));
   // Every mismatch beyond 1 LSB (and every coverage, depth or stencil one)
   // must fall under a rule of conformance/expected_diffs.txt.
-  r.c.pixelBlended = blendedPixels(plan);
+  r.c.pixelFeatures = featurePixels(plan);
   r.c.pixelAtThreshold = std::move(atThreshold);
   if (!r.c.pixelAtThreshold.empty()) {
     std::printf("%-28s oracle: %lld px at a threshold\n", "",
@@ -1842,17 +1842,21 @@ TEST(AcceptedDifferences, ThresholdRulesExplainOnlyPixelsAtAThreshold) {
   EXPECT_EQ(a.unexplainedColourOneLsb, 1u);
 }
 
-// A [blend] rule explains only the pixels a blended draw wrote last, when
-// the comparison knows them (blendedPixels).
-TEST(AcceptedDifferences, BlendRulesExplainOnlyBlendedPixels) {
+// A rule listed under features explains only the pixels whose draw has one
+// of them, when the comparison knows them (featurePixels): a [blend] rule
+// the pixels a blended draw wrote last, a [mipmaps] rule the trilinear ones.
+TEST(AcceptedDifferences, FeatureRulesExplainOnlyPixelsWithTheirFeatures) {
   AcceptedDifference blend;
   std::string error;
   ASSERT_TRUE(parseAcceptedDifference("[blend], blend | b | colour<=2 | r", blend, error)) << error;
-  EXPECT_TRUE(blend.blendKeyed);
+  EXPECT_EQ(blend.features, kFeatureBlend);
+  AcceptedDifference unknown;
+  EXPECT_FALSE(parseAcceptedDifference("[blending] | b | colour<=2 | r", unknown, error));
+  EXPECT_NE(error.find("unknown feature [blending]"), std::string::npos) << error;
   Comparison c;
   c.pixelDifference = {1, 2, 1, 2};
   c.pixelFlags.assign(4, 0);
-  c.pixelBlended = {1, 1, 0, 0};
+  c.pixelFeatures = {kFeatureBlend, kFeatureBlend | kFeatureLighting, kFeatureLighting, 0};
   const Attribution a = attribute(c, {&blend});
   EXPECT_EQ(a.rules[0].colour, 2u);
   EXPECT_EQ(a.unexplainedColourOneLsb, 1u);
@@ -1866,12 +1870,13 @@ TEST(AcceptedDifferences, BlendRulesExplainOnlyBlendedPixels) {
     i.colorBlendAttachments[0].srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
     i.colorBlendAttachments[0].dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
   };
-  const std::vector<uint8_t> mask = blendedPixels(customPlan(32, {opaque, glass}));
-  ASSERT_EQ(mask.size(), 32u * 32u);
-  EXPECT_EQ(mask[10 * 32 + 10], 0);  // the opaque square only
-  EXPECT_EQ(mask[10 * 32 + 20], 1);  // under the glass
-  EXPECT_EQ(mask[2 * 32 + 2], 0);    // nothing drawn
-  EXPECT_TRUE(blendedPixels(customPlan(32, {opaque})).empty());
+  scene::FramePlan plan = customPlan(32, {opaque, glass});
+  plan.pipelines[0].shaders = scene::ShaderPair::Phong;  // the square lights, the glass does not
+  const std::vector<uint16_t> f = featurePixels(plan);
+  ASSERT_EQ(f.size(), 32u * 32u);
+  EXPECT_EQ(f[10 * 32 + 10], kFeatureLighting | kFeatureUnorm8);                 // the square only
+  EXPECT_EQ(f[10 * 32 + 20], kFeatureLighting | kFeatureBlend | kFeatureUnorm8);  // the glass, and the square through it
+  EXPECT_EQ(f[2 * 32 + 2], kFeatureUnorm8);                                      // nothing drawn
 }
 
 }  // namespace

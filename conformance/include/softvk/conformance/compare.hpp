@@ -42,9 +42,10 @@ struct Comparison {
   // the mismatch kinds below, for attributing each mismatch to a rule.
   std::vector<uint8_t> pixelDifference;
   std::vector<uint8_t> pixelFlags;
-  // Per pixel, when the caller set it (blendedPixels): 1 where the final
-  // colour came from a blended draw; the [blend] rules explain only those.
-  std::vector<uint8_t> pixelBlended;
+  // Per pixel, when the caller set it (featurePixels): the Feature bits of
+  // the draw that wrote it last (and, blended, of what shows through); a
+  // rule listed under features explains only pixels with one of them.
+  std::vector<uint16_t> pixelFeatures;
   std::vector<uint8_t> pixelCovered;  // 1 where both cover
   // Per pixel, when the caller set it (the oracle's atThreshold): 1 where
   // the shading compared a quantity with a threshold it lies at; the
@@ -80,10 +81,37 @@ CoverageImages renderCoverage(const scene::FramePlan& plan, const LavapipeOption
 // from depth < 1.
 Comparison compareRenders(const scene::RenderOutput& a, const scene::RenderOutput& b, const CoverageImages* coverage = nullptr);
 
-// Which pixels of `plan`'s image a blended draw wrote last, in some
-// channel: the main pass drawn on softvk with each draw's colour replaced
-// by 1 (blended) or 0 in every channel, blending off, the write masks and
-// the depth state kept. Empty when the plan blends nothing.
-std::vector<uint8_t> blendedPixels(const scene::FramePlan& plan);
+// The plan features that accepted differences name in brackets, as bits.
+enum Feature : uint16_t {
+  kFeatureBlend = 1 << 0,          // [blend]: blending on an 8-bit UNORM or sRGB target
+  kFeatureLinearFilter = 1 << 1,   // [linear-filter]: a texture filtered linearly
+  kFeatureMipmaps = 1 << 2,        // [mipmaps]: linear between mip levels
+  kFeatureSrgbTexture = 1 << 3,    // [srgb-texture]
+  kFeatureLighting = 1 << 4,       // [lighting]: a shader pair that lights
+  kFeatureCel = 1 << 5,            // [cel]
+  kFeatureShadows = 1 << 6,        // [shadows]: shadow-map lookups in the colour pass
+  kFeatureUnorm8 = 1 << 8,         // [unorm8]: the image is 8-bit UNORM or sRGB (every pixel)
+  kFeatureD24 = 1 << 9,            // [d24]: the main depth is D24 (every pixel)
+};
+struct FeatureName {
+  uint16_t bit;
+  const char* name;
+};
+inline constexpr FeatureName kFeatureNames[] = {
+    {kFeatureBlend, "[blend]"},         {kFeatureLinearFilter, "[linear-filter]"}, {kFeatureMipmaps, "[mipmaps]"},
+    {kFeatureSrgbTexture, "[srgb-texture]"}, {kFeatureUnorm8, "[unorm8]"},     {kFeatureD24, "[d24]"},
+    {kFeatureLighting, "[lighting]"},   {kFeatureCel, "[cel]"},                    {kFeatureShadows, "[shadows]"}};
+
+// The features of the whole frame (its image and depth formats), and of one
+// draw of its main pass (with the frame's).
+uint16_t frameFeatures(const scene::FramePlan& plan);
+uint16_t drawFeatures(const scene::FramePlan& plan, const scene::PlanDraw& draw);
+
+// Per pixel of `plan`'s image, the features of the draw that wrote it last,
+// ORed with those of what a blended draw shows through, and the frame's:
+// the main pass drawn twice more on softvk, each draw in a colour whose
+// channels are four of its feature bits, blended draws with MAX, the write
+// masks and the depth state kept. Empty when the plan has no pass.
+std::vector<uint16_t> featurePixels(const scene::FramePlan& plan);
 
 }  // namespace softvk::conformance

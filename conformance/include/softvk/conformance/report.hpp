@@ -30,7 +30,7 @@ struct AcceptedDifference {
   bool coverage = false;   // pixels covered by one driver only
   bool stencil = false;    // stencil values
   double maxShare = 1.0;   // share<=X%: explains at most this share of the image's pixels
-  bool blendKeyed = false; // listed under [blend]: explains only blended pixels where Comparison::pixelBlended is known
+  uint16_t features = 0;   // its bracketed features: it explains only pixels with one of them, where Comparison::pixelFeatures is known
   bool atThreshold = false; // at-threshold: explains only pixels the oracle shows at a threshold (Comparison::pixelAtThreshold), none when unknown
   uint32_t line = 0;       // in the file
 };
