@@ -385,14 +385,11 @@ TEST_P(ModeTest, BunnyInEveryMode) {
   scene::Scene s = scene::meshScene((kData / "meshes/stanford_bunny/bun_zipper.ply").string(), GetParam());
   s.image = {256, 256, VK_FORMAT_R8G8B8A8_UNORM, {0, 0, 0, 1}};
   const DriverPair r = runScene(s, std::string("bunny-") + scene::shadingModeName(GetParam()), GetParam());
-  const double covered = double(std::max<uint64_t>(r.c.coveredBoth, 1));
-  EXPECT_LE(double(r.c.coverageMismatches) / covered, 1e-3);
-  // Unlit, constant, flat and Gouraud within 1 LSB everywhere; Phong and cel
-  // (per-pixel pow, bands) within 1 LSB on 99.5% of covered pixels.
-  const scene::ShadingMode m = GetParam();
-  const bool exact = m == scene::ShadingMode::Constant || m == scene::ShadingMode::Flat || m == scene::ShadingMode::Gouraud ||
-                     m == scene::ShadingMode::Wireframe || m == scene::ShadingMode::HiddenLine;
-  EXPECT_GE(r.c.withinOneLsbShareOfCovered(), exact ? 0.999 : 0.995);
+  // Every mode: the same coverage (lines included, from the coverage pass)
+  // and every pixel within 1 LSB of lavapipe running the GLSL twins.
+  EXPECT_EQ(r.c.coverageMismatches, 0u);
+  EXPECT_LE(r.c.maxDifference, 1.0);
+  EXPECT_GT(r.c.coveredBoth, 20000u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, ModeTest,
@@ -677,6 +674,51 @@ DrawSpec counted(std::vector<Primitive> primitives, std::function<void(GraphicsP
     if (state) state(i);
   };
   return d;
+}
+
+// dEQP-VK.rasterization.fill_rules-style: quads of two triangles sharing a
+// diagonal, each adding 1/255, so a pixel on a shared edge counted twice or
+// missed shows. basic: rotated quads at fractional positions; reverse: the
+// same wound clockwise; clipped-full: quads larger than the target;
+// clipped-partly: quads half outside it; projected: quads with w from 0.4
+// to 3. Both drivers agree, and no pixel is counted twice.
+TEST(Conformance, FillRules) {
+  const Mat4<float> projection = scene::perspective(1.2f, 1.0f, 0.1f, 50.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+  for (const char* variant : {"basic", "reverse", "clipped-full", "clipped-partly", "projected"}) {
+    const std::string v = variant;
+    std::mt19937 rng(v.size() * 7919u);
+    std::uniform_real_distribution<float> angle(0.0f, 6.2831853f), centre(-0.7f, 0.7f), size(0.05f, 0.4f);
+    std::vector<Primitive> quads;
+    for (int k = 0; k < 40; ++k) {
+      const float a = angle(rng);
+      float cx = centre(rng), cy = centre(rng), r = size(rng);
+      if (v == "clipped-full") cx *= 0.2f, cy *= 0.2f, r = 2.5f + r;
+      if (v == "clipped-partly") cx = cx > 0 ? 0.95f : -0.95f, r *= 1.5f;
+      Vec3<float> c[4];
+      for (int i = 0; i < 4; ++i) {
+        const float t = a + 1.5707963f * float(i);
+        c[i] = {cx + r * std::cos(t), cy + r * std::sin(t), 0.5f};
+        if (v == "projected") {
+          const float depth = 0.4f + 2.6f * float(i) / 3.0f;  // eye-space distance
+          c[i] = {c[i].x * depth * 0.7f, c[i].y * depth * 0.7f, -depth};
+        }
+      }
+      if (v == "reverse") std::swap(c[1], c[3]);
+      quads.push_back({{c[0], c[1], c[2], c[0], c[2], c[3]}});
+    }
+    DrawSpec d = counted(quads, {});
+    const bool projected = v == "projected";
+    const DriverPair r = runBoth(customPlan(128, {d}, projected ? projection : Mat4<float>::identity()), "fill-" + v);
+    EXPECT_EQ(r.c.coverageMismatches, 0u) << v;
+    EXPECT_LE(r.c.maxDifference, 1.0) << v;  // sums of overlapping quads: lavapipe-8bit-blend
+    EXPECT_GT(r.c.coveredBoth, 2000u) << v;
+    ASSERT_TRUE(r.ours.ok);
+    if (v == "clipped-full") {  // every pixel covered, by each quad once
+      const auto first = std::to_integer<int>(r.ours.color[0]);
+      EXPECT_EQ(first, 40) << v;
+      for (size_t i = 0; i < r.ours.color.size(); i += 4) EXPECT_EQ(std::to_integer<int>(r.ours.color[i]), first) << v << " pixel " << i / 4;
+    }
+  }
 }
 
 // Static viewports and scissors (the pipeline's, not dynamic): viewports at
