@@ -311,7 +311,7 @@ TEST(Rasterizer, CullingFollowsFacing) {
 }
 
 TEST(Rasterizer, PointsFollowLavapipeSquareRule) {
-  // LAVAPIPE-RULES.md §4.7: size 2.5 at (8.25, 8.75) covers columns 7-8, rows 7-9.
+  // docs/lavapipe-rules.md §4.7: size 2.5 at (8.25, 8.75) covers columns 7-8, rows 7-9.
   Record p = windowVertex(8.25f, 8.75f);
   p.v[kPointSize] = 2.5f;
   PrimitiveSetup s;

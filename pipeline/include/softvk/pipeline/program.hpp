@@ -6,7 +6,7 @@
 // Per quad the fragment entry point interpolates z, 1/w and the varyings
 // (a = fma(dady, y, fma(dadx, x, A0)), x and y from each plane's origin,
 // setup.hpp; smooth values multiplied by 1/(interpolated 1/w),
-// LAVAPIPE-RULES.md §3.6), runs the depth/stencil test
+// docs/lavapipe-rules.md §3.6), runs the depth/stencil test
 // before the shader unless the shader may discard, runs the shader on the
 // whole quad (helper lanes included), and hands covered lanes to the output
 // merger. The shader runs on two quads at once (QuadPair: 8 lanes, one

@@ -8,7 +8,7 @@
 // where c_i already carries the top-left bias (left and top edges inclusive).
 // Zero-area triangles are dropped. Attribute planes a = A0 + dadx·x + dady·y
 // are set up in float from the unsnapped positions, in lavapipe's operation
-// order (LAVAPIPE-RULES.md §3.5), but not all from the same origin:
+// order (docs/lavapipe-rules.md §3.5), but not all from the same origin:
 // - depth (z) from pixel (0, 0), as lavapipe: x = px, y = py, so stored
 //   depth is lavapipe's bit for bit;
 // - 1/w and the varyings from the primitive's origin pixel, the first of
@@ -93,7 +93,7 @@ struct SetupContext {
   PixelRect drawRect;  // framebuffer ∩ scissor ∩ viewport rectangle
 };
 
-// The pixel rectangle lavapipe allows for viewport 0 (LAVAPIPE-RULES.md §3.3).
+// The pixel rectangle lavapipe allows for viewport 0 (docs/lavapipe-rules.md §3.3).
 PixelRect viewportRect(const VkViewport& vp);
 
 // Snap one window coordinate: RNE((x_f - 0.5)·256), for |x_f| < 2^22 (the

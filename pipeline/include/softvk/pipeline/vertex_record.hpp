@@ -6,7 +6,7 @@
 //   [8]     point size
 //   [9..]   the varyings, one float each
 // The viewport transform is "Controlling the Viewport": x_f = (p_x/2)·x_d +
-// o_x. It is evaluated as lavapipe does (LAVAPIPE-RULES.md §3.1/3.2): the
+// o_x. It is evaluated as lavapipe does (docs/lavapipe-rules.md §3.1/3.2): the
 // vertex stage's path fuses the multiply-add, the clipper's does not.
 #pragma once
 
