@@ -24,6 +24,7 @@
 #include "softvk/scene/image_file.hpp"
 #include "softvk/scene/plan.hpp"
 #include "softvk/scene/scene.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 #include "softvk/scene/scene_file.hpp"
 #include "softvk/softvk.hpp"
 
@@ -41,7 +42,7 @@ int render(const std::string& input, const std::string& output, const std::strin
   if (!mode.empty()) {
     modeOverride = scene::parseShadingMode(mode);
     if (!modeOverride) {
-      std::fprintf(stderr, "softvk render: unknown mode '%s' (wireframe, hidden-line, constant, flat, gouraud, phong, cel)\n", mode.c_str());
+      std::fprintf(stderr, "softvk render: unknown mode '%s' (%s)\n", mode.c_str(), scene::shadingModeList().c_str());
       return 2;
     }
   }
@@ -163,7 +164,7 @@ int compare(const CompareArgs& a) {
   }
   std::optional<scene::ShadingMode> modeOverride;
   if (!mode.empty() && !(modeOverride = scene::parseShadingMode(mode))) {
-    std::fprintf(stderr, "softvk compare: unknown mode '%s'\n", mode.c_str());
+    std::fprintf(stderr, "softvk compare: unknown mode '%s' (%s)\n", mode.c_str(), scene::shadingModeList().c_str());
     return 2;
   }
   conformance::Tolerance tol;
@@ -318,7 +319,7 @@ int main(int argc, char** argv) {
   r->add_option("-o,--output", output, "PNG to write")->capture_default_str();
   r->add_option("--depth", depthOut, "also write the depth buffer as PFM");
   r->add_option("--size", size, "image size WxH (overrides the scene's)");
-  r->add_option("--mode", mode, "shading mode for every object: wireframe, hidden-line, constant, flat, gouraud, phong, cel");
+  r->add_option("--mode", mode, "shading mode for every object: " + scene::shadingModeList());
   r->add_option("--threads", threads, "worker threads (0: synchronous)")->capture_default_str()->check(CLI::Range(0u, 64u));
   app.add_subcommand("info", "Print the device's properties and limits");
   std::string renderLod = "exact";
@@ -329,7 +330,7 @@ int main(int argc, char** argv) {
   CLI::App* c = app.add_subcommand("compare", "Render scenes on softvk and on lavapipe and compare them");
   c->add_option("scenes", ca.inputs, "scene files, PLY files, or 'demo'")->required();
   c->add_option("--report", ca.reportDir, "folder for report.html, report.json and the images")->capture_default_str();
-  c->add_option("--mode", ca.mode, "shading mode for every object");
+  c->add_option("--mode", ca.mode, "shading mode for every object: " + scene::shadingModeList());
   c->add_option("--threads", ca.threads, "worker threads for both drivers")->capture_default_str()->check(CLI::Range(0u, 64u));
   c->add_flag("--validation", ca.validation, "run lavapipe under the Khronos validation layer (errors fail the scene)");
   c->add_option("--min-within-1lsb", ca.minWithin, "tolerance: share of covered pixels within 1 LSB")->capture_default_str();

@@ -8,6 +8,7 @@
 #include <functional>
 
 #include "softvk/scene/image_file.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 
 namespace softvk::conformance {
 namespace {
@@ -181,10 +182,8 @@ uint16_t drawFeatures(const scene::FramePlan& plan, const scene::PlanDraw& d) {
   for (const VkPipelineColorBlendAttachmentState& a : p.info.colorBlendAttachments) {
     if (a.blendEnable && unorm8(plan.image.format)) f |= kFeatureBlend;
   }
-  if (p.shaders != scene::ShaderPair::Unlit && p.shaders != scene::ShaderPair::Constant && p.shaders != scene::ShaderPair::Shadow) {
-    f |= kFeatureLighting;
-  }
-  if (p.shaders == scene::ShaderPair::Cel) f |= kFeatureCel;
+  if (scene::shaderPairInfo(p.shaders).lights) f |= kFeatureLighting;
+  if (scene::shaderPairInfo(p.shaders).bands) f |= kFeatureCel;
   if (p.shadows && p.shaders != scene::ShaderPair::Shadow) f |= kFeatureShadows;
   for (int t : plan.objects[d.object].textures) {
     if (t < 0 || size_t(t) >= plan.textures.size()) continue;

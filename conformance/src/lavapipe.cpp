@@ -14,6 +14,7 @@
 
 #include "softvk/conformance/spirv.hpp"
 #include "softvk/pipeline/format.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 
 namespace softvk::conformance {
 namespace {
@@ -503,17 +504,9 @@ class Driver {
   }
 
   std::pair<const char*, const char*> twinNames(scene::ShaderPair p) const {
-    if (p == scene::ShaderPair::Gouraud && !scene::anyShadowingLight(plan_)) return {"gouraud_unshadowed.vert", "gouraud_unshadowed.frag"};
-    switch (p) {
-      case scene::ShaderPair::Unlit: return {"surface.vert", "unlit.frag"};
-      case scene::ShaderPair::Constant: return {"constant.vert", "flat.frag"};
-      case scene::ShaderPair::Flat: return {"flat.vert", "flat.frag"};
-      case scene::ShaderPair::Gouraud: return {"gouraud.vert", "gouraud.frag"};
-      case scene::ShaderPair::Phong: return {"surface.vert", "phong.frag"};
-      case scene::ShaderPair::Cel: return {"surface.vert", "cel.frag"};
-      case scene::ShaderPair::Shadow: return {"shadow.vert", "shadow.frag"};
-    }
-    return {"", ""};
+    const scene::ShaderPairInfo& i = scene::shaderPairInfo(p);
+    if (i.unshadowedVertexTwin != nullptr && !scene::anyShadowingLight(plan_)) return {i.unshadowedVertexTwin, i.unshadowedFragmentTwin};
+    return {i.vertexTwin, i.fragmentTwin};
   }
 
   // softvk's create-info, field by field, as Vulkan's.

@@ -11,6 +11,7 @@
 #include "softvk/conformance/blend_reference.hpp"
 #include "softvk/pipeline/format.hpp"
 #include "softvk/pipeline/vertex_record.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 #include "softvk/shaders/shading.hpp"
 
 namespace softvk::conformance {
@@ -163,18 +164,8 @@ class Reference {
   }
 
   template <class F>
-  void withShaders(const PlanPipeline& pp, F f) {
-    switch (pp.shaders) {
-      case ShaderPair::Unlit: return f(shaders::SurfaceVS{}, shaders::UnlitFS{});
-      case ShaderPair::Constant: return f(shaders::ConstantVS{}, shaders::FlatFS{});
-      case ShaderPair::Flat: return f(shaders::FlatVS{pp.shadows}, shaders::FlatFS{});
-      case ShaderPair::Gouraud:  // as the renderer: each vertex clamped when no light casts shadows
-        if (!scene::anyShadowingLight(plan_)) return f(shaders::GouraudUnshadowedVS{}, shaders::GouraudFS{pp.shadows});
-        return f(shaders::GouraudVS{}, shaders::GouraudFS{pp.shadows});
-      case ShaderPair::Phong: return f(shaders::SurfaceVS{}, shaders::PhongFS{pp.shadows});
-      case ShaderPair::Cel: return f(shaders::SurfaceVS{}, shaders::CelFS{pp.shadows});
-      case ShaderPair::Shadow: return f(shaders::ShadowVS{}, shaders::ShadowFS{});
-    }
+  void withShaders(const PlanPipeline& pp, F f) {  // the renderer's functors (textured vertex stage)
+    scene::visitShaderPair(pp, scene::anyShadowingLight(plan_), [&](auto vs, auto, auto fs) { f(vs, fs); });
   }
 
   void draw(const PlanPass& pass, const scene::PlanDraw& d, Target& t) {

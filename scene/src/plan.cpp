@@ -1,6 +1,7 @@
 // Frame plans (plan.hpp): a Scene turned into data, passes and pipeline
 // states that any executor can run.
 #include "softvk/scene/plan.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -127,21 +128,12 @@ PlanPipeline makePipeline(const PipelineKey& key, VkFormat colorFormat) {
     info.rasterization.depthBiasSlopeFactor = 1.0f;
   }
   info.colorBlendAttachments = {blend};
-  switch (key.mode) {
-    case ShadingMode::Wireframe:
-    case ShadingMode::HiddenLine:
-      if (key.variant == 0) {
-        info.rasterization.polygonMode = VK_POLYGON_MODE_LINE;
-        if (key.mode == ShadingMode::HiddenLine) info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
-      }
-      p.shaders = ShaderPair::Unlit;
-      break;
-    case ShadingMode::Constant: p.shaders = ShaderPair::Constant; break;
-    case ShadingMode::Flat: p.shaders = ShaderPair::Flat; break;
-    case ShadingMode::Gouraud: p.shaders = ShaderPair::Gouraud; break;
-    case ShadingMode::Phong: p.shaders = ShaderPair::Phong; break;
-    case ShadingMode::Cel: p.shaders = ShaderPair::Cel; break;
+  const bool lines = key.mode == ShadingMode::Wireframe || key.mode == ShadingMode::HiddenLine;
+  if (lines && key.variant == 0) {
+    info.rasterization.polygonMode = VK_POLYGON_MODE_LINE;
+    if (key.mode == ShadingMode::HiddenLine) info.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
   }
+  p.shaders = shadingModeInfo(key.mode).pair;
   return p;
 }
 
@@ -348,19 +340,6 @@ class Planner {
 };
 
 }  // namespace
-
-const char* shaderPairName(ShaderPair p) {
-  switch (p) {
-    case ShaderPair::Unlit: return "unlit";
-    case ShaderPair::Constant: return "constant";
-    case ShaderPair::Flat: return "flat";
-    case ShaderPair::Gouraud: return "gouraud";
-    case ShaderPair::Phong: return "phong";
-    case ShaderPair::Cel: return "cel";
-    case ShaderPair::Shadow: return "shadow";
-  }
-  return "?";
-}
 
 PlanResult buildPlan(const Scene& scene, const RenderOptions& options) {
   PlanResult r;

@@ -7,6 +7,7 @@
 
 #include "softvk/readback.hpp"
 #include "softvk/scene/plan.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 #include "softvk/shaders/shading.hpp"
 #include "softvk/softvk.hpp"
 
@@ -237,29 +238,11 @@ class Executor {
       GraphicsPipelineCreateInfo info = pp.info;
       info.layout = layout_;
       Pipeline p;
-      Result r = Result::ErrorValidation;
       // Without texture stages the vertex stage without texture coordinates
       // gives the same image with less to interpolate.
-      auto create = [&](auto texturedVS, auto untexturedVS, auto fs) {
-        return pp.texCoords ? d.createGraphicsPipeline(info, texturedVS, fs, &p)
-                            : d.createGraphicsPipeline(info, untexturedVS, fs, &p);
-      };
-      switch (pp.shaders) {
-        case ShaderPair::Unlit: r = create(shaders::SurfaceVS{}, shaders::SurfaceUntexturedVS{}, shaders::UnlitFS{}); break;
-        case ShaderPair::Constant: r = create(shaders::ConstantVS{}, shaders::ConstantUntexturedVS{}, shaders::FlatFS{}); break;
-        case ShaderPair::Flat:
-          r = create(shaders::FlatVS{pp.shadows}, shaders::FlatUntexturedVS{pp.shadows}, shaders::FlatFS{});
-          break;
-        case ShaderPair::Gouraud:
-          // Without shadowing lights the compact varyings give the same image, faster.
-          r = anyShadowingLight(plan_)
-                  ? create(shaders::GouraudVS{}, shaders::GouraudUntexturedVS{}, shaders::GouraudFS{pp.shadows})
-                  : create(shaders::GouraudUnshadowedVS{}, shaders::GouraudUnshadowedUntexturedVS{}, shaders::GouraudFS{pp.shadows});
-          break;
-        case ShaderPair::Phong: r = create(shaders::SurfaceVS{}, shaders::SurfaceUntexturedVS{}, shaders::PhongFS{pp.shadows}); break;
-        case ShaderPair::Cel: r = create(shaders::SurfaceVS{}, shaders::SurfaceUntexturedVS{}, shaders::CelFS{pp.shadows}); break;
-        case ShaderPair::Shadow: r = d.createGraphicsPipeline(info, shaders::ShadowVS{}, shaders::ShadowFS{}, &p); break;
-      }
+      const Result r = visitShaderPair(pp, anyShadowingLight(plan_), [&](auto texturedVS, auto untexturedVS, auto fs) {
+        return pp.texCoords ? d.createGraphicsPipeline(info, texturedVS, fs, &p) : d.createGraphicsPipeline(info, untexturedVS, fs, &p);
+      });
       check(d, r, "createGraphicsPipeline");
       pipelines_.push_back(p);
     }

@@ -3,27 +3,24 @@
 #include <numbers>
 
 #include "softvk/scene/scene.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 
 namespace softvk::scene {
 
 namespace {
-constexpr std::pair<ShadingMode, const char*> kModes[] = {
-    {ShadingMode::Wireframe, "wireframe"}, {ShadingMode::HiddenLine, "hidden-line"}, {ShadingMode::Constant, "constant"},
-    {ShadingMode::Flat, "flat"},           {ShadingMode::Gouraud, "gouraud"},         {ShadingMode::Phong, "phong"},
-    {ShadingMode::Cel, "cel"}};
 float radians(float deg) { return deg * std::numbers::pi_v<float> / 180.0f; }
 }  // namespace
 
 const char* shadingModeName(ShadingMode m) {
-  for (const auto& [mode, name] : kModes) {
-    if (mode == m) return name;
+  for (const ShadingModeInfo& i : kShadingModes) {
+    if (i.mode == m) return i.name;
   }
   return "?";
 }
 
 std::optional<ShadingMode> parseShadingMode(const std::string& name) {
-  for (const auto& [mode, n] : kModes) {
-    if (name == n) return mode;
+  for (const ShadingModeInfo& i : kShadingModes) {
+    if (name == i.name) return i.mode;
   }
   return std::nullopt;
 }

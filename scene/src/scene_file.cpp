@@ -1,6 +1,7 @@
 // Scene file parser (docs/scene-format.md): JSON to Scene, with errors that
 // name the field path.
 #include "softvk/scene/scene_file.hpp"
+#include "softvk/scene/shader_pairs.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -275,7 +276,7 @@ Scene parseScene(const json& j, const std::string& baseDir) {
       });
       field(v[i], q, "mode", [&](const json& x, const std::string& r) {
         const auto m = parseShadingMode(string(x, r));
-        if (!m) fail(r, "unknown mode " + describe(x) + " (expected wireframe, hidden-line, constant, flat, gouraud, phong or cel)");
+        if (!m) fail(r, "unknown mode " + describe(x) + " (expected one of " + shadingModeList() + ")");
         o.mode = *m;
       });
       field(v[i], q, "cull", [&](const json& x, const std::string& r) { o.cull = boolean(x, r); });

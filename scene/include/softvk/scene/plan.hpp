@@ -22,9 +22,8 @@
 namespace softvk::scene {
 
 // The shader pairs a plan can use; each has a functor pair in shaders/ and
-// GLSL twins in shaders/glsl/ with the same name.
+// GLSL twins in shaders/glsl/, listed in shader_pairs.hpp.
 enum class ShaderPair : uint8_t { Unlit, Constant, Flat, Gouraud, Phong, Cel, Shadow };
-const char* shaderPairName(ShaderPair p);
 
 // Vertex layout of every plan mesh (binding 0) and of flat shading's
 // triangle corners (binding 1).
