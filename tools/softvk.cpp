@@ -298,10 +298,8 @@ int info() {
   std::printf("pointSizeRange            [%g, %g]\n", l.pointSizeRange[0], l.pointSizeRange[1]);
   std::printf("strictLines               %s\n", l.strictLines ? "true" : "false");
   std::printf("formats:");
-  for (VkFormat f : {VK_FORMAT_R8G8B8A8_UNORM, VK_FORMAT_R8G8B8A8_SRGB, VK_FORMAT_B8G8R8A8_UNORM, VK_FORMAT_B8G8R8A8_SRGB,
-                     VK_FORMAT_R32G32B32A32_SFLOAT, VK_FORMAT_R16G16B16A16_SFLOAT, VK_FORMAT_R32_SFLOAT, VK_FORMAT_D32_SFLOAT,
-                     VK_FORMAT_D16_UNORM, VK_FORMAT_D24_UNORM_S8_UINT}) {
-    std::printf(" %s", std::string(formatName(f)).c_str());
+  for (const FormatInfo& f : supportedFormats()) {
+    if (f.renderable) std::printf(" %s", std::string(f.name).c_str());
   }
   std::printf("\n");
   return 0;

@@ -93,6 +93,8 @@ const std::array<const FormatInfo*, kDirectFormats>& directFormats() {
 }
 }  // namespace
 
+std::span<const FormatInfo> supportedFormats() { return kFormats; }
+
 const FormatInfo& formatInfo(VkFormat format) {
   const auto index = static_cast<uint32_t>(format);
   if (index < kDirectFormats) return *directFormats()[index];

@@ -1,6 +1,7 @@
 // Scene file parser (docs/scene-format.md): JSON to Scene, with errors that
 // name the field path.
 #include "softvk/scene/scene_file.hpp"
+#include "softvk/pipeline/format.hpp"
 #include "softvk/scene/shader_pairs.hpp"
 
 #include <cmath>
@@ -89,6 +90,18 @@ E choice(const json& j, const std::string& path, std::initializer_list<std::pair
   for (const auto& [name, value] : options) {
     if (s == name) return value;
     list += std::string(list.empty() ? "" : ", ") + name;
+  }
+  fail(path, "unknown value \"" + s + "\" (expected one of: " + list + ")");
+}
+
+// An image format: a four-component colour format softvk renders to.
+VkFormat imageFormat(const json& j, const std::string& path) {
+  const std::string s = string(j, path);
+  std::string list;
+  for (const FormatInfo& f : supportedFormats()) {
+    if (f.klass != FormatClass::Color || f.components != 4 || !f.renderable) continue;
+    if (s == f.name) return f.format;
+    list += (list.empty() ? "" : ", ") + std::string(f.name);
   }
   fail(path, "unknown value \"" + s + "\" (expected one of: " + list + ")");
 }
@@ -197,10 +210,7 @@ Scene parseScene(const json& j, const std::string& baseDir) {
     field(v, p, "width", [&](const json& x, const std::string& q) { s.image.width = integer(x, q, 1, 16384); });
     field(v, p, "height", [&](const json& x, const std::string& q) { s.image.height = integer(x, q, 1, 16384); });
     field(v, p, "format", [&](const json& x, const std::string& q) {
-      s.image.format = choice<VkFormat>(x, q, {{"R8G8B8A8_UNORM", VK_FORMAT_R8G8B8A8_UNORM}, {"R8G8B8A8_SRGB", VK_FORMAT_R8G8B8A8_SRGB},
-                                               {"B8G8R8A8_UNORM", VK_FORMAT_B8G8R8A8_UNORM}, {"B8G8R8A8_SRGB", VK_FORMAT_B8G8R8A8_SRGB},
-                                               {"R16G16B16A16_SFLOAT", VK_FORMAT_R16G16B16A16_SFLOAT},
-                                               {"R32G32B32A32_SFLOAT", VK_FORMAT_R32G32B32A32_SFLOAT}});
+      s.image.format = imageFormat(x, q);
     });
     field(v, p, "clear", [&](const json& x, const std::string& q) { s.image.clear = vec4(x, q, 0, 1); });
   });

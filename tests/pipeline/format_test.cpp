@@ -6,6 +6,11 @@
 #include <cstring>
 #include <random>
 
+#include <cctype>
+#include <string>
+#include <vulkan/vulkan_format_traits.hpp>
+#include <vulkan/vulkan_to_string.hpp>
+
 #include "softvk/pipeline/format.hpp"
 
 namespace softvk {
@@ -140,6 +145,32 @@ TEST(Format, VertexAttributesFillMissingComponents) {
   const Vec4<float> c = loadAttribute(VK_FORMAT_R8G8B8A8_UNORM, reinterpret_cast<const std::byte*>(rgba));
   EXPECT_FLOAT_EQ(c.y, 0.2f);
   EXPECT_EQ(c.z, 1.0f);
+}
+
+// softvk's format table agrees with Vulkan-Headers' format traits: the
+// name, the texel size, the component count and bits, the numeric type.
+TEST(FormatTable, AgreesWithVulkanHeaders) {
+  auto folded = [](std::string_view s) {
+    std::string out;
+    for (char c : s) {
+      if (c != '_') out += char(std::tolower(static_cast<unsigned char>(c)));
+    }
+    return out;
+  };
+  const char* numeric[] = {"UNORM", "SRGB", "SFLOAT", "UINT"};
+  ASSERT_GE(supportedFormats().size(), 10u);
+  for (const FormatInfo& f : supportedFormats()) {
+    const auto vf = static_cast<vk::Format>(f.format);
+    EXPECT_EQ(folded(f.name), folded(vk::to_string(vf))) << f.name;
+    EXPECT_EQ(f.texelBytes, vk::blockSize(vf)) << f.name;
+    const uint8_t components = vk::componentCount(vf);
+    EXPECT_EQ(f.components, components) << f.name;
+    EXPECT_EQ(f.componentBits, vk::componentBits(vf, 0)) << f.name;
+    EXPECT_STREQ(numeric[int(f.numeric)], vk::componentNumericFormat(vf, 0)) << f.name;
+    EXPECT_EQ(f.hasDepth, std::string(vk::componentName(vf, 0)) == "D") << f.name;
+    EXPECT_EQ(f.hasStencil, std::string(vk::componentName(vf, components - 1)) == "S") << f.name;
+    EXPECT_EQ(f.bgra, std::string(vk::componentName(vf, 0)) == "B") << f.name;
+  }
 }
 
 }  // namespace

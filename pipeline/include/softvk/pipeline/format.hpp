@@ -39,6 +39,10 @@ struct FormatInfo {
 
 // Info for any VkFormat; unsupported ones have klass == Unsupported.
 const FormatInfo& formatInfo(VkFormat format);
+// Every format softvk supports, one entry per use (R32_SFLOAT is a colour
+// and a vertex format): the one list the scene format, the CLI and the
+// tests read.
+std::span<const FormatInfo> supportedFormats();
 std::string_view formatName(VkFormat format);
 
 // ----------------------------------------------------- scalar conversions ---
