@@ -26,20 +26,17 @@ constexpr uint32_t kElementBlock = 65536;   // elements per index-fetch task
 constexpr uint32_t kMinPrimitiveChunk = 256;
 constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered before the back end runs (bounds the binned memory)
 // Back end: primitives ahead in a tile's bin whose set-up and planes it asks
-// for. Two is enough to cover a read from memory (a primitive of the bunny
-// takes about 180 ns in the back end), and every one of 1, 2 and 3 ran 1-1.5%
-// faster than 4 on two threads (bunny-gouraud, -flat, -phong; one thread
-// about the same): a line fetched too early may be gone from L1 again, which
-// the tile's own colour and depth (32 KiB together) fill.
+// for. A primitive's back-end work covers a read from memory, so a short
+// distance suffices; a line fetched too early may be gone from L1 again,
+// which the tile's own colour and depth (32 KiB together) fill.
 constexpr size_t kPrefetchAhead = 2;
 constexpr uint32_t kPrefetchRecords = 8;      // front end: primitives ahead whose vertex records it asks for
 constexpr uint32_t kPrefetchVertexRecordsAhead = 16;  // vertex stage: vertices ahead whose records it asks for, for writing
 // Front end: set-ups ahead of the last one whose planes' lines it asks for,
 // for writing (the set-ups themselves are streamed: Chunk::SetupList::push).
-// The back end of the previous flush read them on any worker; without it, a
-// write to a line another core holds waits for that core (2 threads:
-// sphere-1m 31.9 -> 28.5 ms, measured when set-ups and planes were both
-// prefetched). One worker: the lines are its own, and the prefetches cost 1.5%.
+// The back end of the previous flush read them on any worker, and a write to
+// a line another core holds waits for that core. With one worker the lines
+// are its own and the prefetches are not issued.
 constexpr size_t kPrefetchSetupsAhead = 16;
 
 // Asks for the cache lines of [p, p + bytes).
@@ -110,9 +107,8 @@ struct Chunk {
     // Appends a copy of `s`. stream: with streaming (non-temporal) stores,
     // whole cache lines written without first being read for ownership:
     // with more than one worker the lines were last read by whichever
-    // core's back end rasterized them, often the other one, and taking
-    // them back cost more than the back end's later read from memory
-    // (bunny-gouraud at two threads -2.5%, sphere-1m -3.8%). The task
+    // core's back end rasterized them, often another one, and taking them
+    // back costs more than the back end's later read from memory. The task
     // fences (_mm_sfence) before the back end reads them.
     void push(const PrimitiveSetup& s, bool stream) {
       blocks_.emplace_back();
@@ -634,8 +630,8 @@ void runBackEnd(WorkerPool& pool, const std::vector<std::unique_ptr<PendingDraw>
     // Tasks run column by column, worker w starting on the w-th share of
     // the columns (then helping with the others): each flush gives a worker
     // mostly the same tiles, whose targets the previous frame left in its
-    // own cache (the two cores of the benchmark machine pay about twice a
-    // local access for a line the other one wrote). Tiles that run at once
+    // own cache (a line another core wrote costs more to read than a local
+    // one). Tiles that run at once
     // share no cache lines of the targets (horizontal neighbours meet only
     // inside a row).
     const uint32_t tile = (task % tilesY) * tilesX + task / tilesY;
@@ -936,9 +932,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
             // other worker read them in the last frame's set-up, and a store
             // to a line it still holds waits for it to give its copy up. (A
             // line of codes, 64 slots, is nearly always read by both
-            // workers: without its prefetch the vertex stage ran 1.6 times
-            // faster on two threads than on one, with it 1.96, bunny-gouraud,
-            // when a code took 4 bytes.)
+            // workers.)
             if (fe.otherCores) {
               prefetchForWrite(sc.records.data(), (s + kPrefetchVertexRecordsAhead - recordBase) * recordBytes, 4 * recordBytes);
               prefetchForWrite(sc.clipCodes.data(), s + kPrefetchVertexRecordsAhead - recordBase, 4);
@@ -1009,7 +1003,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
         // a generated grid's do not) misses the cache on its records, half
         // of them written by the other worker: then fetch those of the
         // primitive a few ahead. For a local order the prefetches would be
-        // pure cost (sphere-1m, +6% at one thread).
+        // pure cost.
         const bool prefetch = scatteredSlots(primitiveSlots, first, end, pv);
         const size_t recordBytes = sizeof(float) * fe.stride;
         for (uint32_t p = first; p < end; ++p) {

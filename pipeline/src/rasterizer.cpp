@@ -124,8 +124,7 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
   }
   // N: the edge count (3 for triangles, 4 for lines and points) known to
   // the compiler, so the per-edge loops unroll and the edge values stay in
-  // registers (with n at run time they went through the stack: a fifth of
-  // bunny-gouraud's rasterizer time on one add).
+  // registers (with n known only at run time they go through the stack).
   auto walkQuadsOf = [&]<uint32_t N>(int32_t bx, int32_t by, int32_t xEnd, int32_t yEnd, const int64_t* base, bool inside, bool clipped) {
     auto regionMask = [&](int32_t qx, int32_t qy) {
       const uint32_t cols = (qx >= r.x0 && qx < r.x1 ? 0x5u : 0u) | (qx + 1 >= r.x0 && qx + 1 < r.x1 ? 0xau : 0u);

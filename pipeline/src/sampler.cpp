@@ -496,7 +496,7 @@ template <int K>
     _mm256_store_si256(reinterpret_cast<__m256i*>(bottom[k]), bottomOffsets[k]);
   }
   // Read back as scalar loads, not as extracts from the registers (which
-  // then spill under the register pressure here: measured slower).
+  // then spill under the register pressure here).
   asm("" : "+m"(top), "+m"(bottom));
   __m256 rgba[K][4];  // lane p's RGBA in the low half, lane p + 4's in the high half
   auto lanePair = [&]<int p>() __attribute__((always_inline)) {
@@ -798,9 +798,9 @@ namespace {
   // choices (+0 and -0 included: the same levels and filter, and a zero
   // weight either way), so the second is not made again, and λ = ±0 takes
   // the plan's. Each branch inlines the fast path: one choice passed twice
-  // stays in registers, where a copy of it selected by λ went through the
-  // stack (stored field by field, loaded whole: a store-forwarding stall
-  // measured at a tenth of this function's time).
+  // stays in registers, where a copy of it selected by λ would go through
+  // the stack (stored field by field, loaded whole: a store-forwarding
+  // stall).
   if (lambda1 == lambda0) {
     if (lambda0 == 0.0f) {
       if (served(plan.atZero)) return fast(plan.atZero, plan.atZero);

@@ -434,8 +434,8 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
   if (e.properties.empty()) {
     // Items without properties take no bytes, so the file's size does not
     // bound their count: nothing to read, and vertices or faces without
-    // properties are an error (found by the PLY fuzzer: a vertex element of
-    // 6.9e18 such items made the reader allocate without bound).
+    // properties are an error (else a huge declared count of such items
+    // would be allocated without bound).
     if (e.count > 0 && (vertex || face)) {
       return Failure{c.where() + "element '" + e.name + "' declares " + std::to_string(e.count) + " items but no properties"};
     }

@@ -199,8 +199,7 @@ template <class VS, class FS, bool kWide = false>
         TextureLookup<QuadPair> l;
         if (!fs.firstTexture(v, *job.resources, l)) return false;
         // In registers: compared as one 8-byte load, the two 4-byte fields
-        // just stored stalled store-to-load forwarding (a fifth of the
-        // stage's time in floor-trilinear).
+        // just stored would stall store-to-load forwarding.
         uint32_t set = l.set, binding = l.binding;
         asm("" : "+r"(set), "+r"(binding));
         if (k > 0 && (set != pre.set || binding != pre.binding || std::memcmp(&l.bias, &pre.bias, sizeof(float)) != 0)) return false;

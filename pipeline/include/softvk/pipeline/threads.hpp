@@ -8,15 +8,15 @@
 // images bit-identical for any worker count.
 //
 // The caller works instead of waiting: a pool thread that is slow to wake
-// (waking a sleeping CPU of a virtual machine has been seen to take a whole
-// 4 ms scheduler tick) only means fewer hands for that call, never a stall,
+// (waking a sleeping CPU of a virtual machine can take a scheduler tick)
+// only means fewer hands for that call, never a stall,
 // since the caller waits only for indices a pool thread already runs. Pool
 // threads spin a short while (kSpin) after a call before they sleep, so the
 // calls a frame makes one after the other find them awake.
 //
 // Why not oneTBB: a tbb::task_arena cannot run more threads than the
 // process-wide limit (hardware threads) without a global tbb::global_control,
-// so "7 workers" on this 2-core machine would silently be 2, and libtbb is not
+// so "7 workers" on a 2-core machine would silently be 2, and libtbb is not
 // built with ThreadSanitizer, whose clean runs the threaded tests require.
 #pragma once
 

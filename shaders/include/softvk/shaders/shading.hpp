@@ -280,9 +280,8 @@ struct ShadowVS {
 // ----------------------------------------------------------- fragment --
 //
 // The fragment stages' operator()s are always_inline: the pipeline's
-// fragment entry is [[gnu::flatten]], but GCC 12 still left a textured
-// stage out of line (once the texture stages were inlined into it), and
-// its lanes then went through memory (floor-trilinear 7% slower). A user
+// fragment entry is [[gnu::flatten]], but GCC can still leave a large
+// textured stage out of line, and its lanes then go through memory. A user
 // functor with a large body can do the same.
 
 // The unit normal for shading: the interpolated one, or (if it vanished) the
