@@ -128,15 +128,8 @@ class Reference {
         const uint32_t w = std::max(1u, t.image.width >> l), h = std::max(1u, t.image.height >> l);
         v.levels[l] = {t.image.levels[l].data(), w, h, size_t{w} * bytes, size_t{w} * h * bytes};
       }
-      SamplerState& s = samplers_[i];
-      s.magFilter = t.sampler.magFilter;
-      s.minFilter = t.sampler.minFilter;
-      s.mipmapMode = t.sampler.mipmapMode;
-      s.addressModeU = t.sampler.addressModeU;
-      s.addressModeV = t.sampler.addressModeV;
-      s.minLod = t.sampler.minLod;
-      s.maxLod = t.sampler.maxLod;
-      s.borderColor = t.sampler.borderColor;  // lodPrecision stays Exact: this is the reference
+      samplers_[i] = samplerState(t.sampler);
+      samplers_[i].lodPrecision = LodPrecision::Exact;  // this is the reference
     }
     frameRes_.sets[shaders::kFrameSet][0] = {DescriptorBinding::Kind::UniformBuffer,
                                              {reinterpret_cast<const std::byte*>(&plan_.frame), sizeof(plan_.frame)}, {}};

@@ -238,7 +238,14 @@ Result Device::createSampler(const SamplerCreateInfo& info, Sampler* sampler) {
                            ", mipLodBias = " + std::to_string(info.mipLodBias));
   }
   auto obj = std::make_unique<detail::SamplerObject>();
-  SamplerState& s = obj->state;
+  obj->state = samplerState(info);
+  std::lock_guard lock(core_->mutex);
+  *sampler = core_->samplers.add(std::move(obj));
+  return Result::Success;
+}
+
+SamplerState samplerState(const SamplerCreateInfo& info) {
+  SamplerState s;
   s.magFilter = info.magFilter;
   s.minFilter = info.minFilter;
   s.mipmapMode = info.mipmapMode;
@@ -251,9 +258,7 @@ Result Device::createSampler(const SamplerCreateInfo& info, Sampler* sampler) {
   s.compareOp = info.compareOp;
   s.borderColor = info.borderColor;
   s.lodPrecision = info.lodPrecision;
-  std::lock_guard lock(core_->mutex);
-  *sampler = core_->samplers.add(std::move(obj));
-  return Result::Success;
+  return s;
 }
 
 Result Device::destroySampler(Sampler sampler) {

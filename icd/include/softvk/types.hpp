@@ -115,6 +115,11 @@ struct SamplerCreateInfo {
   VkBorderColor borderColor = VK_BORDER_COLOR_FLOAT_TRANSPARENT_BLACK;
   LodPrecision lodPrecision = LodPrecision::Exact;  // softvk extension (pipeline/state.hpp)
 };
+// The pipeline's sampler state for `info` (every field the sampler reads;
+// addressModeW has no effect on 2D images). Include
+// softvk/pipeline/sampler.hpp to call it.
+struct SamplerState;
+SamplerState samplerState(const SamplerCreateInfo& info);
 
 // ------------------------------------------------------------- descriptors --
 
