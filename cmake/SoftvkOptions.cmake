@@ -20,6 +20,10 @@ set(SOFTVK_ARCH "x86-64-v3" CACHE STRING
     "Target ISA passed to -march: x86-64-v3 (AVX2, FMA; the default), x86-64-v4 (AVX-512), native, or empty for the compiler's baseline")
 if(NOT SOFTVK_ARCH STREQUAL "")
   target_compile_options(softvk_build_options INTERFACE -march=${SOFTVK_ARCH})
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  # Without AVX, GCC warns that 32-byte vector arguments change the ABI;
+  # every softvk object is built with the same flags, so nothing mixes them.
+  target_compile_options(softvk_build_options INTERFACE -Wno-psabi)
 endif()
 
 if(SOFTVK_SANITIZE STREQUAL "address")

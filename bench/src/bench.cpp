@@ -283,6 +283,11 @@ double coreRoundTripNs() {
 // round trip does not show and which slows any two-thread figure; the
 // probe runs at the start (Machine::cpuMs) and before and after each scene
 // (Row::cpuBefore, cpuAfter). Empty with fewer than two CPUs.
+#if defined(__AVX__)
+constexpr int kProbeVectorBytes = 32;
+#else
+constexpr int kProbeVectorBytes = 16;
+#endif
 std::vector<double> cpuSpeedMs() {
   int cpus[2];
   if (!firstTwoCpus(cpus)) return {};
@@ -291,7 +296,8 @@ std::vector<double> cpuSpeedMs() {
     double ms = 0;
     std::thread t([&] {
       pinThisThread(cpu);
-      typedef float V __attribute__((vector_size(32)));
+      // One register of the build's widest vectors (16 bytes without AVX).
+      typedef float V __attribute__((vector_size(kProbeVectorBytes)));
       const V mul = V{} + 0.999999f, add = V{} + 1e-7f;
       std::vector<double> runs;
       for (int r = 0; r < 3; ++r) {

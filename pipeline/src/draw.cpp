@@ -417,8 +417,11 @@ struct Renderer::Scratch {
 };
 
 bool cpuHasX86_64V4() {
-#if defined(__GNUC__) && defined(__x86_64__)
+#if defined(__GNUC__) && defined(__x86_64__) && defined(__AVX2__)
   // The AVX-512 subsets of x86-64-v4 (the CPU and the OS's register state).
+  // Only builds for AVX2 or more use the AVX-512 fragment code: it shares
+  // the lanes' types with code built for the build's own ISA, whose vector
+  // arguments and alignment it must match.
   static const bool has = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
                           __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
                           __builtin_cpu_supports("avx512vl");

@@ -509,11 +509,14 @@ TEST(Sampler, PlanFollowsTheViewAndTheSampler) {
   EXPECT_TRUE(p.ready);
   EXPECT_FALSE(p.empty);
   EXPECT_TRUE(p.noRaise);
-  EXPECT_EQ(p.repeatLevels, 0xfu);
   EXPECT_EQ(p.atZero.filter, VK_FILTER_LINEAR);
   EXPECT_EQ(p.atZero.hi, 0u);
   EXPECT_EQ(p.atZero.delta, 0.0f);
-#if defined(__AVX2__)
+#if !defined(__AVX2__)
+  EXPECT_EQ(p.repeatLevels, 0u);  // without AVX2 no level takes the vectorized path
+  EXPECT_EQ(p.fastLevels, 0u);
+#else
+  EXPECT_EQ(p.repeatLevels, 0xfu);
   EXPECT_EQ(p.fastLevels, 0xfu);
   EXPECT_EQ(planSampling(odd.view, smp).repeatLevels, 0x4u);  // only the 1x1 level: 6 and 3 are no powers of two
   TextureView depth = pow2.view;
