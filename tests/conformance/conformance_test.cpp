@@ -721,6 +721,50 @@ TEST(Conformance, FillRules) {
   }
 }
 
+// dEQP-VK.rasterization.interpolation-style: triangles with a colour per
+// vertex interpolated smoothly (the unlit pair, vertex colours on), at w = 1
+// (basic) and in perspective with w from 0.5 to 4 (projected). Both drivers
+// agree within 1 LSB (lavapipe-unorm-double-rounding), with the same
+// coverage and depth.
+TEST(Conformance, InterpolationBasicAndProjected) {
+  const Mat4<float> projection = scene::perspective(1.2f, 1.0f, 0.1f, 50.0f) * scene::lookAt({0, 0, 0}, {0, 0, -1}, {0, 1, 0});
+  for (bool projected : {false, true}) {
+    std::mt19937 rng(projected ? 31u : 17u);
+    std::uniform_real_distribution<float> pos(-1.0f, 1.0f), depth(0.5f, 4.0f), colour(0.0f, 1.0f);
+    DrawSpec d;
+    for (int k = 0; k < 24; ++k) {
+      Primitive p;
+      for (int v = 0; v < 3; ++v) {
+        const float x = pos(rng), y = pos(rng);
+        if (!projected) p.vertices.push_back({x, y, 0.5f});
+        else {
+          const float w = depth(rng);
+          p.vertices.push_back({x * w * 0.6f, y * w * 0.6f, -w});
+        }
+      }
+      d.primitives.push_back(p);
+    }
+    d.state = [](GraphicsPipelineCreateInfo& i) {
+      i.vertexAttributes.push_back({shaders::kNormalLocation, 0, VK_FORMAT_R32G32B32_SFLOAT, 12});
+      i.depthStencil.depthCompareOp = VK_COMPARE_OP_LESS;
+    };
+    scene::FramePlan plan = customPlan(128, {d}, projected ? projection : Mat4<float>::identity());
+    plan.pipelines[0].shaders = scene::ShaderPair::Unlit;
+    plan.objects[0].uniforms.params = {1, 0, 0, 1};  // vertex colours, unlit
+    for (scene::PlanVertex& v : plan.objects[0].vertices) {
+      const float c[4] = {colour(rng), colour(rng), colour(rng), 1.0f};
+      std::memcpy(v.color, c, 16);
+    }
+    const std::string name = projected ? "interpolation-projected" : "interpolation-basic";
+    const DriverPair r = runBoth(plan, name);
+    EXPECT_EQ(r.c.coverageMismatches, 0u) << name;
+    EXPECT_LE(r.c.maxDifference, 1.0) << name;
+    EXPECT_EQ(r.c.depthUlpsOverOne, 0u) << name;
+    EXPECT_GT(r.c.coveredBoth, 4000u) << name;
+    EXPECT_GT(r.c.identicalShare(), 0.9) << name;
+  }
+}
+
 // Static viewports and scissors (the pipeline's, not dynamic): viewports at
 // fractional offsets, flipped (negative height), reaching past the target,
 // with a depth sub-range; scissors cutting triangles, lines and points.
