@@ -178,8 +178,20 @@ struct Texture {
   VkFilter mag = VK_FILTER_LINEAR, min = VK_FILTER_LINEAR;
   VkSamplerMipmapMode mip = VK_SAMPLER_MIPMAP_MODE_LINEAR;
   VkSamplerAddressMode u = VK_SAMPLER_ADDRESS_MODE_REPEAT, v = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  Texel border{0, 0, 0, 0};  // the sampler's border colour
   int mode = 0;  // TextureMode
 };
+
+// "Texel Replacement": the border colours as RGBA.
+Texel borderColour(VkBorderColor c) {
+  switch (c) {
+    case VK_BORDER_COLOR_FLOAT_OPAQUE_BLACK:
+    case VK_BORDER_COLOR_INT_OPAQUE_BLACK: return {0, 0, 0, 1};
+    case VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE:
+    case VK_BORDER_COLOR_INT_OPAQUE_WHITE: return {1, 1, 1, 1};
+    default: return {0, 0, 0, 0};
+  }
+}
 
 // Level 0 decoded from the plan's image; the chain made anew (2×2 box in
 // linear space, each level stored in the format before the next is made).
@@ -212,6 +224,7 @@ Texture makeTexture(const scene::PlanTexture& pt, const scene::TextureStage& sta
   t.mip = stage.mipmapMode;
   t.u = stage.addressU;
   t.v = stage.addressV;
+  t.border = borderColour(pt.sampler.borderColor);
   t.mode = stage.mode;
   return t;
 }
@@ -231,7 +244,7 @@ int64_t wrap(VkSamplerAddressMode m, int64_t i, int64_t size) {
 
 Texel fetch(const Texture& t, const Level& l, int64_t x, int64_t y) {
   const int64_t i = wrap(t.u, x, l.w), j = wrap(t.v, y, l.h);
-  if (i < 0 || j < 0) return {0, 0, 0, 0};  // transparent black border
+  if (i < 0 || j < 0) return t.border;
   return l.at(uint32_t(i), uint32_t(j));
 }
 

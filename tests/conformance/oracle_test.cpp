@@ -172,6 +172,34 @@ TEST(Oracle, UnlitModulateShowsTheTexture) {
   expectWithinOneLsb(s, "constant, modulate then add");
 }
 
+// Clamp-to-border texels take the sampler's border colour: texture
+// coordinates from -0.5 to 1.5 on a replace stage, the border opaque white.
+TEST(Oracle, ClampToBorderTakesTheBorderColour) {
+  scene::Scene s = sphereScene(scene::ShadingMode::Constant);
+  scene::TextureStage t = checkerStage(1);
+  t.addressU = t.addressV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_BORDER;
+  s.objects[0].material.stages = {t};
+  scene::PlanResult p = scene::buildPlan(s, {});
+  ASSERT_TRUE(p.ok) << p.error;
+  for (scene::PlanVertex& v : p.plan.objects[0].vertices) {
+    for (float& c : v.uv) c = 2 * c - 0.5f;
+  }
+  ASSERT_EQ(p.plan.textures.size(), 1u);
+  p.plan.textures[0].sampler.borderColor = VK_BORDER_COLOR_FLOAT_OPAQUE_WHITE;
+  const ReferenceOutput truth = renderOracle(s, p.plan);
+  ASSERT_TRUE(truth.ok) << truth.error;
+  const scene::RenderOutput ours = scene::executePlan(p.plan, 2);
+  ASSERT_TRUE(ours.ok) << ours.error;
+  const ErrorStats e = errorAgainstReference(ours, truth);
+  EXPECT_EQ(e.coverageDifferences, 0u);
+  EXPECT_LE(e.max, 1.001 * kLsb);
+  size_t white = 0;
+  for (size_t i = 0; i + 3 < ours.color.size(); i += 4) {
+    white += ours.color[i] == std::byte{255} && ours.color[i + 1] == std::byte{255} && ours.color[i + 2] == std::byte{255} ? 1 : 0;
+  }
+  EXPECT_GT(white, 200u);  // the border shows
+}
+
 TEST(Oracle, CelTakesTextureStages) {
   scene::Scene s = sphereScene(scene::ShadingMode::Cel);
   s.objects[0].material.stages = {checkerStage(2)};
