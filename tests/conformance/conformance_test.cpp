@@ -812,11 +812,9 @@ TEST(Conformance, ScissorAndViewportSubRectangles) {
     for (uint32_t x = 56; x < 64; ++x) EXPECT_EQ(r.ours.color[(size_t{y} * 64 + x) * 4], std::byte{0}) << x << "," << y;
 }
 
-// Large points (1 to 9 pixels) whose squares cross the target's edges and
-// corners, with their centres inside and just outside the clip volume: both
-// drivers draw the same pixels. A point is dropped when its centre is
-// outside the view volume, and drawn in full up to the framebuffer edges
-// otherwise.
+// Large points (1 to 9 pixels) whose squares cross the target's edges, a
+// point centred 0.3 px inside each edge drawn with one 0.3 px outside it at
+// the same place along the edge: both drivers draw the same pixels.
 TEST(Conformance, LargePointsAtTheClipVolume) {
   std::vector<DrawSpec> draws;
   const float sizes[] = {1.0f, 2.0f, 3.0f, 4.5f, 9.0f};
