@@ -22,6 +22,7 @@ namespace softvk {
 namespace {
 
 constexpr uint32_t kVertexChunk = 1024;     // vertices per vertex-stage task
+constexpr uint32_t kXyClipPlanes = 0xf;     // clip-code bits of the x and y planes (clipCode)
 constexpr uint32_t kElementBlock = 65536;   // elements per index-fetch task
 constexpr uint32_t kMinPrimitiveChunk = 256;
 constexpr size_t kFlushPrimitives = 1u << 16;  // set-up primitives buffered before the back end runs (bounds the binned memory)
@@ -281,7 +282,9 @@ void processPrimitive(const FrontEnd& fe, Chunk& chunk, const float* records, co
   const uint32_t stride = fe.stride;
   const float* v0 = records + static_cast<size_t>(vertexSlots[0]) * stride;
   if (fe.primitiveVertices == 1) {
-    if (codes[vertexSlots[0]] != 0) return;  // points outside the view volume are discarded
+    // A point is dropped outside the near and far planes only: as lavapipe,
+    // x and y are not clipped, the draw region cuts the point's square.
+    if ((codes[vertexSlots[0]] & ~kXyClipPlanes) != 0) return;
     emit(fe, chunk, [&](PrimitiveSetup& s, Plane* planes) { return setupPoint(v0, fe.setup, s, planes); });
     return;
   }

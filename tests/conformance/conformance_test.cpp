@@ -814,7 +814,9 @@ TEST(Conformance, ScissorAndViewportSubRectangles) {
 
 // Large points (1 to 9 pixels) whose squares cross the target's edges, a
 // point centred 0.3 px inside each edge drawn with one 0.3 px outside it at
-// the same place along the edge: both drivers draw the same pixels.
+// the same place along the edge, and a 9-pixel point alone in a corner,
+// centred 0.3 px above the target: both drivers draw the same pixels. A
+// point is not clipped in x and y: the draw region cuts its square.
 TEST(Conformance, LargePointsAtTheClipVolume) {
   std::vector<DrawSpec> draws;
   const float sizes[] = {1.0f, 2.0f, 3.0f, 4.5f, 9.0f};
@@ -830,12 +832,23 @@ TEST(Conformance, LargePointsAtTheClipVolume) {
     DrawSpec d = counted({p}, [](GraphicsPipelineCreateInfo& i) { i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST; });
     draws.push_back(d);
   }
+  draws.push_back(counted({{{{clipOf(60.5f, 64), clipOf(-0.3f, 64), 0.5f}}}},
+                          [](GraphicsPipelineCreateInfo& i) { i.inputAssembly.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST; }));
   scene::FramePlan plan = customPlan(64, draws);
   for (size_t k = 0; k < std::size(sizes); ++k) plan.objects[k].uniforms.emission.w = sizes[k];
+  plan.objects.back().uniforms.emission.w = 9.0f;
   const DriverPair r = runBoth(plan, "large-points");
   EXPECT_EQ(r.c.coverageMismatches, 0u);
   EXPECT_LE(r.c.maxDifference, 1.0);  // overlapping points' sums: lavapipe-8bit-blend
   ASSERT_TRUE(r.ours.ok);
+  // The corner point covers x 56..63, y 0..3 (its centre is outside); the
+  // other points reach x 56 at most along the top edge.
+  for (uint32_t y = 0; y < 5; ++y) {
+    for (uint32_t x = 57; x < 64; ++x) {
+      const bool inside = y <= 3;
+      EXPECT_EQ(r.ours.color[(size_t{y} * 64 + x) * 4] != std::byte{0}, inside) << x << "," << y;
+    }
+  }
   // The 9-pixel point inside, centred on (52.5, 42.25), covers x 48..56, y 38..46.
   for (uint32_t y = 37; y <= 47; ++y) {
     for (uint32_t x = 47; x <= 57; ++x) {
