@@ -280,10 +280,10 @@ bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, Primit
   const float len2 = dx * dx + dy * dy;
   if (!(len2 > 0.0f) || !std::isfinite(len2)) return false;
   int32_t X[4], Y[4];
-  const int32_t x0 = roundHalfAway((v0[kWinX] - 0.5f) * kSubpixelOne), y0 = roundHalfAway((v0[kWinY] - 0.5f) * kSubpixelOne);
-  const int32_t x1 = roundHalfAway((v1[kWinX] - 0.5f) * kSubpixelOne), y1 = roundHalfAway((v1[kWinY] - 0.5f) * kSubpixelOne);
   if (ctx.lineMode == LineMode::Rectangular) {
     // A rectangle of the line's width centred on the segment.
+    const int32_t x0 = roundHalfAway((v0[kWinX] - 0.5f) * kSubpixelOne), y0 = roundHalfAway((v0[kWinY] - 0.5f) * kSubpixelOne);
+    const int32_t x1 = roundHalfAway((v1[kWinX] - 0.5f) * kSubpixelOne), y1 = roundHalfAway((v1[kWinY] - 0.5f) * kSubpixelOne);
     const float scale = (ctx.lineWidth * 0.5f) / std::sqrt(len2);
     const int32_t tx = roundHalfAway(-dy * scale * kSubpixelOne), ty = roundHalfAway(dx * scale * kSubpixelOne);
     const int32_t px[4] = {x0 - tx, x1 - tx, x1 + tx, x0 + tx}, py[4] = {y0 - ty, y1 - ty, y1 + ty, y0 + ty};
@@ -307,9 +307,13 @@ bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, Primit
   if (!setBounds(X, Y, 4, ctx, out)) return false;
   out.frontFacing = true;
   out.depthOffset = 0.0f;
-  // Attributes vary along the segment: t = ((p - p0)·d)/|d|² at pixel
-  // centres; depth from pixel (0, 0), the rest from the bounds' first pixel
-  // (as for triangles).
+  if (ctx.lineMode == LineMode::Bresenham) {
+    bresenhamPlanes(v0, v1, ctx, out, planes);
+    return true;
+  }
+  // Rectangular lines' attributes vary along the segment: t = ((p -
+  // p0)·d)/|d|² at pixel centres; depth from pixel (0, 0), the rest from the
+  // bounds' first pixel (as for triangles).
   const float kx = dx / len2, ky = dy / len2;
   const float t00 = (0.5f - v0[kWinX]) * kx + (0.5f - v0[kWinY]) * ky;
   const float tOrigin = (originCentreX(out) - v0[kWinX]) * kx + (originCentreY(out) - v0[kWinY]) * ky;
@@ -317,10 +321,6 @@ bool setupLine(const float* v0, const float* v1, const SetupContext& ctx, Primit
     const float da = a1 - a0;
     return Plane{da * kx, da * ky, a0 + da * t};
   };
-  if (ctx.lineMode == LineMode::Bresenham) {
-    bresenhamPlanes(v0, v1, ctx, out, planes);
-    return true;
-  }
   out.z = along(v0[kWinZ], v1[kWinZ], t00);
   out.w = along(v0[kWinOOW], v1[kWinOOW], tOrigin);
   for (uint32_t j = 0; j < ctx.varyingCount; ++j) {
