@@ -1,17 +1,21 @@
 # softvk_pipeline: the fixed-function stages and the shader interface.
 add_library(softvk_pipeline
+  src/back_end.cpp
   src/blend.cpp
   src/clipper.cpp
   src/depth_stencil.cpp
   src/draw.cpp
   src/format.cpp
+  src/front_end.cpp
   src/mutation.cpp
   src/output_merger.cpp
   src/primitive_assembly.cpp
   src/rasterizer.cpp
   src/sampler.cpp
   src/setup.cpp
+  src/slots.cpp
   src/threads.cpp
+  src/tile_targets.cpp
   src/vertex_fetch.cpp)
 add_library(softvk::pipeline ALIAS softvk_pipeline)
 target_include_directories(softvk_pipeline PUBLIC

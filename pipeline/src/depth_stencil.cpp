@@ -63,8 +63,7 @@ uint32_t depthStencilQuadReference(const DepthStencilOps& ops, int32_t x, int32_
   uint32_t pass = 0;
   for (uint32_t lane = 0; lane < 4; ++lane) {
     if (!(mask & (1u << lane))) continue;
-    std::byte* texel = t.data + static_cast<size_t>(y + static_cast<int32_t>(lane >> 1)) * t.rowPitch +
-                       static_cast<size_t>(x + static_cast<int32_t>(lane & 1u)) * t.texelBytes;
+    std::byte* texel = texelAddress(t, x + static_cast<int32_t>(lane & 1u), y + static_cast<int32_t>(lane >> 1));
     bool stencilPass = true;
     uint8_t stencil = 0;
     if (stencilTest) {

@@ -17,7 +17,7 @@ void writeColor(const OutputMergerOps& ops, uint32_t index, int32_t x, int32_t y
   const VkPipelineColorBlendAttachmentState& st = ops.blend->attachments[index];
   const VkColorComponentFlags writeMask = st.colorWriteMask;
   if (writeMask == 0) return;
-  std::byte* texel = t.data + static_cast<size_t>(y) * t.rowPitch + static_cast<size_t>(x) * t.texelBytes;
+  std::byte* texel = texelAddress(t, x, y);
   const bool needDst = st.blendEnable || writeMask != 0xf;
   Vec4<float> out = src;
   if (needDst) {

@@ -13,16 +13,18 @@
 #include <vulkan/vulkan_core.h>
 
 #include "softvk/pipeline/state.hpp"
+#include "softvk/pipeline/texel_address.hpp"
 
 namespace softvk {
 
 struct DepthStencilTarget {
-  std::byte* data = nullptr;  // nullptr: no depth/stencil attachment
+  std::byte* data = nullptr;  // nullptr: no depth/stencil attachment; else the texel of (originX, originY) (texelAddress)
   size_t rowPitch = 0;
   VkFormat format = VK_FORMAT_UNDEFINED;
   uint32_t texelBytes = 0;
   bool depthAttached = true;    // the depth aspect takes part (a stencil-only attachment clears this)
   bool stencilAttached = true;  // the stencil aspect takes part
+  int32_t originX = 0, originY = 0;
 };
 
 struct DepthStencilOps {

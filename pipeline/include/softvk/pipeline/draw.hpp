@@ -16,7 +16,13 @@
 // that starts by clearing all of it works on its worker's own copy of each
 // target (at most 8 bytes per texel), written back with streaming stores at
 // the end; a tile with no primitive streams its clears to the image (so the
-// image's lines are never read for ownership; draw.cpp's TileTargets).
+// image's lines are never read for ownership; tile_targets.hpp).
+//
+// The stages, in pipeline/src: slots (each element's vertex slot),
+// vertex_schedule (when the vertex stage runs on which slots), front_end
+// (vertex stage, clipping, set-up, binning into chunks), back_end (the
+// queue of draws and clears, the tile loop), tile_targets (where a tile
+// finds its targets); draw.cpp runs a draw through them.
 #pragma once
 
 #include <array>
@@ -92,9 +98,11 @@ struct DrawStats {
 // part of `rect`, in order with the draws, while the tile is in cache (one
 // pass over the targets' memory instead of a clear pass and a shading pass).
 struct QueuedClear {
-  std::byte* data = nullptr;
+  uint32_t attachment = 0;    // the colour attachment's index, or kMaxColorAttachments: the depth/stencil target
+  std::byte* data = nullptr;  // the target's texel of (originX, originY) (texelAddress)
   size_t rowPitch = 0;
   uint32_t texelBytes = 0;
+  int32_t originX = 0, originY = 0;
   VkRect2D rect{};
   // Either every byte of the texel is replaced by `texel`, or only the depth
   // and/or stencil aspect of a combined depth-stencil texel.
@@ -108,6 +116,8 @@ struct QueuedClear {
 
 // Whether this CPU runs x86-64-v4 code (AVX-512 F, BW, CD, DQ, VL).
 bool cpuHasX86_64V4();
+
+struct PendingDraw;
 
 class Renderer {
  public:
@@ -152,8 +162,12 @@ class Renderer {
   const DrawStats& lastStats() const { return stats_; }
 
  private:
-  void queueClear(const Framebuffer& fb, const QueuedClear& clear);
   struct Scratch;
+  struct DrawJob;
+  void drawInstance(DrawJob& job, uint32_t instance);
+  void binBatch(DrawJob& job, uint32_t batchBegin, uint32_t batchEnd);
+  void flushMidDraw(PendingDraw& pd);
+  void queueClear(const Framebuffer& fb, const QueuedClear& clear);
   WorkerPool pool_;
   std::unique_ptr<Scratch> scratch_;  // reused between draws: no allocation in steady state
   DrawStats stats_;

@@ -12,14 +12,16 @@
 
 #include "softvk/pipeline/math.hpp"
 #include "softvk/pipeline/state.hpp"
+#include "softvk/pipeline/texel_address.hpp"
 
 namespace softvk {
 
 struct ColorTarget {
-  std::byte* data = nullptr;  // nullptr: unused attachment
+  std::byte* data = nullptr;  // nullptr: unused attachment; else the texel of (originX, originY) (texelAddress)
   size_t rowPitch = 0;
   VkFormat format = VK_FORMAT_UNDEFINED;
   uint32_t texelBytes = 0;
+  int32_t originX = 0, originY = 0;
 };
 
 struct OutputMergerOps {
