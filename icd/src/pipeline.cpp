@@ -1,6 +1,8 @@
 // Graphics pipelines: create-info validation and normalization.
 #include "softvk/pipeline/mutation.hpp"
 #include <cmath>
+#include <optional>
+#include <string>
 
 #include "device_core.hpp"
 #include "softvk/device.hpp"
@@ -34,114 +36,113 @@ uint32_t dynamicBit(VkDynamicState s) {
   }
 }
 
-}  // namespace
+// What is wrong with a create info: the validation id and the details.
+struct Invalid {
+  ValidationId id;
+  std::string details;
+};
+using Check = std::optional<Invalid>;
 
-Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, ShaderProgram program, Pipeline* pipeline) {
-  constexpr std::string_view fn = "createGraphicsPipeline";
-  if (pipeline == nullptr) return core_->fail(ValidationId::NullPointer, fn, "pipeline");
-  if (program.vertex == nullptr || program.fragment == nullptr) {
-    return core_->fail(ValidationId::NullPointer, fn, "the shader program has no entry points");
-  }
-  auto obj = std::make_unique<detail::PipelineObject>();
-  GraphicsState& st = obj->state;
-  const DeviceLimits& lim = limits();
-
-  // Vertex input.
+Check vertexInputState(const GraphicsPipelineCreateInfo& info, const DeviceLimits& lim, VertexInputState& out) {
   if (info.vertexBindings.size() > kMaxVertexBindings || info.vertexAttributes.size() > kMaxVertexAttributes) {
-    return core_->fail(ValidationId::PipelineVertexInputInvalid, fn, "too many bindings or attributes");
+    return Invalid{ValidationId::PipelineVertexInputInvalid, "too many bindings or attributes"};
   }
   uint32_t bindingMask = 0, locationMask = 0;
   for (const auto& b : info.vertexBindings) {
     if (b.binding >= kMaxVertexBindings || (bindingMask & (1u << b.binding)) || b.stride > lim.maxVertexInputBindingStride ||
         (b.inputRate != VK_VERTEX_INPUT_RATE_VERTEX && b.inputRate != VK_VERTEX_INPUT_RATE_INSTANCE)) {
-      return core_->fail(ValidationId::PipelineVertexInputInvalid, fn,
-                         "binding " + std::to_string(b.binding) + " (stride " + std::to_string(b.stride) + ")");
+      return Invalid{ValidationId::PipelineVertexInputInvalid,
+                     "binding " + std::to_string(b.binding) + " (stride " + std::to_string(b.stride) + ")"};
     }
     bindingMask |= 1u << b.binding;
-    st.vertexInput.bindings[st.vertexInput.bindingCount++] = b;
+    out.bindings[out.bindingCount++] = b;
   }
   for (const auto& a : info.vertexAttributes) {
     if (a.location >= kMaxVertexAttributes || (locationMask & (1u << a.location)) || a.binding >= kMaxVertexBindings ||
         !(bindingMask & (1u << a.binding)) || vertexFormatSize(a.format) == 0) {
-      return core_->fail(ValidationId::PipelineVertexInputInvalid, fn,
-                         "attribute location " + std::to_string(a.location) + ", binding " + std::to_string(a.binding) +
-                             ", format " + detail::describeFormat(a.format));
+      return Invalid{ValidationId::PipelineVertexInputInvalid, "attribute location " + std::to_string(a.location) + ", binding " +
+                                                                   std::to_string(a.binding) + ", format " +
+                                                                   detail::describeFormat(a.format)};
     }
     locationMask |= 1u << a.location;
-    st.vertexInput.attributes[st.vertexInput.attributeCount++] = a;
+    out.attributes[out.attributeCount++] = a;
   }
+  return std::nullopt;
+}
 
-  // Input assembly.
-  const VkPrimitiveTopology topo = info.inputAssembly.topology;
+Check inputAssemblyState(const InputAssemblyState& ia, InputAssemblyState& out) {
+  const VkPrimitiveTopology topo = ia.topology;
   if (topo > VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN) {
-    return core_->fail(ValidationId::PipelineTopologyUnsupported, fn, "topology " + std::to_string(topo));
+    return Invalid{ValidationId::PipelineTopologyUnsupported, "topology " + std::to_string(topo)};
   }
   const bool list = topo == VK_PRIMITIVE_TOPOLOGY_POINT_LIST || topo == VK_PRIMITIVE_TOPOLOGY_LINE_LIST ||
                     topo == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  if (list && info.inputAssembly.primitiveRestartEnable) {
-    return core_->fail(ValidationId::PipelinePrimitiveRestartList, fn, "topology " + std::to_string(topo));
-  }
-  st.inputAssembly = info.inputAssembly;
+  if (list && ia.primitiveRestartEnable) return Invalid{ValidationId::PipelinePrimitiveRestartList, "topology " + std::to_string(topo)};
+  out = ia;
+  return std::nullopt;
+}
 
-  // Rasterization.
-  const RasterizationState& rs = info.rasterization;
+Check rasterizationState(const RasterizationState& rs, const DeviceLimits& lim, RasterizationState& out) {
   if (rs.polygonMode > VK_POLYGON_MODE_POINT || (rs.cullMode & ~VkCullModeFlags{VK_CULL_MODE_FRONT_AND_BACK}) != 0 ||
       (rs.frontFace != VK_FRONT_FACE_COUNTER_CLOCKWISE && rs.frontFace != VK_FRONT_FACE_CLOCKWISE) ||
       !(rs.lineWidth >= lim.lineWidthRange[0] && rs.lineWidth <= lim.lineWidthRange[1]) ||
       !std::isfinite(rs.depthBiasConstantFactor) || !std::isfinite(rs.depthBiasSlopeFactor) || std::isinf(rs.depthBiasClamp)) {
-    return core_->fail(ValidationId::PipelineRasterizationInvalid, fn,
-                       "polygonMode " + std::to_string(rs.polygonMode) + ", cullMode " + std::to_string(rs.cullMode) +
-                           ", lineWidth " + std::to_string(rs.lineWidth));
+    return Invalid{ValidationId::PipelineRasterizationInvalid, "polygonMode " + std::to_string(rs.polygonMode) + ", cullMode " +
+                                                                   std::to_string(rs.cullMode) + ", lineWidth " +
+                                                                   std::to_string(rs.lineWidth)};
   }
-  st.rasterization = rs;
+  out = rs;
+  return std::nullopt;
+}
 
-  // Depth/stencil.
-  const DepthStencilState& ds = info.depthStencil;
+Check depthStencilState(const DepthStencilState& ds, DepthStencilState& out) {
   if ((ds.depthTestEnable && !validCompare(ds.depthCompareOp)) ||
       (ds.stencilTestEnable && (!validStencil(ds.front) || !validStencil(ds.back)))) {
-    return core_->fail(ValidationId::PipelineDepthStencilInvalid, fn, "");
+    return Invalid{ValidationId::PipelineDepthStencilInvalid, ""};
   }
-  st.depthStencil = ds;
+  out = ds;
   if (mutation::on(mutation::Mutant::DepthCompareSwapped)) {
-    VkCompareOp& op = st.depthStencil.depthCompareOp;
+    VkCompareOp& op = out.depthCompareOp;
     op = op == VK_COMPARE_OP_LESS ? VK_COMPARE_OP_LESS_OR_EQUAL : op == VK_COMPARE_OP_LESS_OR_EQUAL ? VK_COMPARE_OP_LESS : op;
   }
   if (!ds.depthTestEnable) {  // normalize what the disabled tests never read
-    st.depthStencil.depthWriteEnable = false;
-    st.depthStencil.depthCompareOp = VK_COMPARE_OP_ALWAYS;
+    out.depthWriteEnable = false;
+    out.depthCompareOp = VK_COMPARE_OP_ALWAYS;
   }
-  if (!ds.stencilTestEnable) st.depthStencil.front = st.depthStencil.back = {};
+  if (!ds.stencilTestEnable) out.front = out.back = {};
+  return std::nullopt;
+}
 
-  // Rendering formats.
-  const PipelineRenderingInfo& ri = info.rendering;
+Check renderingFormats(const PipelineRenderingInfo& ri) {
   if (ri.colorAttachmentFormats.size() > kMaxColorAttachments) {
-    return core_->fail(ValidationId::PipelineRenderingFormatInvalid, fn, "more than 8 colour attachments");
+    return Invalid{ValidationId::PipelineRenderingFormatInvalid, "more than 8 colour attachments"};
   }
   for (VkFormat f : ri.colorAttachmentFormats) {
     const FormatInfo& fi = formatInfo(f);
     if (f != VK_FORMAT_UNDEFINED && !(fi.klass == FormatClass::Color && fi.renderable)) {
-      return core_->fail(ValidationId::PipelineRenderingFormatInvalid, fn, "colour format " + detail::describeFormat(f));
+      return Invalid{ValidationId::PipelineRenderingFormatInvalid, "colour format " + detail::describeFormat(f)};
     }
   }
   if ((ri.depthAttachmentFormat != VK_FORMAT_UNDEFINED && !formatInfo(ri.depthAttachmentFormat).hasDepth) ||
       (ri.stencilAttachmentFormat != VK_FORMAT_UNDEFINED && !formatInfo(ri.stencilAttachmentFormat).hasStencil) ||
       (ri.depthAttachmentFormat != VK_FORMAT_UNDEFINED && ri.stencilAttachmentFormat != VK_FORMAT_UNDEFINED &&
        ri.depthAttachmentFormat != ri.stencilAttachmentFormat)) {
-    return core_->fail(ValidationId::PipelineRenderingFormatInvalid, fn,
-                       "depth " + detail::describeFormat(ri.depthAttachmentFormat) + ", stencil " +
-                           detail::describeFormat(ri.stencilAttachmentFormat));
+    return Invalid{ValidationId::PipelineRenderingFormatInvalid, "depth " + detail::describeFormat(ri.depthAttachmentFormat) +
+                                                                     ", stencil " +
+                                                                     detail::describeFormat(ri.stencilAttachmentFormat)};
   }
-  obj->rendering = ri;
+  return std::nullopt;
+}
 
-  // Colour blend: one state per colour attachment (or defaults for all).
-  const size_t colorCount = ri.colorAttachmentFormats.size();
+// One blend state per colour attachment (or defaults for all).
+Check colorBlendState(const GraphicsPipelineCreateInfo& info, ColorBlendState& out) {
+  const size_t colorCount = info.rendering.colorAttachmentFormats.size();
   if (!info.colorBlendAttachments.empty() && info.colorBlendAttachments.size() != colorCount) {
-    return core_->fail(ValidationId::PipelineBlendInvalid, fn,
-                       std::to_string(info.colorBlendAttachments.size()) + " blend states for " +
-                           std::to_string(colorCount) + " colour attachments");
+    return Invalid{ValidationId::PipelineBlendInvalid, std::to_string(info.colorBlendAttachments.size()) + " blend states for " +
+                                                           std::to_string(colorCount) + " colour attachments"};
   }
-  st.colorBlend.attachmentCount = static_cast<uint32_t>(colorCount);
-  st.colorBlend.blendConstants = info.blendConstants;
+  out.attachmentCount = static_cast<uint32_t>(colorCount);
+  out.blendConstants = info.blendConstants;
   for (size_t i = 0; i < colorCount; ++i) {
     VkPipelineColorBlendAttachmentState a{};
     a.colorWriteMask = 0xf;
@@ -149,7 +150,7 @@ Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, Sh
     if (a.blendEnable && (!coreFactor(a.srcColorBlendFactor) || !coreFactor(a.dstColorBlendFactor) ||
                           !coreFactor(a.srcAlphaBlendFactor) || !coreFactor(a.dstAlphaBlendFactor) ||
                           !coreOp(a.colorBlendOp) || !coreOp(a.alphaBlendOp))) {
-      return core_->fail(ValidationId::PipelineBlendInvalid, fn, "attachment " + std::to_string(i));
+      return Invalid{ValidationId::PipelineBlendInvalid, "attachment " + std::to_string(i)};
     }
     if (!a.blendEnable) {
       a.srcColorBlendFactor = a.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
@@ -163,15 +164,20 @@ Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, Sh
                                                      : f;
     }
     a.colorWriteMask &= 0xf;
-    st.colorBlend.attachments[i] = a;
+    out.attachments[i] = a;
   }
+  return std::nullopt;
+}
 
-  // Dynamic state and the static values of what is not dynamic.
+// The dynamic-state mask, and the static values of what is not dynamic.
+Check dynamicState(const GraphicsPipelineCreateInfo& info, GraphicsState& st) {
   for (VkDynamicState d : info.dynamicStates) {
     const uint32_t bit = dynamicBit(d);
-    if (bit == 0) return core_->fail(ValidationId::PipelineDynamicStateInvalid, fn, "dynamic state " + std::to_string(d));
+    if (bit == 0) return Invalid{ValidationId::PipelineDynamicStateInvalid, "dynamic state " + std::to_string(d)};
     st.dynamicMask |= bit;
   }
+  const RasterizationState& rs = info.rasterization;
+  const DepthStencilState& ds = info.depthStencil;
   DynamicValues& sv = st.staticValues;
   sv.viewport = info.viewport;
   sv.scissor = info.scissor;
@@ -188,8 +194,34 @@ Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, Sh
   sv.stencilWriteMask[1] = ds.back.writeMask;
   if (!(st.dynamicMask & kDynamicViewport) &&
       !(info.viewport.width > 0.0f && info.viewport.height != 0.0f && std::isfinite(info.viewport.x))) {
-    return core_->fail(ValidationId::ViewportInvalid, fn, "the static viewport is empty");
+    return Invalid{ValidationId::ViewportInvalid, "the static viewport is empty"};
   }
+  return std::nullopt;
+}
+
+// The pipeline's state from the create info, validated and normalized.
+Check graphicsState(const GraphicsPipelineCreateInfo& info, const DeviceLimits& lim, GraphicsState& st) {
+  Check bad;
+  if ((bad = vertexInputState(info, lim, st.vertexInput)) || (bad = inputAssemblyState(info.inputAssembly, st.inputAssembly)) ||
+      (bad = rasterizationState(info.rasterization, lim, st.rasterization)) ||
+      (bad = depthStencilState(info.depthStencil, st.depthStencil)) || (bad = renderingFormats(info.rendering)) ||
+      (bad = colorBlendState(info, st.colorBlend)) || (bad = dynamicState(info, st))) {
+    return bad;
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, ShaderProgram program, Pipeline* pipeline) {
+  constexpr std::string_view fn = "createGraphicsPipeline";
+  if (pipeline == nullptr) return core_->fail(ValidationId::NullPointer, fn, "pipeline");
+  if (program.vertex == nullptr || program.fragment == nullptr) {
+    return core_->fail(ValidationId::NullPointer, fn, "the shader program has no entry points");
+  }
+  auto obj = std::make_unique<detail::PipelineObject>();
+  if (const Check bad = graphicsState(info, limits(), obj->state)) return core_->fail(bad->id, fn, bad->details);
+  obj->rendering = info.rendering;
 
   std::lock_guard lock(core_->mutex);
   const auto* layout = core_->pipelineLayouts.get(info.layout);

@@ -44,7 +44,73 @@ void rasterizePrimitiveReference(const PrimitiveSetup& prim, const PixelRect& re
 }
 
 namespace {
+
 constexpr int32_t kBlock = 8;  // pixels per block side (4x4 quads)
+
+// Every quad of r, covered wherever it lies in r, without edge tests.
+void writeRegion(const PixelRect& r, std::vector<QuadCoverage>& out) {
+  const int32_t bx0 = r.x0 & ~1, by0 = r.y0 & ~1;
+  // Lanes 0, 2 are column qx, lanes 1, 3 column qx + 1; lanes 0, 1 row qy.
+  auto columns = [&](int32_t qx) { return (qx >= r.x0 ? 0x5u : 0u) | (qx + 1 < r.x1 ? 0xau : 0u); };
+  auto rows = [&](int32_t qy) { return (qy >= r.y0 ? 0x3u : 0u) | (qy + 1 < r.y1 ? 0xcu : 0u); };
+  const size_t cols = static_cast<size_t>((r.x1 - bx0 + 1) / 2), lines = static_cast<size_t>((r.y1 - by0 + 1) / 2);
+  size_t at = out.size();
+  out.resize(at + cols * lines);
+  for (int32_t qy = by0; qy < r.y1; qy += 2) {
+    const uint32_t rowMask = rows(qy);
+    int32_t qx = bx0;
+#if defined(__AVX2__)
+    // Eight quads (24 ints) per three stores, x stepping by 2; the first
+    // and last columns' masks are set after (they may be partial).
+    static_assert(sizeof(QuadCoverage) == 12);
+    const int32_t m = static_cast<int32_t>(rowMask);
+    __m256i v0 = _mm256_setr_epi32(qx, qy, m, qx + 2, qy, m, qx + 4, qy);
+    __m256i v1 = _mm256_setr_epi32(m, qx + 6, qy, m, qx + 8, qy, m, qx + 10);
+    __m256i v2 = _mm256_setr_epi32(qy, m, qx + 12, qy, m, qx + 14, qy, m);
+    const __m256i i0 = _mm256_setr_epi32(16, 0, 0, 16, 0, 0, 16, 0), i1 = _mm256_setr_epi32(0, 16, 0, 0, 16, 0, 0, 16);
+    const __m256i i2 = _mm256_setr_epi32(0, 0, 16, 0, 0, 16, 0, 0);
+    const size_t rowStart = at;
+    for (; qx + 14 < r.x1; qx += 16, at += 8) {
+      auto* d = reinterpret_cast<__m256i*>(out.data() + at);
+      _mm256_storeu_si256(d, v0);
+      _mm256_storeu_si256(d + 1, v1);
+      _mm256_storeu_si256(d + 2, v2);
+      v0 = _mm256_add_epi32(v0, i0);
+      v1 = _mm256_add_epi32(v1, i1);
+      v2 = _mm256_add_epi32(v2, i2);
+    }
+    if (at > rowStart) {
+      out[rowStart].mask = columns(bx0) & rowMask;
+      out[at - 1].mask = columns(qx - 2) & rowMask;
+    }
+#endif
+    for (; qx < r.x1; qx += 2) out[at++] = {qx, qy, columns(qx) & rowMask};
+  }
+}
+
+#if !defined(__AVX2__)
+// The quads of the block [bx, xEnd) × [by, yEnd) pixel by pixel (base: edge
+// values at (bx, by); inside: every edge passes everywhere).
+void walkBlockScalar(const PixelRect& r, uint32_t n, const int64_t* dx, const int64_t* dy, int32_t bx, int32_t by, int32_t xEnd,
+                     int32_t yEnd, const int64_t* base, bool inside, std::vector<QuadCoverage>& out) {
+  for (int32_t qy = by; qy < yEnd; qy += 2) {
+    for (int32_t qx = bx; qx < xEnd; qx += 2) {
+      uint32_t mask = 0;
+      for (uint32_t lane = 0; lane < 4; ++lane) {
+        const int32_t px = qx + static_cast<int32_t>(lane & 1u), py = qy + static_cast<int32_t>(lane >> 1);
+        if (px < r.x0 || px >= r.x1 || py < r.y0 || py >= r.y1) continue;
+        bool covered = true;
+        if (!inside) {
+          for (uint32_t k = 0; k < n && covered; ++k) covered = base[k] + dx[k] * (px - bx) + dy[k] * (py - by) > 0;
+        }
+        if (covered) mask |= 1u << lane;
+      }
+      if (mask != 0) out.push_back({qx, qy, mask});
+    }
+  }
+}
+#endif
+
 }  // namespace
 
 void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std::vector<QuadCoverage>& out) {
@@ -73,42 +139,7 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
       inside = a > 0 && b > 0 && c > 0 && d > 0;
     }
     if (inside) {
-      // Lanes 0, 2 are column qx, lanes 1, 3 column qx + 1; lanes 0, 1 row qy.
-      auto columns = [&](int32_t qx) { return (qx >= r.x0 ? 0x5u : 0u) | (qx + 1 < r.x1 ? 0xau : 0u); };
-      auto rows = [&](int32_t qy) { return (qy >= r.y0 ? 0x3u : 0u) | (qy + 1 < r.y1 ? 0xcu : 0u); };
-      const size_t cols = static_cast<size_t>((r.x1 - bx0 + 1) / 2), lines = static_cast<size_t>((r.y1 - by0 + 1) / 2);
-      size_t at = out.size();
-      out.resize(at + cols * lines);
-      for (int32_t qy = by0; qy < r.y1; qy += 2) {
-        const uint32_t rowMask = rows(qy);
-        int32_t qx = bx0;
-#if defined(__AVX2__)
-        // Eight quads (24 ints) per three stores, x stepping by 2; the first
-        // and last columns' masks are set after (they may be partial).
-        static_assert(sizeof(QuadCoverage) == 12);
-        const int32_t m = static_cast<int32_t>(rowMask);
-        __m256i v0 = _mm256_setr_epi32(qx, qy, m, qx + 2, qy, m, qx + 4, qy);
-        __m256i v1 = _mm256_setr_epi32(m, qx + 6, qy, m, qx + 8, qy, m, qx + 10);
-        __m256i v2 = _mm256_setr_epi32(qy, m, qx + 12, qy, m, qx + 14, qy, m);
-        const __m256i i0 = _mm256_setr_epi32(16, 0, 0, 16, 0, 0, 16, 0), i1 = _mm256_setr_epi32(0, 16, 0, 0, 16, 0, 0, 16);
-        const __m256i i2 = _mm256_setr_epi32(0, 0, 16, 0, 0, 16, 0, 0);
-        const size_t rowStart = at;
-        for (; qx + 14 < r.x1; qx += 16, at += 8) {
-          auto* d = reinterpret_cast<__m256i*>(out.data() + at);
-          _mm256_storeu_si256(d, v0);
-          _mm256_storeu_si256(d + 1, v1);
-          _mm256_storeu_si256(d + 2, v2);
-          v0 = _mm256_add_epi32(v0, i0);
-          v1 = _mm256_add_epi32(v1, i1);
-          v2 = _mm256_add_epi32(v2, i2);
-        }
-        if (at > rowStart) {
-          out[rowStart].mask = columns(bx0) & rowMask;
-          out[at - 1].mask = columns(qx - 2) & rowMask;
-        }
-#endif
-        for (; qx < r.x1; qx += 2) out[at++] = {qx, qy, columns(qx) & rowMask};
-      }
+      writeRegion(r, out);
       return;
     }
   }
@@ -184,23 +215,9 @@ void rasterizePrimitive(const PrimitiveSetup& prim, const PixelRect& region, std
       }
 #if defined(__AVX2__)
       walkQuads(bx, by, xEnd, yEnd, base, inside, cx0 != bx || cy0 != by || xEnd != bx + kBlock || yEnd != by + kBlock);
-      continue;
+#else
+      walkBlockScalar(r, n, dx, dy, bx, by, xEnd, yEnd, base, inside, out);
 #endif
-      for (int32_t qy = by; qy < yEnd; qy += 2) {
-        for (int32_t qx = bx; qx < xEnd; qx += 2) {
-          uint32_t mask = 0;
-          for (uint32_t lane = 0; lane < 4; ++lane) {
-            const int32_t px = qx + static_cast<int32_t>(lane & 1u), py = qy + static_cast<int32_t>(lane >> 1);
-            if (px < r.x0 || px >= r.x1 || py < r.y0 || py >= r.y1) continue;
-            bool covered = true;
-            if (!inside) {
-              for (uint32_t k = 0; k < n && covered; ++k) covered = base[k] + dx[k] * (px - bx) + dy[k] * (py - by) > 0;
-            }
-            if (covered) mask |= 1u << lane;
-          }
-          if (mask != 0) out.push_back({qx, qy, mask});
-        }
-      }
     }
   }
 }

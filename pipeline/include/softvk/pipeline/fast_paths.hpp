@@ -183,7 +183,7 @@ template <DepthFastPath kOp, class Rows>
 inline uint32_t depthLanesD32(const DepthStencilOps& ops, int32_t x, int32_t y, uint32_t mask, const float* z) {
   using F = typename Rows::F;
   const DepthStencilTarget& t = ops.target;
-  std::byte* row0 = texelAddress(t, x, y);
+  std::byte* row0 = texelAddress<4>(t, x, y);
   std::byte* row1 = row0 + t.rowPitch;
   const bool whole = mask == Rows::kWhole;
   const auto lanes = Rows::lanes(mask);
@@ -222,7 +222,7 @@ inline uint32_t depthQuadD32(const DepthStencilOps& ops, int32_t x, int32_t y, u
   uint32_t pass = 0;
   for (uint32_t lane = 0; lane < 4; ++lane) {
     if (!(mask & (1u << lane))) continue;
-    std::byte* texel = texelAddress(t, x + static_cast<int32_t>(lane & 1u), y + static_cast<int32_t>(lane >> 1));
+    std::byte* texel = texelAddress<4>(t, x + static_cast<int32_t>(lane & 1u), y + static_cast<int32_t>(lane >> 1));
     const float zq = fragmentDepth(ops, z[lane]);
     float stored;
     std::memcpy(&stored, texel, 4);
@@ -400,7 +400,7 @@ inline void writeUnorm8(const OutputMergerOps& ops, int32_t x, int32_t y, uint32
   using I = typename Rows::I;
   const ColorTarget& t = ops.color[0];
   const VkPipelineColorBlendAttachmentState& st = ops.blend->attachments[0];
-  std::byte* row0 = texelAddress(t, x, y);
+  std::byte* row0 = texelAddress<4>(t, x, y);
   std::byte* row1 = row0 + t.rowPitch;
   const bool whole = mask == Rows::kWhole;
   const I lanes = whole ? I{} : Rows::lanes(mask);

@@ -114,24 +114,28 @@ union UninitializedArray {
   T at[N];
 };
 
-// The fragment stage's body, inlined into both entry points below (kWide:
-// into the one compiled for x86-64-v4).
-template <class VS, class FS, bool kWide = false>
-[[gnu::always_inline]] inline void shadeFragmentsBody(const void* fsp, const FragmentJob& job) {
+// One fragment job's quads, two at a time: the steps of the fragment
+// stage's body below, every one inlined into it.
+template <class VS, class FS, bool kWide>
+class FragmentPairs {
+ public:
   using VP = typename VS::template Varyings<QuadPair>;
-  constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
-  constexpr bool kMayDiscard = fragmentMayDiscard<FS>();
+  static constexpr uint32_t kN = floatCount<typename VS::template Varyings<float>>();
+  static constexpr bool kMayDiscard = fragmentMayDiscard<FS>();
   static constexpr auto kInterp = interpolationOf<typename VS::template Varyings<float>>();
-  const FS& fs = *static_cast<const FS*>(fsp);
-  const PrimitiveSetup& p = *job.primitive;
-  const DepthFastPath depthPath = job.depthStencil->target.data != nullptr ? depthFastPath(*job.depthStencil) : DepthFastPath::None;
-  const OutputFastPath outputPath = outputFastPath(*job.output);
-  // Depth only: after the depth/stencil test there is nothing left to do.
-  const bool depthOnly = !kMayDiscard && writesNoColor(*job.output);
-  const bool depthTarget = job.depthStencil->target.data != nullptr;
+  // Texture prefetch, for a stage that names a lookup ahead (firstTexture).
+  static constexpr bool kPrefetch = fragmentNamesTexture<FS, VP>();
+  static constexpr uint32_t kBatch = kMaxPairsPerBatch;
+
+  [[gnu::always_inline]] FragmentPairs(const void* fsp, const FragmentJob& fragmentJob)
+      : fs(*static_cast<const FS*>(fsp)), job(fragmentJob), p(*fragmentJob.primitive), originX(static_cast<float>(p.bounds.x0)),
+        originY(static_cast<float>(p.bounds.y0)), depthTarget(fragmentJob.depthStencil->target.data != nullptr),
+        depthPath(depthTarget ? depthFastPath(*fragmentJob.depthStencil) : DepthFastPath::None),
+        outputPath(outputFastPath(*fragmentJob.output)), depthOnly(!kMayDiscard && writesNoColor(*fragmentJob.output)) {}
+
   // Quads side by side in a row (most pairs of a larger primitive) are
   // depth-tested and written together, else one at a time.
-  auto depthTest = [&](const QuadCoverage* const* qs, bool adjacent, uint32_t* m, const float* z) {
+  [[gnu::always_inline]] void depthTest(const QuadCoverage* const* qs, bool adjacent, uint32_t* m, const float* z) const {
     if (!depthTarget) return;
     if (adjacent) {
       const uint32_t pass = depthTestPair(depthPath, *job.depthStencil, qs[0]->x, qs[0]->y, m[0] | m[1] << 4, z, p.frontFacing);
@@ -142,24 +146,23 @@ template <class VS, class FS, bool kWide = false>
     for (int h = 0; h < 2; ++h) {
       if (m[h] != 0) m[h] = depthTestQuad(depthPath, *job.depthStencil, qs[h]->x, qs[h]->y, m[h], z + 4 * h, p.frontFacing);
     }
-  };
+  }
   // Pixel coordinates of a pair's lanes (exact: integers below 2^24), lanes
   // TL, TR, BL, BR of each quad.
-  auto pixelLanes = [](const QuadCoverage* const* qs, QuadPair& pxs, QuadPair& pys) __attribute__((always_inline)) {
+  [[gnu::always_inline]] static void pixelLanes(const QuadCoverage* const* qs, QuadPair& pxs, QuadPair& pys) {
     pxs = pairOf(Quad(static_cast<float>(qs[0]->x)), Quad(static_cast<float>(qs[1]->x)));
     pys = pairOf(Quad(static_cast<float>(qs[0]->y)), Quad(static_cast<float>(qs[1]->y)));
     pxs.v += kLaneX;
     pys.v += kLaneY;
-  };
+  }
   // The same from the primitive's origin pixel, for 1/w and the varyings
   // (setup.hpp; exact too).
-  const QuadPair originX(static_cast<float>(p.bounds.x0)), originY(static_cast<float>(p.bounds.y0));
-  auto originLanes = [&](const QuadPair& pxs, const QuadPair& pys, QuadPair& oxs, QuadPair& oys) __attribute__((always_inline)) {
+  [[gnu::always_inline]] void originLanes(const QuadPair& pxs, const QuadPair& pys, QuadPair& oxs, QuadPair& oys) const {
     oxs = pxs - originX;
     oys = pys - originY;
-  };
+  }
   // The varyings at a pair's lanes.
-  auto interpolate = [&](const QuadPair& pxs, const QuadPair& pys, const QuadPair& invW, VP& v) __attribute__((always_inline)) {
+  [[gnu::always_inline]] void interpolate(const QuadPair& pxs, const QuadPair& pys, const QuadPair& invW, VP& v) const {
     if constexpr (kN > 0) {
       typename QuadPair::Vector values[kN];  // a vector type: not zeroed either
       for (uint32_t k = 0; k < kN; ++k) {
@@ -172,19 +175,15 @@ template <class VS, class FS, bool kWide = false>
       static_assert(sizeof(VP) == sizeof(values));
       std::memcpy(static_cast<void*>(&v), values, sizeof(VP));
     }
-  };
-  // Texture prefetch, for a stage that names a lookup ahead (firstTexture):
-  // before the pairs from quad qi on are shaded, the lookups they name are
-  // sampled for kMaxPairsPerBatch of them in one call, which hides each
-  // pair's sampling latency behind the others'. A batch is made when each
-  // pair has two quads with coverage and all name the same sampler and
-  // bias; a pair uses its value only if both quads are still live after the
-  // depth test (a live quad's lanes are then the ones sampled). The
-  // varyings are interpolated twice for it: once here, once for shading.
-  constexpr bool kPrefetch = fragmentNamesTexture<FS, VP>();
-  constexpr uint32_t kBatch = kMaxPairsPerBatch;
-  [[maybe_unused]] UninitializedArray<PrefetchedTextures, 1> lookups;
-  [[maybe_unused]] auto prefetch = [&](uint32_t qi, PrefetchedTextures& pre) __attribute__((always_inline)) {
+  }
+  // Before the pairs from quad qi on are shaded, the lookups they name are
+  // sampled for kBatch of them in one call, which hides each pair's
+  // sampling latency behind the others'. A batch is made when each pair
+  // has two quads with coverage and all name the same sampler and bias; a
+  // pair uses its value only if both quads are still live after the depth
+  // test (a live quad's lanes are then the ones sampled). The varyings are
+  // interpolated twice for it: once here, once for shading.
+  [[gnu::always_inline]] bool prefetch(uint32_t qi, PrefetchedTextures& pre) const {
     if constexpr (kPrefetch) {
       if (qi + 2 * kBatch > job.quadCount) return false;
       for (uint32_t k = 0; k < kBatch; ++k) {
@@ -212,57 +211,17 @@ template <class VS, class FS, bool kWide = false>
       job.resources->template texturePairs<kWide>(pre.set, pre.binding, pre.s, pre.t, pre.bias, kBatch, pre.value);
       return true;
     } else {
+      (void)qi;
+      (void)pre;
       return false;
     }
-  };
-  uint32_t batchFirst = 0, batchEnd = 0;  // the quads the last prefetch covered
-  bool batched = false;
-  // Two quads at a time (a primitive's quads are distinct pixels, so their
-  // order does not matter); a lone last quad fills both halves, the second
-  // with nothing to write.
-  for (uint32_t qi = 0; qi < job.quadCount; qi += 2) {
-    if constexpr (kPrefetch) {
-      if (qi >= batchEnd) {
-        batched = prefetch(qi, lookups.at[0]);
-        batchFirst = qi;
-        batchEnd = qi + 2 * kBatch;
-      }
-    }
-    const uint32_t count = std::min<uint32_t>(2, job.quadCount - qi);
-    const QuadCoverage* qs[2] = {&job.quads[qi], &job.quads[qi + count - 1]};
-    QuadPair pxs, pys;
-    pixelLanes(qs, pxs, pys);
-    const QuadPair zq = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
-    alignas(32) float z[8];  // quad h's depths at z + 4h, for the depth tests
-    std::memcpy(z, &zq, sizeof(z));
-    const bool adjacent = count == 2 && qs[1]->y == qs[0]->y && qs[1]->x == qs[0]->x + 2;
-    uint32_t mask[2] = {qs[0]->mask, count == 2 ? qs[1]->mask : 0u};
-    if constexpr (!kMayDiscard) depthTest(qs, adjacent, mask, z);
-    if constexpr (!kMayDiscard) {
-      if ((mask[0] | mask[1]) == 0 || depthOnly) continue;
-    }
-    const uint32_t live = (mask[0] != 0 ? 1u : 0u) | (mask[1] != 0 ? 2u : 0u);
-    QuadPair oxs, oys;
-    originLanes(pxs, pys, oxs, oys);
-    const QuadPair w = evalPlane(p.w, oxs, oys);
-    const QuadPair invW = QuadPair(1.0f) / w;
-    VP v;  // every float is written by interpolate (zeroing it showed in profiles as rep stos)
-    interpolate(oxs, oys, invW, v);
-    const Vec4<QuadPair> fragCoord{pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
-    FragmentContext<QuadPair> ctx(*job.resources, fragCoord, p.frontFacing, live);
-    if constexpr (kPrefetch) {
-      if (batched && live == 0x3) ctx.usePrefetched(&lookups.at[0], (qi - batchFirst) / 2);
-    }
-    const Vec4<QuadPair> color0 = fs(v, ctx);
-    if constexpr (kMayDiscard) {
-      for (int l = 0; l < 8; ++l) {
-        if (ctx.discarded()[l]) mask[l >> 2] &= ~(1u << (l & 3));
-      }
-      depthTest(qs, adjacent, mask, z);
-    }
+  }
+  // The pair's colours to the attachments, where mask says.
+  [[gnu::always_inline]] void write(const QuadCoverage* const* qs, uint32_t count, bool adjacent, const uint32_t* mask,
+                                    const Vec4<QuadPair>& color0, const FragmentContext<QuadPair>& ctx) const {
     if (adjacent && job.output->colorCount <= 1) {
       if ((mask[0] | mask[1]) != 0) writePairWith<kWide>(outputPath, *job.output, qs[0]->x, qs[0]->y, mask[0] | mask[1] << 4, color0);
-      continue;
+      return;
     }
     for (uint32_t h = 0; h < count; ++h) {
       const QuadCoverage& q = *qs[h];
@@ -278,6 +237,72 @@ template <class VS, class FS, bool kWide = false>
         writeQuad(*job.output, q.x, q.y, m, colors.data());
       }
     }
+  }
+
+  const FS& fs;
+  const FragmentJob& job;
+  const PrimitiveSetup& p;
+  const QuadPair originX, originY;
+  const bool depthTarget;
+  const DepthFastPath depthPath;
+  const OutputFastPath outputPath;
+  const bool depthOnly;  // after the depth/stencil test there is nothing left to do
+};
+
+// The fragment stage's body, inlined into both entry points below (kWide:
+// into the one compiled for x86-64-v4).
+template <class VS, class FS, bool kWide = false>
+[[gnu::always_inline]] inline void shadeFragmentsBody(const void* fsp, const FragmentJob& job) {
+  using Pairs = FragmentPairs<VS, FS, kWide>;
+  const Pairs f(fsp, job);
+  const PrimitiveSetup& p = *job.primitive;
+  [[maybe_unused]] UninitializedArray<PrefetchedTextures, 1> lookups;
+  uint32_t batchFirst = 0, batchEnd = 0;  // the quads the last prefetch covered
+  bool batched = false;
+  // Two quads at a time (a primitive's quads are distinct pixels, so their
+  // order does not matter); a lone last quad fills both halves, the second
+  // with nothing to write.
+  for (uint32_t qi = 0; qi < job.quadCount; qi += 2) {
+    if constexpr (Pairs::kPrefetch) {
+      if (qi >= batchEnd) {
+        batched = f.prefetch(qi, lookups.at[0]);
+        batchFirst = qi;
+        batchEnd = qi + 2 * Pairs::kBatch;
+      }
+    }
+    const uint32_t count = std::min<uint32_t>(2, job.quadCount - qi);
+    const QuadCoverage* qs[2] = {&job.quads[qi], &job.quads[qi + count - 1]};
+    QuadPair pxs, pys;
+    Pairs::pixelLanes(qs, pxs, pys);
+    const QuadPair zq = evalPlane(p.z, pxs, pys) + QuadPair(p.depthOffset);
+    alignas(32) float z[8];  // quad h's depths at z + 4h, for the depth tests
+    std::memcpy(z, &zq, sizeof(z));
+    const bool adjacent = count == 2 && qs[1]->y == qs[0]->y && qs[1]->x == qs[0]->x + 2;
+    uint32_t mask[2] = {qs[0]->mask, count == 2 ? qs[1]->mask : 0u};
+    if constexpr (!Pairs::kMayDiscard) {
+      f.depthTest(qs, adjacent, mask, z);
+      if ((mask[0] | mask[1]) == 0 || f.depthOnly) continue;
+    }
+    const uint32_t live = (mask[0] != 0 ? 1u : 0u) | (mask[1] != 0 ? 2u : 0u);
+    QuadPair oxs, oys;
+    f.originLanes(pxs, pys, oxs, oys);
+    const QuadPair w = evalPlane(p.w, oxs, oys);
+    const QuadPair invW = QuadPair(1.0f) / w;
+    typename Pairs::VP v;  // every float is written by interpolate (zeroing it showed in profiles as rep stos)
+    f.interpolate(oxs, oys, invW, v);
+    const Vec4<QuadPair> fragCoord{pxs + QuadPair(0.5f), pys + QuadPair(0.5f), zq, w};
+    FragmentContext<QuadPair> ctx(*job.resources, fragCoord, p.frontFacing, live);
+    if constexpr (Pairs::kPrefetch) {
+      if (batched && live == 0x3) ctx.usePrefetched(&lookups.at[0], (qi - batchFirst) / 2);
+    }
+    const Vec4<QuadPair> color0 = f.fs(v, ctx);
+    if constexpr (Pairs::kMayDiscard) {
+      for (int l = 0; l < 8; ++l) {
+        if (ctx.discarded()[l]) mask[l >> 2] &= ~(1u << (l & 3));
+      }
+      f.depthTest(qs, adjacent, mask, z);
+    }
+    f.write(qs, count, adjacent, mask, color0, ctx);
   }
 }
 

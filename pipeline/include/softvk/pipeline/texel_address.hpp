@@ -17,4 +17,10 @@ inline std::byte* texelAddress(const Target& t, int32_t x, int32_t y) {
   return t.data + static_cast<size_t>(y - t.originY) * t.rowPitch + static_cast<size_t>(x - t.originX) * t.texelBytes;
 }
 
+// The same for a target whose texels are known to be kTexelBytes bytes.
+template <size_t kTexelBytes, class Target>
+inline std::byte* texelAddress(const Target& t, int32_t x, int32_t y) {
+  return t.data + static_cast<size_t>(y - t.originY) * t.rowPitch + static_cast<size_t>(x - t.originX) * kTexelBytes;
+}
+
 }  // namespace softvk
