@@ -12,16 +12,26 @@ endif()
 file(GLOB glsl_sources CONFIGURE_DEPENDS ${glsl_dir}/*.vert ${glsl_dir}/*.frag)
 file(GLOB glsl_includes CONFIGURE_DEPENDS ${glsl_dir}/*.glsl)
 set(spirv_files "")
+# Each twin three ways (shaders/glsl/common.glsl): as written, "+u" without
+# the texture stages' varyings, "+uc" without the vertex colour either.
 foreach(src IN LISTS glsl_sources)
   get_filename_component(name ${src} NAME)
-  set(out ${CMAKE_CURRENT_BINARY_DIR}/spirv/${name}.spv)
-  add_custom_command(OUTPUT ${out}
-    COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/spirv
-    COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -I${glsl_dir} ${glsl_defines} -o ${out} ${src}
-    COMMAND ${SPIRV_VAL} --target-env vulkan1.3 ${out}
-    DEPENDS ${src} ${glsl_includes}
-    COMMENT "GLSL twin ${name} -> SPIR-V (validated)" VERBATIM)
-  list(APPEND spirv_files ${out})
+  foreach(variant "" "+u" "+uc")
+    set(variant_defines "")
+    if(variant STREQUAL "+u")
+      set(variant_defines -DSOFTVK_UNTEXTURED)
+    elseif(variant STREQUAL "+uc")
+      set(variant_defines -DSOFTVK_UNTEXTURED -DSOFTVK_NO_VERTEX_COLORS)
+    endif()
+    set(out ${CMAKE_CURRENT_BINARY_DIR}/spirv/${name}${variant}.spv)
+    add_custom_command(OUTPUT ${out}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_CURRENT_BINARY_DIR}/spirv
+      COMMAND ${GLSLANG_VALIDATOR} -V --target-env vulkan1.3 -I${glsl_dir} ${glsl_defines} ${variant_defines} -o ${out} ${src}
+      COMMAND ${SPIRV_VAL} --target-env vulkan1.3 ${out}
+      DEPENDS ${src} ${glsl_includes}
+      COMMENT "GLSL twin ${name}${variant} -> SPIR-V (validated)" VERBATIM)
+    list(APPEND spirv_files ${out})
+  endforeach()
 endforeach()
 set(spirv_cpp ${CMAKE_CURRENT_BINARY_DIR}/spirv_modules.cpp)
 add_custom_command(OUTPUT ${spirv_cpp}

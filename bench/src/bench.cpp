@@ -22,6 +22,7 @@
 
 #include "softvk/conformance/compare.hpp"
 #include "softvk/conformance/lavapipe.hpp"
+#include "lean.hpp"
 #include "softvk/conformance/oracle.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/pipeline/draw.hpp"
@@ -382,6 +383,9 @@ struct Row {
   uint32_t width = 0, height = 0;
   uint64_t triangles = 0;
   Timing softvk, softvk1, lavapipe, fastLod;
+  Timing lavapipeLean;   // the lean calibration pairs (lean.hpp), when the scene has them
+  std::string leanNote;  // why it has not, else empty
+  conformance::Comparison leanVsTwins;
   bool hasFastLod = false;
   conformance::Comparison vsLavapipe, fastVsLavapipe;
   ErrorPair errSoftvk, errLavapipe, errFastLod;
@@ -409,7 +413,25 @@ std::string cpuProbeText(const std::vector<double>& ms) {
   return t.empty() ? "not measured" : t;
 }
 
-double ratio(const Row& r) { return r.lavapipe.median > 0 ? r.softvk.median / r.lavapipe.median : 0; }
+// A calibration counts only if it draws the scene: the lean pairs' image
+// against the twins' (both lavapipe's), or what is wrong with it.
+std::string checkLeanImage(Row& r) {
+  const conformance::Comparison c = conformance::compareRenders(r.lavapipeLean.image, r.lavapipe.image);
+  r.leanVsTwins = c;
+  if (c.coverageMismatches * 1000 > c.coveredBoth || c.overOneLsb * 100 > c.coveredBoth || c.maxDifference > 8) {
+    return "the lean pairs draw another image than the twins: " + std::to_string(c.coverageMismatches) + " coverage mismatches, " +
+           std::to_string(c.overOneLsb) + " of " + std::to_string(c.coveredBoth) + " pixels over 1 LSB apart, max " + fmt(c.maxDifference) +
+           " LSB";
+  }
+  return {};
+}
+
+// lavapipe at its best: the faster of the specialized twins and the lean pairs.
+double lavapipeBest(const Row& r) {
+  const bool lean = r.leanNote.empty() && r.lavapipeLean.ok && r.lavapipeLean.median > 0;
+  return lean && r.lavapipeLean.median < r.lavapipe.median ? r.lavapipeLean.median : r.lavapipe.median;
+}
+double ratio(const Row& r) { return lavapipeBest(r) > 0 ? r.softvk.median / lavapipeBest(r) : 0; }
 
 std::string shortName(const std::string& scene) {
   std::string n = fs::path(scene).stem().string();
@@ -461,13 +483,13 @@ std::string speedVsErrorSvg(const std::vector<Row>& rows) {
 
 std::string table(const std::vector<Row>& rows, const Options& o, const Machine& m) {
   std::ostringstream t;
-  t << "| scene | size | triangles | softvk ms (min–max) | lavapipe ms (min–max) | ratio | softvk 1→" << o.threads
+  t << "| scene | size | triangles | softvk ms (min–max) | lavapipe, specialized twins, ms (min–max) | lavapipe, lean pairs, ms (min–max) | ratio to the faster lavapipe | softvk 1→" << o.threads
     << " threads | peak RSS softvk / lavapipe MB | vs lavapipe: max diff LSB, within 1 LSB | mean error vs oracle softvk / lavapipe | softvk cycles/px | softvk Mtri/s |\n"
-    << "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+    << "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   std::string unequal;
   for (const Row& r : rows) {
     if (!r.error.empty()) {
-      t << "| " << shortName(r.scene) << " | | | FAILED: " << r.error << " | | | | | | | | |\n";
+      t << "| " << shortName(r.scene) << " | | | FAILED: " << r.error << " | | | | | | | | | |\n";
       continue;
     }
     const bool flagged = cpusUnequal(r, m);
@@ -482,7 +504,9 @@ std::string table(const std::vector<Row>& rows, const Options& o, const Machine&
     const double cyclesPerPx = r.softvk.median * 1e-3 * clockHz * o.threads / px;
     t << "| " << shortName(r.scene) << (flagged ? " †" : "") << " | " << r.width << "×" << r.height << " | " << r.triangles << " | " << fmt(r.softvk.median) << " ("
       << fmt(r.softvk.min) << "–" << fmt(r.softvk.max) << ") | " << fmt(r.lavapipe.median) << " (" << fmt(r.lavapipe.min) << "–"
-      << fmt(r.lavapipe.max) << ") | **" << fmt(ratio(r)) << "** | "
+      << fmt(r.lavapipe.max) << ") | "
+      << (r.leanNote.empty() ? fmt(r.lavapipeLean.median) + " (" + fmt(r.lavapipeLean.min) + "–" + fmt(r.lavapipeLean.max) + ")" : "– (" + r.leanNote + ")")
+      << " | **" << fmt(ratio(r)) << "** | "
       << (r.softvk1.ok ? fmt(r.softvk1.median / r.softvk.median) + "×" : std::string("–")) << " | " << fmt(double(r.softvk.peakRssKb) / 1024.0, 0)
       << " / " << fmt(double(r.lavapipe.peakRssKb) / 1024.0, 0) << " | " << r.vsLavapipe.maxDifference << ", "
       << fmt(100 * r.vsLavapipe.withinOneLsbShareOfCovered(), 3) << "% | "
@@ -490,7 +514,7 @@ std::string table(const std::vector<Row>& rows, const Options& o, const Machine&
       << fmt(cyclesPerPx, 0) << " | " << fmt(double(r.triangles) / (r.softvk.median * 1e-3) / 1e6, 1) << " |\n";
     if (r.hasFastLod && r.fastLod.ok) {
       t << "| " << shortName(r.scene) << " (fast LOD) | | | " << fmt(r.fastLod.median) << " (" << fmt(r.fastLod.min) << "–" << fmt(r.fastLod.max)
-        << ") | | **" << fmt(r.lavapipe.median > 0 ? r.fastLod.median / r.lavapipe.median : 0) << "** | | " << fmt(double(r.fastLod.peakRssKb) / 1024.0, 0)
+        << ") | | | **" << fmt(lavapipeBest(r) > 0 ? r.fastLod.median / lavapipeBest(r) : 0) << "** | | " << fmt(double(r.fastLod.peakRssKb) / 1024.0, 0)
         << " | " << r.fastVsLavapipe.maxDifference << ", " << fmt(100 * r.fastVsLavapipe.withinOneLsbShareOfCovered(), 3) << "% | "
         << (r.errFastLod.ok ? sci(r.errFastLod.stats.mean) : r.referenceNote) << " | | |\n";
     }
@@ -542,8 +566,12 @@ int runChild(const ChildOptions& c) {
     eo.frames = c.frames;
     eo.timedFramesStoreDepth = false;  // the timed frames' depth is never read (the output frame stores it)
     out = scene::executePlan(plan.plan, eo);
-  } else if (c.driver == "lavapipe") {
+  } else if (c.driver == "lavapipe" || c.driver == "lavapipe-lean") {
     conformance::LavapipeOptions lo;
+    if (c.driver == "lavapipe-lean") {
+      if (const std::string why = leanUnavailable(plan.plan); !why.empty()) return fail("no lean pairs for this scene: " + why);
+      lo.shaders = leanModules;
+    }
     lo.threads = c.threads;
     lo.warmupFrames = c.warmup;
     lo.frames = c.frames;
@@ -551,7 +579,7 @@ int runChild(const ChildOptions& c) {
     conformance::LavapipeOutput lp = conformance::renderOnLavapipe(plan.plan, lo);
     out = std::move(lp.image);
   } else {
-    return fail("unknown driver '" + c.driver + "' (softvk or lavapipe)");
+    return fail("unknown driver '" + c.driver + "' (softvk, lavapipe or lavapipe-lean)");
   }
   if (!out.ok) return fail(out.error);
   std::ofstream(c.out + ".json") << nlohmann::json{{"frameMs", out.frameMs}, {"triangles", plan.plan.triangles}, {"peakRssKb", peakRssKb()}}.dump()
@@ -599,17 +627,20 @@ int run(const Options& o) {
       const std::string stem = (fs::path(o.outDir) / ("scene" + std::to_string(i))).string();
       const std::vector<std::string> features = conformance::planFeatures(plan.plan);
       r.hasFastLod = std::find(features.begin(), features.end(), "[mipmaps]") != features.end();
+      r.leanNote = leanUnavailable(plan.plan);
       r.cpuBefore = cpuSpeedMs();
       for (uint32_t round = 0; round < std::max(1u, o.rounds); ++round) {
         pool(r.softvk, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::Exact}, stem));
         pool(r.lavapipe, runConfig(o, r.scene, {"lavapipe", o.threads, LodPrecision::Exact}, stem));
+        if (r.leanNote.empty()) pool(r.lavapipeLean, runConfig(o, r.scene, {"lavapipe-lean", o.threads, LodPrecision::Exact}, stem));
         if (o.scaling && o.threads > 1) pool(r.softvk1, runConfig(o, r.scene, {"softvk", 1, LodPrecision::Exact}, stem));
         if (r.hasFastLod) pool(r.fastLod, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::FastLog2}, stem));
       }
       r.cpuAfter = cpuSpeedMs();
-      for (const Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod}) {
+      for (const Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod, &r.lavapipeLean}) {
         if (!t->error.empty() && r.error.empty()) r.error = t->error;
       }
+      if (r.error.empty() && r.leanNote.empty()) r.error = checkLeanImage(r);
       if (r.error.empty()) {
         r.vsLavapipe = conformance::compareRenders(r.softvk.image, r.lavapipe.image);
         if (r.hasFastLod) r.fastVsLavapipe = conformance::compareRenders(r.fastLod.image, r.lavapipe.image);
@@ -637,9 +668,10 @@ int run(const Options& o) {
       ++failures;
       std::fprintf(stderr, "  FAILED: %s\n", r.error.c_str());
     } else {
-      std::fprintf(stderr, "  softvk %.2f ms, lavapipe %.2f ms, ratio %.2f\n", r.softvk.median, r.lavapipe.median, ratio(r));
+      std::fprintf(stderr, "  softvk %.2f ms, lavapipe %.2f ms (lean pairs: %s), ratio %.2f\n", r.softvk.median, r.lavapipe.median,
+                   r.leanNote.empty() ? (fmt(r.lavapipeLean.median) + " ms").c_str() : r.leanNote.c_str(), ratio(r));
     }
-    for (Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod}) t->image = {};  // keep memory flat
+    for (Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod, &r.lavapipeLean}) t->image = {};  // keep memory flat
     rows.push_back(std::move(r));
   }
   const double roundTripAtEnd = coreRoundTripNs();  // the placement can change during the run
@@ -654,7 +686,11 @@ int run(const Options& o) {
   j["scenes"] = nlohmann::json::array();
   for (const Row& r : rows) {
     j["scenes"].push_back({{"scene", r.scene}, {"error", r.error}, {"width", r.width}, {"height", r.height}, {"triangles", r.triangles},
-                           {"softvk", timingJson(r.softvk)}, {"lavapipe", timingJson(r.lavapipe)}, {"softvk1Thread", timingJson(r.softvk1)},
+                           {"softvk", timingJson(r.softvk)}, {"lavapipe", timingJson(r.lavapipe)},
+                           {"lavapipeLean", r.leanNote.empty() ? timingJson(r.lavapipeLean) : nlohmann::json(nullptr)}, {"leanNote", r.leanNote},
+                           {"leanVsTwins", {{"maxDifference", r.leanVsTwins.maxDifference}, {"overOneLsb", r.leanVsTwins.overOneLsb},
+                                            {"coverageMismatches", r.leanVsTwins.coverageMismatches}}},
+                           {"lavapipeBest", lavapipeBest(r)}, {"softvk1Thread", timingJson(r.softvk1)},
                            {"softvkFastLod", r.hasFastLod ? timingJson(r.fastLod) : nlohmann::json(nullptr)}, {"ratio", ratio(r)},
                            {"vsLavapipe", {{"maxDifference", r.vsLavapipe.maxDifference},
                                            {"withinOneLsb", r.vsLavapipe.withinOneLsbShareOfCovered()},

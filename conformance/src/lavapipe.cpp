@@ -73,6 +73,32 @@ VkImageAspectFlags aspectOf(VkFormat f) {
   return f == VK_FORMAT_D32_SFLOAT || f == VK_FORMAT_D16_UNORM ? VK_IMAGE_ASPECT_DEPTH_BIT : VK_IMAGE_ASPECT_COLOR_BIT;
 }
 
+// The specialization constants of the GLSL twins (shaders/glsl/common.glsl,
+// by constant_id), 4 bytes each: the values of the uniforms they stand for.
+constexpr uint32_t kSpecializationConstants = 8;
+struct Specialization {
+  std::array<uint32_t, kSpecializationConstants> values{};
+  bool operator==(const Specialization&) const = default;
+};
+
+Specialization specialization(const FramePlan& plan, const scene::PlanPipeline& pp, const scene::PlanObject& o) {
+  const shaders::FrameUniforms& f = plan.frame;
+  const auto lights = std::min(static_cast<uint32_t>(f.params.x), shaders::kMaxLights);
+  uint32_t shadowLights = 0;
+  for (uint32_t i = 0; i < lights; ++i) shadowLights |= f.lights[i].attenuation.w != 0.0f ? 1u << i : 0u;
+  const Vec4<float>& op = o.uniforms.params;
+  Specialization s;
+  s.values = {pp.shadows ? 1u : 0u,                               // 0 SHADOWS: the shadow lookups
+              static_cast<uint32_t>(mutation::active()),           // 1 MUTANT: the planted bug of a mutants build
+              lights,                                              // 2 LIGHT_COUNT
+              shadowLights,                                        // 3 SHADOW_LIGHTS
+              op.x != 0.0f ? 1u : 0u,                              // 4 VERTEX_COLORS
+              static_cast<uint32_t>(static_cast<int32_t>(op.y)),  // 5 STAGE0_MODE
+              static_cast<uint32_t>(static_cast<int32_t>(op.z)),  // 6 STAGE1_MODE
+              op.w != 0.0f ? 1u : 0u};                             // 7 UNLIT
+  return s;
+}
+
 class Driver {
  public:
   Driver(const FramePlan& plan, const LavapipeOptions& opt) : plan_(plan), opt_(opt) {}
@@ -491,16 +517,47 @@ class Driver {
   }
 
   // ---------------------------------------------------------- pipelines --
-  VkShaderModule module(const std::string& name) {
+  VkShaderModule module(const std::string& name) {  // e.g. "phong.frag", "phong.frag+uc"
     const std::span<const uint32_t> code = spirvModule(name);
     if (code.empty()) throw Failed("lavapipe: no SPIR-V module '" + name + "'");
+    return module(code);
+  }
+  VkShaderModule module(std::span<const uint32_t> code) {
+    for (const auto& [words, m] : moduleOf_) {
+      if (words == code.data()) return m;
+    }
     auto ci = make<VkShaderModuleCreateInfo>(VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO);
     ci.codeSize = code.size_bytes();
     ci.pCode = code.data();
     VkShaderModule m;
     vk(vkCreateShaderModule(device_, &ci, nullptr, &m), "vkCreateShaderModule");
     modules_.push_back(m);
+    moduleOf_.emplace_back(code.data(), m);
     return m;
+  }
+
+  // The modules of a pipeline: the benchmark's replacement if it has one,
+  // else the GLSL twins, in the compile-time variant without the varyings
+  // the specialization leaves unread (shaders/glsl/common.glsl).
+  std::pair<VkShaderModule, VkShaderModule> modules(const scene::PlanPipeline& pp, const Specialization& spec) {
+    if (opt_.shaders) {
+      if (const auto lean = opt_.shaders(plan_, pp)) return {module(lean->first), module(lean->second)};
+    }
+    const auto [vsName, fsName] = twinNames(pp.shaders);
+    const bool untextured = spec.values[5] == 0 && spec.values[6] == 0, noColors = spec.values[4] == 0;
+    const std::string variant = !untextured ? "" : noColors ? "+uc" : "+u";
+    return {module(vsName + variant), module(fsName + variant)};
+  }
+
+  // The pipeline of a draw, specialized to its frame and object (made once
+  // per distinct specialization).
+  VkPipeline pipelineFor(const scene::PlanDraw& d) {
+    const Specialization spec = specialization(plan_, plan_.pipelines[d.pipeline], plan_.objects[d.object]);
+    for (const SpecializedPipeline& p : pipelines_) {
+      if (p.index == d.pipeline && p.spec == spec) return p.pipeline;
+    }
+    pipelines_.push_back({d.pipeline, spec, createPipeline(plan_.pipelines[d.pipeline], spec)});
+    return pipelines_.back().pipeline;
   }
 
   std::pair<const char*, const char*> twinNames(scene::ShaderPair p) const {
@@ -509,23 +566,28 @@ class Driver {
     return {i.vertexTwin, i.fragmentTwin};
   }
 
-  // softvk's create-info, field by field, as Vulkan's.
   void createPipelines() {
-    for (const scene::PlanPipeline& pp : plan_.pipelines) {
+    for (const PlanPass& pass : plan_.passes) {
+      for (const scene::PlanDraw& d : pass.draws) pipelineFor(d);
+    }
+  }
+
+  // softvk's create-info, field by field, as Vulkan's.
+  VkPipeline createPipeline(const scene::PlanPipeline& pp, const Specialization& constants) {
+    {
       const GraphicsPipelineCreateInfo& s = pp.info;
-      const auto [vsName, fsName] = twinNames(pp.shaders);
-      // Constant 0: the shadow lookups; 1: the planted bug of a mutants build.
-      const int32_t constants[2] = {pp.shadows ? 1 : 0, static_cast<int32_t>(mutation::active())};
-      const VkSpecializationMapEntry entries[2] = {{0, 0, sizeof(VkBool32)}, {1, 4, sizeof(int32_t)}};
-      VkSpecializationInfo spec{mutation::kBuilt ? 2u : 1u, entries, sizeof(constants), constants};
+      const auto [vsModule, fsModule] = modules(pp, constants);
+      std::array<VkSpecializationMapEntry, kSpecializationConstants> entries;
+      for (uint32_t i = 0; i < kSpecializationConstants; ++i) entries[i] = {i, 4 * i, 4};
+      const VkSpecializationInfo spec{kSpecializationConstants, entries.data(), sizeof(constants.values), constants.values.data()};
       VkPipelineShaderStageCreateInfo stages[2] = {make<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO),
                                                    make<VkPipelineShaderStageCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO)};
       stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
-      stages[0].module = module(vsName);
+      stages[0].module = vsModule;
       stages[0].pName = "main";
       stages[0].pSpecializationInfo = &spec;
       stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
-      stages[1].module = module(fsName);
+      stages[1].module = fsModule;
       stages[1].pName = "main";
       stages[1].pSpecializationInfo = &spec;
       auto vi = make<VkPipelineVertexInputStateCreateInfo>(VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO);
@@ -598,7 +660,7 @@ class Driver {
       gi.layout = layout_;
       VkPipeline p;
       vk(vkCreateGraphicsPipelines(device_, VK_NULL_HANDLE, 1, &gi, nullptr, &p), "vkCreateGraphicsPipelines");
-      pipelines_.push_back(p);
+      return p;
     }
   }
 
@@ -640,7 +702,7 @@ class Driver {
     const Obj& g = objects_[d.object];
     if (o.vertices.empty()) return;
     const scene::PlanPipeline& pp = plan_.pipelines[d.pipeline];
-    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelines_[d.pipeline]);
+    vkCmdBindPipeline(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, pipelineFor(d));
     const VkDescriptorSet sets[2] = {pass.shadowPass ? shadowPassSet_ : frameSet_, g.set};
     vkCmdBindDescriptorSets(cb, VK_PIPELINE_BIND_POINT_GRAPHICS, layout_, 0, 2, sets, 0, nullptr);
     const VkDeviceSize zero[2] = {0, 0};
@@ -732,7 +794,7 @@ class Driver {
   void destroy() {
     if (device_ != VK_NULL_HANDLE) {
       vkDeviceWaitIdle(device_);
-      for (VkPipeline p : pipelines_) vkDestroyPipeline(device_, p, nullptr);
+      for (const SpecializedPipeline& p : pipelines_) vkDestroyPipeline(device_, p.pipeline, nullptr);
       for (VkShaderModule m : modules_) vkDestroyShaderModule(device_, m, nullptr);
       for (VkSampler s : samplers_) vkDestroySampler(device_, s, nullptr);
       for (const Image& im : images_) {
@@ -782,7 +844,13 @@ class Driver {
   std::vector<Image> images_;
   std::vector<VkSampler> samplers_;
   std::vector<VkShaderModule> modules_;
-  std::vector<VkPipeline> pipelines_;
+  std::vector<std::pair<const uint32_t*, VkShaderModule>> moduleOf_;  // by the SPIR-V words they were made from
+  struct SpecializedPipeline {
+    uint32_t index;  // into plan_.pipelines
+    Specialization spec;
+    VkPipeline pipeline;
+  };
+  std::vector<SpecializedPipeline> pipelines_;
   std::vector<Obj> objects_;
   std::array<Image, shaders::kMaxLights> shadowMaps_{};
   Image color_, depth_;

@@ -209,7 +209,10 @@ class Planner {
     u.ambient = {mat.ambient, 0.0f};
     u.diffuse = {mat.diffuse, mat.alpha};
     u.specular = {mat.specular, mat.shininess};
-    u.params = {mat.vertexColors ? 1.0f : 0.0f, 0.0f, 0.0f, 0.0f};
+    // A mesh without colours has white ones, which change nothing: the
+    // shaders then leave them out (interpolated, a constant 1 is not exact).
+    const bool meshColors = !m.colors.empty() || !m.faceColors.empty();
+    u.params = {mat.vertexColors && meshColors ? 1.0f : 0.0f, 0.0f, 0.0f, 0.0f};
     if (mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine) u.params.x = 0.0f;
     // Unlit modes show their texture: the first stage gives B = T (shading.md §3).
     const bool unlit = mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine || mode == ShadingMode::Constant;

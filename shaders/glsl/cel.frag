@@ -6,16 +6,19 @@
 layout(constant_id = 0) const bool SHADOWS = false;
 layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
+#ifndef SOFTVK_NO_VERTEX_COLORS
 layout(location = 2) in vec4 inColor;
+#endif
+#ifndef SOFTVK_UNTEXTURED
 layout(location = 3) in vec2 inUv;
+#endif
 layout(location = 0) out vec4 outColor;
 void main() {
-  SurfaceColors s = surfaceColors(inColor);
+  SurfaceColors s = surfaceColors(VERTEX_COLOR);
   vec3 N = shadingNormal(inPosition, inNormal);
   vec3 V = normalizeOr(frame.eye.xyz - inPosition, N);
   vec3 base = vec3(0.0), specular = vec3(0.0);
-  uint count = uint(frame.params.x);
-  for (uint i = 0u; i < count && i < kMaxLights; ++i) {
+  for (uint i = 0u; i < LIGHT_COUNT; ++i) {
     LightData light = frame.lights[i];
     vec3 L = normalizeOr(light.position.xyz - inPosition, N);
     float dif = max(dot(N, L), 0.0);
@@ -29,5 +32,5 @@ void main() {
     specular += light.color.rgb * s.specular * specBand * vis;
   }
   float edge = max(dot(V, N), 0.0) < (MUTANT == kMutantCelEdgeThreshold ? 0.25 : 0.3) ? 0.0 : 1.0;
-  outColor = shadedColor(clamp(base * edge + specular * edge, 0.0, 1.0), clamp(base * edge, 0.0, 1.0), s.alpha, inUv);
+  outColor = shadedColor(clamp(base * edge + specular * edge, 0.0, 1.0), clamp(base * edge, 0.0, 1.0), s.alpha, TEXCOORD);
 }

@@ -13,6 +13,39 @@ const int MUTANT = 0;
 #endif
 const int kMutantCelEdgeThreshold = 6, kMutantGouraudClampLate = 7;
 
+// What the executor specializes each pipeline to: the values of the
+// uniforms they stand for, in the frame and in the object the pipeline
+// draws (conformance/src/lavapipe.cpp, Specialization). The light loops
+// then unroll to the lights the frame has, branches on settings the object
+// does not use fold away, and the varyings no stage reads are removed.
+layout(constant_id = 2) const uint LIGHT_COUNT = 0u;       // frame.params.x (at most kMaxLights)
+layout(constant_id = 3) const uint SHADOW_LIGHTS = 0u;     // bit i: lights[i].attenuation.w != 0
+layout(constant_id = 4) const bool VERTEX_COLORS = false;  // object.params.x != 0
+layout(constant_id = 5) const int STAGE0_MODE = 0;         // object.params.y
+layout(constant_id = 6) const int STAGE1_MODE = 0;         // object.params.z
+layout(constant_id = 7) const bool UNLIT = false;          // object.params.w != 0
+
+bool castsShadows(uint i) { return ((SHADOW_LIGHTS >> i) & 1u) != 0u; }
+
+// Compile-time variants (conformance/CMakeLists.txt builds every twin three
+// ways, named "phong.frag", "phong.frag+u", "phong.frag+uc"): +u defines
+// SOFTVK_UNTEXTURED, which leaves out the varyings only texture stages read;
+// +uc also SOFTVK_NO_VERTEX_COLORS, which leaves out the vertex colour. A
+// varying the fragment stage declares costs lavapipe its set-up and
+// interpolation even when no code reads it, which specialization constants
+// cannot remove. VERTEX_COLOR and TEXCOORD stand for the varyings in the
+// fragment stages.
+#ifdef SOFTVK_NO_VERTEX_COLORS
+#define VERTEX_COLOR vec4(1.0)
+#else
+#define VERTEX_COLOR inColor
+#endif
+#ifdef SOFTVK_UNTEXTURED
+#define TEXCOORD vec2(0.0)
+#else
+#define TEXCOORD inUv
+#endif
+
 struct LightData {
   vec4 position;     // xyz
   vec4 color;        // rgb
@@ -66,11 +99,13 @@ SurfaceColors surfaceColors(vec4 vertexColor) {
   s.specular = object.specular.rgb;
   s.alpha = object.diffuse.w;
   s.shininess = object.specular.w;
-  if (object.params.x != 0.0) {
+#ifndef SOFTVK_NO_VERTEX_COLORS
+  if (VERTEX_COLORS) {
     s.ambient = s.ambient * vertexColor.rgb;
     s.diffuse = s.diffuse * vertexColor.rgb;
     s.alpha = s.alpha * vertexColor.w;
   }
+#endif
   return s;
 }
 
@@ -94,7 +129,7 @@ void lightTerm(uint i, vec3 P, vec3 N, vec3 V, SurfaceColors s, out vec3 diffuse
 
 float shadowVisibility(uint i, vec3 P) {
   LightData light = frame.lights[i];
-  if (light.attenuation.w == 0.0) return 1.0;
+  if (!castsShadows(i)) return 1.0;
   vec4 q = light.shadowViewProj * vec4(P, 1.0);
   bool inFront = q.w > 0.0;
   float w = inFront ? q.w : 1.0;
@@ -109,8 +144,7 @@ void litColor(vec3 P, vec3 N, SurfaceColors s, bool shadows, out vec3 base, out 
   vec3 V = normalizeOr(frame.eye.xyz - P, N);
   base = s.emission + s.ambient * frame.ambient.rgb;
   specularSum = vec3(0.0);
-  uint count = uint(frame.params.x);
-  for (uint i = 0u; i < count && i < kMaxLights; ++i) {
+  for (uint i = 0u; i < LIGHT_COUNT; ++i) {
     vec3 dt, st;
     lightTerm(i, P, N, V, s, dt, st);
     float vis = shadows ? shadowVisibility(i, P) : 1.0;
@@ -121,14 +155,18 @@ void litColor(vec3 P, vec3 N, SurfaceColors s, bool shadows, out vec3 base, out 
 
 // Texture stages (shading.md §6); mesh coordinates have a bottom-left
 // origin. Every stage multiplies alpha by the texel's; on an unlit object
-// (params.w) the first stage gives B = T.
-bool anyTextureStage() { return object.params.y != 0.0 || object.params.z != 0.0; }
+// (UNLIT) the first stage gives B = T.
+#ifdef SOFTVK_UNTEXTURED
+bool anyTextureStage() { return false; }
+#else
+bool anyTextureStage() { return STAGE0_MODE != 0 || STAGE1_MODE != 0; }
+#endif
 
 vec4 applyTextures(vec3 base, float alpha, vec2 uv) {
   vec2 st = vec2(uv.x, 1.0 - uv.y);
-  bool first = object.params.w != 0.0;
+  bool first = UNLIT;
   for (int stage = 0; stage < 2; ++stage) {
-    int mode = int(stage == 0 ? object.params.y : object.params.z);
+    int mode = stage == 0 ? STAGE0_MODE : STAGE1_MODE;
     if (mode == 0) continue;
     if (first) mode = 1;
     first = false;

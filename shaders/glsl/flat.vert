@@ -10,8 +10,10 @@ layout(location = 4) in vec3 inCorner0;
 layout(location = 5) in vec3 inCorner1;
 layout(location = 6) in vec3 inCorner2;
 layout(location = 0) flat out vec4 outColor;  // C, alpha
+#ifndef SOFTVK_UNTEXTURED
 layout(location = 1) flat out vec3 outBase;   // B
 layout(location = 2) out vec2 outUv;
+#endif
 void main() {
   vec3 p0 = (object.model * vec4(inCorner0, 1.0)).xyz;
   vec3 p1 = (object.model * vec4(inCorner1, 1.0)).xyz;
@@ -23,6 +25,8 @@ void main() {
   litColor(c, n, s, SHADOWS, base, spec);
   gl_Position = frame.viewProj * (object.model * vec4(inPosition, 1.0));
   outColor = vec4(clamp(base + spec, 0.0, 1.0), clamp(s.alpha, 0.0, 1.0));
+#ifndef SOFTVK_UNTEXTURED
   outBase = clamp(base, 0.0, 1.0);
   outUv = inUv;
+#endif
 }

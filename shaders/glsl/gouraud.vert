@@ -9,11 +9,17 @@ layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec4 inColor;
 layout(location = 3) in vec2 inUv;
 layout(location = 0) out vec3 outBase;
+#ifndef SOFTVK_UNTEXTURED
 layout(location = 1) out vec3 outSpecular;
+#endif
 layout(location = 2) out vec3 outDiffuse[8];
+#ifndef SOFTVK_UNTEXTURED
 layout(location = 10) out vec3 outSpecularDirect[8];
+#endif
 layout(location = 18) out vec3 outPosition;
+#ifndef SOFTVK_UNTEXTURED
 layout(location = 19) out vec2 outUv;
+#endif
 layout(location = 20) out float outAlpha;
 void main() {
   vec4 world = object.model * vec4(inPosition, 1.0);
@@ -26,28 +32,35 @@ void main() {
   vec3 specular = vec3(0.0);
   for (uint i = 0u; i < kMaxLights; ++i) {
     outDiffuse[i] = vec3(0.0);
+#ifndef SOFTVK_UNTEXTURED
     outSpecularDirect[i] = vec3(0.0);
+#endif
   }
-  uint count = uint(frame.params.x);
-  for (uint i = 0u; i < count && i < kMaxLights; ++i) {
+  for (uint i = 0u; i < LIGHT_COUNT; ++i) {
     vec3 dt, st;
     lightTerm(i, P, N, V, s, dt, st);
-    if (frame.lights[i].attenuation.w != 0.0) {
+    if (castsShadows(i)) {
+#ifndef SOFTVK_UNTEXTURED
       if (textured) {
         outDiffuse[i] = dt;
         outSpecularDirect[i] = st;
-      } else {
-        outDiffuse[i] = dt + st;
+        continue;
       }
+#endif
+      outDiffuse[i] = dt + st;
     } else {
       base += dt;
       specular += st;
     }
   }
   outBase = textured ? base : base + specular;
+#ifndef SOFTVK_UNTEXTURED
   outSpecular = textured ? specular : vec3(0.0);
+#endif
   gl_Position = frame.viewProj * world;
   outPosition = P;
+#ifndef SOFTVK_UNTEXTURED
   outUv = inUv;
+#endif
   outAlpha = s.alpha;
 }

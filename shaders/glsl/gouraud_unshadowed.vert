@@ -7,10 +7,11 @@ layout(location = 0) in vec3 inPosition;
 layout(location = 1) in vec3 inNormal;
 layout(location = 2) in vec4 inColor;
 layout(location = 3) in vec2 inUv;
-layout(location = 0) out vec3 outColor;
+layout(location = 0) out vec4 outColor;  // C, alpha (one varying: lavapipe sets each up apart)
+#ifndef SOFTVK_UNTEXTURED
 layout(location = 1) out vec3 outBase;
 layout(location = 2) out vec2 outUv;
-layout(location = 3) out float outAlpha;
+#endif
 void main() {
   vec4 world = object.model * vec4(inPosition, 1.0);
   vec3 P = world.xyz;
@@ -19,17 +20,19 @@ void main() {
   vec3 V = normalizeOr(frame.eye.xyz - P, N);
   vec3 base = s.emission + s.ambient * frame.ambient.rgb;
   vec3 specular = vec3(0.0);
-  uint count = uint(frame.params.x);
-  for (uint i = 0u; i < count && i < kMaxLights; ++i) {
+  for (uint i = 0u; i < LIGHT_COUNT; ++i) {
     vec3 dt, st;
     lightTerm(i, P, N, V, s, dt, st);
     base += dt;
     specular += st;
   }
   bool late = MUTANT == kMutantGouraudClampLate;
-  outColor = late ? base + specular : clamp(base + specular, 0.0, 1.0);
+  outColor = vec4(late ? base + specular : clamp(base + specular, 0.0, 1.0), s.alpha);
+#ifndef SOFTVK_UNTEXTURED
   outBase = late ? base : clamp(base, 0.0, 1.0);
+#endif
   gl_Position = frame.viewProj * world;
+#ifndef SOFTVK_UNTEXTURED
   outUv = inUv;
-  outAlpha = s.alpha;
+#endif
 }

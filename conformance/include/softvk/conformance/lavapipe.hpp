@@ -1,13 +1,18 @@
 // The lavapipe driver: a Vulkan 1.3 application that runs a frame plan
 // through the real Vulkan loader on Mesa's lavapipe, with the GLSL twins of
-// the plan's shaders. Pipeline state is mapped one to one from the plan's
+// the plan's shaders, specialized to each draw's frame and object
+// (docs/conformance.md). Pipeline state is mapped one to one from the plan's
 // softvk create-infos. It selects lavapipe explicitly (its ICD manifest
 // through VK_DRIVER_FILES, then the CPU device whose driver is llvmpipe) and
 // fails with a message saying what to install when it is missing.
 #pragma once
 
 #include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
 #include <string>
+#include <utility>
 
 #include "softvk/scene/plan.hpp"
 
@@ -25,6 +30,10 @@ struct LavapipeOptions {
   // warm-up and timed frames' main passes with depth/stencil storeOp
   // DONT_CARE and renders the frame once more, storing them, for the output.
   bool timedFramesStoreDepth = true;
+  // Benchmark calibration: the SPIR-V (vertex, fragment) to run instead of
+  // a pipeline's GLSL twins, or nullopt for the twins.
+  using Modules = std::pair<std::span<const uint32_t>, std::span<const uint32_t>>;
+  std::function<std::optional<Modules>(const scene::FramePlan&, const scene::PlanPipeline&)> shaders;
 };
 
 struct LavapipeOutput {

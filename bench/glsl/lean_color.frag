@@ -1,0 +1,5 @@
+// Lean calibration pair: the vertex stage's interpolated colour.
+#version 450
+layout(location = 0) in vec4 inColor;
+layout(location = 0) out vec4 outColor;
+void main() { outColor = inColor; }
