@@ -28,4 +28,14 @@ if(SOFTVK_MUTANTS)
   target_compile_definitions(softvk_pipeline PUBLIC SOFTVK_MUTANTS=1)
 endif()
 softvk_configure_target(softvk_pipeline)
+# What a consumer's own files need to match the library: the functors and
+# the fragment back end are compiled there (device.hpp includes
+# program.hpp), so they take the library's ISA (the lane types' vector
+# arguments keep one ABI) and no contraction (the same images as in-tree).
+target_compile_options(softvk_pipeline INTERFACE $<INSTALL_INTERFACE:-ffp-contract=off>)
+if(NOT SOFTVK_ARCH STREQUAL "")
+  target_compile_options(softvk_pipeline INTERFACE $<INSTALL_INTERFACE:-march=${SOFTVK_ARCH}>)
+elseif(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(softvk_pipeline INTERFACE $<INSTALL_INTERFACE:-Wno-psabi>)
+endif()
 softvk_optimize_hot(softvk_pipeline)

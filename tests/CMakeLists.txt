@@ -68,7 +68,8 @@ endforeach()
 if(SOFTVK_SANITIZE STREQUAL "")
   add_test(NAME install_consumer
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
-                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
+                   -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/install_consumer -DCLI=$<TARGET_FILE:softvk>
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/install_test.cmake)
   set_tests_properties(install_consumer PROPERTIES TIMEOUT 300)
 endif()
 

@@ -1,12 +1,16 @@
-// Renders one triangle through the installed softvk and checks a pixel.
+// Renders one triangle through the installed softvk and checks a pixel;
+// then, given an output prefix, the demo scene (scene_render.cpp).
 #include <cstdio>
+#include <string>
 #include <vector>
 
 #include <softvk/readback.hpp>
 #include <softvk/shaders/basic.hpp>
 #include <softvk/softvk.hpp>
 
-int main() {
+int renderDemo(const std::string& prefix);
+
+int main(int argc, char** argv) {
   using namespace softvk;
   auto device = Device::create({});
   struct V {
@@ -62,5 +66,6 @@ int main() {
   }
   const int green = std::to_integer<int>(texels[(3 * 8 + 3) * 4 + 1]);
   std::printf("consumer: pixel (3,3) green = %d\n", green);
-  return green == 255 ? 0 : 1;
+  if (green != 255) return 1;
+  return argc > 1 ? renderDemo(argv[1]) : 0;
 }
