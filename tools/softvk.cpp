@@ -27,6 +27,7 @@
 #include "softvk/scene/shader_pairs.hpp"
 #include "softvk/scene/scene_file.hpp"
 #include "softvk/softvk.hpp"
+#include "softvk/version.hpp"
 
 namespace {
 
@@ -305,10 +306,22 @@ int info() {
   return 0;
 }
 
+// A first argument that is neither an option nor a command: CLI11 would
+// only say that a command is required.
+bool unknownCommand(int argc, char** argv) {
+  if (argc < 2 || argv[1][0] == '-') return false;
+  const std::string a = argv[1];
+  if (a == "render" || a == "info" || a == "compare" || a == "bench") return false;
+  std::fprintf(stderr, "softvk: unknown command '%s' (commands: render, info, compare, bench; softvk --help)\n", a.c_str());
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (unknownCommand(argc, argv)) return 2;
   CLI::App app{"softvk: a software GPU with a Vulkan-like API"};
+  app.set_version_flag("--version", std::string("softvk ") + kVersion);
   app.require_subcommand(1);
   std::string input, output = "out.png", depthOut, size, mode;
   uint32_t threads = 2;
