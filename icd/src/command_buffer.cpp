@@ -118,6 +118,7 @@ Result Device::createCommandPool(CommandPool* pool) {
 }
 
 Result Device::destroyCommandPool(CommandPool pool) {
+  if (!pool) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::lock_guard lock(core_->mutex);
   detail::CommandPoolObject* p = core_->commandPools.get(pool);
   if (p == nullptr) return core_->fail(ValidationId::InvalidHandle, "destroyCommandPool", "pool");

@@ -26,6 +26,7 @@ Result Device::createDescriptorSetLayout(const DescriptorSetLayoutCreateInfo& in
 }
 
 Result Device::destroyDescriptorSetLayout(DescriptorSetLayout layout) {
+  if (!layout) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::lock_guard lock(core_->mutex);
   if (core_->setLayouts.get(layout) == nullptr) {
     return core_->fail(ValidationId::InvalidHandle, "destroyDescriptorSetLayout", "layout");
@@ -141,6 +142,7 @@ Result Device::createPipelineLayout(const PipelineLayoutCreateInfo& info, Pipeli
 }
 
 Result Device::destroyPipelineLayout(PipelineLayout layout) {
+  if (!layout) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::lock_guard lock(core_->mutex);
   if (core_->pipelineLayouts.get(layout) == nullptr) {
     return core_->fail(ValidationId::InvalidHandle, "destroyPipelineLayout", "layout");

@@ -219,6 +219,7 @@ Result Device::createFence(bool signaled, Fence* fence) {
 }
 
 Result Device::destroyFence(Fence fence) {
+  if (!fence) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::lock_guard lock(core_->mutex);
   detail::FenceObject* f = core_->fences.get(fence);
   if (f == nullptr) return core_->fail(ValidationId::InvalidHandle, "destroyFence", "fence");

@@ -170,6 +170,12 @@ struct Submission {
   }
 };
 
+// A process-wide counter of devices (DeviceCore::deviceId).
+inline uint32_t nextDeviceId() {
+  static std::atomic<uint32_t> next{1};
+  return next.fetch_add(1, std::memory_order_relaxed);
+}
+
 struct DeviceCore {
   explicit DeviceCore(const DeviceCreateInfo& info);
   ~DeviceCore();
@@ -198,17 +204,19 @@ struct DeviceCore {
   std::condition_variable queueDone;  // a submission retired
   uint64_t memoryInUse = 0;
 
-  ObjectTable<BufferTag, BufferObject> buffers;
-  ObjectTable<ImageTag, ImageObject> images;
-  ObjectTable<ImageViewTag, ImageViewObject> imageViews;
-  ObjectTable<SamplerTag, SamplerObject> samplers;
-  ObjectTable<DescriptorSetLayoutTag, std::shared_ptr<const DescriptorSetLayoutObject>> setLayouts;
-  ObjectTable<DescriptorSetTag, DescriptorSetObject> descriptorSets;
-  ObjectTable<PipelineLayoutTag, std::shared_ptr<const PipelineLayoutObject>> pipelineLayouts;
-  ObjectTable<PipelineTag, PipelineObject> pipelines;
-  ObjectTable<CommandPoolTag, CommandPoolObject> commandPools;
-  ObjectTable<CommandBufferTag, CommandBufferObject> commandBuffers;
-  ObjectTable<FenceTag, FenceObject> fences;
+  // Every device's own identity, carried by its handles (from 1; never reused in a process).
+  const uint32_t deviceId = nextDeviceId();
+  ObjectTable<BufferTag, BufferObject> buffers{deviceId};
+  ObjectTable<ImageTag, ImageObject> images{deviceId};
+  ObjectTable<ImageViewTag, ImageViewObject> imageViews{deviceId};
+  ObjectTable<SamplerTag, SamplerObject> samplers{deviceId};
+  ObjectTable<DescriptorSetLayoutTag, std::shared_ptr<const DescriptorSetLayoutObject>> setLayouts{deviceId};
+  ObjectTable<DescriptorSetTag, DescriptorSetObject> descriptorSets{deviceId};
+  ObjectTable<PipelineLayoutTag, std::shared_ptr<const PipelineLayoutObject>> pipelineLayouts{deviceId};
+  ObjectTable<PipelineTag, PipelineObject> pipelines{deviceId};
+  ObjectTable<CommandPoolTag, CommandPoolObject> commandPools{deviceId};
+  ObjectTable<CommandBufferTag, CommandBufferObject> commandBuffers{deviceId};
+  ObjectTable<FenceTag, FenceObject> fences{deviceId};
 
   // Waiting or executing (front). A list, so the queue thread's reference to
   // the front survives submits, and so nodes move between `queue` and

@@ -15,6 +15,9 @@ template <class Tag, class T>
 class ObjectTable {
  public:
   using HandleType = Handle<Tag>;
+  // device: the identity its handles carry (a handle of another device is
+  // not found).
+  explicit ObjectTable(uint32_t device) : device_(device) {}
 
   HandleType add(std::unique_ptr<T> object) {
     uint32_t index;
@@ -28,11 +31,11 @@ class ObjectTable {
     Slot& s = slots_[index];
     s.object = std::move(object);
     ++live_;
-    return {index, s.generation};
+    return {index, s.generation, device_};
   }
 
   T* get(HandleType h) const {
-    if (h.generation == 0 || h.index >= slots_.size()) return nullptr;
+    if (h.generation == 0 || h.device != device_ || h.index >= slots_.size()) return nullptr;
     const Slot& s = slots_[h.index];
     return s.generation == h.generation ? s.object.get() : nullptr;
   }
@@ -50,7 +53,7 @@ class ObjectTable {
 
   template <class F> void forEach(F f) const {
     for (uint32_t i = 0; i < slots_.size(); ++i) {
-      if (slots_[i].object) f(HandleType{i, slots_[i].generation}, *slots_[i].object);
+      if (slots_[i].object) f(HandleType{i, slots_[i].generation, device_}, *slots_[i].object);
     }
   }
 
@@ -66,6 +69,7 @@ class ObjectTable {
     std::unique_ptr<T> object;
     uint32_t generation = 1;
   };
+  uint32_t device_;
   std::vector<Slot> slots_;
   std::vector<uint32_t> free_;
   size_t live_ = 0;

@@ -234,6 +234,7 @@ Result Device::createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, Sh
 }
 
 Result Device::destroyPipeline(Pipeline pipeline) {
+  if (!pipeline) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::lock_guard lock(core_->mutex);
   const detail::PipelineObject* p = core_->pipelines.get(pipeline);
   if (p == nullptr) return core_->fail(ValidationId::InvalidHandle, "destroyPipeline", "pipeline");

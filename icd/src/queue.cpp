@@ -39,7 +39,7 @@ template <class... F> struct Overloaded : F... { using F::operator()...; };
 template <class... F> Overloaded(F...) -> Overloaded<F...>;
 
 template <class H> void uniq(std::vector<H>& v) {
-  std::sort(v.begin(), v.end(), [](H a, H b) { return std::tie(a.index, a.generation) < std::tie(b.index, b.generation); });
+  std::sort(v.begin(), v.end(), [](H a, H b) { return std::tie(a.device, a.index, a.generation) < std::tie(b.device, b.index, b.generation); });
   v.erase(std::unique(v.begin(), v.end()), v.end());
 }
 

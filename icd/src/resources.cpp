@@ -71,6 +71,7 @@ Result Device::createBuffer(const BufferCreateInfo& info, Buffer* buffer) {
 }
 
 Result Device::destroyBuffer(Buffer buffer) {
+  if (!buffer) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::unique_ptr<detail::BufferObject> dead;
   std::lock_guard lock(core_->mutex);
   detail::BufferObject* b = core_->buffers.get(buffer);
@@ -148,6 +149,7 @@ Result Device::createImage(const ImageCreateInfo& info, Image* image) {
 }
 
 Result Device::destroyImage(Image image) {
+  if (!image) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::unique_ptr<detail::ImageObject> dead;
   std::lock_guard lock(core_->mutex);
   detail::ImageObject* im = core_->images.get(image);
@@ -210,6 +212,7 @@ Result Device::createImageView(const ImageViewCreateInfo& info, ImageView* view)
 }
 
 Result Device::destroyImageView(ImageView view) {
+  if (!view) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::lock_guard lock(core_->mutex);
   const detail::ImageViewObject* v = core_->imageViews.get(view);
   if (v == nullptr) return core_->fail(ValidationId::InvalidHandle, "destroyImageView", "view");
@@ -262,6 +265,7 @@ SamplerState samplerState(const SamplerCreateInfo& info) {
 }
 
 Result Device::destroySampler(Sampler sampler) {
+  if (!sampler) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::lock_guard lock(core_->mutex);
   const detail::SamplerObject* s = core_->samplers.get(sampler);
   if (s == nullptr) return core_->fail(ValidationId::InvalidHandle, "destroySampler", "sampler");

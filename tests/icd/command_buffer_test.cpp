@@ -207,8 +207,17 @@ TEST_F(Misuse, UseAfterDestroyAndDoubleDestroy) {
   expectError(d().mapBuffer(b, nullptr), ValidationId::NullPointer, "mapBuffer");
   void* p = nullptr;
   expectError(d().mapBuffer(b, &p), ValidationId::InvalidHandle, "mapBuffer");
-  expectError(d().destroyPipeline({}), ValidationId::InvalidHandle, "destroyPipeline");
-  expectError(d().destroyImage({}), ValidationId::InvalidHandle, "destroyImage");
+  // Destroying a null handle does nothing and succeeds, as in Vulkan; a stale one is an error.
+  EXPECT_EQ(d().destroyPipeline({}), Result::Success);
+  EXPECT_EQ(d().destroyImage({}), Result::Success);
+  EXPECT_EQ(d().destroyBuffer({}), Result::Success);
+  EXPECT_EQ(d().destroyImageView({}), Result::Success);
+  EXPECT_EQ(d().destroySampler({}), Result::Success);
+  EXPECT_EQ(d().destroyDescriptorSetLayout({}), Result::Success);
+  EXPECT_EQ(d().destroyPipelineLayout({}), Result::Success);
+  EXPECT_EQ(d().destroyCommandPool({}), Result::Success);
+  EXPECT_EQ(d().destroyFence({}), Result::Success);
+  expectError(d().destroyBuffer(b), ValidationId::InvalidHandle, "destroyBuffer");
   Fence f;
   ASSERT_EQ(d().createFence(false, &f), Result::Success);
   ASSERT_EQ(d().destroyFence(f), Result::Success);
@@ -468,7 +477,8 @@ TEST_F(Misuse, DebugCallbackSeesEveryError) {
   auto dev = Device::create(info);
   Buffer b;
   EXPECT_EQ(dev->createBuffer({0, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT}, &b), Result::ErrorValidation);
-  EXPECT_EQ(dev->destroyBuffer(b), Result::ErrorValidation);
+  void* mapped = nullptr;
+  EXPECT_EQ(dev->mapBuffer(b, &mapped), Result::ErrorValidation);  // b stayed null
   ASSERT_EQ(seen.size(), 2u);
   EXPECT_EQ(seen[0], ValidationId::BufferSizeZero);
   EXPECT_EQ(seen[1], ValidationId::InvalidHandle);

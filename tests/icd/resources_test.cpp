@@ -23,6 +23,34 @@ TEST(Device, PropertiesAndLimits) {
   EXPECT_FALSE(d->isFormatSupported(VK_FORMAT_BC1_RGB_UNORM_BLOCK, VK_FORMAT_FEATURE_SAMPLED_IMAGE_BIT));
 }
 
+// Handles carry their device's identity: device A's handle in device B is
+// invalid, whatever B's own handles look like, and touches nothing of B.
+TEST(Device, AnotherDevicesHandleIsInvalid) {
+  auto a = Device::create({});
+  auto b = Device::create({});
+  Buffer inA, inB;
+  ASSERT_EQ(a->createBuffer({64, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT}, &inA), Result::Success);
+  ASSERT_EQ(b->createBuffer({64, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT}, &inB), Result::Success);
+  ASSERT_EQ(inA.index, inB.index);  // the same slot and generation in each table
+  ASSERT_EQ(inA.generation, inB.generation);
+  EXPECT_EQ(b->destroyBuffer(inA), Result::ErrorValidation);
+  EXPECT_EQ(b->lastError().id, ValidationId::InvalidHandle);
+  void* p = nullptr;
+  EXPECT_EQ(b->mapBuffer(inB, &p), Result::Success);  // B's own buffer is still there
+  EXPECT_NE(p, nullptr);
+  EXPECT_EQ(b->mapBuffer(inA, &p), Result::ErrorValidation);
+  CommandPool pool;
+  CommandBuffer cb;
+  ASSERT_EQ(b->createCommandPool(&pool), Result::Success);
+  ASSERT_EQ(b->allocateCommandBuffer(pool, &cb), Result::Success);
+  ASSERT_EQ(cb.begin(), Result::Success);
+  const VkDeviceSize offset = 0;
+  EXPECT_EQ(cb.bindVertexBuffers(0, {&inA, 1}, {&offset, 1}), Result::ErrorValidation);
+  EXPECT_EQ(b->lastError().id, ValidationId::InvalidHandle);
+  EXPECT_EQ(a->destroyBuffer(inA), Result::Success);
+  EXPECT_EQ(b->destroyBuffer(inB), Result::Success);
+}
+
 TEST(Device, ImageLimitsAreEnforced) {
   auto d = Device::create({});
   Image im;
