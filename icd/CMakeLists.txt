@@ -5,6 +5,7 @@ add_library(softvk_icd
   src/descriptors.cpp
   src/device.cpp
   src/execute.cpp
+  src/names.cpp
   src/pipeline.cpp
   src/queue.cpp
   src/readback.cpp

@@ -29,7 +29,7 @@ class Recorder {
     if (cb_ == nullptr) {
       result_ = core_->fail(ValidationId::InvalidHandle, fn, "commandBuffer");
     } else if (cb_->state != CommandBufferState::Recording) {
-      result_ = core_->fail(ValidationId::CommandBufferNotRecording, fn, "state " + std::to_string(static_cast<int>(cb_->state)));
+      result_ = core_->fail(ValidationId::CommandBufferNotRecording, fn, "state " + detail::describe(cb_->state));
     }
   }
   bool ok() const { return result_ == Result::Success; }
@@ -249,7 +249,7 @@ Result CommandBuffer::beginRendering(const RenderingInfo& info) {
                     what + ": one level and layer, and a render area inside its " + std::to_string(w) + "x" + std::to_string(h));
     }
     if (!(color ? colorAttachmentLayout(a.imageLayout) : depthAttachmentLayout(a.imageLayout))) {
-      return r.fail(ValidationId::ImageLayoutInvalid, what + ": imageLayout " + std::to_string(a.imageLayout));
+      return r.fail(ValidationId::ImageLayoutInvalid, what + ": imageLayout " + detail::describe(a.imageLayout));
     }
     if (!validLoadStore(a)) return r.fail(ValidationId::RenderingAttachmentInvalid, what + ": loadOp/storeOp");
     *format = v->info.format;
@@ -574,7 +574,7 @@ Result checkBufferImageRegion(Recorder& r, const detail::BufferObject& b, const 
   const bool aspectOk = f.klass == FormatClass::Color ? aspect == VK_IMAGE_ASPECT_COLOR_BIT
                                                       : (aspect == VK_IMAGE_ASPECT_DEPTH_BIT && f.hasDepth) ||
                                                             (aspect == VK_IMAGE_ASPECT_STENCIL_BIT && f.hasStencil);
-  if (!aspectOk) return r.fail(ValidationId::CopyAspectInvalid, what + ": aspectMask " + std::to_string(aspect));
+  if (!aspectOk) return r.fail(ValidationId::CopyAspectInvalid, what + ": aspectMask " + detail::describeAspects(aspect));
   if (sub.mipLevel >= im.info.mipLevels || sub.layerCount == 0 || sub.baseArrayLayer >= im.info.arrayLayers ||
       sub.layerCount > im.info.arrayLayers - sub.baseArrayLayer) {
     return r.fail(ValidationId::SubresourceRangeInvalid, what + ": imageSubresource");
@@ -615,7 +615,7 @@ Result recordBufferImageCopy(const std::shared_ptr<DeviceCore>& core, CommandBuf
   if (!(b->info.usage & bufferUse)) return r.fail(ValidationId::BufferUsageMissing, toImage ? "TRANSFER_SRC" : "TRANSFER_DST");
   if (!(im->info.usage & imageUse)) return r.fail(ValidationId::ImageUsageMissing, toImage ? "TRANSFER_DST" : "TRANSFER_SRC");
   const VkImageLayout want = toImage ? VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL : VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
-  if (layout != want && layout != VK_IMAGE_LAYOUT_GENERAL) return r.fail(ValidationId::ImageLayoutInvalid, "layout " + std::to_string(layout));
+  if (layout != want && layout != VK_IMAGE_LAYOUT_GENERAL) return r.fail(ValidationId::ImageLayoutInvalid, "layout " + detail::describe(layout));
   for (size_t i = 0; i < regions.size(); ++i) {
     if (Result res = checkBufferImageRegion(r, *b, *im, regions[i], "regions[" + std::to_string(i) + "]"); res != Result::Success) return res;
   }
@@ -699,7 +699,7 @@ Result recordClearImage(const std::shared_ptr<DeviceCore>& core, CommandBufferHa
     return r.fail(ValidationId::ImageFormatUnsupported, "the image's format is " + detail::describeFormat(im->info.format));
   }
   if (layout != VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL && layout != VK_IMAGE_LAYOUT_GENERAL) {
-    return r.fail(ValidationId::ImageLayoutInvalid, "layout " + std::to_string(layout));
+    return r.fail(ValidationId::ImageLayoutInvalid, "layout " + detail::describe(layout));
   }
   if (Result res = checkRange(r, *im, range, "range"); res != Result::Success) return res;
   return r.record(detail::CmdClearImage{image, layout, value, depthStencil, range});

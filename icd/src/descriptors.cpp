@@ -71,8 +71,8 @@ Result Device::updateDescriptorSets(std::span<const WriteDescriptorSet> writes) 
     }
     if (s->layoutInfo->type[w.dstBinding] != w.descriptorType) {
       return core_->fail(ValidationId::DescriptorTypeMismatch, fn,
-                         where + ": layout type " + std::to_string(s->layoutInfo->type[w.dstBinding]) + ", write type " +
-                             std::to_string(w.descriptorType));
+                         where + ": layout type " + detail::describe(s->layoutInfo->type[w.dstBinding]) + ", write type " +
+                             detail::describe(w.descriptorType));
     }
     if (w.descriptorType == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER) {
       const detail::BufferObject* b = core_->buffers.get(w.bufferInfo.buffer);
@@ -103,7 +103,7 @@ Result Device::updateDescriptorSets(std::span<const WriteDescriptorSet> writes) 
       if (l != VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL && l != VK_IMAGE_LAYOUT_GENERAL &&
           l != VK_IMAGE_LAYOUT_DEPTH_STENCIL_READ_ONLY_OPTIMAL && l != VK_IMAGE_LAYOUT_READ_ONLY_OPTIMAL &&
           l != VK_IMAGE_LAYOUT_DEPTH_READ_ONLY_OPTIMAL) {
-        return core_->fail(ValidationId::ImageLayoutInvalid, fn, where + ": imageLayout " + std::to_string(l));
+        return core_->fail(ValidationId::ImageLayoutInvalid, fn, where + ": imageLayout " + detail::describe(l));
       }
     }
   }

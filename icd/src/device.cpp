@@ -65,10 +65,6 @@ bool DeviceCore::reserveMemory(uint64_t bytes) {
 
 void DeviceCore::releaseMemory(uint64_t bytes) { memoryInUse -= std::min(bytes, memoryInUse); }
 
-std::string describeFormat(VkFormat f) {
-  return std::string(formatName(f)) + " (" + std::to_string(static_cast<int>(f)) + ")";
-}
-
 uint32_t mipLevelsFor(VkExtent2D e) {
   uint32_t m = std::max(e.width, e.height), levels = 1;
   while (m > 1) {
@@ -192,6 +188,11 @@ uint64_t Device::memoryInUse() const {
 ValidationError Device::lastError() const {
   const auto& tl = detail::tlsLastError;
   return tl.core == core_.get() ? tl.error : ValidationError{};
+}
+
+void Device::clearLastError() {
+  auto& tl = detail::tlsLastError;
+  if (tl.core == core_.get()) tl.error = {};
 }
 
 bool Device::isFormatSupported(VkFormat format, VkFormatFeatureFlags features) const {

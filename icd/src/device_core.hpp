@@ -237,6 +237,17 @@ struct DeviceCore {
 
 // Helpers shared by the object files.
 std::string describeFormat(VkFormat f);
+// Enum and flag names for messages (names.cpp): "ColorAttachmentOptimal (2)".
+std::string describe(VkImageLayout v);
+std::string describe(VkPrimitiveTopology v);
+std::string describe(VkPolygonMode v);
+std::string describe(VkDynamicState v);
+std::string describe(VkDescriptorType v);
+std::string describe(CommandBufferState s);
+std::string describeCullMode(VkCullModeFlags v);
+std::string describeAspects(VkImageAspectFlags v);
+std::string describeBufferUsage(VkBufferUsageFlags v);
+std::string describeImageUsage(VkImageUsageFlags v);
 uint32_t mipLevelsFor(VkExtent2D e);
 
 }  // namespace softvk::detail

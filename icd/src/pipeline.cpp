@@ -73,11 +73,11 @@ Check vertexInputState(const GraphicsPipelineCreateInfo& info, const DeviceLimit
 Check inputAssemblyState(const InputAssemblyState& ia, InputAssemblyState& out) {
   const VkPrimitiveTopology topo = ia.topology;
   if (topo > VK_PRIMITIVE_TOPOLOGY_TRIANGLE_FAN) {
-    return Invalid{ValidationId::PipelineTopologyUnsupported, "topology " + std::to_string(topo)};
+    return Invalid{ValidationId::PipelineTopologyUnsupported, "topology " + detail::describe(topo)};
   }
   const bool list = topo == VK_PRIMITIVE_TOPOLOGY_POINT_LIST || topo == VK_PRIMITIVE_TOPOLOGY_LINE_LIST ||
                     topo == VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
-  if (list && ia.primitiveRestartEnable) return Invalid{ValidationId::PipelinePrimitiveRestartList, "topology " + std::to_string(topo)};
+  if (list && ia.primitiveRestartEnable) return Invalid{ValidationId::PipelinePrimitiveRestartList, "topology " + detail::describe(topo)};
   out = ia;
   return std::nullopt;
 }
@@ -87,8 +87,8 @@ Check rasterizationState(const RasterizationState& rs, const DeviceLimits& lim, 
       (rs.frontFace != VK_FRONT_FACE_COUNTER_CLOCKWISE && rs.frontFace != VK_FRONT_FACE_CLOCKWISE) ||
       !(rs.lineWidth >= lim.lineWidthRange[0] && rs.lineWidth <= lim.lineWidthRange[1]) ||
       !std::isfinite(rs.depthBiasConstantFactor) || !std::isfinite(rs.depthBiasSlopeFactor) || std::isinf(rs.depthBiasClamp)) {
-    return Invalid{ValidationId::PipelineRasterizationInvalid, "polygonMode " + std::to_string(rs.polygonMode) + ", cullMode " +
-                                                                   std::to_string(rs.cullMode) + ", lineWidth " +
+    return Invalid{ValidationId::PipelineRasterizationInvalid, "polygonMode " + detail::describe(rs.polygonMode) + ", cullMode " +
+                                                                   detail::describeCullMode(rs.cullMode) + ", lineWidth " +
                                                                    std::to_string(rs.lineWidth)};
   }
   out = rs;
@@ -173,7 +173,7 @@ Check colorBlendState(const GraphicsPipelineCreateInfo& info, ColorBlendState& o
 Check dynamicState(const GraphicsPipelineCreateInfo& info, GraphicsState& st) {
   for (VkDynamicState d : info.dynamicStates) {
     const uint32_t bit = dynamicBit(d);
-    if (bit == 0) return Invalid{ValidationId::PipelineDynamicStateInvalid, "dynamic state " + std::to_string(d)};
+    if (bit == 0) return Invalid{ValidationId::PipelineDynamicStateInvalid, "dynamic state " + detail::describe(d)};
     st.dynamicMask |= bit;
   }
   const RasterizationState& rs = info.rasterization;

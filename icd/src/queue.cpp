@@ -92,7 +92,7 @@ class SubmitCheck {
         if (actual != expected && !(anyIfUndefined && expected == VK_IMAGE_LAYOUT_UNDEFINED)) {
           return core_.fail(ValidationId::ImageLayoutMismatch, "submit",
                             where() + ": " + what + " level " + std::to_string(m) + " layer " + std::to_string(a) +
-                                " is in layout " + std::to_string(actual) + ", expected " + std::to_string(expected));
+                                " is in layout " + describe(actual) + ", expected " + describe(expected));
         }
       }
     }
@@ -286,7 +286,7 @@ Result DeviceCore::submit(std::span<const CommandBuffer> cbs, Fence fence) {
     if (cb->state == CommandBufferState::Pending || repeated) return reject(fail(ValidationId::SubmitAlreadyPending, "submit", which()));
     if (cb->state != CommandBufferState::Executable) {
       return reject(fail(ValidationId::SubmitNotExecutable, "submit",
-                         which() + " is in state " + std::to_string(static_cast<int>(cb->state))));
+                         which() + " is in state " + describe(cb->state)));
     }
     if (Result r = check.run(*cb, i); r != Result::Success) return reject(r);
     s.commandBuffers.push_back(cbs[i].handle());

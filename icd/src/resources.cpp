@@ -60,7 +60,7 @@ Result Device::createBuffer(const BufferCreateInfo& info, Buffer* buffer) {
                        "size = " + std::to_string(info.size) + " > maxBufferSize = " + std::to_string(limits().maxBufferSize));
   }
   if ((info.usage & ~kSupportedBufferUsage) != 0 || info.usage == 0) {
-    return core_->fail(ValidationId::BufferUsageMissing, fn, "usage = " + std::to_string(info.usage) + " is empty or unsupported");
+    return core_->fail(ValidationId::BufferUsageMissing, fn, "usage = " + detail::describeBufferUsage(info.usage) + " is empty or unsupported");
   }
   auto obj = std::make_unique<detail::BufferObject>();
   obj->info = info;
@@ -129,7 +129,7 @@ Result Device::createImage(const ImageCreateInfo& info, Image* image) {
   if (info.usage == 0 || (info.usage & ~kSupportedImageUsage) != 0 || (colorUse && f.klass != FormatClass::Color) ||
       (depthUse && !f.hasDepth) || ((colorUse || depthUse) && !f.renderable)) {
     return core_->fail(ValidationId::ImageUsageInvalid, fn,
-                       "usage = " + std::to_string(info.usage) + " with format " + detail::describeFormat(info.format));
+                       "usage = " + detail::describeImageUsage(info.usage) + " with format " + detail::describeFormat(info.format));
   }
   auto obj = std::make_unique<detail::ImageObject>();
   obj->info = info;
@@ -184,7 +184,7 @@ Result Device::createImageView(const ImageViewCreateInfo& info, ImageView* view)
   const VkImageAspectFlags all = aspectsOf(*im->format);
   if (r.aspectMask == 0) r.aspectMask = all;
   if ((r.aspectMask & ~all) != 0) {
-    return core_->fail(ValidationId::ImageViewAspectInvalid, fn, "aspectMask = " + std::to_string(r.aspectMask));
+    return core_->fail(ValidationId::ImageViewAspectInvalid, fn, "aspectMask = " + detail::describeAspects(r.aspectMask));
   }
   if (r.levelCount == VK_REMAINING_MIP_LEVELS) r.levelCount = im->info.mipLevels - std::min(r.baseMipLevel, im->info.mipLevels);
   if (r.layerCount == VK_REMAINING_ARRAY_LAYERS) r.layerCount = im->info.arrayLayers - std::min(r.baseArrayLayer, im->info.arrayLayers);

@@ -461,6 +461,8 @@ TEST_F(Misuse, RenderingAttachmentErrors) {
   ri = renderingInfo();
   ri.colorAttachments[0].imageLayout = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
   expectError(cb_.beginRendering(ri), ValidationId::ImageLayoutInvalid, "beginRendering");
+  // Enums by name, with their value.
+  EXPECT_NE(d().lastError().message.find("imageLayout TransferSrcOptimal (6)"), std::string::npos) << d().lastError().message;
   ri = renderingInfo();
   ri.depthAttachment.imageView = t_.colorViews[0];  // a colour image as depth
   ri.depthAttachment.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
@@ -484,6 +486,13 @@ TEST_F(Misuse, DebugCallbackSeesEveryError) {
   EXPECT_EQ(seen[1], ValidationId::InvalidHandle);
   // Errors are per device: this device's error is not the other's.
   EXPECT_EQ(d().lastError().id, ValidationId::None);
+  // A later success leaves it (as errno); clearLastError resets it.
+  Buffer ok;
+  ASSERT_EQ(dev->createBuffer({16, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT}, &ok), Result::Success);
+  EXPECT_EQ(dev->lastError().id, ValidationId::InvalidHandle);
+  dev->clearLastError();
+  EXPECT_EQ(dev->lastError().id, ValidationId::None);
+  EXPECT_EQ(dev->destroyBuffer(ok), Result::Success);
 }
 
 TEST_F(Misuse, HandlesOutliveTheDevice) {

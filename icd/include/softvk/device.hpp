@@ -59,9 +59,12 @@ class Device {
   bool isFormatSupported(VkFormat format, VkFormatFeatureFlags features) const;
   Queue getQueue() const;
 
-  // The most recent validation error on this thread (ValidationId::None if
-  // the last failing call failed for another reason or none failed).
+  // The most recent validation error of this device's calls on this thread
+  // (ValidationId::None if none failed since the device was made or since
+  // clearLastError). Like errno, a call that succeeds leaves it as it was:
+  // check the Result first, and read lastError when it is not Success.
   ValidationError lastError() const;
+  void clearLastError();
 
   // Device memory in use by buffers and images, in bytes.
   uint64_t memoryInUse() const;
