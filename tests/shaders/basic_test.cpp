@@ -19,6 +19,30 @@ void vertexStagePassesThrough() {
   EXPECT_EQ(out.pointSize, T(1));
 }
 
+// A templated stage reads a uniform with the free uniform<U>(ctx, …), no
+// `ctx.template` needed; unbound or too small reads zeros.
+struct Tint {
+  float r, g, b, a;
+};
+template <class T, class Context>
+Vec4<T> tinted(const Context& ctx) {
+  const Tint& t = uniform<Tint>(ctx, 1, 2);
+  return {T(t.r), T(t.g), T(t.b), T(t.a)};
+}
+
+TEST(BasicShaders, FreeUniformReadsTheBinding) {
+  const Tint tint{0.25f, 0.5f, 0.75f, 1.0f};
+  ShaderResources res;
+  DescriptorBinding& b = res.sets[1][2];
+  b.kind = DescriptorBinding::Kind::UniformBuffer;
+  b.uniform = {reinterpret_cast<const std::byte*>(&tint), sizeof tint};
+  const Vec4<float> c = tinted<float>(res);
+  EXPECT_EQ(c.y, 0.5f);
+  EXPECT_EQ(c.w, 1.0f);
+  b.uniform.size = sizeof tint - 1;  // too small: zeros
+  EXPECT_EQ(tinted<float>(res).y, 0.0f);
+}
+
 TEST(BasicShaders, VertexStageOnFloatAndDouble) {
   vertexStagePassesThrough<float>();
   vertexStagePassesThrough<double>();

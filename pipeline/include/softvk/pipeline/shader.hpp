@@ -367,6 +367,18 @@ template <class FS> constexpr bool fragmentMayDiscard() {
 }
 
 // The interpolation of each varying float of V.
+// ctx.uniform<U>(set, binding) and ctx.pushConstants<P>() as free functions,
+// for stages that are templates themselves (where the member form needs
+// `ctx.template uniform<U>`); ctx is a FragmentContext or ShaderResources.
+template <class U, class Context>
+const U& uniform(const Context& ctx, uint32_t set, uint32_t binding) {
+  return ctx.template uniform<U>(set, binding);
+}
+template <class P, class Context>
+P pushConstants(const Context& ctx) {
+  return ctx.template pushConstants<P>();
+}
+
 template <class V>
 constexpr std::array<Interpolation, kMaxVaryingFloats> interpolationOf() {
   std::array<Interpolation, kMaxVaryingFloats> r{};
