@@ -118,6 +118,9 @@ endif()
 if(SOFTVK_SANITIZE STREQUAL "")
   add_test(NAME bench_smoke COMMAND ${cli} bench --smoke --no-reference --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke)
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 900 FAIL_REGULAR_EXPRESSION "FAILED")
+  add_test(NAME bench_smoke_says_so
+           COMMAND ${cli} bench --smoke --no-reference --out ${CMAKE_CURRENT_BINARY_DIR}/bench-smoke-one ${PROJECT_SOURCE_DIR}/bench/scenes/alpha-16.json)
+  set_tests_properties(bench_smoke_says_so PROPERTIES TIMEOUT 300 PASS_REGULAR_EXPRESSION "1 scene, 2 threads, 1 round of .*SMOKE RUN")
   # A scene that writes no depth (alpha-16's blended layers) has its error
   # against the reference counted where the reference drew: numbers, not
   # the "0 / 0" of no compared pixel. († marks a row whose CPU speed probe

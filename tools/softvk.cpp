@@ -393,6 +393,7 @@ int main(int argc, char** argv) {
       return bench::runChild(child);
     }
     if (smoke) {
+      bo.smoke = true;
       bo.warmup = 0;
       bo.frames = 1;
       bo.rounds = 1;

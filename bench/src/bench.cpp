@@ -597,8 +597,15 @@ int run(const Options& o) {
   }
   const std::vector<std::string> scenes = o.scenes.empty() ? defaultScenes() : o.scenes;
   const Machine m = probeMachine();
-  std::printf("softvk bench: %zu scenes, %u threads, %u rounds of %u warm-up + %u timed frames per driver, the drivers taking turns (submit to fence wait)\n",
-              scenes.size(), o.threads, std::max(1u, o.rounds), o.warmup, o.frames);
+  auto count = [](size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); };
+  std::printf("softvk bench: %s, %s, %s of %s + %s per driver, the drivers taking turns (submit to fence wait)\n",
+              count(scenes.size(), "scene", "scenes").c_str(), count(o.threads, "thread", "threads").c_str(),
+              count(std::max(1u, o.rounds), "round", "rounds").c_str(), count(o.warmup, "warm-up frame", "warm-up frames").c_str(),
+              count(o.frames, "timed frame", "timed frames").c_str());
+  if (o.smoke) {
+    std::printf("SMOKE RUN: one cold frame per driver; it checks that the command works, and its times and ratios are not "
+                "measurements (run softvk bench without --smoke for those)\n");
+  }
   std::printf("machine: %s, %u logical CPUs at %.0f MHz nominal, %.2f GHz measured (dependent adds), AVX2 %s, AVX-512 %s, "
               "memcpy bandwidth %.1f GB/s (read + write); softvk's fragment stages run %s\n",
               m.cpu.c_str(), m.cores, m.mhz, m.measuredGHz, m.avx2 ? "yes" : "no", m.avx512 ? "yes" : "no", m.bandwidthGBs,

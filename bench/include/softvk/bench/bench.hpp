@@ -32,6 +32,7 @@ struct Options {
   bool mallocTunables = true; // GLIBC_TUNABLES for both drivers' processes (see bench.cpp)
   std::string outDir = "bench-results";  // results.json, table.md, speed-vs-error.svg
   std::string self;           // this executable (for the children)
+  bool smoke = false;         // one frame per driver: checks the command works, measures nothing
 };
 
 // Runs the benchmark; prints the table; returns the process exit status.
