@@ -588,18 +588,13 @@ int runChild(const ChildOptions& c) {
   return 0;
 }
 
-int run(const Options& o) {
-  std::error_code ec;
-  fs::create_directories(o.outDir, ec);
-  if (ec) {
-    std::fprintf(stderr, "softvk bench: cannot create %s: %s\n", o.outDir.c_str(), ec.message().c_str());
-    return 1;
-  }
-  const std::vector<std::string> scenes = o.scenes.empty() ? defaultScenes() : o.scenes;
-  const Machine m = probeMachine();
+namespace {
+
+// The run's settings and the machine, before the table.
+void printHeader(const Options& o, const Machine& m, size_t sceneCount) {
   auto count = [](size_t n, const char* one, const char* many) { return std::to_string(n) + " " + (n == 1 ? one : many); };
   std::printf("softvk bench: %s, %s, %s of %s + %s per driver, the drivers taking turns (submit to fence wait)\n",
-              count(scenes.size(), "scene", "scenes").c_str(), count(o.threads, "thread", "threads").c_str(),
+              count(sceneCount, "scene", "scenes").c_str(), count(o.threads, "thread", "threads").c_str(),
               count(std::max(1u, o.rounds), "round", "rounds").c_str(), count(o.warmup, "warm-up frame", "warm-up frames").c_str(),
               count(o.frames, "timed frame", "timed frames").c_str());
   if (o.smoke) {
@@ -617,74 +612,68 @@ int run(const Options& o) {
     std::printf("both drivers run with GLIBC_TUNABLES=%s, so that lavapipe's per-frame allocations reuse memory instead of page-faulting "
                 "it in every frame (--no-malloc-tunables to measure without)\n", kMallocTunables);
   }
-  std::vector<Row> rows;
-  int failures = 0;
-  for (size_t i = 0; i < scenes.size(); ++i) {
-    Row r;
-    r.scene = scenes[i];
-    std::fprintf(stderr, "[%zu/%zu] %s\n", i + 1, scenes.size(), r.scene.c_str());
-    scene::SceneFileResult s = scene::loadSceneArgument(r.scene);
-    scene::PlanResult plan;
-    if (!s.ok) r.error = s.error;
-    else if (plan = scene::buildPlan(s.scene); !plan.ok) r.error = plan.error;
+}
+
+// One scene on every driver and configuration, the drivers taking turns,
+// with the images compared and, unless o.reference is off, the error
+// against the oracle.
+Row measureScene(const Options& o, const std::string& scene, size_t index, size_t sceneCount) {
+  Row r;
+  r.scene = scene;
+  std::fprintf(stderr, "[%zu/%zu] %s\n", index + 1, sceneCount, r.scene.c_str());
+  scene::SceneFileResult s = scene::loadSceneArgument(r.scene);
+  scene::PlanResult plan;
+  if (!s.ok) r.error = s.error;
+  else if (plan = scene::buildPlan(s.scene); !plan.ok) r.error = plan.error;
+  if (r.error.empty()) {
+    r.width = plan.plan.image.width;
+    r.height = plan.plan.image.height;
+    r.triangles = plan.plan.triangles;
+    const std::string stem = (fs::path(o.outDir) / ("scene" + std::to_string(index))).string();
+    const std::vector<std::string> features = conformance::planFeatures(plan.plan);
+    r.hasFastLod = std::find(features.begin(), features.end(), "[mipmaps]") != features.end();
+    r.leanNote = leanUnavailable(plan.plan);
+    r.cpuBefore = cpuSpeedMs();
+    for (uint32_t round = 0; round < std::max(1u, o.rounds); ++round) {
+      pool(r.softvk, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::Exact}, stem));
+      pool(r.lavapipe, runConfig(o, r.scene, {"lavapipe", o.threads, LodPrecision::Exact}, stem));
+      if (r.leanNote.empty()) pool(r.lavapipeLean, runConfig(o, r.scene, {"lavapipe-lean", o.threads, LodPrecision::Exact}, stem));
+      if (o.scaling && o.threads > 1) pool(r.softvk1, runConfig(o, r.scene, {"softvk", 1, LodPrecision::Exact}, stem));
+      if (r.hasFastLod) pool(r.fastLod, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::FastLog2}, stem));
+    }
+    r.cpuAfter = cpuSpeedMs();
+    for (const Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod, &r.lavapipeLean}) {
+      if (!t->error.empty() && r.error.empty()) r.error = t->error;
+    }
+    if (r.error.empty() && r.leanNote.empty()) r.error = checkLeanImage(r);
     if (r.error.empty()) {
-      r.width = plan.plan.image.width;
-      r.height = plan.plan.image.height;
-      r.triangles = plan.plan.triangles;
-      const std::string stem = (fs::path(o.outDir) / ("scene" + std::to_string(i))).string();
-      const std::vector<std::string> features = conformance::planFeatures(plan.plan);
-      r.hasFastLod = std::find(features.begin(), features.end(), "[mipmaps]") != features.end();
-      r.leanNote = leanUnavailable(plan.plan);
-      r.cpuBefore = cpuSpeedMs();
-      for (uint32_t round = 0; round < std::max(1u, o.rounds); ++round) {
-        pool(r.softvk, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::Exact}, stem));
-        pool(r.lavapipe, runConfig(o, r.scene, {"lavapipe", o.threads, LodPrecision::Exact}, stem));
-        if (r.leanNote.empty()) pool(r.lavapipeLean, runConfig(o, r.scene, {"lavapipe-lean", o.threads, LodPrecision::Exact}, stem));
-        if (o.scaling && o.threads > 1) pool(r.softvk1, runConfig(o, r.scene, {"softvk", 1, LodPrecision::Exact}, stem));
-        if (r.hasFastLod) pool(r.fastLod, runConfig(o, r.scene, {"softvk", o.threads, LodPrecision::FastLog2}, stem));
-      }
-      r.cpuAfter = cpuSpeedMs();
-      for (const Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod, &r.lavapipeLean}) {
-        if (!t->error.empty() && r.error.empty()) r.error = t->error;
-      }
-      if (r.error.empty() && r.leanNote.empty()) r.error = checkLeanImage(r);
-      if (r.error.empty()) {
-        r.vsLavapipe = conformance::compareRenders(r.softvk.image, r.lavapipe.image);
-        if (r.hasFastLod) r.fastVsLavapipe = conformance::compareRenders(r.fastLod.image, r.lavapipe.image);
-        if (o.reference) {
-          const conformance::ReferenceOutput ref = conformance::renderOracle(s.scene, plan.plan);
-          if (ref.ok) {
-            r.errSoftvk = {true, conformance::errorAgainstReference(r.softvk.image, ref)};
-            r.errLavapipe = {true, conformance::errorAgainstReference(r.lavapipe.image, ref)};
-            if (r.hasFastLod) r.errFastLod = {true, conformance::errorAgainstReference(r.fastLod.image, ref)};
-            // No pixel compared (errorAgainstReference: none drawn): the
-            // error would read as a perfect 0.
-            if (r.errSoftvk.stats.samples == 0 || r.errLavapipe.stats.samples == 0) {
-              r.errSoftvk.ok = r.errLavapipe.ok = r.errFastLod.ok = false;
-              r.referenceNote = "not measured (no pixel to compare)";
-            }
-          } else {
-            r.referenceNote = "no oracle (" + ref.error + ")";
+      r.vsLavapipe = conformance::compareRenders(r.softvk.image, r.lavapipe.image);
+      if (r.hasFastLod) r.fastVsLavapipe = conformance::compareRenders(r.fastLod.image, r.lavapipe.image);
+      if (o.reference) {
+        const conformance::ReferenceOutput ref = conformance::renderOracle(s.scene, plan.plan);
+        if (ref.ok) {
+          r.errSoftvk = {true, conformance::errorAgainstReference(r.softvk.image, ref)};
+          r.errLavapipe = {true, conformance::errorAgainstReference(r.lavapipe.image, ref)};
+          if (r.hasFastLod) r.errFastLod = {true, conformance::errorAgainstReference(r.fastLod.image, ref)};
+          // No pixel compared (errorAgainstReference: none drawn): the
+          // error would read as a perfect 0.
+          if (r.errSoftvk.stats.samples == 0 || r.errLavapipe.stats.samples == 0) {
+            r.errSoftvk.ok = r.errLavapipe.ok = r.errFastLod.ok = false;
+            r.referenceNote = "not measured (no pixel to compare)";
           }
         } else {
-          r.referenceNote = "not measured";
+          r.referenceNote = "no oracle (" + ref.error + ")";
         }
+      } else {
+        r.referenceNote = "not measured";
       }
     }
-    if (!r.error.empty()) {
-      ++failures;
-      std::fprintf(stderr, "  FAILED: %s\n", r.error.c_str());
-    } else {
-      std::fprintf(stderr, "  softvk %.2f ms, lavapipe %.2f ms (lean pairs: %s), ratio %.2f\n", r.softvk.median, r.lavapipe.median,
-                   r.leanNote.empty() ? (fmt(r.lavapipeLean.median) + " ms").c_str() : r.leanNote.c_str(), ratio(r));
-    }
-    for (Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod, &r.lavapipeLean}) t->image = {};  // keep memory flat
-    rows.push_back(std::move(r));
   }
-  const double roundTripAtEnd = coreRoundTripNs();  // the placement can change during the run
-  std::printf("core-to-core cache-line round trip at the end: %s\n", placementNote(roundTripAtEnd).c_str());
-  const std::string md = table(rows, o, m);
-  std::printf("\n%s", md.c_str());
+  return r;
+}
+
+// results.json, table.md and speed-vs-error.svg.
+void writeResults(const Options& o, const Machine& m, const std::vector<Row>& rows, double roundTripAtEnd, const std::string& md) {
   nlohmann::json j;
   j["machine"] = {{"cpu", m.cpu}, {"mhz", m.mhz}, {"measuredGHz", m.measuredGHz}, {"logicalCpus", m.cores}, {"avx2", m.avx2},
                   {"avx512", m.avx512}, {"memcpyGBs", m.bandwidthGBs},
@@ -709,6 +698,39 @@ int run(const Options& o) {
   std::ofstream(fs::path(o.outDir) / "results.json") << j.dump(2) << "\n";
   std::ofstream(fs::path(o.outDir) / "table.md") << md;
   std::ofstream(fs::path(o.outDir) / "speed-vs-error.svg") << speedVsErrorSvg(rows);
+}
+
+}  // namespace
+
+int run(const Options& o) {
+  std::error_code ec;
+  fs::create_directories(o.outDir, ec);
+  if (ec) {
+    std::fprintf(stderr, "softvk bench: cannot create %s: %s\n", o.outDir.c_str(), ec.message().c_str());
+    return 1;
+  }
+  const std::vector<std::string> scenes = o.scenes.empty() ? defaultScenes() : o.scenes;
+  const Machine m = probeMachine();
+  printHeader(o, m, scenes.size());
+  std::vector<Row> rows;
+  int failures = 0;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    Row r = measureScene(o, scenes[i], i, scenes.size());
+    if (!r.error.empty()) {
+      ++failures;
+      std::fprintf(stderr, "  FAILED: %s\n", r.error.c_str());
+    } else {
+      std::fprintf(stderr, "  softvk %.2f ms, lavapipe %.2f ms (lean pairs: %s), ratio %.2f\n", r.softvk.median, r.lavapipe.median,
+                   r.leanNote.empty() ? (fmt(r.lavapipeLean.median) + " ms").c_str() : r.leanNote.c_str(), ratio(r));
+    }
+    for (Timing* t : {&r.softvk, &r.lavapipe, &r.softvk1, &r.fastLod, &r.lavapipeLean}) t->image = {};  // keep memory flat
+    rows.push_back(std::move(r));
+  }
+  const double roundTripAtEnd = coreRoundTripNs();  // the placement can change during the run
+  std::printf("core-to-core cache-line round trip at the end: %s\n", placementNote(roundTripAtEnd).c_str());
+  const std::string md = table(rows, o, m);
+  std::printf("\n%s", md.c_str());
+  writeResults(o, m, rows, roundTripAtEnd, md);
   std::printf("\nsoftvk bench: results in %s/ (results.json, table.md, speed-vs-error.svg)%s\n", o.outDir.c_str(),
               failures ? "; SOME SCENES FAILED" : "");
   return failures ? 1 : 0;

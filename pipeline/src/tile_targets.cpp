@@ -50,6 +50,16 @@ Target inTileBuffer(Target target, TileTexels& buffer, const PixelRect& tile) {
   return target;
 }
 
+// `to` addressed where `from` is (texelAddress's fields), its format and
+// aspects as they were.
+template <class To, class From>
+void addressAs(To& to, const From& from) {
+  to.data = from.data;
+  to.rowPitch = from.rowPitch;
+  to.originX = from.originX;
+  to.originY = from.originY;
+}
+
 // Copies the texels of `rect` from one target to another of the same format.
 template <class Target>
 void copyTexels(const Target& to, const Target& from, const PixelRect& rect, bool stream) {
@@ -121,10 +131,11 @@ void TileTargets::clear(const QueuedClear& c) {
   const bool depth = c.attachment == kDepthStencilAttachment;
   if (depth ? depthInBuffer_ : (heldColor_ & (1u << c.attachment)) != 0) {
     QueuedClear own = c;
-    own.data = depth ? depth_.data : color_[c.attachment].data;
-    own.rowPitch = depth ? depth_.rowPitch : color_[c.attachment].rowPitch;
-    own.originX = rect_.x0;
-    own.originY = rect_.y0;
+    if (depth) {
+      addressAs(own, depth_);
+    } else {
+      addressAs(own, color_[c.attachment]);
+    }
     applyClear(own, rect_);
     return;
   }
@@ -134,12 +145,7 @@ void TileTargets::clear(const QueuedClear& c) {
 
 DepthStencilOps TileTargets::depthStencil(const DepthStencilOps& ops) const {
   DepthStencilOps own = ops;
-  if (depthInBuffer_) {
-    own.target.data = depth_.data;
-    own.target.rowPitch = depth_.rowPitch;
-    own.target.originX = depth_.originX;
-    own.target.originY = depth_.originY;
-  }
+  if (depthInBuffer_) addressAs(own.target, depth_);
   return own;
 }
 
@@ -147,11 +153,7 @@ const OutputMergerOps* TileTargets::output(const OutputMergerOps& ops, OutputMer
   if (heldColor_ == 0) return &ops;
   copy = ops;
   for (uint32_t i = 0; i < copy.colorCount; ++i) {
-    if ((heldColor_ & (1u << i)) == 0) continue;
-    copy.color[i].data = color_[i].data;
-    copy.color[i].rowPitch = color_[i].rowPitch;
-    copy.color[i].originX = color_[i].originX;
-    copy.color[i].originY = color_[i].originY;
+    if ((heldColor_ & (1u << i)) != 0) addressAs(copy.color[i], color_[i]);
   }
   return &copy;
 }
