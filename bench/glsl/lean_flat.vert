@@ -1,5 +1,6 @@
 // Lean calibration pair: flat shading with one light, lit at the world
-// centroid with the face normal (the plan's de-indexed corners).
+// centroid with the face normal (the corners the plan gives each
+// triangle's provoking vertex).
 #version 450
 #extension GL_GOOGLE_include_directive : require
 #include "common.glsl"  // the uniform blocks

@@ -184,22 +184,13 @@ class Planner {
       if (!m.texcoords.empty()) std::memcpy(v.uv, &m.texcoords[i], 8);
       return v;
     };
-    if (mode == ShadingMode::Flat || mode == ShadingMode::Constant) {
-      // De-indexed: each corner knows its triangle (and carries the face colour).
-      for (size_t t = 0; t < m.triangleCount(); ++t) {
-        PlanCorners c{};
-        for (int k = 0; k < 3; ++k) std::memcpy(c.p + 3 * k, &m.positions[m.indices[3 * t + k]], 12);
-        for (int k = 0; k < 3; ++k) {
-          PlanVertex v = vertex(m.indices[3 * t + k]);
-          if (!m.faceColors.empty()) std::memcpy(v.color, &m.faceColors[t], 16);
-          g.vertices.push_back(v);
-          g.corners.push_back(c);
-        }
-      }
-    } else {
+    // Indexed; a mesh without triangles draws nothing (not its vertices
+    // as triangles).
+    if (m.triangleCount() > 0) {
       for (uint32_t i = 0; i < m.vertexCount(); ++i) g.vertices.push_back(vertex(i));
-      g.indices = std::move(m.indices);
     }
+    if (mode == ShadingMode::Flat || mode == ShadingMode::Constant) addProvokingVertices(m, g);
+    g.indices = std::move(m.indices);
     const Material& mat = o.material;
     if (mat.stages.size() > 2) throw Failed("object '" + o.name + "': at most 2 texture stages");
     shaders::ObjectUniforms& u = g.uniforms;
@@ -225,6 +216,29 @@ class Planner {
     }
     transparent_.push_back(o.blend == BlendMode::Alpha || (o.blend == BlendMode::Auto && mat.alpha < 1.0f));
     plan_.objects.push_back(std::move(g));
+  }
+
+  // Flat and constant shading take everything from each triangle's
+  // provoking (first) vertex: it carries the triangle's three corners and
+  // its face colour. A vertex is the provoking vertex of the first triangle
+  // that starts with it; any other triangle starting with it gets a copy.
+  static void addProvokingVertices(Mesh& m, PlanObject& g) {
+    g.corners.assign(g.vertices.size(), PlanCorners{});
+    std::vector<bool> claimed(g.vertices.size(), false);
+    for (size_t t = 0; t < m.triangleCount(); ++t) {
+      PlanCorners c{};
+      for (int k = 0; k < 3; ++k) std::memcpy(c.p + 3 * k, &m.positions[m.indices[3 * t + k]], 12);
+      uint32_t& first = m.indices[3 * t];
+      if (claimed[first]) {
+        g.vertices.push_back(g.vertices[first]);
+        g.corners.emplace_back();
+        first = static_cast<uint32_t>(g.vertices.size() - 1);
+      } else {
+        claimed[first] = true;
+      }
+      g.corners[first] = c;
+      if (!m.faceColors.empty()) std::memcpy(g.vertices[first].color, &m.faceColors[t], 16);
+    }
   }
 
   void computeFrame() {

@@ -406,6 +406,86 @@ TEST(ScenePlan, UntexturedMaterialsDropTextureCoordinatesWithTheSameImage) {
   }
 }
 
+// Flat and constant shading draw indexed, each triangle starting with a
+// vertex of its own that carries its corners: the same image as every
+// triangle de-indexed, from fewer vertices.
+TEST(ScenePlan, FlatShadingGivesEachTriangleItsOwnProvokingVertex) {
+  Scene s;
+  s.image = {96, 96, VK_FORMAT_R8G8B8A8_UNORM, {0.1f, 0.1f, 0.12f, 1}};
+  s.camera.eye = {0, 0.5f, 4};
+  s.lights.resize(1);
+  s.lights[0].position = {1.5f, 2.5f, 2.0f};
+  for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Constant}) {
+    Object o;
+    o.mesh.generator = "sphere";
+    o.mode = mode;
+    o.material.specular = {0.5f, 0.5f, 0.5f};
+    o.transform.translate = {mode == ShadingMode::Flat ? -0.8f : 0.8f, 0, 0};
+    s.objects.push_back(o);
+  }
+  PlanResult planned = buildPlan(s);
+  ASSERT_TRUE(planned.ok) << planned.error;
+  FramePlan deindexed = planned.plan;
+  for (size_t k = 0; k < planned.plan.objects.size(); ++k) {
+    const PlanObject& o = planned.plan.objects[k];
+    const size_t triangles = o.indices.size() / 3;
+    ASSERT_GT(triangles, 100u);
+    EXPECT_LT(o.vertices.size(), 2 * triangles);
+    ASSERT_EQ(o.corners.size(), o.vertices.size());
+    std::vector<bool> provoking(o.vertices.size(), false);
+    PlanObject& d = deindexed.objects[k];
+    d.vertices.clear();
+    d.corners.clear();
+    d.indices.clear();
+    for (size_t t = 0; t < triangles; ++t) {
+      const uint32_t first = o.indices[3 * t];
+      EXPECT_FALSE(provoking[first]) << "triangle " << t << " shares its first vertex";
+      provoking[first] = true;
+      for (int c = 0; c < 3; ++c) {
+        const PlanVertex& v = o.vertices[o.indices[3 * t + c]];
+        EXPECT_EQ(std::memcmp(o.corners[first].p + 3 * c, v.position, 12), 0) << "triangle " << t << " corner " << c;
+        d.vertices.push_back(v);
+        d.corners.push_back(o.corners[first]);
+      }
+    }
+  }
+  const RenderOutput a = executePlan(planned.plan, 2), b = executePlan(deindexed, 2);
+  ASSERT_TRUE(a.ok) << a.error;
+  ASSERT_TRUE(b.ok) << b.error;
+  EXPECT_TRUE(a.color == b.color);
+  EXPECT_TRUE(a.depth == b.depth);
+}
+
+// A mesh of vertices only has nothing to draw, in any mode.
+TEST(ScenePlan, AMeshWithoutFacesDrawsNothing) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "softvk-no-faces";
+  fs::create_directories(dir);
+  const fs::path ply = dir / "points.ply";
+  {
+    std::FILE* f = std::fopen(ply.c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+               "end_header\n0 0 0\n1 0 0\n0 1 0\n", f);
+    std::fclose(f);
+  }
+  for (ShadingMode mode : {ShadingMode::Flat, ShadingMode::Gouraud, ShadingMode::Phong}) {
+    SCOPED_TRACE(shadingModeName(mode));
+    Scene s;
+    s.image = {32, 32, VK_FORMAT_R8G8B8A8_UNORM, {0.1f, 0.2f, 0.3f, 1}};
+    s.lights.resize(1);
+    Object o;
+    o.mesh.file = ply.string();
+    o.mode = mode;
+    s.objects.push_back(o);
+    PlanResult planned = buildPlan(s);
+    ASSERT_TRUE(planned.ok) << planned.error;
+    EXPECT_TRUE(planned.plan.objects[0].vertices.empty());
+    const RenderOutput out = executePlan(planned.plan, 1);
+    ASSERT_TRUE(out.ok) << out.error;
+    for (size_t i = 4; i < out.color.size(); i += 4) ASSERT_EQ(std::memcmp(&out.color[i], &out.color[0], 4), 0) << "pixel " << i / 4;
+  }
+}
+
 TEST(SceneFile, ErrorsNameTheFieldPath) {
   struct Case {
     const char* json;

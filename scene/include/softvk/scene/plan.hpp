@@ -45,8 +45,11 @@ struct PlanTexture {
 struct PlanObject {
   std::string name;
   std::vector<PlanVertex> vertices;
-  std::vector<PlanCorners> corners;  // flat and constant shading: one per vertex, de-indexed
-  std::vector<uint32_t> indices;     // empty when de-indexed
+  std::vector<PlanCorners> corners;  // flat and constant shading: one per vertex (see below)
+  // Three per triangle; buildPlan always indexes, and with flat and
+  // constant shading each triangle's first vertex is its own, carrying its
+  // corners and face colour. Empty: the vertices are the triangles.
+  std::vector<uint32_t> indices;
   shaders::ObjectUniforms uniforms{};
   std::array<int, 2> textures{-1, -1};  // indices into FramePlan::textures (-1: the white stand-in)
   Vec3<float> worldCenter{0, 0, 0};
