@@ -4,6 +4,7 @@ pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
 find_package(nlohmann_json REQUIRED)
 
 add_library(softvk_scene
+  src/files.cpp
   src/image_file.cpp
   src/mesh.cpp
   src/plan.cpp

@@ -29,6 +29,7 @@ softvk_add_test(scene_tests SOURCES
   scene/ply_test.cpp
   scene/render_test.cpp
   scene/texture_test.cpp
+  scene/files_test.cpp
   scene/fuzz_regression_test.cpp)
 target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
                            SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
@@ -95,6 +96,10 @@ add_test(NAME cli_bad_scene COMMAND ${cli} render ${CMAKE_CURRENT_SOURCE_DIR}/to
 set_tests_properties(cli_bad_scene PROPERTIES WILL_FAIL TRUE)
 add_test(NAME cli_bad_scene_message COMMAND ${cli} render ${CMAKE_CURRENT_SOURCE_DIR}/tools/bad_scene.json -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)
 set_tests_properties(cli_bad_scene_message PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[0\\]\\.material\\.shinyness: unknown field")
+add_test(NAME cli_write_fails COMMAND ${cli} render --size 64x64 -o /dev/full)
+set_tests_properties(cli_write_fails PROPERTIES WILL_FAIL TRUE)
+add_test(NAME cli_write_fails_message COMMAND ${cli} render --size 64x64 -o /dev/full)
+set_tests_properties(cli_write_fails_message PROPERTIES PASS_REGULAR_EXPRESSION "/dev/full: write failed after 0 of [0-9]+ bytes: No space left on device")
 add_test(NAME cli_bad_mode COMMAND ${cli} render --mode toon -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)
 set_tests_properties(cli_bad_mode PROPERTIES PASS_REGULAR_EXPRESSION "unknown mode 'toon'")
 add_test(NAME cli_malformed_ply COMMAND ${cli} render ${SOFTVK_SHARED_DATA}/malformed/pytinybvh/sneks.ply -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)

@@ -21,6 +21,7 @@
 #include "softvk/conformance/reference.hpp"
 #include "softvk/bench/bench.hpp"
 #include "softvk/conformance/report.hpp"
+#include "softvk/scene/files.hpp"
 #include "softvk/scene/image_file.hpp"
 #include "softvk/scene/plan.hpp"
 #include "softvk/scene/scene.hpp"
@@ -48,7 +49,7 @@ int render(const std::string& input, const std::string& output, const std::strin
     }
   }
   scene::Scene s;
-  if (input.empty()) {
+  if (input.empty() || input == "demo") {
     s = scene::demoScene();
   } else if (endsWith(input, ".ply") || endsWith(input, ".PLY")) {
     s = scene::meshScene(input, modeOverride.value_or(scene::ShadingMode::Phong));
@@ -249,14 +250,11 @@ int compare(const CompareArgs& a) {
     return 1;
   }
   if (!accuracyOut.empty()) {
-    std::FILE* f = std::fopen(accuracyOut.c_str(), "w");
-    if (f == nullptr) {
-      std::fprintf(stderr, "softvk compare: cannot write %s\n", accuracyOut.c_str());
+    const std::string failed = scene::writeTextFile(accuracyOut, conformance::accuracyMarkdown(reports));
+    if (!failed.empty()) {
+      std::fprintf(stderr, "softvk compare: %s\n", failed.c_str());
       return 1;
     }
-    const std::string table = conformance::accuracyMarkdown(reports);
-    std::fwrite(table.data(), 1, table.size(), f);
-    std::fclose(f);
   }
   std::printf("softvk compare: %zu scenes, %s; report in %s/report.html\n", reports.size(), allPassed ? "all within tolerance" : "SOME OUTSIDE TOLERANCE",
               reportDir.c_str());
@@ -326,7 +324,7 @@ int main(int argc, char** argv) {
   std::string input, output = "out.png", depthOut, size, mode;
   uint32_t threads = 2;
   CLI::App* r = app.add_subcommand("render", "Render a scene file, a PLY mesh, or (with no argument) the built-in demo scene");
-  r->add_option("input", input, "scene.json or mesh.ply (default: the demo scene)");
+  r->add_option("input", input, "scene.json, mesh.ply, or 'demo' (the default)");
   r->add_option("-o,--output", output, "PNG to write")->capture_default_str();
   r->add_option("--depth", depthOut, "also write the depth buffer as PFM");
   r->add_option("--size", size, "image size WxH (overrides the scene's)");

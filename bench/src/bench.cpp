@@ -26,6 +26,7 @@
 #include "softvk/conformance/oracle.hpp"
 #include "softvk/conformance/report.hpp"
 #include "softvk/pipeline/draw.hpp"
+#include "softvk/scene/files.hpp"
 #include "softvk/scene/plan.hpp"
 #include "softvk/scene/scene_file.hpp"
 
@@ -46,15 +47,19 @@ constexpr const char* kMallocTunables = "glibc.malloc.mmap_max=0:glibc.malloc.tr
 // ------------------------------------------------------------ image files --
 constexpr char kMagic[8] = {'S', 'V', 'K', 'I', 'M', 'G', '0', '1'};
 
-bool writeImage(const std::string& path, const scene::RenderOutput& o) {
-  std::ofstream f(path, std::ios::binary);
+std::string writeImage(const std::string& path, const scene::RenderOutput& o) {
   const uint64_t header[6] = {o.width, o.height, uint64_t(o.format), o.color.size(), o.depth.size(), o.stencil.size()};
-  f.write(kMagic, sizeof kMagic);
-  f.write(reinterpret_cast<const char*>(header), sizeof header);
-  f.write(reinterpret_cast<const char*>(o.color.data()), std::streamsize(o.color.size()));
-  f.write(reinterpret_cast<const char*>(o.depth.data()), std::streamsize(o.depth.size() * sizeof(float)));
-  f.write(reinterpret_cast<const char*>(o.stencil.data()), std::streamsize(o.stencil.size()));
-  return bool(f);
+  std::vector<std::byte> bytes;
+  auto append = [&](const void* p, size_t n) {
+    const auto* b = static_cast<const std::byte*>(p);
+    bytes.insert(bytes.end(), b, b + n);
+  };
+  append(kMagic, sizeof kMagic);
+  append(header, sizeof header);
+  append(o.color.data(), o.color.size());
+  append(o.depth.data(), o.depth.size() * sizeof(float));
+  append(o.stencil.data(), o.stencil.size());
+  return scene::writeFile(path, bytes);
 }
 
 bool readImage(const std::string& path, scene::RenderOutput& o, std::string& error) {
@@ -547,7 +552,7 @@ std::vector<std::string> defaultScenes() {
 
 int runChild(const ChildOptions& c) {
   auto fail = [&](const std::string& msg) {
-    std::ofstream(c.out + ".error") << msg;
+    (void)scene::writeTextFile(c.out + ".error", msg);  // the message is on stderr too
     std::fprintf(stderr, "softvk bench --child %s: %s\n", c.driver.c_str(), msg.c_str());
     return 1;
   };
@@ -582,9 +587,9 @@ int runChild(const ChildOptions& c) {
     return fail("unknown driver '" + c.driver + "' (softvk, lavapipe or lavapipe-lean)");
   }
   if (!out.ok) return fail(out.error);
-  std::ofstream(c.out + ".json") << nlohmann::json{{"frameMs", out.frameMs}, {"triangles", plan.plan.triangles}, {"peakRssKb", peakRssKb()}}.dump()
-                                 << "\n";
-  if (!writeImage(c.out + ".bin", out)) return fail("cannot write " + c.out + ".bin");
+  const nlohmann::json result{{"frameMs", out.frameMs}, {"triangles", plan.plan.triangles}, {"peakRssKb", peakRssKb()}};
+  if (const std::string failed = scene::writeTextFile(c.out + ".json", result.dump() + "\n"); !failed.empty()) return fail(failed);
+  if (const std::string failed = writeImage(c.out + ".bin", out); !failed.empty()) return fail(failed);
   return 0;
 }
 
@@ -673,7 +678,7 @@ Row measureScene(const Options& o, const std::string& scene, size_t index, size_
 }
 
 // results.json, table.md and speed-vs-error.svg.
-void writeResults(const Options& o, const Machine& m, const std::vector<Row>& rows, double roundTripAtEnd, const std::string& md) {
+std::string writeResults(const Options& o, const Machine& m, const std::vector<Row>& rows, double roundTripAtEnd, const std::string& md) {
   nlohmann::json j;
   j["machine"] = {{"cpu", m.cpu}, {"mhz", m.mhz}, {"measuredGHz", m.measuredGHz}, {"logicalCpus", m.cores}, {"avx2", m.avx2},
                   {"avx512", m.avx512}, {"memcpyGBs", m.bandwidthGBs},
@@ -695,9 +700,10 @@ void writeResults(const Options& o, const Machine& m, const std::vector<Row>& ro
                            {"errorSoftvkFastLod", errorJson(r.errFastLod)}, {"referenceNote", r.referenceNote},
                            {"cpuProbeMs", {{"before", r.cpuBefore}, {"after", r.cpuAfter}}}, {"cpusUnequal", cpusUnequal(r, m)}});
   }
-  std::ofstream(fs::path(o.outDir) / "results.json") << j.dump(2) << "\n";
-  std::ofstream(fs::path(o.outDir) / "table.md") << md;
-  std::ofstream(fs::path(o.outDir) / "speed-vs-error.svg") << speedVsErrorSvg(rows);
+  std::string failed = scene::writeTextFile(o.outDir + "/results.json", j.dump(2) + "\n");
+  if (failed.empty()) failed = scene::writeTextFile(o.outDir + "/table.md", md);
+  if (failed.empty()) failed = scene::writeTextFile(o.outDir + "/speed-vs-error.svg", speedVsErrorSvg(rows));
+  return failed;
 }
 
 }  // namespace
@@ -730,7 +736,10 @@ int run(const Options& o) {
   std::printf("core-to-core cache-line round trip at the end: %s\n", placementNote(roundTripAtEnd).c_str());
   const std::string md = table(rows, o, m);
   std::printf("\n%s", md.c_str());
-  writeResults(o, m, rows, roundTripAtEnd, md);
+  if (const std::string failed = writeResults(o, m, rows, roundTripAtEnd, md); !failed.empty()) {
+    std::fprintf(stderr, "softvk bench: %s\n", failed.c_str());
+    return 1;
+  }
   std::printf("\nsoftvk bench: results in %s/ (results.json, table.md, speed-vs-error.svg)%s\n", o.outDir.c_str(),
               failures ? "; SOME SCENES FAILED" : "");
   return failures ? 1 : 0;

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "softvk/scene/files.hpp"
+
 namespace softvk::conformance {
 namespace {
 
@@ -371,8 +373,10 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
                  {"functorReference", accuracyJson(r.functorReference)},
                  {"images", {{"softvk", r.softvkPng}, {"lavapipe", r.lavapipePng}, {"difference", r.heatmapPng}}}});
   }
-  std::ofstream js(dir + "/report.json");
-  js << j.dump(2) << "\n";
+  if (std::string failed = scene::writeTextFile(dir + "/report.json", j.dump(2) + "\n"); !failed.empty()) {
+    error = "cannot write the report: " + failed;
+    return false;
+  }
   std::ostringstream h;
   h << "<!doctype html><html><head><meta charset=\"utf-8\"><title>softvk conformance report</title><style>"
        "body{font-family:sans-serif;margin:1em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 6px;"
@@ -419,10 +423,8 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
     h << "</p>";
   }
   h << "</body></html>\n";
-  std::ofstream html(dir + "/report.html");
-  html << h.str();
-  if (!js || !html) {
-    error = "cannot write the report into " + dir;
+  if (std::string failed = scene::writeTextFile(dir + "/report.html", h.str()); !failed.empty()) {
+    error = "cannot write the report: " + failed;
     return false;
   }
   return true;

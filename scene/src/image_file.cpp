@@ -1,13 +1,12 @@
 #include "softvk/scene/image_file.hpp"
 
-#include <cerrno>
-#include <cstdio>
+#include <climits>
 #include <cstring>
-#include <memory>
 
 #include <stb_image_write.h>
 
 #include "softvk/pipeline/format.hpp"
+#include "softvk/scene/files.hpp"
 
 namespace softvk::scene {
 namespace {
@@ -22,10 +21,24 @@ bool writePng(const std::string& path, uint32_t width, uint32_t height, std::spa
                         std::to_string(height) + " RGBA image");
     return false;
   }
-  const int ok = stbi_write_png(path.c_str(), static_cast<int>(width), static_cast<int>(height), 4, rgba.data(),
-                                static_cast<int>(width * 4));
-  if (ok == 0) setError(error, "writePng: cannot write '" + path + "': " + std::strerror(errno));
-  return ok != 0;
+  if (width > INT32_MAX / 4 || height > INT32_MAX) {
+    setError(error, "writePng: " + std::to_string(width) + "x" + std::to_string(height) + " is too large for a PNG");
+    return false;
+  }
+  std::vector<std::byte> png;
+  auto append = [](void* context, void* data, int size) {
+    auto* out = static_cast<std::vector<std::byte>*>(context);
+    const auto* p = static_cast<const std::byte*>(data);
+    out->insert(out->end(), p, p + size);
+  };
+  if (stbi_write_png_to_func(append, &png, static_cast<int>(width), static_cast<int>(height), 4, rgba.data(),
+                             static_cast<int>(width * 4)) == 0) {
+    setError(error, "writePng: cannot encode '" + path + "'");
+    return false;
+  }
+  const std::string failed = writeFile(path, png);
+  if (!failed.empty()) setError(error, "writePng: " + failed);
+  return failed.empty();
 }
 
 bool writePfm(const std::string& path, uint32_t width, uint32_t height, std::span<const float> values, std::string* error) {
@@ -33,19 +46,16 @@ bool writePfm(const std::string& path, uint32_t width, uint32_t height, std::spa
     setError(error, "writePfm: value count does not match the size");
     return false;
   }
-  std::unique_ptr<FILE, int (*)(FILE*)> f(std::fopen(path.c_str(), "wb"), &std::fclose);
-  if (!f) {
-    setError(error, "writePfm: cannot open '" + path + "': " + std::strerror(errno));
-    return false;
+  const std::string header = "Pf\n" + std::to_string(width) + " " + std::to_string(height) + "\n-1.0\n";  // negative scale: little-endian
+  std::vector<std::byte> pfm(header.size() + values.size_bytes());
+  std::memcpy(pfm.data(), header.data(), header.size());
+  std::byte* row = pfm.data() + header.size();
+  for (uint32_t y = height; y-- > 0; row += size_t{width} * sizeof(float)) {
+    std::memcpy(row, values.data() + size_t{y} * width, size_t{width} * sizeof(float));
   }
-  std::fprintf(f.get(), "Pf\n%u %u\n-1.0\n", width, height);  // negative scale: little-endian
-  for (uint32_t row = height; row-- > 0;) {
-    if (std::fwrite(values.data() + size_t{row} * width, sizeof(float), width, f.get()) != width) {
-      setError(error, "writePfm: write failed for '" + path + "'");
-      return false;
-    }
-  }
-  return true;
+  const std::string failed = writeFile(path, pfm);
+  if (!failed.empty()) setError(error, "writePfm: " + failed);
+  return failed.empty();
 }
 
 std::vector<uint8_t> toRgba8(VkFormat format, std::span<const std::byte> texels, uint32_t width, uint32_t height) {

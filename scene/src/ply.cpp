@@ -1,4 +1,5 @@
 // PLY reader. See ply.hpp for what it accepts and how it treats bad input.
+#include "softvk/scene/files.hpp"
 #include "softvk/scene/ply.hpp"
 
 #include <algorithm>
@@ -666,28 +667,9 @@ PlyResult parsePly(std::span<const std::byte> data, const std::string& name) {
 
 PlyResult loadPly(const std::string& path) {
   PlyResult r;
-  std::ifstream in(path, std::ios::binary | std::ios::ate);
-  if (!in) {
-    r.error = path + ": cannot open: " + std::strerror(errno);
-    return r;
-  }
-  const std::streamoff size = in.tellg();
-  if (size < 0) {
-    r.error = path + ": cannot read its size";
-    return r;
-  }
-  constexpr std::streamoff kMaxFile = std::streamoff{4} << 30;
-  if (size > kMaxFile) {
-    r.error = path + ": " + std::to_string(size) + " bytes is larger than the 4 GiB the reader accepts";
-    return r;
-  }
-  std::vector<std::byte> data(static_cast<size_t>(size));
-  in.seekg(0);
-  if (!in.read(reinterpret_cast<char*>(data.data()), size)) {
-    r.error = path + ": read failed";
-    return r;
-  }
-  return parsePly(data, path);
+  std::vector<std::byte> data;
+  r.error = readFile(path, kMaxPlyFileBytes, data);
+  return r.error.empty() ? parsePly(data, path) : r;
 }
 
 }  // namespace softvk::scene

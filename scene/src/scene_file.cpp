@@ -1,5 +1,6 @@
 // Scene file parser (docs/scene-format.md): JSON to Scene, with errors that
 // name the field path.
+#include "softvk/scene/files.hpp"
 #include "softvk/scene/scene_file.hpp"
 #include "softvk/pipeline/format.hpp"
 #include "softvk/scene/shader_pairs.hpp"
@@ -325,16 +326,12 @@ SceneFileResult parseSceneJson(const std::string& text, const std::string& name,
 }
 
 SceneFileResult loadSceneFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    SceneFileResult r;
-    r.error = path + ": cannot open";
-    return r;
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
+  std::string text;
+  SceneFileResult r;
+  r.error = readTextFile(path, kMaxSceneFileBytes, text);
+  if (!r.error.empty()) return r;
   const size_t slash = path.find_last_of('/');
-  return parseSceneJson(text.str(), path, slash == std::string::npos ? "." : path.substr(0, slash));
+  return parseSceneJson(text, path, slash == std::string::npos ? "." : path.substr(0, slash));
 }
 
 SceneFileResult loadSceneArgument(const std::string& arg) {

@@ -1,3 +1,4 @@
+#include "softvk/scene/files.hpp"
 #include "softvk/scene/texture.hpp"
 
 #include <algorithm>
@@ -61,24 +62,9 @@ bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, 
 }
 
 bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    error = path + ": cannot open";
-    return false;
-  }
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0 || size > std::streamoff(INT32_MAX)) {
-    error = path + ": cannot read (or larger than 2 GiB)";
-    return false;
-  }
-  in.seekg(0);
-  std::vector<std::byte> bytes(static_cast<size_t>(size));
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), size)) {
-    error = path + ": read failed";
-    return false;
-  }
-  return decodeTexture(bytes, path, srgb, out, error);
+  std::vector<std::byte> bytes;
+  error = readFile(path, kMaxTextureFileBytes, bytes);
+  return error.empty() && decodeTexture(bytes, path, srgb, out, error);
 }
 
 TextureImage makeChecker(uint32_t size, uint32_t tiles, const Vec3<float>& a, const Vec3<float>& b, bool srgb) {
