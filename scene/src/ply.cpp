@@ -180,7 +180,7 @@ std::variant<Header, Failure> parseHeader(std::span<const std::byte> data, const
     if (line > kMaxHeaderLines) return Failure{"the header has no end_header within " + std::to_string(kMaxHeaderLines) + " lines"};
     const std::vector<std::string_view> w = splitWords(l);
     if (!sawMagic) {
-      if (w.size() != 1 || w[0] != "ply") return Failure{"not a PLY file: the first line is " + quoted(l) + ", not 'ply'"};
+      if (w.size() != 1 || w[0] != "ply") return Failure{"not a PLY file: it does not begin with a 'ply' line"};  // nothing quoted: it may be any file
       sawMagic = true;
       continue;
     }

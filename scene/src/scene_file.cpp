@@ -5,6 +5,7 @@
 #include "softvk/pipeline/format.hpp"
 #include "softvk/scene/shader_pairs.hpp"
 
+#include <cfloat>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -48,6 +49,9 @@ void checkObject(const json& j, const std::string& path, std::initializer_list<c
 float number(const json& j, const std::string& path, float lo = -INFINITY, float hi = INFINITY) {
   if (!j.is_number()) fail(path, "expected a number, got " + describe(j));
   const double v = j.get<double>();
+  if (std::isfinite(v) && std::fabs(v) > double(FLT_MAX)) {
+    fail(path, describe(j) + " is beyond the range of a 32-bit float (about 3.4e38)");
+  }
   if (!std::isfinite(v) || v < lo || v > hi) {
     std::ostringstream range;
     range << "expected a number in [" << lo << ", " << hi << "], got " << describe(j);
@@ -303,10 +307,83 @@ Scene parseScene(const json& j, const std::string& baseDir) {
   return s;
 }
 
+// A first pass over the text, before any tree is built: JSON syntax, at
+// most kMaxSceneNesting levels (the tree's printing and destruction
+// recurse), and no key twice in an object (JSON would keep the last).
+class StructureCheck : public nlohmann::json_sax<json> {
+ public:
+  std::string error;
+
+  bool null() override { return value(); }
+  bool boolean(bool) override { return value(); }
+  bool number_integer(number_integer_t) override { return value(); }
+  bool number_unsigned(number_unsigned_t) override { return value(); }
+  bool number_float(number_float_t, const string_t&) override { return value(); }
+  bool string(string_t&) override { return value(); }
+  bool binary(binary_t&) override { return value(); }
+  bool start_object(std::size_t) override { return open(false); }
+  bool start_array(std::size_t) override { return open(true); }
+  bool end_object() override { return close(); }
+  bool end_array() override { return close(); }
+  bool key(string_t& k) override {
+    Level& l = levels_.back();
+    l.key = k;
+    if (!l.keys.insert(k).second) return failAt("appears twice in the object (JSON would silently keep the last)");
+    return true;
+  }
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception& e) override {
+    // Without the text read ("; last read: '...'"): the file may be any file.
+    std::string what = e.what();
+    if (const size_t cut = what.find("; last read:"); cut != std::string::npos) what.erase(cut);
+    error = "not valid JSON: " + what;
+    return false;
+  }
+
+ private:
+  struct Level {
+    bool array = false;
+    size_t index = 0;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  std::vector<Level> levels_;
+
+  std::string path() const {
+    std::string p;
+    for (const Level& l : levels_) p = l.array ? p + "[" + std::to_string(l.index) + "]" : join(p, l.key);
+    if (p.size() > 60) p = p.substr(0, 60) + "...";
+    return p.empty() ? "(top level)" : p;
+  }
+  bool failAt(const std::string& what) {
+    error = path() + ": " + what;
+    return false;
+  }
+  bool value() {
+    if (!levels_.empty() && levels_.back().array) ++levels_.back().index;
+    return true;
+  }
+  bool open(bool array) {
+    if (levels_.size() >= kMaxSceneNesting) {
+      return failAt("objects and arrays nested deeper than " + std::to_string(kMaxSceneNesting) + " levels");
+    }
+    levels_.push_back({array, 0, {}, {}});
+    return true;
+  }
+  bool close() {
+    levels_.pop_back();
+    return value();
+  }
+};
+
 }  // namespace
 
 SceneFileResult parseSceneJson(const std::string& text, const std::string& name, const std::string& baseDir) {
   SceneFileResult r;
+  StructureCheck check;
+  if (!json::sax_parse(text, &check) || !check.error.empty()) {
+    r.error = name + ": " + check.error;
+    return r;
+  }
   json j;
   try {
     j = json::parse(text);

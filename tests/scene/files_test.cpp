@@ -91,6 +91,24 @@ TEST(Files, AFullDeviceFailsEveryWriter) {
   EXPECT_NE(error.find("No space left on device"), std::string::npos) << error;
 }
 
+// A scene may name any file: an error never quotes a file that is not
+// what it should be.
+TEST(Files, ErrorsDoNotQuoteAFileOfTheWrongKind) {
+  const fs::path p = scratch("secret");
+  ASSERT_EQ(writeTextFile(p.string(), "root:$6$secret-hash:19000:0:99999:7:::\n\"secret-string\"\n"), "");
+  const PlyResult ply = loadPly(p.string());
+  EXPECT_FALSE(ply.ok);
+  EXPECT_EQ(ply.error.find("secret", p.string().size()), std::string::npos) << ply.error;
+  const SceneFileResult scene = loadSceneFile(p.string());
+  EXPECT_FALSE(scene.ok);
+  EXPECT_NE(scene.error.find("not valid JSON"), std::string::npos) << scene.error;
+  EXPECT_EQ(scene.error.find("root", p.string().size()), std::string::npos) << scene.error;
+  TextureImage t;
+  std::string error;
+  EXPECT_FALSE(loadTexture(p.string(), false, t, error));
+  EXPECT_EQ(error.find("secret", p.string().size()), std::string::npos) << error;
+}
+
 TEST(Files, WritesAndReadsBackWhatItWrote) {
   const fs::path p = scratch("round-trip.txt");
   ASSERT_EQ(writeTextFile(p.string(), "hello"), "");

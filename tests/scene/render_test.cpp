@@ -508,6 +508,10 @@ TEST(SceneFile, ErrorsNameTheFieldPath) {
       {R"([1, 2])", "(top level): expected an object"},
       {R"({"objects": [)", "not valid JSON"},
       {R"({"image": {"width": 1e999}})", "not valid JSON"},  // a number beyond double: found by fuzzing
+      {R"({"ambient": [0.1, 0.1, 0.1], "ambient": [1, 1, 1]})", "ambient: appears twice in the object"},
+      {R"({"lights": [{"color": [1, 1, 1]}, {"color": [1, 1, 1], "color": [0, 0, 0]}]})", "lights[1].color: appears twice"},
+      {R"({"ambient": [1e39, 0, 0]})", "ambient[0]: 1e+39 is beyond the range of a 32-bit float"},
+      {R"({"camera": {"fovy": -3.5e38}})", "camera.fovy: -3.5e+38 is beyond the range of a 32-bit float"},
   };
   for (const Case& c : cases) {
     const SceneFileResult r = parseSceneJson(c.json, "test.json", ".");
@@ -515,6 +519,24 @@ TEST(SceneFile, ErrorsNameTheFieldPath) {
     EXPECT_NE(r.error.find(c.message), std::string::npos) << "got: " << r.error;
     EXPECT_EQ(r.error.rfind("test.json: ", 0), 0u) << r.error;
   }
+}
+
+// The tree's printing and destruction recurse: nesting is checked before
+// the tree is built (100,000 levels crashed the stack).
+TEST(SceneFile, DeepNestingIsAnErrorNotACrash) {
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  const std::string cases[] = {deep, R"({"ambient": )" + deep + "}", R"({"objects": [{"name": )" + deep + "}]}",
+                               R"({"image": {"width": )" + deep + "}}"};
+  for (const std::string& json : cases) {
+    const SceneFileResult r = parseSceneJson(json, "deep.json", ".");
+    EXPECT_FALSE(r.ok);
+    EXPECT_NE(r.error.find("nested deeper than 64 levels"), std::string::npos) << r.error.substr(0, 200);
+    EXPECT_LT(r.error.size(), 200u);
+  }
+  std::string ok = R"({"objects": [{"mesh": {"generator": "cube"}, "name": )";
+  ok += std::string(kMaxSceneNesting - 3, '[') + "0" + std::string(kMaxSceneNesting - 3, ']') + "}]}";
+  const SceneFileResult r = parseSceneJson(ok, "ok.json", ".");  // 64 levels parse (and the name is refused)
+  EXPECT_NE(r.error.find("objects[0].name: expected a string"), std::string::npos) << r.error.substr(0, 200);
 }
 
 TEST(SceneFile, AValidFileRenders) {

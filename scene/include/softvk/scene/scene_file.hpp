@@ -3,6 +3,7 @@
 // "objects[2].material.shininess: expected a number >= 0, got \"high\"".
 #pragma once
 
+#include <cstddef>
 #include <string>
 
 #include "softvk/scene/scene.hpp"
@@ -14,6 +15,10 @@ struct SceneFileResult {
   std::string error;
   Scene scene;
 };
+
+// Objects and arrays nest at most this deep (scene files need 5); a key may
+// appear once per object; numbers must fit a 32-bit float.
+inline constexpr size_t kMaxSceneNesting = 64;
 
 SceneFileResult parseSceneJson(const std::string& text, const std::string& name, const std::string& baseDir);
 SceneFileResult loadSceneFile(const std::string& path);
