@@ -5,6 +5,7 @@ find_package(nlohmann_json REQUIRED)
 
 add_library(softvk_scene
   src/files.cpp
+  src/image_checks.cpp
   src/image_file.cpp
   src/mesh.cpp
   src/plan.cpp

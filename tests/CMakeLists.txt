@@ -30,7 +30,11 @@ softvk_add_test(scene_tests SOURCES
   scene/render_test.cpp
   scene/texture_test.cpp
   scene/files_test.cpp
+  scene/image_checks_test.cpp
   scene/fuzz_regression_test.cpp)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+target_link_libraries(scene_tests PRIVATE PkgConfig::STB)  # the HDR decoder is checked against stb's
 target_compile_definitions(scene_tests PRIVATE SOFTVK_SHARED_DATA="${SOFTVK_SHARED_DATA}"
                            SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
 

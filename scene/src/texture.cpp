@@ -10,6 +10,7 @@
 
 #include <stb_image.h>
 
+#include "image_checks.hpp"
 #include "softvk/pipeline/format.hpp"
 
 namespace softvk::scene {
@@ -18,11 +19,45 @@ namespace softvk::scene {
 // the header claims: a hostile file cannot make the decoder allocate more.
 constexpr uint64_t kMaxTexels = uint64_t{1} << 26;
 
+namespace {
+
+std::string dimensionsError(int w, int h) {
+  if (w > 0 && h > 0 && w <= 16384 && h <= 16384 && uint64_t(w) * uint64_t(h) <= kMaxTexels) return {};
+  return std::to_string(w) + "x" + std::to_string(h) + " is outside 1..16384 texels per side or over " + std::to_string(kMaxTexels) +
+         " texels";
+}
+
+bool decodeRadiance(std::span<const std::byte> encoded, const std::string& name, TextureImage& out, std::string& error) {
+  int w = 0, h = 0;
+  std::vector<float> rgba;
+  std::string failed;
+  if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(encoded.data()), int(encoded.size()), &w, &h, nullptr) ||
+      !(failed = dimensionsError(w, h)).empty() || !detail::decodeHdr(encoded, kMaxTexels, w, h, rgba, failed)) {
+    error = name + ": HDR: " + (failed.empty() ? std::string("cannot read the header") : failed);
+    return false;
+  }
+  out.format = VK_FORMAT_R32G32B32A32_SFLOAT;
+  out.width = uint32_t(w);
+  out.height = uint32_t(h);
+  out.levels.emplace_back(rgba.size() * sizeof(float));
+  std::memcpy(out.levels[0].data(), rgba.data(), rgba.size() * sizeof(float));
+  return true;
+}
+
+}  // namespace
+
 bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error) {
   if (encoded.size() > static_cast<size_t>(INT32_MAX)) {
     error = name + ": larger than 2 GiB";
     return false;
   }
+  out = {};
+  const detail::ImageKind kind = detail::imageKind(encoded);
+  if (kind == detail::ImageKind::Unsupported) {
+    error = name + ": not a PNG, JPEG, TGA, BMP or HDR file";
+    return false;
+  }
+  if (kind == detail::ImageKind::Hdr) return decodeRadiance(encoded, name, out, error);  // stb's can loop forever
   const auto* bytes = reinterpret_cast<const stbi_uc*>(encoded.data());
   const int length = static_cast<int>(encoded.size());
   int w = 0, h = 0, n = 0;
@@ -30,26 +65,18 @@ bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, 
     error = name + ": cannot read as an image: " + (stbi_failure_reason() ? stbi_failure_reason() : "unknown format");
     return false;
   }
-  if (w <= 0 || h <= 0 || w > 16384 || h > 16384 || uint64_t(w) * uint64_t(h) > kMaxTexels) {
-    error = name + ": " + std::to_string(w) + "x" + std::to_string(h) + " is outside 1..16384 texels per side or over " +
-            std::to_string(kMaxTexels) + " texels";
+  if (kind == detail::ImageKind::Bmp && h < 0 && h > -16385) h = -h;  // top-down rows
+  if (std::string e = dimensionsError(w, h); !e.empty()) {
+    error = name + ": " + e;
     return false;
   }
-  out = {};
+  if (std::string e = detail::checkImageLength(kind, encoded, w, h); !e.empty()) {
+    error = name + ": " + e;
+    return false;
+  }
   out.width = static_cast<uint32_t>(w);
   out.height = static_cast<uint32_t>(h);
   const size_t texels = size_t{out.width} * out.height;
-  if (stbi_is_hdr_from_memory(bytes, length)) {
-    std::unique_ptr<float, void (*)(void*)> data(stbi_loadf_from_memory(bytes, length, &w, &h, &n, 4), stbi_image_free);
-    if (!data || size_t(w) * size_t(h) != texels) {
-      error = name + ": HDR decode failed: " + (stbi_failure_reason() ? stbi_failure_reason() : "size changed");
-      return false;
-    }
-    out.format = VK_FORMAT_R32G32B32A32_SFLOAT;
-    out.levels.emplace_back(texels * 16);
-    std::memcpy(out.levels[0].data(), data.get(), texels * 16);
-    return true;
-  }
   std::unique_ptr<stbi_uc, void (*)(void*)> data(stbi_load_from_memory(bytes, length, &w, &h, &n, 4), stbi_image_free);
   if (!data || size_t(w) * size_t(h) != texels) {
     error = name + ": decode failed: " + (stbi_failure_reason() ? stbi_failure_reason() : "size changed");
