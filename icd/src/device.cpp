@@ -149,9 +149,15 @@ std::unique_ptr<Device> Device::create(const DeviceCreateInfo& info) {
 Device::Device(std::shared_ptr<DeviceCore> core) : core_(std::move(core)) {}
 
 Device::~Device() {
+  // Lost first, under the lock: a submit on another thread either queued
+  // before (and the wait lets it finish) or gets ErrorDeviceLost, so no
+  // submission reads an object cleared below.
+  {
+    std::lock_guard lock(core_->mutex);
+    core_->deviceLost = true;
+  }
   (void)core_->waitIdle();
   std::lock_guard lock(core_->mutex);
-  core_->deviceLost = true;
   const size_t live = core_->buffers.live() + core_->images.live() + core_->imageViews.live() + core_->samplers.live() +
                       core_->descriptorSets.live() + core_->pipelines.live() + core_->commandPools.live() +
                       core_->fences.live();

@@ -5,6 +5,7 @@
 // checked for races.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <fstream>
@@ -49,85 +50,96 @@ struct FrameSpec {
   std::array<uint8_t, 4> color{255, 0, 0, 255};
 };
 
-std::string renderFrame(Device& d, CommandPool pool, const FrameSpec& f, std::mutex* queueMutex = nullptr) {
-  auto queueLock = [&] { return queueMutex ? std::unique_lock(*queueMutex) : std::unique_lock<std::mutex>(); };
-  auto failed = [&](const char* what) { return std::string(what) + ": " + d.lastError().message; };
+// A frame's objects, and its command buffer recorded (and ended).
+struct RecordedFrame {
   Image image;
+  ImageView view;
+  Buffer vb, ub;
+  Sampler sampler;
+  DescriptorSetLayout setLayout;
+  DescriptorSet set;
+  PipelineLayout layout;
+  Pipeline pipeline;
+  CommandBuffer cb;
+};
+
+std::string recordFrame(Device& d, CommandPool pool, const FrameSpec& f, bool oneTimeSubmit, RecordedFrame& r) {
+  auto failed = [&](const char* what) { return std::string(what) + ": " + d.lastError().message; };
   if (d.createImage({VK_FORMAT_R8G8B8A8_UNORM, {f.width, f.height}, 1, 1,
                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT},
-                    &image) != Result::Success) {
+                    &r.image) != Result::Success) {
     return failed("createImage");
   }
-  ImageView view;
-  if (d.createImageView({image}, &view) != Result::Success) return failed("createImageView");
+  if (d.createImageView({r.image}, &r.view) != Result::Success) return failed("createImageView");
   const std::array<float, 4> c{f.color[0] / 255.0f, f.color[1] / 255.0f, f.color[2] / 255.0f, f.color[3] / 255.0f};
   const std::vector<test::ColorVertex> vertices = {{-0.8f, -0.8f, 0.5f, 1, c[0], c[1], c[2], c[3]},
                                                    {0.8f, -0.8f, 0.5f, 1, c[0], c[1], c[2], c[3]},
                                                    {0.0f, 0.9f, 0.5f, 1, c[0], c[1], c[2], c[3]}};
-  Buffer vb, ub;
-  if (createBufferWithData(d, std::as_bytes(std::span(vertices)), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, &vb) != Result::Success) {
+  if (createBufferWithData(d, std::as_bytes(std::span(vertices)), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, &r.vb) != Result::Success) {
     return failed("createBufferWithData(vertices)");
   }
   const std::array<float, 16> uniforms{};
-  if (createBufferWithData(d, std::as_bytes(std::span(uniforms)), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &ub) != Result::Success) {
+  if (createBufferWithData(d, std::as_bytes(std::span(uniforms)), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &r.ub) != Result::Success) {
     return failed("createBufferWithData(uniforms)");
   }
-  Sampler sampler;
-  if (d.createSampler({}, &sampler) != Result::Success) return failed("createSampler");
-  DescriptorSetLayout setLayout;
-  if (d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}}, &setLayout) != Result::Success) {
+  if (d.createSampler({}, &r.sampler) != Result::Success) return failed("createSampler");
+  if (d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}}, &r.setLayout) != Result::Success) {
     return failed("createDescriptorSetLayout");
   }
-  DescriptorSet set;
-  if (d.allocateDescriptorSet(setLayout, &set) != Result::Success) return failed("allocateDescriptorSet");
+  if (d.allocateDescriptorSet(r.setLayout, &r.set) != Result::Success) return failed("allocateDescriptorSet");
   WriteDescriptorSet write;
-  write.dstSet = set;
-  write.bufferInfo = {ub, 0, VK_WHOLE_SIZE};
+  write.dstSet = r.set;
+  write.bufferInfo = {r.ub, 0, VK_WHOLE_SIZE};
   if (d.updateDescriptorSets({&write, 1}) != Result::Success) return failed("updateDescriptorSets");
-  PipelineLayout layout;
-  if (d.createPipelineLayout({{setLayout}, 16}, &layout) != Result::Success) return failed("createPipelineLayout");
+  if (d.createPipelineLayout({{r.setLayout}, 16}, &r.layout) != Result::Success) return failed("createPipelineLayout");
   GraphicsPipelineCreateInfo pi;
   pi.vertexBindings = {{0, sizeof(test::ColorVertex), VK_VERTEX_INPUT_RATE_VERTEX}};
   pi.vertexAttributes = {{0, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 0}, {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, 16}};
   pi.rendering.colorAttachmentFormats = {VK_FORMAT_R8G8B8A8_UNORM};
-  pi.layout = layout;
-  Pipeline pipeline;
-  if (d.createGraphicsPipeline(pi, shaders::ClipSpaceColorVS<>{}, shaders::ColorFS{}, &pipeline) != Result::Success) {
+  pi.layout = r.layout;
+  if (d.createGraphicsPipeline(pi, shaders::ClipSpaceColorVS<>{}, shaders::ColorFS{}, &r.pipeline) != Result::Success) {
     return failed("createGraphicsPipeline");
   }
-  CommandBuffer cb;
-  if (d.allocateCommandBuffer(pool, &cb) != Result::Success) return failed("allocateCommandBuffer");
+  if (d.allocateCommandBuffer(pool, &r.cb) != Result::Success) return failed("allocateCommandBuffer");
   const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  const ImageMemoryBarrier toAttachment{image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, all};
+  const ImageMemoryBarrier toAttachment{r.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, all};
   RenderingInfo ri;
   ri.renderArea = {{0, 0}, {f.width, f.height}};
   RenderingAttachmentInfo a;
-  a.imageView = view;
+  a.imageView = r.view;
   a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   a.clearValue.color = {{0.0f, 0.0f, 1.0f, 1.0f}};
   ri.colorAttachments = {a};
   const VkDeviceSize zero = 0;
   const std::array<std::byte, 16> push{};
-  if (cb.begin(true) != Result::Success || cb.pipelineBarrier({&toAttachment, 1}) != Result::Success ||
-      cb.beginRendering(ri) != Result::Success || cb.bindPipeline(pipeline) != Result::Success ||
-      cb.bindVertexBuffers(0, {&vb, 1}, {&zero, 1}) != Result::Success ||
-      cb.bindDescriptorSets(layout, 0, {&set, 1}) != Result::Success || cb.pushConstants(layout, 0, push) != Result::Success ||
-      cb.setViewport({0, 0, static_cast<float>(f.width), static_cast<float>(f.height), 0, 1}) != Result::Success ||
-      cb.setScissor({{0, 0}, {f.width, f.height}}) != Result::Success || cb.draw(3) != Result::Success ||
-      cb.endRendering() != Result::Success || cb.end() != Result::Success) {
+  if (r.cb.begin(oneTimeSubmit) != Result::Success || r.cb.pipelineBarrier({&toAttachment, 1}) != Result::Success ||
+      r.cb.beginRendering(ri) != Result::Success || r.cb.bindPipeline(r.pipeline) != Result::Success ||
+      r.cb.bindVertexBuffers(0, {&r.vb, 1}, {&zero, 1}) != Result::Success ||
+      r.cb.bindDescriptorSets(r.layout, 0, {&r.set, 1}) != Result::Success || r.cb.pushConstants(r.layout, 0, push) != Result::Success ||
+      r.cb.setViewport({0, 0, static_cast<float>(f.width), static_cast<float>(f.height), 0, 1}) != Result::Success ||
+      r.cb.setScissor({{0, 0}, {f.width, f.height}}) != Result::Success || r.cb.draw(3) != Result::Success ||
+      r.cb.endRendering() != Result::Success || r.cb.end() != Result::Success) {
     return failed("recording");
   }
+  return {};
+}
+
+std::string renderFrame(Device& d, CommandPool pool, const FrameSpec& f, std::mutex* queueMutex = nullptr) {
+  auto queueLock = [&] { return queueMutex ? std::unique_lock(*queueMutex) : std::unique_lock<std::mutex>(); };
+  auto failed = [&](const char* what) { return std::string(what) + ": " + d.lastError().message; };
+  RecordedFrame r;
+  if (std::string e = recordFrame(d, pool, f, true, r); !e.empty()) return e;
   Fence fence;
   if (d.createFence(false, &fence) != Result::Success) return failed("createFence");
   Result submitted;
   {
     auto lock = queueLock();
-    submitted = d.getQueue().submit(cb, fence);
+    submitted = d.getQueue().submit(r.cb, fence);
   }
   if (submitted != Result::Success) return failed("submit");
   if (d.waitForFence(fence) != Result::Success) return failed("waitForFence");
   std::vector<std::byte> texels;
-  if (auto lock = queueLock(); readImage(d, image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {f.width, f.height}, 4,
+  if (auto lock = queueLock(); readImage(d, r.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {f.width, f.height}, 4,
                 texels) != Result::Success) {
     return failed("readImage");
   }
@@ -136,12 +148,12 @@ std::string renderFrame(Device& d, CommandPool pool, const FrameSpec& f, std::mu
     if (static_cast<uint8_t>(texels[centre + k]) != f.color[k]) return "the centre pixel has the wrong colour";
   }
   if (static_cast<uint8_t>(texels[2]) != 255 || static_cast<uint8_t>(texels[0]) != 0) return "the corner pixel is not the clear colour";
-  if (d.freeCommandBuffer(cb) != Result::Success || d.destroyFence(fence) != Result::Success ||
-      d.destroyPipeline(pipeline) != Result::Success || d.destroyPipelineLayout(layout) != Result::Success ||
-      d.freeDescriptorSet(set) != Result::Success || d.destroyDescriptorSetLayout(setLayout) != Result::Success ||
-      d.destroySampler(sampler) != Result::Success || d.destroyBuffer(vb) != Result::Success ||
-      d.destroyBuffer(ub) != Result::Success || d.destroyImageView(view) != Result::Success ||
-      d.destroyImage(image) != Result::Success) {
+  if (d.freeCommandBuffer(r.cb) != Result::Success || d.destroyFence(fence) != Result::Success ||
+      d.destroyPipeline(r.pipeline) != Result::Success || d.destroyPipelineLayout(r.layout) != Result::Success ||
+      d.freeDescriptorSet(r.set) != Result::Success || d.destroyDescriptorSetLayout(r.setLayout) != Result::Success ||
+      d.destroySampler(r.sampler) != Result::Success || d.destroyBuffer(r.vb) != Result::Success ||
+      d.destroyBuffer(r.ub) != Result::Success || d.destroyImageView(r.view) != Result::Success ||
+      d.destroyImage(r.image) != Result::Success) {
     return failed("destroying");
   }
   return {};
@@ -223,6 +235,41 @@ TEST(Load, CommandBuffersRecordedFromSeveralThreadsAtOnce) {
     EXPECT_EQ(d.memoryInUse(), 0u);
   }
   EXPECT_EQ(leftovers.load(), 0);
+}
+
+// Destroying the device while another thread submits: the submit gets
+// ErrorDeviceLost, or runs to its end before anything is freed (ASan and
+// TSan watch the frames' buffers).
+TEST(Load, DestroyingTheDeviceWhileAnotherThreadSubmits) {
+  const int rounds = kSanitized ? 10 : 40;
+  for (int round = 0; round < rounds; ++round) {
+    DeviceCreateInfo info;
+    info.workerCount = 2;
+    auto device = Device::create(info);
+    ASSERT_TRUE(device);
+    CommandPool pool;
+    ASSERT_EQ(device->createCommandPool(&pool), Result::Success);
+    std::array<RecordedFrame, 4> frames;  // one is always free to submit
+    FrameSpec spec;
+    spec.width = spec.height = 512;  // 1 MiB images: mapped pages, unmapped when freed
+    for (RecordedFrame& f : frames) ASSERT_EQ(recordFrame(*device, pool, spec, false, f), "");
+    Queue queue = device->getQueue();
+    std::atomic<int> submitted{0};
+    std::atomic<bool> lost{false};
+    std::thread submitter([&] {
+      for (size_t i = 0;; ++i) {
+        const Result r = queue.submit(frames[i % frames.size()].cb);  // ErrorValidation while it is pending
+        if (r == Result::Success) ++submitted;
+        if (r == Result::ErrorDeviceLost) break;
+      }
+      lost = true;
+    });
+    while (submitted.load() < 1 + round % 7) std::this_thread::yield();
+    device.reset();
+    submitter.join();
+    EXPECT_TRUE(lost.load());
+    for (RecordedFrame& f : frames) EXPECT_EQ(f.cb.state(), CommandBufferState::Invalid);
+  }
 }
 
 }  // namespace

@@ -5,7 +5,9 @@
 // thread at a time; submissions execute in order on the device's queue thread
 // while the application goes on. A Device must outlive the use of its
 // handles; CommandBuffer and Queue objects that outlive it return
-// ErrorDeviceLost.
+// ErrorDeviceLost. Destroying the Device while another thread submits is
+// safe: the submission either runs to its end before anything is freed or
+// returns ErrorDeviceLost.
 #pragma once
 
 #include <cstdint>
