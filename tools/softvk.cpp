@@ -76,6 +76,7 @@ int render(const std::string& input, const std::string& output, const std::strin
   options.modeOverride = modeOverride;
   options.lodPrecision = lod;
   const scene::RenderOutput out = scene::renderScene(s, options);
+  for (const std::string& w : out.warnings) std::fprintf(stderr, "softvk render: warning: %s\n", w.c_str());
   if (!out.ok) {
     std::fprintf(stderr, "softvk render: %s\n", out.error.c_str());
     return 1;

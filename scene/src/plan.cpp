@@ -26,12 +26,14 @@ std::string resolve(const Scene& s, const std::string& file) {
   return s.baseDir + "/" + file;
 }
 
-Mesh buildMesh(const Scene& s, const Object& o) {
+// `field`: the object's path in a scene file, for errors and warnings.
+Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings) {
   Mesh m;
   const MeshSource& src = o.mesh;
   if (!src.file.empty()) {
     PlyResult r = loadPly(resolve(s, src.file));
-    if (!r.ok) throw Failed(r.error);
+    if (!r.ok) throw Failed(field + ".mesh.file: " + r.error);
+    for (const std::string& w : r.info.warnings) warnings.push_back(field + ".mesh.file: " + resolve(s, src.file) + ": " + w);
     m = std::move(r.mesh);
   } else if (src.generator == "sphere") {
     m = makeSphere(src.radius, src.segments, src.rings);
@@ -55,11 +57,11 @@ Mesh buildMesh(const Scene& s, const Object& o) {
   return m;
 }
 
-PlanTexture stageTexture(const Scene& s, const TextureStage& st) {
+PlanTexture stageTexture(const Scene& s, const TextureStage& st, const std::string& field) {
   PlanTexture t;
   if (!st.file.empty()) {
     std::string error;
-    if (!loadTexture(resolve(s, st.file), st.srgb, t.image, error)) throw Failed(error);
+    if (!loadTexture(resolve(s, st.file), st.srgb, t.image, error)) throw Failed(field + ".file: " + error);
   } else if (st.procedural == "checker") {
     t.image = makeChecker(st.checkerSize, st.checkerTiles, st.colorA, st.colorB, st.srgb);
   } else {
@@ -157,7 +159,8 @@ class Planner {
     g.name = o.name;
     const ShadingMode mode = opt_.modeOverride.value_or(o.mode);
     modes_.push_back(mode);
-    Mesh m = buildMesh(scene_, o);
+    const std::string field = "objects[" + std::to_string(plan_.objects.size()) + "]";
+    Mesh m = buildMesh(scene_, o, field, warnings_);
     plan_.triangles += m.triangleCount();
     const Mat4<float> model = o.transform.matrix();
     const Bounds b = m.bounds();
@@ -209,7 +212,7 @@ class Planner {
     const bool unlit = mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine || mode == ShadingMode::Constant;
     u.params.w = unlit ? 1.0f : 0.0f;
     for (size_t k = 0; k < mat.stages.size(); ++k) {
-      plan_.textures.push_back(stageTexture(scene_, mat.stages[k]));
+      plan_.textures.push_back(stageTexture(scene_, mat.stages[k], field + ".material.textures[" + std::to_string(k) + "]"));
       plan_.textures.back().sampler.lodPrecision = opt_.lodPrecision;
       g.textures[k] = static_cast<int>(plan_.textures.size() - 1);
       (k == 0 ? u.params.y : u.params.z) = static_cast<float>(mat.stages[k].mode);
@@ -354,6 +357,9 @@ class Planner {
   std::vector<ShadingMode> modes_;
   std::vector<bool> transparent_;
   std::map<PipelineKey, uint32_t> pipelineIndex_;
+
+ public:
+  std::vector<std::string> warnings_;
 };
 
 }  // namespace
@@ -361,7 +367,9 @@ class Planner {
 PlanResult buildPlan(const Scene& scene, const RenderOptions& options) {
   PlanResult r;
   try {
-    r.plan = Planner(scene, options).build();
+    Planner planner(scene, options);
+    r.plan = planner.build();
+    r.warnings = std::move(planner.warnings_);
     r.ok = true;
   } catch (const std::exception& e) {
     r.error = e.what();

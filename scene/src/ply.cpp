@@ -13,6 +13,7 @@
 #include <fstream>
 #include <limits>
 #include <optional>
+#include <unordered_map>
 #include <variant>
 
 namespace softvk::scene {
@@ -157,6 +158,7 @@ std::variant<Header, Failure> parseHeader(std::span<const std::byte> data, const
     return Failure{"not a PLY file: this is a Git LFS pointer (fetch the real file with 'git lfs pull')"};
   }
   Header h;
+  std::unordered_map<std::string, size_t> elementLines;  // name: the line declaring it
   size_t pos = 0, line = 0;
   bool haveFormat = false, sawMagic = false;
   // Reads one line, ending at LF, CR LF or CR; returns false at the end of data.
@@ -223,8 +225,8 @@ std::variant<Header, Failure> parseHeader(std::span<const std::byte> data, const
       if (ec != std::errc() || p != w[2].data() + w[2].size()) {
         return Failure{lineAt(line) + "element count " + quoted(w[2]) + " is not a non-negative integer"};
       }
-      for (const Element& other : h.elements) {
-        if (other.name == e.name) return Failure{lineAt(line) + "element '" + e.name + "' is declared twice (first on line " + std::to_string(other.line) + ")"};
+      if (const auto [at, added] = elementLines.emplace(e.name, line); !added) {
+        return Failure{lineAt(line) + "element '" + e.name + "' is declared twice (first on line " + std::to_string(at->second) + ")"};
       }
       if (e.name == "vertex" || e.name == "point") e.kind = ElementKind::Vertex;
       else if (e.name == "face") e.kind = ElementKind::Face;
@@ -430,7 +432,10 @@ double colorScaleOf(Type t) {
 }
 
 std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, PlyInfo& info) {
-  const bool vertex = e.kind == ElementKind::Vertex && !b.haveVertices;
+  int axes = 0;
+  for (const Property& p : e.properties) axes |= p.list ? 0 : p.role == Role::X ? 1 : p.role == Role::Y ? 2 : p.role == Role::Z ? 4 : 0;
+  // A 'point' element without coordinates is some other data; a 'vertex' one is an error below.
+  const bool vertex = e.kind == ElementKind::Vertex && !b.haveVertices && (axes != 0 || e.name == "vertex");
   const bool face = e.kind == ElementKind::Face || e.kind == ElementKind::TriStrips;
   if (e.properties.empty()) {
     // Items without properties take no bytes, so the file's size does not
@@ -448,6 +453,14 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
                    std::to_string(c.remaining()) + " bytes left can hold"};
   }
   if (vertex) {
+    if (axes == 0 && e.count > 0) {
+      return Failure{lineAt(e.line) + "element '" + e.name + "' has no x, y or z property: the vertices have no positions"};
+    }
+    if (axes != 7 && e.count > 0) {
+      std::string missing;
+      for (int k = 0; k < 3; ++k) missing += (axes >> k & 1) ? "" : std::string(missing.empty() ? "" : ", ") + "xyz"[k];
+      info.warnings.push_back(lineAt(e.line) + "element '" + e.name + "' has no " + missing + " (taken as 0)");
+    }
     b.haveVertices = true;
     b.vertexCount = e.count;
     b.scalars.assign(e.count * kSlots, 0.0f);
@@ -593,6 +606,12 @@ std::optional<Failure> finish(Building& b, PlyInfo& info) {
     if (b.hasUv) m.texcoords[i] = {s[10], s[11]};
   }
   b.scalars = {};
+  const auto nonFinite = std::count_if(m.positions.begin(), m.positions.end(), [](const Vec3<float>& p) {
+    return !std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z);
+  });
+  if (nonFinite > 0) {
+    info.warnings.push_back(std::to_string(nonFinite) + " vertices with NaN or infinite positions (their triangles draw nothing)");
+  }
   const size_t faces = b.polygonStart.size();
   size_t dropped = 0;
   for (size_t f = 0; f < faces; ++f) {

@@ -289,11 +289,12 @@ class Executor {
     } else {
       check(d, cb_.bindVertexBuffers(0, {&g.vertices, 1}, {zero, 1}), "bindVertexBuffers");
     }
+    const std::string what = "object '" + o.name + "': draw";
     if (o.indices.empty()) {
-      check(d, cb_.draw(static_cast<uint32_t>(o.vertices.size())), "draw");
+      check(d, cb_.draw(static_cast<uint32_t>(o.vertices.size())), what.c_str());
     } else {
       check(d, cb_.bindIndexBuffer(g.indices, 0, VK_INDEX_TYPE_UINT32), "bindIndexBuffer");
-      check(d, cb_.drawIndexed(static_cast<uint32_t>(o.indices.size())), "drawIndexed");
+      check(d, cb_.drawIndexed(static_cast<uint32_t>(o.indices.size())), what.c_str());
     }
   }
 
@@ -407,6 +408,7 @@ RenderOutput renderScene(const Scene& scene, const RenderOptions& options) {
   const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   RenderOutput out = executePlan(p.plan, options.workers);
   out.loadMs = loadMs;
+  out.warnings = std::move(p.warnings);
   return out;
 }
 

@@ -302,5 +302,36 @@ TEST(Ply, ProceduralAndComputedNormals) {
   EXPECT_NEAR(b.center().x, 0.0f, 1e-6f);
 }
 
+TEST(Ply, VerticesWithoutPositionsAreAnError) {
+  const PlyResult r = parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float a\nproperty float b\nproperty float c\n"
+                            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "test.ply: line 3: element 'vertex' has no x, y or z property: the vertices have no positions");
+  // Some axes only (a flat point cloud): the others are 0, with a warning.
+  const PlyResult flat = parse("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nend_header\n1 2\n");
+  ASSERT_TRUE(flat.ok) << flat.error;
+  ASSERT_EQ(flat.info.warnings.size(), 1u);
+  EXPECT_EQ(flat.info.warnings[0], "line 3: element 'vertex' has no z (taken as 0)");
+}
+
+TEST(Ply, NonFinitePositionsAreAWarning) {
+  const PlyResult r = parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                            "element face 1\nproperty list uchar int vertex_indices\nend_header\nnan 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n");
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.info.warnings.size(), 1u);
+  EXPECT_EQ(r.info.warnings[0], "2 vertices with NaN or infinite positions (their triangles draw nothing)");
+}
+
+// Each element's name is checked against the others once (it was quadratic:
+// 99,000 elements took 7.4 s).
+TEST(Ply, ManyElementsParse) {
+  std::string text = "ply\nformat ascii 1.0\n";
+  for (int i = 0; i < 90000; ++i) text += "element e" + std::to_string(i) + " 0\n";
+  text += "element vertex 3\nproperty float x\nproperty float y\nproperty float z\nelement e7 0\nend_header\n";
+  const PlyResult r = parse(text);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "test.ply: line 90007: element 'e7' is declared twice (first on line 10)");
+}
+
 }  // namespace
 }  // namespace softvk::scene

@@ -97,6 +97,7 @@ struct PlanResult {
   bool ok = false;
   std::string error;
   FramePlan plan;
+  std::vector<std::string> warnings;  // tolerated problems in the files read (PLY), each naming its object and file
 };
 
 PlanResult buildPlan(const Scene& scene, const RenderOptions& options = {});

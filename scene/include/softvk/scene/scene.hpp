@@ -133,6 +133,7 @@ struct RenderOutput {
   double loadMs = 0, renderMs = 0;  // renderMs: the last frame, submit to fence
   std::vector<double> frameMs;      // every timed frame (executePlan with frames > 1)
   uint64_t triangles = 0;
+  std::vector<std::string> warnings;  // renderScene: the plan's (PlanResult::warnings)
 };
 
 RenderOutput renderScene(const Scene& scene, const RenderOptions& options = {});
