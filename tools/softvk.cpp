@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <charconv>
 #include <chrono>
 #include <filesystem>
 
@@ -38,8 +39,31 @@ bool endsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
-int render(const std::string& input, const std::string& output, const std::string& depthOut, const std::string& size,
-           const std::string& mode, uint32_t threads, LodPrecision lod) {
+LodPrecision lodOf(const std::string& v) { return v == "fast" ? LodPrecision::FastLog2 : LodPrecision::Exact; }
+
+struct RenderArgs {
+  std::string input, output = "out.png", depthOut, size, mode, lod = "exact", memoryLimit = "4G";
+  uint32_t threads = 2;
+};
+
+// "4G", "512M", "65536K" or bytes (binary units); 0 on a malformed value.
+uint64_t parseBytes(const std::string& text) {
+  uint64_t value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  const std::string unit(end, text.data() + text.size());
+  const int shift = unit.empty() ? 0 : unit == "K" ? 10 : unit == "M" ? 20 : unit == "G" ? 30 : -1;
+  if (ec != std::errc() || shift < 0 || value > (UINT64_MAX >> shift)) return 0;
+  return value << shift;
+}
+
+int render(const RenderArgs& a) {
+  const std::string &input = a.input, &output = a.output, &depthOut = a.depthOut, &size = a.size, &mode = a.mode;
+  const uint32_t threads = a.threads;
+  const uint64_t memoryLimit = parseBytes(a.memoryLimit);
+  if (memoryLimit == 0) {
+    std::fprintf(stderr, "softvk render: --memory-limit must be a size such as 4G, 512M or 65536K, got '%s'\n", a.memoryLimit.c_str());
+    return 2;
+  }
   std::optional<scene::ShadingMode> modeOverride;
   if (!mode.empty()) {
     modeOverride = scene::parseShadingMode(mode);
@@ -74,7 +98,8 @@ int render(const std::string& input, const std::string& output, const std::strin
   scene::RenderOptions options;
   options.workers = threads;
   options.modeOverride = modeOverride;
-  options.lodPrecision = lod;
+  options.lodPrecision = lodOf(a.lod);
+  options.memoryLimit = memoryLimit;
   const scene::RenderOutput out = scene::renderScene(s, options);
   for (const std::string& w : out.warnings) std::fprintf(stderr, "softvk render: warning: %s\n", w.c_str());
   if (!out.ok) {
@@ -322,18 +347,18 @@ int main(int argc, char** argv) {
   CLI::App app{"softvk: a software GPU with a Vulkan-like API"};
   app.set_version_flag("--version", std::string("softvk ") + kVersion);
   app.require_subcommand(1);
-  std::string input, output = "out.png", depthOut, size, mode;
-  uint32_t threads = 2;
+  RenderArgs ra;
   CLI::App* r = app.add_subcommand("render", "Render a scene file, a PLY mesh, or (with no argument) the built-in demo scene");
-  r->add_option("input", input, "scene.json, mesh.ply, or 'demo' (the default)");
-  r->add_option("-o,--output", output, "PNG to write")->capture_default_str();
-  r->add_option("--depth", depthOut, "also write the depth buffer as PFM");
-  r->add_option("--size", size, "image size WxH (overrides the scene's)");
-  r->add_option("--mode", mode, "shading mode for every object: " + scene::shadingModeList());
-  r->add_option("--threads", threads, "worker threads (0: synchronous)")->capture_default_str()->check(CLI::Range(0u, 64u));
+  r->add_option("input", ra.input, "scene.json, mesh.ply, or 'demo' (the default)");
+  r->add_option("-o,--output", ra.output, "PNG to write")->capture_default_str();
+  r->add_option("--depth", ra.depthOut, "also write the depth buffer as PFM");
+  r->add_option("--size", ra.size, "image size WxH (overrides the scene's)");
+  r->add_option("--mode", ra.mode, "shading mode for every object: " + scene::shadingModeList());
+  r->add_option("--threads", ra.threads, "worker threads (0: synchronous)")->capture_default_str()->check(CLI::Range(0u, 64u));
+  r->add_option("--memory-limit", ra.memoryLimit, "memory the render may take: meshes, textures, plan and device (K, M, G)")
+      ->capture_default_str();
   app.add_subcommand("info", "Print the device's properties and limits");
-  std::string renderLod = "exact";
-  r->add_option("--lod", renderLod, "texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
+  r->add_option("--lod", ra.lod, "texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
       ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));
   CompareArgs ca;
   std::string compareLod = "exact";
@@ -371,8 +396,7 @@ int main(int argc, char** argv) {
   b->add_option("--child", child.driver)->group("");
   b->add_option("--lod", benchLod)->group("")->check(CLI::IsMember({"exact", "fast"}));
   CLI11_PARSE(app, argc, argv);
-  auto lodOf = [](const std::string& v) { return v == "fast" ? LodPrecision::FastLog2 : LodPrecision::Exact; };
-  if (r->parsed()) return render(input, output, depthOut, size, mode, threads, lodOf(renderLod));
+  if (r->parsed()) return render(ra);
   if (c->parsed()) {
     ca.lod = lodOf(compareLod);
     return compare(ca);

@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
 #include <utility>
 
@@ -83,6 +84,12 @@ std::string readFile(const std::string& path, uint64_t maxBytes, std::vector<std
 
 std::string readTextFile(const std::string& path, uint64_t maxBytes, std::string& out) {
   return readInto(path, maxBytes, out);
+}
+
+std::string mebibytes(uint64_t bytes) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", double(bytes) / double(1u << 20));
+  return text;
 }
 
 std::string writeFile(const std::string& path, std::span<const std::byte> bytes) {

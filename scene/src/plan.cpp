@@ -1,10 +1,12 @@
 // Frame plans (plan.hpp): a Scene turned into data, passes and pipeline
 // states that any executor can run.
 #include "softvk/scene/plan.hpp"
+#include "softvk/scene/files.hpp"
 #include "softvk/scene/shader_pairs.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <map>
 #include <numbers>
@@ -26,16 +28,61 @@ std::string resolve(const Scene& s, const std::string& file) {
   return s.baseDir + "/" + file;
 }
 
+
+// The memory a plan may take (RenderOptions::memoryLimit), counted before
+// each mesh, texture and plan buffer is allocated.
+class Budget {
+ public:
+  explicit Budget(uint64_t limit) : limit_(limit) {}
+  uint64_t left() const { return limit_ - used_; }
+  uint64_t used() const { return used_; }
+  void reserve(uint64_t bytes, const std::string& what) {
+    if (bytes > left()) {
+      throw Failed(what + ": needs " + mebibytes(bytes) + " MiB, more than the " + mebibytes(left()) + " MiB left of the memory limit of " +
+                   mebibytes(limit_) + " MiB (--memory-limit)");
+    }
+    used_ += bytes;
+  }
+  void release(uint64_t bytes) { used_ -= std::min(bytes, used_); }
+
+ private:
+  uint64_t limit_, used_ = 0;
+};
+
+uint64_t meshBytes(const Mesh& m) {
+  return m.positions.size() * 12 + m.normals.size() * 12 + m.colors.size() * 16 + m.texcoords.size() * 8 + m.indices.size() * 4 +
+         m.faceColors.size() * 16;
+}
+
+// A generated mesh's size before it is made: its vertices (position,
+// normal, texcoord and their room) and indices.
+uint64_t generatedBytes(const MeshSource& src) {
+  const uint64_t seg = src.segments + 1, rings = src.rings + 1;
+  const uint64_t vertices = src.generator == "cube" ? 24 : src.generator == "plane" ? (seg / 4 + 2) * (seg / 4 + 2) : seg * (rings + 4);
+  return vertices * 48 + vertices * 6 * 4;
+}
+
+// A generated mesh must fit one draw (DeviceLimits::maxDrawInvocations),
+// checked before it is made.
+void checkGeneratedSize(const MeshSource& src, const std::string& field) {
+  const uint64_t indices = src.generator == "cube" || src.generator == "plane" ? 0 : uint64_t{src.segments} * src.rings * 6;
+  const uint64_t kMaxIndices = DeviceLimits{}.maxDrawInvocations;
+  if (indices > kMaxIndices) {
+    throw Failed(field + ".mesh: " + std::to_string(src.segments) + " x " + std::to_string(src.rings) + " segments make " +
+                 std::to_string(indices) + " indices, more than the " + std::to_string(kMaxIndices) + " a draw takes");
+  }
+}
+
 // `field`: the object's path in a scene file, for errors and warnings.
-Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings) {
+Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings, Budget& budget) {
   Mesh m;
   const MeshSource& src = o.mesh;
   if (!src.file.empty()) {
-    PlyResult r = loadPly(resolve(s, src.file));
+    PlyResult r = loadPly(resolve(s, src.file), budget.left());
     if (!r.ok) throw Failed(field + ".mesh.file: " + r.error);
     for (const std::string& w : r.info.warnings) warnings.push_back(field + ".mesh.file: " + resolve(s, src.file) + ": " + w);
     m = std::move(r.mesh);
-  } else if (src.generator == "sphere") {
+  } else if (checkGeneratedSize(src, field), budget.reserve(generatedBytes(src), field + ".mesh"); src.generator == "sphere") {
     m = makeSphere(src.radius, src.segments, src.rings);
   } else if (src.generator == "torus") {
     m = makeTorus(src.radius, src.minorRadius, src.segments, src.rings);
@@ -48,6 +95,8 @@ Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::v
   } else {
     throw Failed("object '" + o.name + "': unknown mesh generator '" + src.generator + "'");
   }
+  if (src.file.empty()) budget.release(generatedBytes(src));
+  budget.reserve(meshBytes(m) + m.positions.size() * 20, field + ".mesh");  // with room for normals and texcoords
   if (src.unitFit) unitFit(m);
   if (m.normals.size() != m.positions.size()) computeNormals(m);
   const bool textured = !o.material.stages.empty();
@@ -57,22 +106,39 @@ Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::v
   return m;
 }
 
-PlanTexture stageTexture(const Scene& s, const TextureStage& st, const std::string& field) {
+SamplerCreateInfo samplerOf(const TextureStage& st, LodPrecision lod) {
+  SamplerCreateInfo info;
+  info.magFilter = st.magFilter;
+  info.minFilter = st.minFilter;
+  info.mipmapMode = st.mipmapMode;
+  info.addressModeU = st.addressU;
+  info.addressModeV = st.addressV;
+  info.lodPrecision = lod;
+  return info;
+}
+
+bool sameSampler(const SamplerCreateInfo& a, const SamplerCreateInfo& b) {
+  return a.magFilter == b.magFilter && a.minFilter == b.minFilter && a.mipmapMode == b.mipmapMode && a.addressModeU == b.addressModeU &&
+         a.addressModeV == b.addressModeV && a.lodPrecision == b.lodPrecision;
+}
+
+PlanTexture stageTexture(const Scene& s, const TextureStage& st, const std::string& field, Budget& budget) {
   PlanTexture t;
   if (!st.file.empty()) {
     std::string error;
-    if (!loadTexture(resolve(s, st.file), st.srgb, t.image, error)) throw Failed(field + ".file: " + error);
+    if (!loadTexture(resolve(s, st.file), st.srgb, t.image, error, budget.left())) throw Failed(field + ".file: " + error);
   } else if (st.procedural == "checker") {
+    const uint64_t side = uint64_t{st.checkerSize} * st.checkerTiles;
+    if (side > 16384) throw Failed(field + ": a checker of " + std::to_string(side) + " texels a side is over 16384");
+    budget.reserve(side * side * 4, field);
     t.image = makeChecker(st.checkerSize, st.checkerTiles, st.colorA, st.colorB, st.srgb);
+    budget.release(side * side * 4);
   } else {
     throw Failed("texture stage: give a file or procedural \"checker\"");
   }
+  const uint64_t level0 = t.image.levels.empty() ? 0 : t.image.levels[0].size();
+  budget.reserve(st.mipmaps ? level0 + level0 / 3 + 64 : level0, field);
   if (st.mipmaps) generateMipmaps(t.image);
-  t.sampler.magFilter = st.magFilter;
-  t.sampler.minFilter = st.minFilter;
-  t.sampler.mipmapMode = st.mipmapMode;
-  t.sampler.addressModeU = st.addressU;
-  t.sampler.addressModeV = st.addressV;
   return t;
 }
 
@@ -141,7 +207,7 @@ PlanPipeline makePipeline(const PipelineKey& key, VkFormat colorFormat) {
 
 class Planner {
  public:
-  Planner(const Scene& s, const RenderOptions& o) : scene_(s), opt_(o) {}
+  Planner(const Scene& s, const RenderOptions& o) : scene_(s), opt_(o), budget_(o.memoryLimit) {}
 
   FramePlan build() {
     if (scene_.lights.size() > shaders::kMaxLights) throw Failed("a scene has at most 8 lights");
@@ -150,6 +216,7 @@ class Planner {
     for (const Object& o : scene_.objects) addObject(o);
     computeFrame();
     addPasses();
+    plan_.bytes = budget_.used();
     return std::move(plan_);
   }
 
@@ -160,7 +227,12 @@ class Planner {
     const ShadingMode mode = opt_.modeOverride.value_or(o.mode);
     modes_.push_back(mode);
     const std::string field = "objects[" + std::to_string(plan_.objects.size()) + "]";
-    Mesh m = buildMesh(scene_, o, field, warnings_);
+    Mesh m = buildMesh(scene_, o, field, warnings_, budget_);
+    const uint64_t meshHeld = meshBytes(m) + m.positions.size() * 20;
+    const bool flatMode = mode == ShadingMode::Flat || mode == ShadingMode::Constant;
+    budget_.reserve(m.vertexCount() * sizeof(PlanVertex) +
+                        (flatMode ? (m.vertexCount() + m.triangleCount()) * (sizeof(PlanCorners) + sizeof(PlanVertex)) : 0),
+                    field + ": the plan's vertex buffers");
     plan_.triangles += m.triangleCount();
     const Mat4<float> model = o.transform.matrix();
     const Bounds b = m.bounds();
@@ -212,11 +284,10 @@ class Planner {
     const bool unlit = mode == ShadingMode::Wireframe || mode == ShadingMode::HiddenLine || mode == ShadingMode::Constant;
     u.params.w = unlit ? 1.0f : 0.0f;
     for (size_t k = 0; k < mat.stages.size(); ++k) {
-      plan_.textures.push_back(stageTexture(scene_, mat.stages[k], field + ".material.textures[" + std::to_string(k) + "]"));
-      plan_.textures.back().sampler.lodPrecision = opt_.lodPrecision;
-      g.textures[k] = static_cast<int>(plan_.textures.size() - 1);
+      g.textures[k] = addTexture(mat.stages[k], field + ".material.textures[" + std::to_string(k) + "]");
       (k == 0 ? u.params.y : u.params.z) = static_cast<float>(mat.stages[k].mode);
     }
+    budget_.release(meshHeld - g.indices.size() * 4);  // the mesh goes, its indices stay in the plan
     transparent_.push_back(o.blend == BlendMode::Alpha || (o.blend == BlendMode::Auto && mat.alpha < 1.0f));
     plan_.objects.push_back(std::move(g));
   }
@@ -242,6 +313,30 @@ class Planner {
       g.corners[first] = c;
       if (!m.faceColors.empty()) std::memcpy(g.vertices[first].color, &m.faceColors[t], 16);
     }
+  }
+
+  // A texture file is decoded once per colour space and mip setting; stages
+  // that also share the sampler share the plan texture.
+  int addTexture(const TextureStage& st, const std::string& field) {
+    const SamplerCreateInfo sampler = samplerOf(st, opt_.lodPrecision);
+    const std::string key = st.file.empty() ? "" : resolve(scene_, st.file) + (st.srgb ? "\n1" : "\n0") + (st.mipmaps ? "1" : "0");
+    const auto cached = key.empty() ? textureCache_.end() : textureCache_.find(key);
+    if (cached != textureCache_.end()) {
+      for (int i : cached->second) {
+        if (sameSampler(plan_.textures[size_t(i)].sampler, sampler)) return i;
+      }
+      PlanTexture copy;
+      copy.image = plan_.textures[size_t(cached->second.front())].image;
+      for (const auto& level : copy.image.levels) budget_.reserve(level.size(), field);
+      copy.sampler = sampler;
+      plan_.textures.push_back(std::move(copy));
+    } else {
+      plan_.textures.push_back(stageTexture(scene_, st, field, budget_));
+      plan_.textures.back().sampler = sampler;
+    }
+    const int index = static_cast<int>(plan_.textures.size() - 1);
+    if (!key.empty()) textureCache_[key].push_back(index);
+    return index;
   }
 
   void computeFrame() {
@@ -357,6 +452,8 @@ class Planner {
   std::vector<ShadingMode> modes_;
   std::vector<bool> transparent_;
   std::map<PipelineKey, uint32_t> pipelineIndex_;
+  std::map<std::string, std::vector<int>> textureCache_;  // file, colour space, mips: plan textures of it
+  Budget budget_;
 
  public:
   std::vector<std::string> warnings_;

@@ -390,6 +390,7 @@ size_t minimumItemBytes(const Element& e, bool ascii) {
   return n;
 }
 
+
 struct Building {
   Mesh mesh;
   // Per vertex, gathered as read.
@@ -406,6 +407,31 @@ struct Building {
   bool hasFaceColor = false;
   uint64_t vertexCount = 0;
   bool haveVertices = false;
+  uint64_t limit = UINT64_MAX;  // bytes the reader may hold (parsePly's memoryLimit)
+
+  uint64_t held() const {
+    return scalars.capacity() * 4 + polygonStart.capacity() * 4 + corners.capacity() * 8 + cornerUv.capacity() * 4 +
+           faceColor.capacity() * 16;
+  }
+  // Failure unless `more` bytes fit under the limit, besides what is held.
+  std::optional<Failure> fits(uint64_t more, const std::string& what) const {
+    const uint64_t h = held();
+    if (more <= limit && h <= limit - more) return std::nullopt;
+    return Failure{what + " needs " + mebibytes(more) + " MiB, more than the " + mebibytes(limit > h ? limit - h : 0) +
+                   " MiB left of the memory limit"};
+  }
+  // Room for `extra` more corners (an index and a texcoord pair each),
+  // growing the arrays no further than the limit allows.
+  bool growCorners(size_t extra) {
+    const size_t need = corners.size() + extra;
+    if (need <= corners.capacity()) return true;
+    const uint64_t others = held() - corners.capacity() * 8 - cornerUv.capacity() * 4;
+    if (others > limit || uint64_t(need) > (limit - others) / 16) return false;
+    const uint64_t cap = std::min<uint64_t>(std::max<uint64_t>(need, 2 * corners.capacity()), (limit - others) / 16);
+    corners.reserve(static_cast<size_t>(cap));
+    cornerUv.reserve(static_cast<size_t>(2 * cap));
+    return true;
+  }
 };
 
 constexpr int kSlots = 12;
@@ -461,6 +487,8 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
       for (int k = 0; k < 3; ++k) missing += (axes >> k & 1) ? "" : std::string(missing.empty() ? "" : ", ") + "xyz"[k];
       info.warnings.push_back(lineAt(e.line) + "element '" + e.name + "' has no " + missing + " (taken as 0)");
     }
+    // 48 bytes a vertex while read, 48 more in the mesh.
+    if (auto f = b.fits(e.count * 96, lineAt(e.line) + "element '" + e.name + "' of " + std::to_string(e.count) + " vertices")) return f;
     b.haveVertices = true;
     b.vertexCount = e.count;
     b.scalars.assign(e.count * kSlots, 0.0f);
@@ -502,7 +530,14 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
     for (const Property& p : e.properties) {
       if (p.role >= Role::FaceR && p.role <= Role::FaceA) b.hasFaceColor = true;
     }
+    if (auto f = b.fits(e.count * 20, lineAt(e.line) + "element '" + e.name + "' of " + std::to_string(e.count) + " faces")) return f;
+    b.polygonStart.reserve(b.polygonStart.size() + e.count);
+    if (e.kind == ElementKind::Face) b.faceColor.reserve(b.faceColor.size() + e.count);
   }
+  auto cornersFit = [&](size_t extra) -> std::optional<Failure> {
+    if (b.growCorners(extra)) return std::nullopt;
+    return Failure{c.where() + "the faces' corners need more than the " + mebibytes(b.limit) + " MiB memory limit allows"};
+  };
   for (uint64_t i = 0; i < e.count; ++i) {
     Vec4<float> fc{1, 1, 1, 1};
     size_t cornerCount = 0;
@@ -536,6 +571,7 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
             }
             const auto cur = static_cast<int64_t>(idx);
             if (inStrip >= 2) {
+              if (auto f = cornersFit(3)) return f;
               b.polygonStart.push_back(static_cast<uint32_t>(b.corners.size()));
               if (inStrip % 2 == 0) b.corners.insert(b.corners.end(), {a, bb, cur});
               else b.corners.insert(b.corners.end(), {bb, a, cur});
@@ -548,6 +584,7 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
           }
           continue;
         }
+        if (auto f = cornersFit(n)) return f;
         b.polygonStart.push_back(static_cast<uint32_t>(b.corners.size()));
         for (size_t k = 0; k < n; ++k) {
           double idx;
@@ -589,6 +626,9 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
 std::optional<Failure> finish(Building& b, PlyInfo& info) {
   Mesh& m = b.mesh;
   const uint64_t nv = b.vertexCount;
+  // Up to 3 indices a corner, and a vertex of its own for a corner with texcoords.
+  const uint64_t perCorner = 12 + (b.anyCornerUv ? 48 : 0);
+  if (auto f = b.fits(uint64_t(b.corners.size()) * perCorner, "the triangles of " + std::to_string(b.corners.size()) + " corners")) return f;
   m.positions.resize(nv);
   if (b.hasNormal) m.normals.resize(nv);
   if (b.hasColor) m.colors.resize(nv);
@@ -653,7 +693,7 @@ std::optional<Failure> finish(Building& b, PlyInfo& info) {
 
 }  // namespace
 
-PlyResult parsePly(std::span<const std::byte> data, const std::string& name) {
+PlyResult parsePly(std::span<const std::byte> data, const std::string& name, uint64_t memoryLimit) {
   PlyResult r;
   auto header = parseHeader(data, name, r.info);
   if (auto* f = std::get_if<Failure>(&header)) {
@@ -662,6 +702,7 @@ PlyResult parsePly(std::span<const std::byte> data, const std::string& name) {
   }
   const Header& h = std::get<Header>(header);
   Building b;
+  b.limit = memoryLimit;
   b.mesh.textureFiles = h.textureFiles;
   Cursor c(data, h);
   for (const Element& e : h.elements) {
@@ -684,11 +725,11 @@ PlyResult parsePly(std::span<const std::byte> data, const std::string& name) {
   return r;
 }
 
-PlyResult loadPly(const std::string& path) {
+PlyResult loadPly(const std::string& path, uint64_t memoryLimit) {
   PlyResult r;
   std::vector<std::byte> data;
-  r.error = readFile(path, kMaxPlyFileBytes, data);
-  return r.error.empty() ? parsePly(data, path) : r;
+  r.error = readFile(path, std::min(kMaxPlyFileBytes, memoryLimit), data);
+  return r.error.empty() ? parsePly(data, path, memoryLimit - data.size()) : r;
 }
 
 }  // namespace softvk::scene

@@ -21,6 +21,9 @@ class Failed : public std::runtime_error {
 
 // Throws with the device's message when a call fails (caught in executePlan).
 void check(Device& d, Result r, const char* what) {
+  if (r == Result::ErrorOutOfDeviceMemory) {
+    throw Failed(std::string(what) + ": " + d.lastError().message + ", within the memory limit (RenderOptions::memoryLimit, --memory-limit)");
+  }
   if (r != Result::Success) throw Failed(std::string(what) + ": " + d.lastError().message);
 }
 
@@ -31,10 +34,11 @@ struct GpuObject {
 
 class Executor {
  public:
-  Executor(const FramePlan& plan, uint32_t workers, bool avx512) : plan_(plan) {
+  Executor(const FramePlan& plan, const ExecuteOptions& options) : plan_(plan) {
     DeviceCreateInfo info;
-    info.workerCount = workers;
-    info.avx512 = avx512;
+    info.workerCount = options.workers;
+    info.avx512 = options.avx512;
+    info.memoryBudget = options.memoryBudget;
     device_ = Device::create(info);
     if (!device_) throw Failed("cannot create the device");
   }
@@ -389,7 +393,7 @@ RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options) {
     return out;
   }
   try {
-    return Executor(plan, options.workers, options.avx512).run(options);
+    return Executor(plan, options).run(options);
   } catch (const std::exception& e) {
     RenderOutput out;
     out.error = e.what();
@@ -406,7 +410,11 @@ RenderOutput renderScene(const Scene& scene, const RenderOptions& options) {
     return out;
   }
   const double loadMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-  RenderOutput out = executePlan(p.plan, options.workers);
+  ExecuteOptions run;
+  run.workers = options.workers;
+  // The device's buffers and images within what the plan left of the limit.
+  run.memoryBudget = std::max<uint64_t>(1, options.memoryLimit - std::min(options.memoryLimit, p.plan.bytes));
+  RenderOutput out = executePlan(p.plan, run);
   out.loadMs = loadMs;
   out.warnings = std::move(p.warnings);
   return out;

@@ -27,12 +27,20 @@ std::string dimensionsError(int w, int h) {
          " texels";
 }
 
-bool decodeRadiance(std::span<const std::byte> encoded, const std::string& name, TextureImage& out, std::string& error) {
+// The decoder's output and softvk's copy of it are held at once.
+std::string memoryError(int w, int h, uint64_t texelBytes, uint64_t limit) {
+  const uint64_t need = 2 * uint64_t(w) * uint64_t(h) * texelBytes;
+  if (need <= limit) return {};
+  return std::to_string(w) + "x" + std::to_string(h) + " needs " + mebibytes(need) + " MiB to decode, more than the " + mebibytes(limit) +
+         " MiB left of the memory limit";
+}
+
+bool decodeRadiance(std::span<const std::byte> encoded, const std::string& name, TextureImage& out, std::string& error, uint64_t memoryLimit) {
   int w = 0, h = 0;
   std::vector<float> rgba;
   std::string failed;
   if (!stbi_info_from_memory(reinterpret_cast<const stbi_uc*>(encoded.data()), int(encoded.size()), &w, &h, nullptr) ||
-      !(failed = dimensionsError(w, h)).empty() || !detail::decodeHdr(encoded, kMaxTexels, w, h, rgba, failed)) {
+      !(failed = dimensionsError(w, h)).empty() || !(failed = memoryError(w, h, 16, memoryLimit)).empty() || !detail::decodeHdr(encoded, kMaxTexels, w, h, rgba, failed)) {
     error = name + ": HDR: " + (failed.empty() ? std::string("cannot read the header") : failed);
     return false;
   }
@@ -46,7 +54,8 @@ bool decodeRadiance(std::span<const std::byte> encoded, const std::string& name,
 
 }  // namespace
 
-bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error) {
+bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error,
+                   uint64_t memoryLimit) {
   if (encoded.size() > static_cast<size_t>(INT32_MAX)) {
     error = name + ": larger than 2 GiB";
     return false;
@@ -57,7 +66,7 @@ bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, 
     error = name + ": not a PNG, JPEG, TGA, BMP or HDR file";
     return false;
   }
-  if (kind == detail::ImageKind::Hdr) return decodeRadiance(encoded, name, out, error);  // stb's can loop forever
+  if (kind == detail::ImageKind::Hdr) return decodeRadiance(encoded, name, out, error, memoryLimit);  // stb's can loop forever
   const auto* bytes = reinterpret_cast<const stbi_uc*>(encoded.data());
   const int length = static_cast<int>(encoded.size());
   int w = 0, h = 0, n = 0;
@@ -67,6 +76,10 @@ bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, 
   }
   if (kind == detail::ImageKind::Bmp && h < 0 && h > -16385) h = -h;  // top-down rows
   if (std::string e = dimensionsError(w, h); !e.empty()) {
+    error = name + ": " + e;
+    return false;
+  }
+  if (std::string e = memoryError(w, h, 4, memoryLimit); !e.empty()) {
     error = name + ": " + e;
     return false;
   }
@@ -88,10 +101,10 @@ bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, 
   return true;
 }
 
-bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error) {
+bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error, uint64_t memoryLimit) {
   std::vector<std::byte> bytes;
-  error = readFile(path, kMaxTextureFileBytes, bytes);
-  return error.empty() && decodeTexture(bytes, path, srgb, out, error);
+  error = readFile(path, std::min(kMaxTextureFileBytes, memoryLimit), bytes);
+  return error.empty() && decodeTexture(bytes, path, srgb, out, error, memoryLimit - bytes.size());
 }
 
 TextureImage makeChecker(uint32_t size, uint32_t tiles, const Vec3<float>& a, const Vec3<float>& b, bool srgb) {

@@ -333,5 +333,26 @@ TEST(Ply, ManyElementsParse) {
   EXPECT_EQ(r.error, "test.ply: line 90007: element 'e7' is declared twice (first on line 10)");
 }
 
+// 1 byte a vertex in the file, 96 while read: the limit is checked before.
+TEST(Ply, TheMemoryLimitIsCheckedBeforeAllocating) {
+  std::string text = "ply\nformat binary_little_endian 1.0\nelement vertex 100000\nproperty uchar x\nend_header\n";
+  text += std::string(100000, '\1');
+  PlyResult r = parsePly(std::as_bytes(std::span(text.data(), text.size())), "x.ply", 4u << 20);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "x.ply: line 3: element 'vertex' of 100000 vertices needs 9.2 MiB, more than the 4.0 MiB left of the memory limit");
+  r = parsePly(std::as_bytes(std::span(text.data(), text.size())), "x.ply", 16u << 20);
+  EXPECT_TRUE(r.ok) << r.error;
+  // Faces grow their arrays no further than the limit allows.
+  std::string faces = "ply\nformat binary_little_endian 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                      "element face 200000\nproperty list uchar uchar vertex_indices\nend_header\n";
+  faces += std::string(36, '\0');
+  for (int f = 0; f < 200000; ++f) faces += std::string("\x03\x00\x01\x02", 4);
+  r = parsePly(std::as_bytes(std::span(faces.data(), faces.size())), "f.ply", 8u << 20);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("the faces' corners need more than the 8.0 MiB memory limit allows"), std::string::npos) << r.error;
+  r = parsePly(std::as_bytes(std::span(faces.data(), faces.size())), "f.ply", 64u << 20);
+  EXPECT_TRUE(r.ok) << r.error;
+}
+
 }  // namespace
 }  // namespace softvk::scene

@@ -486,6 +486,87 @@ TEST(ScenePlan, AMeshWithoutFacesDrawsNothing) {
   }
 }
 
+// Meshes, textures and plan buffers are counted against the memory limit
+// before they are allocated; going over it names the field.
+TEST(ScenePlan, TheMemoryLimitIsCheckedBeforeAllocating) {
+  auto planWith = [](const Object& o, uint64_t limit) {
+    Scene s;
+    s.objects.push_back(o);
+    RenderOptions options;
+    options.memoryLimit = limit;
+    return buildPlan(s, options);
+  };
+  Object bunny;
+  bunny.mesh.file = (fs::path(SOFTVK_SHARED_DATA) / "meshes/stanford_bunny/bun_zipper.ply").string();
+  PlanResult r = planWith(bunny, 4u << 20);  // the file fits, its vertices do not
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error.rfind("objects[0].mesh.file: ", 0), 0u) << r.error;
+  EXPECT_NE(r.error.find("MiB left of the memory limit"), std::string::npos) << r.error;
+  r = planWith(bunny, 64u << 20);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_GT(r.plan.bytes, 35947u * sizeof(PlanVertex));
+  EXPECT_LT(r.plan.bytes, 64u << 20);
+
+  Object checkered;
+  checkered.mesh.generator = "cube";
+  TextureStage big;
+  big.procedural = "checker";
+  big.checkerSize = 1024;
+  big.checkerTiles = 16;  // 16384 a side: 1 GiB, and a third more with mips
+  checkered.material.stages = {big};
+  r = planWith(checkered, 512u << 20);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "objects[0].material.textures[0]: needs 1024.0 MiB, more than the 512.0 MiB left of the memory limit of 512.0 MiB (--memory-limit)");
+  big.checkerTiles = 32;
+  checkered.material.stages = {big};
+  r = planWith(checkered, kDefaultMemoryLimit);
+  EXPECT_EQ(r.error, "objects[0].material.textures[0]: a checker of 32768 texels a side is over 16384");
+
+  Object torus;
+  torus.mesh.generator = "torus";
+  torus.mesh.segments = torus.mesh.rings = 4096;
+  r = planWith(torus, kDefaultMemoryLimit);
+  EXPECT_EQ(r.error, "objects[0].mesh: 4096 x 4096 segments make 100663296 indices, more than the 67108864 a draw takes");
+  torus.mesh.segments = torus.mesh.rings = 2048;
+  r = planWith(torus, 256u << 20);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error.rfind("objects[0].mesh: needs ", 0), 0u) << r.error;
+}
+
+// Executing the plan: the device's buffers and images within what is left.
+TEST(ScenePlan, TheDeviceStaysWithinTheMemoryLimit) {
+  RenderOptions options;
+  options.memoryLimit = 8u << 20;
+  const RenderOutput out = renderScene(demoScene(), options);
+  EXPECT_FALSE(out.ok);
+  EXPECT_NE(out.error.find("exceeds the device memory budget"), std::string::npos) << out.error;
+  EXPECT_NE(out.error.find("--memory-limit"), std::string::npos) << out.error;
+  options.memoryLimit = 64u << 20;
+  EXPECT_TRUE(renderScene(demoScene(), options).ok);
+}
+
+// Stages reading one file decode it once; with the same sampler they share
+// the plan texture.
+TEST(ScenePlan, ATextureFileIsDecodedOncePerColourSpace) {
+  Scene s;
+  TextureStage file;
+  file.file = (fs::path(SOFTVK_SHARED_DATA) / "textures/mitsuba/carrot.png").string();
+  for (int k = 0; k < 3; ++k) {
+    Object o;
+    o.mesh.generator = "cube";
+    o.material.stages = {file};
+    if (k == 2) o.material.stages[0].addressU = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+    s.objects.push_back(o);
+  }
+  const PlanResult r = buildPlan(s);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(r.plan.textures.size(), 2u);
+  EXPECT_EQ(r.plan.objects[0].textures[0], r.plan.objects[1].textures[0]);
+  EXPECT_NE(r.plan.objects[0].textures[0], r.plan.objects[2].textures[0]);
+  EXPECT_TRUE(r.plan.textures[0].image.levels == r.plan.textures[1].image.levels);
+  EXPECT_EQ(r.plan.textures[1].sampler.addressModeU, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
+}
+
 TEST(SceneFile, ErrorsNameTheFieldPath) {
   struct Case {
     const char* json;

@@ -23,6 +23,9 @@ inline constexpr uint64_t kMaxTextureFileBytes = uint64_t{1} << 30;
 std::string readFile(const std::string& path, uint64_t maxBytes, std::vector<std::byte>& out);
 std::string readTextFile(const std::string& path, uint64_t maxBytes, std::string& out);
 
+// "12.5": bytes in MiB with one decimal, for messages about limits.
+std::string mebibytes(uint64_t bytes);
+
 // Creates or truncates `path` and writes `bytes` to it. Returns an empty
 // string, or "PATH: what failed" (with the OS's reason: a full disk too).
 std::string writeFile(const std::string& path, std::span<const std::byte> bytes);

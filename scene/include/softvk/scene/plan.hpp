@@ -91,6 +91,7 @@ struct FramePlan {
   std::vector<PlanPipeline> pipelines;
   std::vector<PlanPass> passes;  // shadow passes first, then the main pass
   uint64_t triangles = 0;
+  uint64_t bytes = 0;  // what buildPlan counted against RenderOptions::memoryLimit
 };
 
 struct PlanResult {
@@ -129,6 +130,7 @@ struct ExecuteOptions {
   uint32_t warmupFrames = 0;
   uint32_t frames = 1;
   bool avx512 = true;  // DeviceCreateInfo::avx512
+  uint64_t memoryBudget = 0;  // DeviceCreateInfo::memoryBudget (0: none)
   // false: the warm-up and timed frames store no depth or stencil in their
   // main passes (storeOp DONT_CARE, as a frame whose depth no one reads;
   // softvk then keeps the target in its tiles), and one more frame,

@@ -45,7 +45,10 @@ struct PlyResult {
 };
 
 // `name` is used in messages and for the `<this>` TextureFile placeholder.
-PlyResult parsePly(std::span<const std::byte> data, const std::string& name);
-PlyResult loadPly(const std::string& path);
+// memoryLimit: the bytes the reader may allocate (loadPly: the file's
+// included); going over it is an error naming the element, before the
+// allocation.
+PlyResult parsePly(std::span<const std::byte> data, const std::string& name, uint64_t memoryLimit = UINT64_MAX);
+PlyResult loadPly(const std::string& path, uint64_t memoryLimit = UINT64_MAX);
 
 }  // namespace softvk::scene

@@ -114,12 +114,18 @@ Mat4<float> lookAt(const Vec3<float>& eye, const Vec3<float>& target, const Vec3
 Mat4<float> perspective(float fovyRadians, float aspect, float nearPlane, float farPlane);
 Mat4<float> normalMatrix(const Mat4<float>& model);  // inverse-transpose of the upper 3x3
 
+inline constexpr uint64_t kDefaultMemoryLimit = uint64_t{4} << 30;
+
 struct RenderOptions {
   uint32_t workers = 2;
   std::optional<ShadingMode> modeOverride;
   // Every texture sampler's LOD computation (pipeline/state.hpp): exact, or
   // the piecewise-linear log2 that lavapipe uses (faster, ≤ 0.043 off in λ).
   LodPrecision lodPrecision = LodPrecision::Exact;
+  // Bytes rendering may take: meshes, textures and plan buffers while the
+  // plan is built, then the device's buffers and images besides the plan.
+  // Going over it is an error naming the object, field or file.
+  uint64_t memoryLimit = kDefaultMemoryLimit;
 };
 
 struct RenderOutput {

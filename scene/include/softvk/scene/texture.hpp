@@ -23,10 +23,13 @@ struct TextureImage {
 
 // Decodes `path`; 8-bit images become R8G8B8A8_SRGB (or _UNORM when !srgb),
 // HDR images R32G32B32A32_SFLOAT. Images over 16384 texels on a side are
-// rejected before decoding. Returns false with `error` set on failure.
-bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error);
+// rejected before decoding, and so are images whose decoding needs more
+// than `memoryLimit` bytes (loadTexture: the file's included). Returns false
+// with `error` set on failure.
+bool loadTexture(const std::string& path, bool srgb, TextureImage& out, std::string& error, uint64_t memoryLimit = UINT64_MAX);
 // The same from an encoded image in memory; `name` is used in errors.
-bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error);
+bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error,
+                   uint64_t memoryLimit = UINT64_MAX);
 
 // A checkerboard of `tiles`×`tiles` squares of `size` texels, colours given
 // as sRGB-encoded values.
