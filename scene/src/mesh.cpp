@@ -74,10 +74,19 @@ void generateTexcoords(Mesh& m, TexGen gen, int axis) {
 void unitFit(Mesh& m) {
   const Bounds b = m.bounds();
   if (!b.valid) return;
-  const Vec3<float> c = b.center();
-  const float e = b.largestSide();
-  const float inv = e > 0.0f ? 1.0f / e : 1.0f;
-  for (Vec3<float>& p : m.positions) p = (p - c) * inv;
+  // In double: a mesh spanning ±3.4e38 overflows a float's width, and one
+  // 1e-45 wide a float's reciprocal.
+  auto axis = [](const Vec3<float>& v, int k) { return double(k == 0 ? v.x : k == 1 ? v.y : v.z); };
+  double c[3], e = 0;
+  for (int k = 0; k < 3; ++k) {
+    c[k] = 0.5 * axis(b.lo, k) + 0.5 * axis(b.hi, k);
+    e = std::max(e, axis(b.hi, k) - axis(b.lo, k));
+  }
+  const double inv = e > 0 ? 1.0 / e : 1.0;
+  for (Vec3<float>& p : m.positions) {
+    p = {static_cast<float>((double(p.x) - c[0]) * inv), static_cast<float>((double(p.y) - c[1]) * inv),
+         static_cast<float>((double(p.z) - c[2]) * inv)};
+  }
 }
 
 namespace {

@@ -302,6 +302,23 @@ TEST(Ply, ProceduralAndComputedNormals) {
   EXPECT_NEAR(b.center().x, 0.0f, 1e-6f);
 }
 
+// Extreme extents: one spanning ±3.4e38 (a float width overflows), one
+// 1e-45 wide (a float reciprocal overflows); both fit the unit cube.
+TEST(Ply, UnitFitTakesExtremeExtents) {
+  for (float scale : {3.4e38f, 1e-45f, 1e-30f}) {
+    SCOPED_TRACE(scale);
+    Mesh m;
+    m.positions = {{-scale, 0, 0}, {scale, 0, 0}, {0, scale, 0}};
+    unitFit(m);
+    const Bounds b = m.bounds();
+    ASSERT_TRUE(b.valid);
+    EXPECT_FLOAT_EQ(b.largestSide(), 1.0f);
+    EXPECT_FLOAT_EQ(m.positions[0].x, -0.5f);
+    EXPECT_FLOAT_EQ(m.positions[1].x, 0.5f);
+    EXPECT_FLOAT_EQ(m.positions[2].y, 0.25f);  // y spans [0, scale] of the width 2·scale
+  }
+}
+
 TEST(Ply, VerticesWithoutPositionsAreAnError) {
   const PlyResult r = parse("ply\nformat ascii 1.0\nelement vertex 3\nproperty float a\nproperty float b\nproperty float c\n"
                             "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n");
