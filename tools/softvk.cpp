@@ -44,6 +44,7 @@ LodPrecision lodOf(const std::string& v) { return v == "fast" ? LodPrecision::Fa
 struct RenderArgs {
   std::string input, output = "out.png", depthOut, size, mode, lod = "exact", memoryLimit = "4G";
   uint32_t threads = 2;
+  double timeoutSeconds = 300;
 };
 
 // "4G", "512M", "65536K" or bytes (binary units); 0 on a malformed value.
@@ -100,6 +101,7 @@ int render(const RenderArgs& a) {
   options.modeOverride = modeOverride;
   options.lodPrecision = lodOf(a.lod);
   options.memoryLimit = memoryLimit;
+  options.timeoutMs = static_cast<uint64_t>(a.timeoutSeconds * 1000.0);
   const scene::RenderOutput out = scene::renderScene(s, options);
   for (const std::string& w : out.warnings) std::fprintf(stderr, "softvk render: warning: %s\n", w.c_str());
   if (!out.ok) {
@@ -357,6 +359,8 @@ int main(int argc, char** argv) {
   r->add_option("--threads", ra.threads, "worker threads (0: synchronous)")->capture_default_str()->check(CLI::Range(0u, 64u));
   r->add_option("--memory-limit", ra.memoryLimit, "memory the render may take: meshes, textures, plan and device (K, M, G)")
       ->capture_default_str();
+  r->add_option("--timeout", ra.timeoutSeconds, "seconds the frame may take before it is abandoned with an error (0: no limit)")
+      ->capture_default_str()->check(CLI::Range(0.0, 1e6));
   app.add_subcommand("info", "Print the device's properties and limits");
   r->add_option("--lod", ra.lod, "texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
       ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));

@@ -51,7 +51,7 @@ Result DeviceCore::fail(ValidationId id, std::string_view entryPoint, const std:
 Result DeviceCore::lost(std::string_view entryPoint) {
   ValidationError e;
   e.result = Result::ErrorDeviceLost;
-  e.message = std::string(entryPoint) + ": the device has been destroyed";
+  e.message = std::string(entryPoint) + ": the device is lost: " + (lostReason.empty() ? "it has been destroyed" : lostReason);
   tlsLastError = {this, e};
   return Result::ErrorDeviceLost;
 }
@@ -155,6 +155,7 @@ Device::~Device() {
   {
     std::lock_guard lock(core_->mutex);
     core_->deviceLost = true;
+    core_->lostReason = "it has been destroyed";
   }
   (void)core_->waitIdle();
   std::lock_guard lock(core_->mutex);
@@ -266,10 +267,10 @@ Result Device::waitForFence(Fence fence, uint64_t timeoutNs) {
   }
   if (timeoutNs == UINT64_MAX) {
     core_->queueDone.wait(lock, ready);
-    return Result::Success;
+  } else if (!core_->queueDone.wait_for(lock, std::chrono::nanoseconds(std::min<uint64_t>(timeoutNs, INT64_MAX)), ready)) {
+    return Result::Timeout;
   }
-  const bool ok = core_->queueDone.wait_for(lock, std::chrono::nanoseconds(std::min<uint64_t>(timeoutNs, INT64_MAX)), ready);
-  return ok ? Result::Success : Result::Timeout;
+  return core_->deviceLost ? core_->lost("waitForFence") : Result::Success;
 }
 
 Result Device::waitIdle() { return core_->waitIdle(); }

@@ -198,6 +198,7 @@ struct DeviceCore {
   DeviceCreateInfo createInfo;
   DeviceProperties properties;
   bool deviceLost = false;
+  std::string lostReason;  // what lost() reports: destroyed, out of memory, over the submit timeout
 
   mutable std::mutex mutex;  // guards everything below except the renderer
   std::condition_variable queueWake;

@@ -311,7 +311,7 @@ Result DeviceCore::submit(std::span<const CommandBuffer> cbs, Fence fence) {
 Result DeviceCore::waitIdle() {
   std::unique_lock lock(mutex);
   queueDone.wait(lock, [&] { return queue.empty(); });
-  return deviceLost ? Result::ErrorDeviceLost : Result::Success;
+  return deviceLost ? lost("waitIdle") : Result::Success;
 }
 
 void DeviceCore::retire(Submission& s) {  // under mutex
@@ -335,14 +335,24 @@ void DeviceCore::queueLoop() {
     if (queue.empty()) return;  // stopping, and everything has run
     Submission& s = queue.front();  // list references survive submits
     lock.unlock();
-    bool failed = false;
+    std::string failed;
+    if (createInfo.submitTimeoutMs != 0) {
+      renderer.deadline().set(Deadline::Clock::now() + std::chrono::milliseconds(createInfo.submitTimeoutMs));
+    }
     try {
       execute(s);
     } catch (const std::exception&) {
-      failed = true;  // out of host memory while rendering
+      failed = "out of host memory while rendering";
     }
+    if (renderer.deadline().expired()) {
+      failed = "a submission ran over DeviceCreateInfo::submitTimeoutMs (" + std::to_string(createInfo.submitTimeoutMs) + " ms)";
+    }
+    renderer.deadline().disarm();
     lock.lock();
-    if (failed) deviceLost = true;
+    if (!failed.empty() && !deviceLost) {
+      deviceLost = true;
+      lostReason = failed;
+    }
     retire(s);
     s.clear();
     spareSubmissions.splice(spareSubmissions.begin(), queue, queue.begin());

@@ -82,11 +82,12 @@ uint32_t clearedAtStart(const BackEndWork& work, const PixelRect& tile) {
 // Rasterizes and shades one chunk's primitives binned in the tile; the
 // quads shaded.
 uint64_t shadeBin(const PendingDraw& pd, const Chunk& chunk, uint32_t tile, const PixelRect& rect, const FragmentJob& draw,
-                  FragmentFn fragment, TileScratch& own) {
+                  FragmentFn fragment, TileScratch& own, const Deadline& deadline) {
   const std::vector<uint32_t>& bin = chunk.bins[tile];
   const uint32_t varyings = pd.fe.clip.varyingCount;
   uint64_t quads = 0;
   for (size_t k = 0; k < bin.size(); ++k) {
+    if (k % 64 == 0 && deadline.expired()) break;
     // A tile's primitives are scattered over the chunk (set-ups are written
     // by whichever core ran the front-end task, long before): fetch the
     // set-up and the planes a few primitives ahead (every set-up of a chunk
@@ -118,6 +119,7 @@ uint64_t runTile(const BackEndWork& work, uint32_t tile, const PixelRect& rect, 
   OutputMergerOps outputCopy;
   uint64_t quads = 0;
   for (const auto& pd : work.pending) {
+    if (work.deadline->expired()) break;  // the targets are left as they are: the submission failed
     if (pd->isClear) {
       targets.clear(pd->clear);
       continue;
@@ -129,7 +131,7 @@ uint64_t runTile(const BackEndWork& work, uint32_t tile, const PixelRect& rect, 
     draw.resources = pd->call.resources;
     draw.depthStencil = &ds;
     draw.output = targets.output(pd->om, outputCopy);
-    for (size_t c = pd->chunkBegin; c < pd->chunkEnd; ++c) quads += shadeBin(*pd, (*work.chunks)[c], tile, rect, draw, fragment, own);
+    for (size_t c = pd->chunkBegin; c < pd->chunkEnd; ++c) quads += shadeBin(*pd, (*work.chunks)[c], tile, rect, draw, fragment, own, *work.deadline);
   }
   targets.finish();
   return quads;

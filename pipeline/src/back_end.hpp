@@ -44,6 +44,7 @@ struct BackEndWork {
   const Framebuffer* fb = nullptr;
   bool avx512 = false;       // fragment stages run their AVX-512 entries
   bool depthInTile = false;  // the depth/stencil target lives in tile buffers (Renderer::flush's discardDepthStencil)
+  const Deadline* deadline = nullptr;
 };
 
 // Back end: every tile visits the pending draws in order, each draw's

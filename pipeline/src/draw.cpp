@@ -107,6 +107,7 @@ void Renderer::flush(bool discardDepthStencil) {
     work.fb = &sc.framebuffer;
     work.avx512 = avx512_;
     work.depthInTile = discardDepthStencil && ds.data != nullptr && ds.texelBytes <= kMaxTileTexelBytes;
+    work.deadline = &deadline_;
     runBackEnd(pool_, work, sc.quadCounts, sc.tiles, stats_);
   }
   stats_.primitivesSetUp += sc.bufferedPrimitives;
@@ -149,7 +150,7 @@ void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
   sc.clipCodes.resize(job.schedule.recordSlots());
   job.stage = {&call, &pd.fe, planVertexFetch(call.state->vertexInput, call.vertexBuffers), 0, sc.slots.vertex.data(),
                sc.records.data(), sc.clipCodes.data()};
-  for (uint32_t instance = 0; instance < call.instanceCount; ++instance) drawInstance(job, instance);
+  for (uint32_t instance = 0; instance < call.instanceCount && !deadline_.expired(); ++instance) drawInstance(job, instance);
 }
 
 void Renderer::drawInstance(DrawJob& job, uint32_t instance) {
@@ -170,6 +171,7 @@ void Renderer::drawInstance(DrawJob& job, uint32_t instance) {
   // At most kFlushPrimitives at a time, so that the binned set-ups and
   // planes of a huge draw stay bounded.
   for (uint32_t batchBegin = 0; batchBegin < job.primitiveCount; batchBegin += static_cast<uint32_t>(kFlushPrimitives)) {
+    if (deadline_.expired()) return;
     const auto batchEnd = static_cast<uint32_t>(std::min<size_t>(job.primitiveCount, batchBegin + kFlushPrimitives));
     schedule.beforeBatch(batchBegin, batchEnd, shade);
     binBatch(job, batchBegin, batchEnd);

@@ -24,6 +24,9 @@ void check(Device& d, Result r, const char* what) {
   if (r == Result::ErrorOutOfDeviceMemory) {
     throw Failed(std::string(what) + ": " + d.lastError().message + ", within the memory limit (RenderOptions::memoryLimit, --memory-limit)");
   }
+  if (r == Result::ErrorDeviceLost) {
+    throw Failed(std::string(what) + ": " + d.lastError().message + " (the frame's time limit: RenderOptions::timeoutMs, --timeout)");
+  }
   if (r != Result::Success) throw Failed(std::string(what) + ": " + d.lastError().message);
 }
 
@@ -39,6 +42,7 @@ class Executor {
     info.workerCount = options.workers;
     info.avx512 = options.avx512;
     info.memoryBudget = options.memoryBudget;
+    info.submitTimeoutMs = options.submitTimeoutMs;
     device_ = Device::create(info);
     if (!device_) throw Failed("cannot create the device");
   }
@@ -414,6 +418,7 @@ RenderOutput renderScene(const Scene& scene, const RenderOptions& options) {
   run.workers = options.workers;
   // The device's buffers and images within what the plan left of the limit.
   run.memoryBudget = std::max<uint64_t>(1, options.memoryLimit - std::min(options.memoryLimit, p.plan.bytes));
+  run.submitTimeoutMs = options.timeoutMs;
   RenderOutput out = executePlan(p.plan, run);
   out.loadMs = loadMs;
   out.warnings = std::move(p.warnings);

@@ -7,6 +7,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -63,7 +64,7 @@ struct RecordedFrame {
   CommandBuffer cb;
 };
 
-std::string recordFrame(Device& d, CommandPool pool, const FrameSpec& f, bool oneTimeSubmit, RecordedFrame& r) {
+std::string recordFrame(Device& d, CommandPool pool, const FrameSpec& f, bool oneTimeSubmit, RecordedFrame& r, uint32_t instances = 1) {
   auto failed = [&](const char* what) { return std::string(what) + ": " + d.lastError().message; };
   if (d.createImage({VK_FORMAT_R8G8B8A8_UNORM, {f.width, f.height}, 1, 1,
                      VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT},
@@ -117,7 +118,7 @@ std::string recordFrame(Device& d, CommandPool pool, const FrameSpec& f, bool on
       r.cb.bindVertexBuffers(0, {&r.vb, 1}, {&zero, 1}) != Result::Success ||
       r.cb.bindDescriptorSets(r.layout, 0, {&r.set, 1}) != Result::Success || r.cb.pushConstants(r.layout, 0, push) != Result::Success ||
       r.cb.setViewport({0, 0, static_cast<float>(f.width), static_cast<float>(f.height), 0, 1}) != Result::Success ||
-      r.cb.setScissor({{0, 0}, {f.width, f.height}}) != Result::Success || r.cb.draw(3) != Result::Success ||
+      r.cb.setScissor({{0, 0}, {f.width, f.height}}) != Result::Success || r.cb.draw(3, instances) != Result::Success ||
       r.cb.endRendering() != Result::Success || r.cb.end() != Result::Success) {
     return failed("recording");
   }
@@ -270,6 +271,34 @@ TEST(Load, DestroyingTheDeviceWhileAnotherThreadSubmits) {
     EXPECT_TRUE(lost.load());
     for (RecordedFrame& f : frames) EXPECT_EQ(f.cb.state(), CommandBufferState::Invalid);
   }
+}
+
+// A runaway submission (2^24 instances of a triangle over the target:
+// minutes of work) is abandoned at the device's submit timeout, and the
+// device is lost, saying why.
+TEST(Load, ASubmissionOverTheTimeoutLosesTheDevice) {
+  DeviceCreateInfo info;
+  info.workerCount = 2;
+  info.submitTimeoutMs = 100;
+  auto device = Device::create(info);
+  ASSERT_TRUE(device);
+  CommandPool pool;
+  ASSERT_EQ(device->createCommandPool(&pool), Result::Success);
+  RecordedFrame frame;
+  FrameSpec spec;
+  spec.width = spec.height = 64;
+  ASSERT_EQ(recordFrame(*device, pool, spec, false, frame, 1u << 24), "");
+  Fence fence;
+  ASSERT_EQ(device->createFence(false, &fence), Result::Success);
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_EQ(device->getQueue().submit(frame.cb, fence), Result::Success);
+  EXPECT_EQ(device->waitForFence(fence), Result::ErrorDeviceLost);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_LT(seconds, 30.0);  // not a timing assertion: without the timeout this runs for minutes
+  EXPECT_EQ(device->lastError().message,
+            "waitForFence: the device is lost: a submission ran over DeviceCreateInfo::submitTimeoutMs (100 ms)");
+  EXPECT_EQ(device->getQueue().submit(frame.cb), Result::ErrorDeviceLost);
+  EXPECT_EQ(device->waitIdle(), Result::ErrorDeviceLost);
 }
 
 }  // namespace

@@ -76,6 +76,11 @@ struct DeviceCreateInfo {
   // that has it; false keeps the build's own target (x86-64-v3 by
   // default). The images are the same bit for bit.
   bool avx512 = true;
+  // A submission that runs longer than this many milliseconds is abandoned
+  // and the device is lost (as a GPU's watchdog does): waitForFence, submit
+  // and waitIdle then return ErrorDeviceLost, and lastError() says why. 0:
+  // no limit.
+  uint64_t submitTimeoutMs = 0;
 };
 
 // ---------------------------------------------------------------- resources -

@@ -26,6 +26,8 @@
 #pragma once
 
 #include <array>
+#include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -119,6 +121,36 @@ bool cpuHasX86_64V4();
 
 struct PendingDraw;
 
+// A time after which the renderer abandons its work: the rest of the draws
+// and tiles do nothing (what they leave in the targets is undefined). Checked
+// between instances, primitive batches, tiles and every 64 primitives of a
+// bin; set and read by one thread at a time, expired() from any worker.
+class Deadline {
+ public:
+  using Clock = std::chrono::steady_clock;
+  void set(Clock::time_point at) {
+    at_ = at;
+    armed_ = true;
+    expired_.store(false, std::memory_order_relaxed);
+  }
+  void disarm() {
+    armed_ = false;
+    expired_.store(false, std::memory_order_relaxed);
+  }
+  bool expired() const {
+    if (!armed_) return false;
+    if (expired_.load(std::memory_order_relaxed)) return true;
+    if (Clock::now() < at_) return false;
+    expired_.store(true, std::memory_order_relaxed);
+    return true;
+  }
+
+ private:
+  Clock::time_point at_{};
+  bool armed_ = false;
+  mutable std::atomic<bool> expired_{false};
+};
+
 class Renderer {
  public:
   // allowAvx512: run programs' AVX-512 fragment entries on a CPU that has
@@ -160,6 +192,8 @@ class Renderer {
   bool usesAvx512() const { return avx512_; }
   // Statistics since the last flush (quads: of the last flush).
   const DrawStats& lastStats() const { return stats_; }
+  // When to abandon the work of draw() and flush() (disarmed: never).
+  Deadline& deadline() { return deadline_; }
 
  private:
   struct Scratch;
@@ -172,6 +206,7 @@ class Renderer {
   std::unique_ptr<Scratch> scratch_;  // reused between draws: no allocation in steady state
   DrawStats stats_;
   bool avx512_ = false;
+  Deadline deadline_;
 };
 
 }  // namespace softvk

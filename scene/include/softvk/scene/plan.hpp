@@ -131,6 +131,7 @@ struct ExecuteOptions {
   uint32_t frames = 1;
   bool avx512 = true;  // DeviceCreateInfo::avx512
   uint64_t memoryBudget = 0;  // DeviceCreateInfo::memoryBudget (0: none)
+  uint64_t submitTimeoutMs = 0;  // DeviceCreateInfo::submitTimeoutMs (0: none)
   // false: the warm-up and timed frames store no depth or stencil in their
   // main passes (storeOp DONT_CARE, as a frame whose depth no one reads;
   // softvk then keeps the target in its tiles), and one more frame,

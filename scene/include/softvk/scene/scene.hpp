@@ -126,6 +126,10 @@ struct RenderOptions {
   // plan is built, then the device's buffers and images besides the plan.
   // Going over it is an error naming the object, field or file.
   uint64_t memoryLimit = kDefaultMemoryLimit;
+  // Each submission of the frame (the shadow passes and the main pass are
+  // one) may run this long before it is abandoned with an error
+  // (DeviceCreateInfo::submitTimeoutMs). 0: no limit.
+  uint64_t timeoutMs = 0;
 };
 
 struct RenderOutput {
