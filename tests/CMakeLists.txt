@@ -112,6 +112,8 @@ add_test(NAME cli_timeout COMMAND ${cli} render --size 2048x2048 --threads 1 --t
 set_tests_properties(cli_timeout PROPERTIES PASS_REGULAR_EXPRESSION "the device is lost: a submission ran over DeviceCreateInfo::submitTimeoutMs \\(1 ms\\) \\(the frame's time limit: RenderOptions::timeoutMs, --timeout\\)")
 add_test(NAME cli_memory_limit COMMAND ${cli} render --memory-limit 8M -o ${CMAKE_CURRENT_BINARY_DIR}/memory.png)
 set_tests_properties(cli_memory_limit PROPERTIES PASS_REGULAR_EXPRESSION "exceeds the device memory budget .*--memory-limit")
+add_test(NAME cli_sandbox COMMAND ${cli} render --sandbox ${CMAKE_CURRENT_SOURCE_DIR}/tools/sandbox_escape.json -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)
+set_tests_properties(cli_sandbox PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[0\\]\\.mesh\\.file: '/etc/passwd' is outside the scene's folder")
 add_test(NAME cli_bad_mode COMMAND ${cli} render --mode toon -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)
 set_tests_properties(cli_bad_mode PROPERTIES PASS_REGULAR_EXPRESSION "unknown mode 'toon'")
 add_test(NAME cli_malformed_ply COMMAND ${cli} render ${SOFTVK_SHARED_DATA}/malformed/pytinybvh/sneks.ply -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)

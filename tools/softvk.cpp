@@ -45,6 +45,7 @@ struct RenderArgs {
   std::string input, output = "out.png", depthOut, size, mode, lod = "exact", memoryLimit = "4G";
   uint32_t threads = 2;
   double timeoutSeconds = 300;
+  bool sandbox = false;
 };
 
 // "4G", "512M", "65536K" or bytes (binary units); 0 on a malformed value.
@@ -102,6 +103,7 @@ int render(const RenderArgs& a) {
   options.lodPrecision = lodOf(a.lod);
   options.memoryLimit = memoryLimit;
   options.timeoutMs = static_cast<uint64_t>(a.timeoutSeconds * 1000.0);
+  options.sandbox = a.sandbox;
   const scene::RenderOutput out = scene::renderScene(s, options);
   for (const std::string& w : out.warnings) std::fprintf(stderr, "softvk render: warning: %s\n", w.c_str());
   if (!out.ok) {
@@ -361,6 +363,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   r->add_option("--timeout", ra.timeoutSeconds, "seconds the frame may take before it is abandoned with an error (0: no limit)")
       ->capture_default_str()->check(CLI::Range(0.0, 1e6));
+  r->add_flag("--sandbox", ra.sandbox, "read mesh and texture files only from the scene's folder tree");
   app.add_subcommand("info", "Print the device's properties and limits");
   r->add_option("--lod", ra.lod, "texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
       ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <numbers>
 #include <stdexcept>
@@ -26,6 +27,22 @@ class Failed : public std::runtime_error {
 std::string resolve(const Scene& s, const std::string& file) {
   if (file.empty() || file[0] == '/' || s.baseDir.empty()) return file;
   return s.baseDir + "/" + file;
+}
+
+// resolve(), and with the sandbox on, only inside the scene's folder tree
+// (symbolic links followed: one pointing out is outside too).
+std::string resolve(const Scene& s, const std::string& file, bool sandbox, const std::string& field) {
+  const std::string path = resolve(s, file);
+  if (!sandbox) return path;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path base = fs::weakly_canonical(fs::absolute(s.baseDir.empty() ? "." : s.baseDir, ec), ec);
+  const fs::path target = fs::weakly_canonical(fs::absolute(path, ec), ec);
+  const auto [b, t] = std::mismatch(base.begin(), base.end(), target.begin(), target.end());
+  if (ec || b != base.end() || t == target.end()) {
+    throw Failed(field + ": '" + file + "' is outside the scene's folder " + base.string() + " (sandbox)");
+  }
+  return path;
 }
 
 
@@ -74,11 +91,12 @@ void checkGeneratedSize(const MeshSource& src, const std::string& field) {
 }
 
 // `field`: the object's path in a scene file, for errors and warnings.
-Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings, Budget& budget) {
+Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings, Budget& budget,
+               bool sandbox) {
   Mesh m;
   const MeshSource& src = o.mesh;
   if (!src.file.empty()) {
-    PlyResult r = loadPly(resolve(s, src.file), budget.left());
+    PlyResult r = loadPly(resolve(s, src.file, sandbox, field + ".mesh.file"), budget.left());
     if (!r.ok) throw Failed(field + ".mesh.file: " + r.error);
     for (const std::string& w : r.info.warnings) warnings.push_back(field + ".mesh.file: " + resolve(s, src.file) + ": " + w);
     m = std::move(r.mesh);
@@ -122,11 +140,12 @@ bool sameSampler(const SamplerCreateInfo& a, const SamplerCreateInfo& b) {
          a.addressModeV == b.addressModeV && a.lodPrecision == b.lodPrecision;
 }
 
-PlanTexture stageTexture(const Scene& s, const TextureStage& st, const std::string& field, Budget& budget) {
+PlanTexture stageTexture(const Scene& s, const TextureStage& st, const std::string& field, Budget& budget, bool sandbox) {
   PlanTexture t;
   if (!st.file.empty()) {
     std::string error;
-    if (!loadTexture(resolve(s, st.file), st.srgb, t.image, error, budget.left())) throw Failed(field + ".file: " + error);
+    const std::string path = resolve(s, st.file, sandbox, field + ".file");
+    if (!loadTexture(path, st.srgb, t.image, error, budget.left())) throw Failed(field + ".file: " + error);
   } else if (st.procedural == "checker") {
     const uint64_t side = uint64_t{st.checkerSize} * st.checkerTiles;
     if (side > 16384) throw Failed(field + ": a checker of " + std::to_string(side) + " texels a side is over 16384");
@@ -227,7 +246,7 @@ class Planner {
     const ShadingMode mode = opt_.modeOverride.value_or(o.mode);
     modes_.push_back(mode);
     const std::string field = "objects[" + std::to_string(plan_.objects.size()) + "]";
-    Mesh m = buildMesh(scene_, o, field, warnings_, budget_);
+    Mesh m = buildMesh(scene_, o, field, warnings_, budget_, opt_.sandbox);
     const uint64_t meshHeld = meshBytes(m) + m.positions.size() * 20;
     const bool flatMode = mode == ShadingMode::Flat || mode == ShadingMode::Constant;
     budget_.reserve(m.vertexCount() * sizeof(PlanVertex) +
@@ -331,7 +350,7 @@ class Planner {
       copy.sampler = sampler;
       plan_.textures.push_back(std::move(copy));
     } else {
-      plan_.textures.push_back(stageTexture(scene_, st, field, budget_));
+      plan_.textures.push_back(stageTexture(scene_, st, field, budget_, opt_.sandbox));
       plan_.textures.back().sampler = sampler;
     }
     const int index = static_cast<int>(plan_.textures.size() - 1);

@@ -567,6 +567,38 @@ TEST(ScenePlan, ATextureFileIsDecodedOncePerColourSpace) {
   EXPECT_EQ(r.plan.textures[1].sampler.addressModeU, VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE);
 }
 
+// With the sandbox on, a scene reads files only inside its folder tree.
+TEST(ScenePlan, TheSandboxKeepsFilesInsideTheScenesFolder) {
+  const fs::path root = fs::path(::testing::TempDir()) / "softvk-sandbox";
+  fs::remove_all(root);
+  fs::create_directories(root / "scene" / "meshes");
+  const fs::path bunny = fs::path(SOFTVK_SHARED_DATA) / "meshes/stanford_bunny/bun_zipper.ply";
+  fs::copy_file(bunny, root / "scene" / "meshes" / "bunny.ply");
+  fs::copy_file(bunny, root / "outside.ply");
+  fs::create_symlink(root / "outside.ply", root / "scene" / "link.ply");
+  auto planWith = [&](const std::string& file, bool sandbox) {
+    Scene s;
+    s.baseDir = (root / "scene").string();
+    Object o;
+    o.mesh.file = file;
+    s.objects.push_back(o);
+    RenderOptions options;
+    options.sandbox = sandbox;
+    return buildPlan(s, options);
+  };
+  EXPECT_TRUE(planWith("meshes/bunny.ply", true).ok);
+  EXPECT_TRUE(planWith("meshes/../meshes/bunny.ply", true).ok);
+  for (const std::string& file : std::vector<std::string>{"../outside.ply", "link.ply", (root / "outside.ply").string(), "/etc/passwd"}) {
+    SCOPED_TRACE(file);
+    const PlanResult r = planWith(file, true);
+    EXPECT_FALSE(r.ok);
+    EXPECT_EQ(r.error.rfind("objects[0].mesh.file: '" + file + "' is outside the scene's folder ", 0), 0u) << r.error;
+    EXPECT_NE(r.error.find("(sandbox)"), std::string::npos) << r.error;
+  }
+  EXPECT_TRUE(planWith("../outside.ply", false).ok);
+  fs::remove_all(root);
+}
+
 TEST(SceneFile, ErrorsNameTheFieldPath) {
   struct Case {
     const char* json;

@@ -130,6 +130,10 @@ struct RenderOptions {
   // one) may run this long before it is abandoned with an error
   // (DeviceCreateInfo::submitTimeoutMs). 0: no limit.
   uint64_t timeoutMs = 0;
+  // Mesh and texture files only inside the scene's folder tree
+  // (Scene::baseDir; symbolic links followed), for scenes from untrusted
+  // sources.
+  bool sandbox = false;
 };
 
 struct RenderOutput {
