@@ -11,10 +11,12 @@ softvk_configure_target(softvk_command_stream)
 # (cmake/SoftvkOptions.cmake, SOFTVK_SANITIZE=fuzzer); the targets link the
 # fuzzer's main.
 if(SOFTVK_BUILD_FUZZERS)
-  foreach(target ply scene texture api)
+  foreach(target ply scene texture api render)
     add_executable(softvk_fuzz_${target} ${target}_fuzzer.cpp)
     target_link_libraries(softvk_fuzz_${target} PRIVATE softvk_scene softvk_command_stream)
     target_link_options(softvk_fuzz_${target} PRIVATE -fsanitize=fuzzer)
     softvk_configure_target(softvk_fuzz_${target})
   endforeach()
+  find_package(nlohmann_json REQUIRED)
+  target_link_libraries(softvk_fuzz_render PRIVATE nlohmann_json::nlohmann_json)
 endif()
