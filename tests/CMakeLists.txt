@@ -131,7 +131,23 @@ if(SOFTVK_SANITIZE STREQUAL "")
                              SOFTVK_CONFORMANCE_SCENES="${PROJECT_SOURCE_DIR}/conformance/scenes")
 endif()
 
-# softvk bench in smoke mode: one frame per scene on both drivers, so the
+# softvk compare's exit status: 0 within tolerance (alpha_stack within its
+# own), 1 outside (a limit printed as given), 2 an input error.
+if(SOFTVK_SANITIZE STREQUAL "")
+  set(alpha ${PROJECT_SOURCE_DIR}/conformance/scenes/alpha_stack.json)
+  set(report ${CMAKE_CURRENT_BINARY_DIR}/compare-exit)
+  add_test(NAME cli_compare_own_tolerance COMMAND ${cli} compare ${alpha} --report ${report}-own)
+  set_tests_properties(cli_compare_own_tolerance PROPERTIES PASS_REGULAR_EXPRESSION "limit 99%\\).*the scene's own tolerance: lavapipe blends in 8 bits")
+  add_test(NAME cli_compare_exit_status
+           COMMAND sh -c "\"$0\" compare \"$1\" --report \"$2\" >/dev/null 2>&1; [ $? -eq 0 ] || exit 10
+                          \"$0\" compare \"$1\" --report \"$2\" --min-within-1lsb 0.99999 2>&1 | grep -q 'limit 99.999%)' || exit 11
+                          \"$0\" compare \"$1\" --report \"$2\" --min-within-1lsb 0.99999 >/dev/null 2>&1; [ $? -eq 1 ] || exit 12
+                          \"$0\" compare no-such-scene.json --report \"$2\" >/dev/null 2>&1; [ $? -eq 2 ] || exit 13
+                          \"$0\" compare --help | grep -q 'Exit status: 0' || exit 14"
+                  ${cli} ${alpha} ${report})
+endif()
+
+# softvk bench in smoke mode: one frame per scene on both drivers, so the# softvk bench in smoke mode: one frame per scene on both drivers, so the
 # benchmark command keeps working. Timings are printed, never asserted; the
 # test fails if a scene cannot be rendered by either driver or compared.
 if(SOFTVK_SANITIZE STREQUAL "")

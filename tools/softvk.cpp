@@ -175,6 +175,7 @@ struct CompareArgs {
   uint32_t threads = 2;
   bool validation = false;
   double minWithin = 0.995, maxMismatch = 1e-3;
+  bool minWithinGiven = false, maxMismatchGiven = false;  // on the command line: over the scene's own
   bool allowUnexplained = false, reference = false;
   std::string accuracyOut;
   LodPrecision lod = LodPrecision::Exact;
@@ -192,7 +193,7 @@ int compare(const CompareArgs& a) {
   fs::create_directories(reportDir, ec);
   if (ec) {
     std::fprintf(stderr, "softvk compare: cannot create %s: %s\n", reportDir.c_str(), ec.message().c_str());
-    return 1;
+    return 2;
   }
   std::optional<scene::ShadingMode> modeOverride;
   if (!mode.empty() && !(modeOverride = scene::parseShadingMode(mode))) {
@@ -209,7 +210,7 @@ int compare(const CompareArgs& a) {
     std::fprintf(stderr, "softvk compare: %s\n", err.c_str());
     return 2;
   }
-  bool allPassed = true;
+  size_t outside = 0, failed = 0;
   for (size_t i = 0; i < inputs.size(); ++i) {
     conformance::SceneReport r;
     r.name = inputs[i] + (mode.empty() ? "" : " (" + mode + ")");
@@ -269,26 +270,34 @@ int compare(const CompareArgs& a) {
       r.comparison.pixelAtThreshold = conformance::thresholdPixels(s, plan.plan, options);
       r.attribution = conformance::attribute(r.comparison, rules);
     }
-    conformance::judge(r, tol);
+    conformance::Tolerance own = tol;
+    if (s.compare.minWithinOneLsb && !a.minWithinGiven) own.minWithinOneLsbShare = *s.compare.minWithinOneLsb;
+    if (s.compare.maxCoverageMismatch && !a.maxMismatchGiven) own.maxCoverageMismatchShare = *s.compare.maxCoverageMismatch;
+    conformance::judge(r, own);
+    if (!s.compare.reason.empty() && r.error.empty()) r.verdict += "; the scene's own tolerance: " + s.compare.reason;
     std::fprintf(stderr, "  %s: %s\n", r.passed ? "pass" : "FAIL", r.verdict.c_str());
-    allPassed = allPassed && r.passed;
+    if (!r.error.empty()) ++failed;
+    else if (!r.passed) ++outside;
     reports.push_back(std::move(r));
   }
   std::string error;
   if (!conformance::writeReport(reportDir, reports, error)) {
     std::fprintf(stderr, "softvk compare: %s\n", error.c_str());
-    return 1;
+    return 2;
   }
   if (!accuracyOut.empty()) {
-    const std::string failed = scene::writeTextFile(accuracyOut, conformance::accuracyMarkdown(reports));
-    if (!failed.empty()) {
-      std::fprintf(stderr, "softvk compare: %s\n", failed.c_str());
-      return 1;
+    const std::string written = scene::writeTextFile(accuracyOut, conformance::accuracyMarkdown(reports));
+    if (!written.empty()) {
+      std::fprintf(stderr, "softvk compare: %s\n", written.c_str());
+      return 2;
     }
   }
-  std::printf("softvk compare: %zu scenes, %s; report in %s/report.html\n", reports.size(), allPassed ? "all within tolerance" : "SOME OUTSIDE TOLERANCE",
-              reportDir.c_str());
-  return allPassed ? 0 : 1;
+  std::string summary = failed == 0 && outside == 0 ? "all within tolerance" : "";
+  if (outside > 0) summary = std::to_string(outside) + " OUTSIDE TOLERANCE";
+  if (failed > 0) summary += (summary.empty() ? "" : ", ") + std::to_string(failed) + " NOT COMPARED (input or render errors)";
+  std::printf("softvk compare: %zu scene%s, %s; report in %s/report.html\n", reports.size(), reports.size() == 1 ? "" : "s",
+              summary.c_str(), reportDir.c_str());
+  return failed > 0 ? 2 : outside > 0 ? 1 : 0;
 }
 
 int info() {
@@ -375,8 +384,13 @@ int main(int argc, char** argv) {
   c->add_option("--mode", ca.mode, "shading mode for every object: " + scene::shadingModeList());
   c->add_option("--threads", ca.threads, "worker threads for both drivers")->capture_default_str()->check(CLI::Range(0u, 64u));
   c->add_flag("--validation", ca.validation, "run lavapipe under the Khronos validation layer (errors fail the scene)");
-  c->add_option("--min-within-1lsb", ca.minWithin, "tolerance: share of covered pixels within 1 LSB")->capture_default_str();
-  c->add_option("--max-coverage-mismatch", ca.maxMismatch, "tolerance: coverage mismatches per covered pixel")->capture_default_str();
+  CLI::Option* minWithin =
+      c->add_option("--min-within-1lsb", ca.minWithin, "tolerance: share of covered pixels within 1 LSB (over a scene's own \"compare\")")
+          ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  CLI::Option* maxMismatch =
+      c->add_option("--max-coverage-mismatch", ca.maxMismatch, "tolerance: coverage mismatches per covered pixel (over a scene's own)")
+          ->capture_default_str()->check(CLI::Range(0.0, 1.0));
+  c->footer("Exit status: 0 every scene within tolerance, 1 some outside tolerance, 2 an input, render or usage error.");
   c->add_flag("--allow-unexplained", ca.allowUnexplained,
               "pass scenes whose coverage, depth, stencil or >1 LSB colour mismatches no rule in conformance/expected_diffs.txt explains");
   c->add_flag("--reference", ca.reference, "also measure both drivers against the oracle and the functor reference, in double (8-bit and float targets)");
@@ -405,6 +419,8 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   if (r->parsed()) return render(ra);
   if (c->parsed()) {
+    ca.minWithinGiven = minWithin->count() > 0;
+    ca.maxMismatchGiven = maxMismatch->count() > 0;
     ca.lod = lodOf(compareLod);
     return compare(ca);
   }

@@ -264,9 +264,10 @@ void judge(SceneReport& r, const Tolerance& t) {
   const uint64_t unexplained = r.attribution.unexplainedBeyondTolerance();
   r.passed = mismatch <= t.maxCoverageMismatchShare && within >= t.minWithinOneLsbShare && r.validationErrors == 0 &&
              (unexplained == 0 || !t.requireExplained);
+  // Limits as given (0.99999 is 99.999%, not a rounded 100%).
   r.verdict = "coverage mismatches " + std::to_string(c.coverageMismatches) + " (" + fmt(mismatch * 100, 3) + "% of covered, limit " +
-              fmt(t.maxCoverageMismatchShare * 100, 3) + "%), within 1 LSB " + fmt(within * 100, 5) + "% (limit " +
-              fmt(t.minWithinOneLsbShare * 100, 4) + "%)" +
+              fmt(t.maxCoverageMismatchShare * 100, 10) + "%), within 1 LSB " + fmt(within * 100, 5) + "% (limit " +
+              fmt(t.minWithinOneLsbShare * 100, 10) + "%)" +
               (c.ulpsCompared ? ", float colour max " + std::to_string(c.maxColourUlps) + " ULPs (" + std::to_string(c.overOneUlp) +
                                     " px over 1)" : "") + "; " + describe(r.attribution) +
               (unexplained && t.requireExplained ? " (every mismatch beyond 1 LSB must fall under a rule)" : "") + (r.validationErrors ? ", validation errors " + std::to_string(r.validationErrors) : "");

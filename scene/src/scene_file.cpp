@@ -206,7 +206,7 @@ MeshSource parseMesh(const json& j, const std::string& path) {
 }
 
 Scene parseScene(const json& j, const std::string& baseDir) {
-  checkObject(j, "", {"image", "camera", "ambient", "pcf", "lights", "materials", "objects"});
+  checkObject(j, "", {"image", "camera", "ambient", "pcf", "lights", "materials", "objects", "compare"});
   Scene s;
   s.baseDir = baseDir;
   s.lights.clear();
@@ -218,6 +218,13 @@ Scene parseScene(const json& j, const std::string& baseDir) {
       s.image.format = imageFormat(x, q);
     });
     field(v, p, "clear", [&](const json& x, const std::string& q) { s.image.clear = vec4(x, q, 0, 1); });
+  });
+  field(j, "", "compare", [&](const json& v, const std::string& p) {
+    checkObject(v, p, {"minWithinOneLsb", "maxCoverageMismatch", "reason"});
+    field(v, p, "minWithinOneLsb", [&](const json& x, const std::string& q) { s.compare.minWithinOneLsb = (number(x, q, 0, 1), x.get<double>()); });
+    field(v, p, "maxCoverageMismatch", [&](const json& x, const std::string& q) { s.compare.maxCoverageMismatch = (number(x, q, 0, 1), x.get<double>()); });
+    field(v, p, "reason", [&](const json& x, const std::string& q) { s.compare.reason = string(x, q); });
+    if (s.compare.reason.empty()) fail(p, "a scene's own tolerance needs a \"reason\"");
   });
   field(j, "", "camera", [&](const json& v, const std::string& p) {
     checkObject(v, p, {"eye", "target", "up", "fovy", "near", "far", "autoFit"});

@@ -94,6 +94,14 @@ struct ImageSettings {
   Vec4<float> clear{0.1f, 0.1f, 0.12f, 1.0f};
 };
 
+// A scene's own tolerance for `softvk compare` (command-line options win),
+// for scenes that exist to show a documented lavapipe difference.
+struct CompareTolerance {
+  std::optional<double> minWithinOneLsb;      // share of covered pixels within 1 LSB
+  std::optional<double> maxCoverageMismatch;  // coverage mismatches per covered pixel
+  std::string reason;                         // why: the rule it shows (docs/lavapipe-rules.md)
+};
+
 struct Scene {
   ImageSettings image;
   Camera camera;
@@ -102,6 +110,7 @@ struct Scene {
   std::vector<Object> objects;
   bool pcf = false;           // 2x2 percentage-closer filtering of shadows
   std::string baseDir;        // relative file names resolve against it
+  CompareTolerance compare;
 };
 
 // The built-in demo: procedural meshes and texture only (no data files).
