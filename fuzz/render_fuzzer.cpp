@@ -22,8 +22,11 @@ namespace {
 
 using nlohmann::json;
 
-constexpr uint64_t kMemoryLimit = uint64_t{768} << 20;  // scripts/fuzz: -rss_limit_mb=2048
-constexpr uint64_t kTimeoutMs = 3000;                   // scripts/fuzz: -timeout=10
+// Below libFuzzer's limits in scripts/fuzz (-rss_limit_mb=2048, -timeout=10),
+// with room for ASan's shadow memory and its slower code: loading is checked
+// against the time limit between objects, so one object may overrun it.
+constexpr uint64_t kMemoryLimit = uint64_t{256} << 20;
+constexpr uint64_t kTimeoutMs = 2000;
 
 // Every number, array and object of the tree, for picking one at random.
 void collect(json& j, std::vector<json*>& numbers, std::vector<json*>& containers) {

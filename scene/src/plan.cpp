@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -226,13 +227,18 @@ PlanPipeline makePipeline(const PipelineKey& key, VkFormat colorFormat) {
 
 class Planner {
  public:
-  Planner(const Scene& s, const RenderOptions& o) : scene_(s), opt_(o), budget_(o.memoryLimit) {}
+  Planner(const Scene& s, const RenderOptions& o)
+      : scene_(s), opt_(o), budget_(o.memoryLimit), start_(std::chrono::steady_clock::now()) {}
 
   FramePlan build() {
     if (scene_.lights.size() > shaders::kMaxLights) throw Failed("a scene has at most 8 lights");
     plan_.image = scene_.image;
     plan_.pcf = scene_.pcf;
-    for (const Object& o : scene_.objects) addObject(o);
+    for (const Object& o : scene_.objects) {
+      checkTime("objects[" + std::to_string(plan_.objects.size()) + "]");
+      addObject(o);
+    }
+    checkTime("the frame");
     computeFrame();
     addPasses();
     plan_.bytes = budget_.used();
@@ -331,6 +337,15 @@ class Planner {
       }
       g.corners[first] = c;
       if (!m.faceColors.empty()) std::memcpy(g.vertices[first].color, &m.faceColors[t], 16);
+    }
+  }
+
+  // Loading is bounded by the time limit too, object by object.
+  void checkTime(const std::string& where) const {
+    if (opt_.timeoutMs == 0) return;
+    const auto spent = std::chrono::steady_clock::now() - start_;
+    if (spent > std::chrono::milliseconds(opt_.timeoutMs)) {
+      throw Failed(where + ": loading the scene ran over the time limit of " + std::to_string(opt_.timeoutMs) + " ms (--timeout)");
     }
   }
 
@@ -473,6 +488,7 @@ class Planner {
   std::map<PipelineKey, uint32_t> pipelineIndex_;
   std::map<std::string, std::vector<int>> textureCache_;  // file, colour space, mips: plan textures of it
   Budget budget_;
+  std::chrono::steady_clock::time_point start_;
 
  public:
   std::vector<std::string> warnings_;

@@ -418,7 +418,9 @@ RenderOutput renderScene(const Scene& scene, const RenderOptions& options) {
   run.workers = options.workers;
   // The device's buffers and images within what the plan left of the limit.
   run.memoryBudget = std::max<uint64_t>(1, options.memoryLimit - std::min(options.memoryLimit, p.plan.bytes));
-  run.submitTimeoutMs = options.timeoutMs;
+  // What loading left of the time limit (buildPlan checked it).
+  const auto loaded = static_cast<uint64_t>(loadMs);
+  run.submitTimeoutMs = options.timeoutMs == 0 ? 0 : std::max<uint64_t>(1, options.timeoutMs - std::min(options.timeoutMs, loaded));
   RenderOutput out = executePlan(p.plan, run);
   out.loadMs = loadMs;
   out.warnings = std::move(p.warnings);

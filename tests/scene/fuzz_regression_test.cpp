@@ -48,6 +48,24 @@ TEST(FuzzRegressions, SceneFiles) {
   }
 }
 
+// The render fuzzer's entry point and limits (fuzz/render_fuzzer.cpp).
+TEST(FuzzRegressions, RenderedScenes) {
+  const auto files = inputs("render");
+  EXPECT_FALSE(files.empty());
+  for (const auto& [name, bytes] : files) {
+    const std::string text(reinterpret_cast<const char*>(bytes.data()), bytes.size());
+    const SceneFileResult r = parseSceneJson(text, name, "/nonexistent-softvk-fuzz");
+    ASSERT_TRUE(r.ok || !r.error.empty()) << name;
+    if (!r.ok) continue;
+    RenderOptions options;
+    options.workers = 1;
+    options.memoryLimit = uint64_t{256} << 20;
+    options.timeoutMs = 2000;
+    const RenderOutput out = renderScene(r.scene, options);
+    EXPECT_TRUE(out.ok || !out.error.empty()) << name;
+  }
+}
+
 TEST(FuzzRegressions, PlyFiles) {
   for (const auto& [name, bytes] : inputs("ply")) {
     const PlyResult r = parsePly(bytes, name);

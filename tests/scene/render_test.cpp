@@ -545,6 +545,23 @@ TEST(ScenePlan, TheDeviceStaysWithinTheMemoryLimit) {
   EXPECT_TRUE(renderScene(demoScene(), options).ok);
 }
 
+// The time limit covers loading: checked before each object.
+TEST(ScenePlan, LoadingIsWithinTheTimeLimit) {
+  Scene s;
+  for (int k = 0; k < 400; ++k) {
+    Object o;
+    o.mesh.generator = "sphere";
+    o.mesh.segments = o.mesh.rings = 256;
+    s.objects.push_back(o);
+  }
+  RenderOptions options;
+  options.timeoutMs = 1;  // 400 spheres of 65,000 vertices take far longer
+  const PlanResult r = buildPlan(s, options);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.error.find(": loading the scene ran over the time limit of 1 ms (--timeout)"), std::string::npos) << r.error;
+  EXPECT_EQ(r.error.rfind("objects[", 0), 0u) << r.error;
+}
+
 // Stages reading one file decode it once; with the same sampler they share
 // the plan texture.
 TEST(ScenePlan, ATextureFileIsDecodedOncePerColourSpace) {

@@ -135,9 +135,10 @@ struct RenderOptions {
   // plan is built, then the device's buffers and images besides the plan.
   // Going over it is an error naming the object, field or file.
   uint64_t memoryLimit = kDefaultMemoryLimit;
-  // Each submission of the frame (the shadow passes and the main pass are
-  // one) may run this long before it is abandoned with an error
-  // (DeviceCreateInfo::submitTimeoutMs). 0: no limit.
+  // Loading (buildPlan checks it before each object) and then the frame's
+  // submission (the shadow passes and the main pass are one,
+  // DeviceCreateInfo::submitTimeoutMs) together may take this long before
+  // they stop with an error. 0: no limit.
   uint64_t timeoutMs = 0;
   // Mesh and texture files only inside the scene's folder tree
   // (Scene::baseDir; symbolic links followed), for scenes from untrusted
