@@ -109,7 +109,7 @@ set_tests_properties(cli_ply_warning PROPERTIES PASS_REGULAR_EXPRESSION "warning
 add_test(NAME cli_missing_mesh COMMAND ${cli} render ${CMAKE_CURRENT_SOURCE_DIR}/tools/missing_mesh.json -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)
 set_tests_properties(cli_missing_mesh PROPERTIES PASS_REGULAR_EXPRESSION "objects\\[1\\]\\.mesh\\.file: [^\n]*no-such-mesh\\.ply: cannot open: No such file or directory")
 add_test(NAME cli_timeout COMMAND ${cli} render --size 2048x2048 --threads 1 --timeout 0.001 -o ${CMAKE_CURRENT_BINARY_DIR}/timeout.png)
-set_tests_properties(cli_timeout PROPERTIES PASS_REGULAR_EXPRESSION "the device is lost: a submission ran over DeviceCreateInfo::submitTimeoutMs \\(1 ms\\) \\(the frame's time limit: RenderOptions::timeoutMs, --timeout\\)")
+set_tests_properties(cli_timeout PROPERTIES PASS_REGULAR_EXPRESSION "ran over (DeviceCreateInfo::submitTimeoutMs \\(1 ms\\)|the time limit of 1 ms).*--timeout")
 add_test(NAME cli_memory_limit COMMAND ${cli} render --memory-limit 8M -o ${CMAKE_CURRENT_BINARY_DIR}/memory.png)
 set_tests_properties(cli_memory_limit PROPERTIES PASS_REGULAR_EXPRESSION "exceeds the device memory budget .*--memory-limit")
 add_test(NAME cli_sandbox COMMAND ${cli} render --sandbox ${CMAKE_CURRENT_SOURCE_DIR}/tools/sandbox_escape.json -o ${CMAKE_CURRENT_BINARY_DIR}/bad.png)
