@@ -72,6 +72,13 @@ bool depthAttachmentLayout(VkImageLayout l) {
          l == VK_IMAGE_LAYOUT_STENCIL_ATTACHMENT_OPTIMAL || l == VK_IMAGE_LAYOUT_ATTACHMENT_OPTIMAL ||
          l == VK_IMAGE_LAYOUT_GENERAL;
 }
+// An attachment's imageLayout left UNDEFINED (the default): its kind's own.
+RenderingAttachmentInfo withLayout(RenderingAttachmentInfo a, bool color) {
+  if (a.imageView && a.imageLayout == VK_IMAGE_LAYOUT_UNDEFINED) {
+    a.imageLayout = color ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  }
+  return a;
+}
 bool validLoadStore(const RenderingAttachmentInfo& a) {
   return a.loadOp >= VK_ATTACHMENT_LOAD_OP_LOAD && a.loadOp <= VK_ATTACHMENT_LOAD_OP_DONT_CARE &&
          (a.storeOp == VK_ATTACHMENT_STORE_OP_STORE || a.storeOp == VK_ATTACHMENT_STORE_OP_DONT_CARE ||
@@ -256,7 +263,7 @@ Result CommandBuffer::beginRendering(const RenderingInfo& info) {
     return Result::Success;
   };
   for (size_t i = 0; i < info.colorAttachments.size(); ++i) {
-    const RenderingAttachmentInfo& a = info.colorAttachments[i];
+    const RenderingAttachmentInfo a = withLayout(info.colorAttachments[i], true);
     VkFormat f;
     if (Result res = checkView(a, "colorAttachments[" + std::to_string(i) + "]", true, &f); res != Result::Success) return res;
     next.colorFormats[i] = f;
@@ -264,8 +271,9 @@ Result CommandBuffer::beginRendering(const RenderingInfo& info) {
   }
   cmd.colorCount = next.colorCount;
   VkFormat df, sf;
-  if (Result res = checkView(info.depthAttachment, "depthAttachment", false, &df); res != Result::Success) return res;
-  if (Result res = checkView(info.stencilAttachment, "stencilAttachment", false, &sf); res != Result::Success) return res;
+  const RenderingAttachmentInfo depth = withLayout(info.depthAttachment, false), stencil = withLayout(info.stencilAttachment, false);
+  if (Result res = checkView(depth, "depthAttachment", false, &df); res != Result::Success) return res;
+  if (Result res = checkView(stencil, "stencilAttachment", false, &sf); res != Result::Success) return res;
   if (df != VK_FORMAT_UNDEFINED && !formatInfo(df).hasDepth) return r.fail(ValidationId::RenderingAttachmentInvalid, "depthAttachment has no depth aspect");
   if (sf != VK_FORMAT_UNDEFINED && !formatInfo(sf).hasStencil) return r.fail(ValidationId::RenderingAttachmentInvalid, "stencilAttachment has no stencil aspect");
   if (info.depthAttachment.imageView && info.stencilAttachment.imageView &&
@@ -275,8 +283,8 @@ Result CommandBuffer::beginRendering(const RenderingInfo& info) {
   next.depthFormat = df;
   next.stencilFormat = sf;
   next.rendering = true;
-  cmd.depth = info.depthAttachment;
-  cmd.stencil = info.stencilAttachment;
+  cmd.depth = depth;
+  cmd.stencil = stencil;
   rs = next;
   return r.record(cmd);
 }

@@ -140,8 +140,7 @@ class Harness {
     }
     if (t.depthView) {
       RenderingAttachmentInfo a;
-      a.imageView = t.depthView;
-      a.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+      a.imageView = t.depthView;  // imageLayout left at its default: DEPTH_STENCIL_ATTACHMENT_OPTIMAL for depth
       a.loadOp = clear.load ? VK_ATTACHMENT_LOAD_OP_LOAD : VK_ATTACHMENT_LOAD_OP_CLEAR;
       a.clearValue.depthStencil = {clear.depth, clear.stencil};
       a.storeOp = clear.discardDepth ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;

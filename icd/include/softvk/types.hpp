@@ -193,7 +193,10 @@ struct GraphicsPipelineCreateInfo {
 
 struct RenderingAttachmentInfo {
   ImageView imageView;  // null: unused
-  VkImageLayout imageLayout = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
+  // The layout the image is in while rendering. UNDEFINED (the default,
+  // where Vulkan requires a layout): COLOR_ATTACHMENT_OPTIMAL for a colour
+  // attachment, DEPTH_STENCIL_ATTACHMENT_OPTIMAL for depth and stencil.
+  VkImageLayout imageLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   VkAttachmentLoadOp loadOp = VK_ATTACHMENT_LOAD_OP_LOAD;
   VkAttachmentStoreOp storeOp = VK_ATTACHMENT_STORE_OP_STORE;
   VkClearValue clearValue{};
