@@ -181,13 +181,36 @@ struct CompareArgs {
   LodPrecision lod = LodPrecision::Exact;
 };
 
+// The report, the accuracy table and the summary; the exit status.
+int writeCompareResults(const CompareArgs& a, const std::vector<conformance::SceneReport>& reports, size_t outside, size_t failed) {
+  const std::string& reportDir = a.reportDir;
+  const std::string& accuracyOut = a.accuracyOut;
+  std::string error;
+  if (!conformance::writeReport(reportDir, reports, error)) {
+    std::fprintf(stderr, "softvk compare: %s\n", error.c_str());
+    return 2;
+  }
+  if (!accuracyOut.empty()) {
+    const std::string written = scene::writeTextFile(accuracyOut, conformance::accuracyMarkdown(reports));
+    if (!written.empty()) {
+      std::fprintf(stderr, "softvk compare: %s\n", written.c_str());
+      return 2;
+    }
+  }
+  std::string summary = failed == 0 && outside == 0 ? "all within tolerance" : "";
+  if (outside > 0) summary = std::to_string(outside) + " OUTSIDE TOLERANCE";
+  if (failed > 0) summary += (summary.empty() ? "" : ", ") + std::to_string(failed) + " NOT COMPARED (input or render errors)";
+  std::printf("softvk compare: %zu scene%s, %s; report in %s/report.html\n", reports.size(), reports.size() == 1 ? "" : "s",
+              summary.c_str(), reportDir.c_str());
+  return failed > 0 ? 2 : outside > 0 ? 1 : 0;
+}
+
 int compare(const CompareArgs& a) {
   const std::vector<std::string>& inputs = a.inputs;
   const std::string& reportDir = a.reportDir;
   const std::string& mode = a.mode;
   const uint32_t threads = a.threads;
   const bool reference = a.reference || !a.accuracyOut.empty();
-  const std::string& accuracyOut = a.accuracyOut;
   namespace fs = std::filesystem;
   std::error_code ec;
   fs::create_directories(reportDir, ec);
@@ -280,24 +303,7 @@ int compare(const CompareArgs& a) {
     else if (!r.passed) ++outside;
     reports.push_back(std::move(r));
   }
-  std::string error;
-  if (!conformance::writeReport(reportDir, reports, error)) {
-    std::fprintf(stderr, "softvk compare: %s\n", error.c_str());
-    return 2;
-  }
-  if (!accuracyOut.empty()) {
-    const std::string written = scene::writeTextFile(accuracyOut, conformance::accuracyMarkdown(reports));
-    if (!written.empty()) {
-      std::fprintf(stderr, "softvk compare: %s\n", written.c_str());
-      return 2;
-    }
-  }
-  std::string summary = failed == 0 && outside == 0 ? "all within tolerance" : "";
-  if (outside > 0) summary = std::to_string(outside) + " OUTSIDE TOLERANCE";
-  if (failed > 0) summary += (summary.empty() ? "" : ", ") + std::to_string(failed) + " NOT COMPARED (input or render errors)";
-  std::printf("softvk compare: %zu scene%s, %s; report in %s/report.html\n", reports.size(), reports.size() == 1 ? "" : "s",
-              summary.c_str(), reportDir.c_str());
-  return failed > 0 ? 2 : outside > 0 ? 1 : 0;
+  return writeCompareResults(a, reports, outside, failed);
 }
 
 int info() {
@@ -355,12 +361,8 @@ bool unknownCommand(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (unknownCommand(argc, argv)) return 2;
-  CLI::App app{"softvk: a software GPU with a Vulkan-like API"};
-  app.set_version_flag("--version", std::string("softvk ") + kVersion);
-  app.require_subcommand(1);
-  RenderArgs ra;
+// softvk render's options.
+CLI::App* addRenderCommand(CLI::App& app, RenderArgs& ra) {
   CLI::App* r = app.add_subcommand("render", "Render a scene file, a PLY mesh, or (with no argument) the built-in demo scene");
   r->add_option("input", ra.input, "scene.json, mesh.ply, or 'demo' (the default)");
   r->add_option("-o,--output", ra.output, "PNG to write")->capture_default_str();
@@ -373,9 +375,19 @@ int main(int argc, char** argv) {
   r->add_option("--timeout", ra.timeoutSeconds, "seconds the frame may take before it is abandoned with an error (0: no limit)")
       ->capture_default_str()->check(CLI::Range(0.0, 1e6));
   r->add_flag("--sandbox", ra.sandbox, "read mesh and texture files only from the scene's folder tree");
-  app.add_subcommand("info", "Print the device's properties and limits");
   r->add_option("--lod", ra.lod, "texture LOD: exact, or fast (lavapipe's piecewise-linear log2)")
       ->capture_default_str()->check(CLI::IsMember({"exact", "fast"}));
+  return r;
+}
+
+int main(int argc, char** argv) {
+  if (unknownCommand(argc, argv)) return 2;
+  CLI::App app{"softvk: a software GPU with a Vulkan-like API"};
+  app.set_version_flag("--version", std::string("softvk ") + kVersion);
+  app.require_subcommand(1);
+  RenderArgs ra;
+  CLI::App* r = addRenderCommand(app, ra);
+  app.add_subcommand("info", "Print the device's properties and limits");
   CompareArgs ca;
   std::string compareLod = "exact";
   CLI::App* c = app.add_subcommand("compare", "Render scenes on softvk and on lavapipe and compare them");

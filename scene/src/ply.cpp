@@ -457,6 +457,57 @@ double colorScaleOf(Type t) {
   }
 }
 
+// The vertex element: positions, normals, colours and texture coordinates
+// into b.scalars; `axes` has bit k set when the element has x, y, z's k-th.
+std::optional<Failure> readVertices(Cursor& c, const Element& e, int axes, Building& b, PlyInfo& info) {
+  if (axes == 0 && e.count > 0) {
+    return Failure{lineAt(e.line) + "element '" + e.name + "' has no x, y or z property: the vertices have no positions"};
+  }
+  if (axes != 7 && e.count > 0) {
+    std::string missing;
+    for (int k = 0; k < 3; ++k) missing += (axes >> k & 1) ? "" : std::string(missing.empty() ? "" : ", ") + "xyz"[k];
+    info.warnings.push_back(lineAt(e.line) + "element '" + e.name + "' has no " + missing + " (taken as 0)");
+  }
+  // 48 bytes a vertex while read, 48 more in the mesh.
+  if (auto f = b.fits(e.count * 96, lineAt(e.line) + "element '" + e.name + "' of " + std::to_string(e.count) + " vertices")) return f;
+  b.haveVertices = true;
+  b.vertexCount = e.count;
+  b.scalars.assign(e.count * kSlots, 0.0f);
+  for (const Property& p : e.properties) {
+    if (p.role == Role::NX) b.hasNormal = true;
+    if (p.role == Role::R || p.role == Role::DcR) {
+      b.hasColor = true;
+      b.dcColor = p.role == Role::DcR;
+      b.colorScale = colorScaleOf(p.type);
+    }
+    if (p.role == Role::A) {
+      b.hasAlpha = true;
+      b.alphaScale = colorScaleOf(p.type);
+    }
+    if (p.role == Role::U) b.hasUv = true;
+  }
+  for (uint64_t i = 0; i < e.count; ++i) {
+    float* s = b.scalars.data() + i * kSlots;
+    s[9] = 1.0f;
+    for (const Property& p : e.properties) {
+      double v;
+      if (p.list) {
+        if (!c.read(p.countType, v)) return c.fail("the count of list '" + p.name + "' of " + e.name + " " + std::to_string(i));
+        if (v < 0 || v > static_cast<double>(c.remaining())) return Failure{c.where() + "list '" + p.name + "' has an impossible count " + std::to_string(v)};
+        for (int64_t k = 0; k < static_cast<int64_t>(v); ++k) {
+          double ignored;
+          if (!c.read(p.type, ignored)) return c.fail("an item of list '" + p.name + "'");
+        }
+        continue;
+      }
+      if (!c.read(p.type, v)) return c.fail("property '" + p.name + "' of " + e.name + " " + std::to_string(i));
+      const int slot = slotOf(p.role);
+      if (slot >= 0) s[slot] = static_cast<float>(v);
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, PlyInfo& info) {
   int axes = 0;
   for (const Property& p : e.properties) axes |= p.list ? 0 : p.role == Role::X ? 1 : p.role == Role::Y ? 2 : p.role == Role::Z ? 4 : 0;
@@ -478,54 +529,7 @@ std::optional<Failure> readElement(Cursor& c, const Element& e, Building& b, Ply
     return Failure{c.where() + "element '" + e.name + "' declares " + std::to_string(e.count) + " items, more than the " +
                    std::to_string(c.remaining()) + " bytes left can hold"};
   }
-  if (vertex) {
-    if (axes == 0 && e.count > 0) {
-      return Failure{lineAt(e.line) + "element '" + e.name + "' has no x, y or z property: the vertices have no positions"};
-    }
-    if (axes != 7 && e.count > 0) {
-      std::string missing;
-      for (int k = 0; k < 3; ++k) missing += (axes >> k & 1) ? "" : std::string(missing.empty() ? "" : ", ") + "xyz"[k];
-      info.warnings.push_back(lineAt(e.line) + "element '" + e.name + "' has no " + missing + " (taken as 0)");
-    }
-    // 48 bytes a vertex while read, 48 more in the mesh.
-    if (auto f = b.fits(e.count * 96, lineAt(e.line) + "element '" + e.name + "' of " + std::to_string(e.count) + " vertices")) return f;
-    b.haveVertices = true;
-    b.vertexCount = e.count;
-    b.scalars.assign(e.count * kSlots, 0.0f);
-    for (const Property& p : e.properties) {
-      if (p.role == Role::NX) b.hasNormal = true;
-      if (p.role == Role::R || p.role == Role::DcR) {
-        b.hasColor = true;
-        b.dcColor = p.role == Role::DcR;
-        b.colorScale = colorScaleOf(p.type);
-      }
-      if (p.role == Role::A) {
-        b.hasAlpha = true;
-        b.alphaScale = colorScaleOf(p.type);
-      }
-      if (p.role == Role::U) b.hasUv = true;
-    }
-    for (uint64_t i = 0; i < e.count; ++i) {
-      float* s = b.scalars.data() + i * kSlots;
-      s[9] = 1.0f;
-      for (const Property& p : e.properties) {
-        double v;
-        if (p.list) {
-          if (!c.read(p.countType, v)) return c.fail("the count of list '" + p.name + "' of " + e.name + " " + std::to_string(i));
-          if (v < 0 || v > static_cast<double>(c.remaining())) return Failure{c.where() + "list '" + p.name + "' has an impossible count " + std::to_string(v)};
-          for (int64_t k = 0; k < static_cast<int64_t>(v); ++k) {
-            double ignored;
-            if (!c.read(p.type, ignored)) return c.fail("an item of list '" + p.name + "'");
-          }
-          continue;
-        }
-        if (!c.read(p.type, v)) return c.fail("property '" + p.name + "' of " + e.name + " " + std::to_string(i));
-        const int slot = slotOf(p.role);
-        if (slot >= 0) s[slot] = static_cast<float>(v);
-      }
-    }
-    return std::nullopt;
-  }
+  if (vertex) return readVertices(c, e, axes, b, info);
   if (face) {
     for (const Property& p : e.properties) {
       if (p.role >= Role::FaceR && p.role <= Role::FaceA) b.hasFaceColor = true;

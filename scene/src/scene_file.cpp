@@ -205,6 +205,16 @@ MeshSource parseMesh(const json& j, const std::string& path) {
   return m;
 }
 
+CompareTolerance parseCompare(const json& v, const std::string& p) {
+  CompareTolerance t;
+  checkObject(v, p, {"minWithinOneLsb", "maxCoverageMismatch", "reason"});
+  field(v, p, "minWithinOneLsb", [&](const json& x, const std::string& q) { t.minWithinOneLsb = (number(x, q, 0, 1), x.get<double>()); });
+  field(v, p, "maxCoverageMismatch", [&](const json& x, const std::string& q) { t.maxCoverageMismatch = (number(x, q, 0, 1), x.get<double>()); });
+  field(v, p, "reason", [&](const json& x, const std::string& q) { t.reason = string(x, q); });
+  if (t.reason.empty()) fail(p, "a scene's own tolerance needs a \"reason\"");
+  return t;
+}
+
 Scene parseScene(const json& j, const std::string& baseDir) {
   checkObject(j, "", {"image", "camera", "ambient", "pcf", "lights", "materials", "objects", "compare"});
   Scene s;
@@ -219,13 +229,7 @@ Scene parseScene(const json& j, const std::string& baseDir) {
     });
     field(v, p, "clear", [&](const json& x, const std::string& q) { s.image.clear = vec4(x, q, 0, 1); });
   });
-  field(j, "", "compare", [&](const json& v, const std::string& p) {
-    checkObject(v, p, {"minWithinOneLsb", "maxCoverageMismatch", "reason"});
-    field(v, p, "minWithinOneLsb", [&](const json& x, const std::string& q) { s.compare.minWithinOneLsb = (number(x, q, 0, 1), x.get<double>()); });
-    field(v, p, "maxCoverageMismatch", [&](const json& x, const std::string& q) { s.compare.maxCoverageMismatch = (number(x, q, 0, 1), x.get<double>()); });
-    field(v, p, "reason", [&](const json& x, const std::string& q) { s.compare.reason = string(x, q); });
-    if (s.compare.reason.empty()) fail(p, "a scene's own tolerance needs a \"reason\"");
-  });
+  field(j, "", "compare", [&](const json& v, const std::string& p) { s.compare = parseCompare(v, p); });
   field(j, "", "camera", [&](const json& v, const std::string& p) {
     checkObject(v, p, {"eye", "target", "up", "fovy", "near", "far", "autoFit"});
     field(v, p, "eye", [&](const json& x, const std::string& q) { s.camera.eye = vec3(x, q); });
