@@ -50,12 +50,6 @@ std::string checkTga(const uint8_t* p, size_t n, int width, int height) {
   return at > n ? shortBy(n, at) : std::string();
 }
 
-std::string checkJpeg(const uint8_t* p, size_t n) {
-  for (size_t i = n; i-- > 1;) {
-    if (p[i - 1] == 0xff && p[i] == 0xd9) return {};
-  }
-  return "truncated: no end-of-image marker";
-}
 
 // The header's next line (without its '\n'), or false at the end.
 bool headerLine(const uint8_t* p, size_t n, size_t& at, std::string_view& line) {
@@ -116,7 +110,6 @@ std::string checkImageLength(ImageKind kind, std::span<const std::byte> file, in
   switch (kind) {
     case ImageKind::Bmp: return checkBmp(p, file.size(), width, height);
     case ImageKind::Tga: return checkTga(p, file.size(), width, height);
-    case ImageKind::Jpeg: return checkJpeg(p, file.size());
     default: return {};
   }
 }

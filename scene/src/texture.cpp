@@ -35,6 +35,23 @@ std::string memoryError(int w, int h, uint64_t texelBytes, uint64_t limit) {
          " MiB left of the memory limit";
 }
 
+bool decodeJpegTexture(std::span<const std::byte> encoded, const std::string& name, bool srgb, TextureImage& out, std::string& error,
+                       uint64_t memoryLimit) {
+  int w = 0, h = 0;
+  std::vector<uint8_t> rgba;
+  std::string failed;
+  if (!detail::decodeJpeg(encoded, kMaxTexels, memoryLimit / 2, w, h, rgba, failed)) {
+    error = name + ": " + failed;
+    return false;
+  }
+  out.format = srgb ? VK_FORMAT_R8G8B8A8_SRGB : VK_FORMAT_R8G8B8A8_UNORM;
+  out.width = uint32_t(w);
+  out.height = uint32_t(h);
+  out.levels.emplace_back(rgba.size());
+  std::memcpy(out.levels[0].data(), rgba.data(), rgba.size());
+  return true;
+}
+
 bool decodeRadiance(std::span<const std::byte> encoded, const std::string& name, TextureImage& out, std::string& error, uint64_t memoryLimit) {
   int w = 0, h = 0;
   std::vector<float> rgba;
@@ -67,6 +84,7 @@ bool decodeTexture(std::span<const std::byte> encoded, const std::string& name, 
     return false;
   }
   if (kind == detail::ImageKind::Hdr) return decodeRadiance(encoded, name, out, error, memoryLimit);  // stb's can loop forever
+  if (kind == detail::ImageKind::Jpeg) return decodeJpegTexture(encoded, name, srgb, out, error, memoryLimit);
   const auto* bytes = reinterpret_cast<const stbi_uc*>(encoded.data());
   const int length = static_cast<int>(encoded.size());
   int w = 0, h = 0, n = 0;

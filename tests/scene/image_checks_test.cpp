@@ -116,7 +116,8 @@ TEST(ImageChecks, FilesShorterThanTheirHeadersAreRejected) {
       std::vector<std::byte> cut(file.begin(), file.begin() + std::ptrdiff_t(keep));
       const std::string e = decodeError(cut);
       if (keep == 100 && e.find("cannot read as an image") != std::string::npos) continue;  // stb refuses that one itself
-      EXPECT_NE(e.find("truncated"), std::string::npos) << keep << " bytes: " << e;
+      const bool jpeg = std::string(name).ends_with(".jpg");
+      EXPECT_NE(e.find(jpeg ? "JPEG: Premature end of JPEG file" : "truncated"), std::string::npos) << keep << " bytes: " << e;
     }
   }
   // A BMP header patched to claim 8192x8192 over its own pixels.
