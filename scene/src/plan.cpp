@@ -91,30 +91,33 @@ void checkGeneratedSize(const MeshSource& src, const std::string& field) {
   }
 }
 
+Mesh generateMesh(const Object& o) {
+  const MeshSource& src = o.mesh;
+  if (src.generator == "sphere") return makeSphere(src.radius, src.segments, src.rings);
+  if (src.generator == "torus") return makeTorus(src.radius, src.minorRadius, src.segments, src.rings);
+  if (src.generator == "cube") return makeCube(src.size);
+  if (src.generator == "plane") return makePlane(src.size, src.size, std::max(1u, src.segments / 4));
+  if (src.generator == "cylinder") return makeCylinder(src.radius, src.height, src.segments);
+  throw Failed("object '" + o.name + "': unknown mesh generator '" + src.generator + "'");
+}
+
 // `field`: the object's path in a scene file, for errors and warnings.
 Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings, Budget& budget,
                bool sandbox) {
   Mesh m;
   const MeshSource& src = o.mesh;
   if (!src.file.empty()) {
-    PlyResult r = loadPly(resolve(s, src.file, sandbox, field + ".mesh.file"), budget.left());
+    const std::string path = resolve(s, src.file, sandbox, field + ".mesh.file");
+    PlyResult r = loadPly(path, budget.left());
     if (!r.ok) throw Failed(field + ".mesh.file: " + r.error);
-    for (const std::string& w : r.info.warnings) warnings.push_back(field + ".mesh.file: " + resolve(s, src.file) + ": " + w);
+    for (const std::string& w : r.info.warnings) warnings.push_back(field + ".mesh.file: " + path + ": " + w);
     m = std::move(r.mesh);
-  } else if (checkGeneratedSize(src, field), budget.reserve(generatedBytes(src), field + ".mesh"); src.generator == "sphere") {
-    m = makeSphere(src.radius, src.segments, src.rings);
-  } else if (src.generator == "torus") {
-    m = makeTorus(src.radius, src.minorRadius, src.segments, src.rings);
-  } else if (src.generator == "cube") {
-    m = makeCube(src.size);
-  } else if (src.generator == "plane") {
-    m = makePlane(src.size, src.size, std::max(1u, src.segments / 4));
-  } else if (src.generator == "cylinder") {
-    m = makeCylinder(src.radius, src.height, src.segments);
   } else {
-    throw Failed("object '" + o.name + "': unknown mesh generator '" + src.generator + "'");
+    checkGeneratedSize(src, field);
+    budget.reserve(generatedBytes(src), field + ".mesh");
+    m = generateMesh(o);
+    budget.release(generatedBytes(src));
   }
-  if (src.file.empty()) budget.release(generatedBytes(src));
   budget.reserve(meshBytes(m) + m.positions.size() * 20, field + ".mesh");  // with room for normals and texcoords
   if (src.unitFit) unitFit(m);
   if (m.normals.size() != m.positions.size()) computeNormals(m);

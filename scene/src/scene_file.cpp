@@ -205,6 +205,14 @@ MeshSource parseMesh(const json& j, const std::string& path) {
   return m;
 }
 
+void parseImage(const json& v, const std::string& p, ImageSettings& image) {
+  checkObject(v, p, {"width", "height", "format", "clear"});
+  field(v, p, "width", [&](const json& x, const std::string& q) { image.width = integer(x, q, 1, 16384); });
+  field(v, p, "height", [&](const json& x, const std::string& q) { image.height = integer(x, q, 1, 16384); });
+  field(v, p, "format", [&](const json& x, const std::string& q) { image.format = imageFormat(x, q); });
+  field(v, p, "clear", [&](const json& x, const std::string& q) { image.clear = vec4(x, q, 0, 1); });
+}
+
 CompareTolerance parseCompare(const json& v, const std::string& p) {
   CompareTolerance t;
   checkObject(v, p, {"minWithinOneLsb", "maxCoverageMismatch", "reason"});
@@ -220,15 +228,7 @@ Scene parseScene(const json& j, const std::string& baseDir) {
   Scene s;
   s.baseDir = baseDir;
   s.lights.clear();
-  field(j, "", "image", [&](const json& v, const std::string& p) {
-    checkObject(v, p, {"width", "height", "format", "clear"});
-    field(v, p, "width", [&](const json& x, const std::string& q) { s.image.width = integer(x, q, 1, 16384); });
-    field(v, p, "height", [&](const json& x, const std::string& q) { s.image.height = integer(x, q, 1, 16384); });
-    field(v, p, "format", [&](const json& x, const std::string& q) {
-      s.image.format = imageFormat(x, q);
-    });
-    field(v, p, "clear", [&](const json& x, const std::string& q) { s.image.clear = vec4(x, q, 0, 1); });
-  });
+  field(j, "", "image", [&](const json& v, const std::string& p) { parseImage(v, p, s.image); });
   field(j, "", "compare", [&](const json& v, const std::string& p) { s.compare = parseCompare(v, p); });
   field(j, "", "camera", [&](const json& v, const std::string& p) {
     checkObject(v, p, {"eye", "target", "up", "fovy", "near", "far", "autoFit"});
