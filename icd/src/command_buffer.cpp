@@ -12,7 +12,9 @@ using detail::DeviceCore;
 
 namespace {
 
-// Holds the device lock for one recording call and checks the common rules.
+// Holds the device lock shared for one recording call (command buffers are
+// recorded in parallel; each is synchronized by the application) and checks
+// the common rules.
 class Recorder {
  public:
   Recorder(DeviceCore* core, CommandBufferHandle h, std::string_view fn) : core_(core), fn_(fn) {
@@ -20,7 +22,7 @@ class Recorder {
       result_ = Result::ErrorValidation;
       return;
     }
-    lock_ = std::unique_lock(core_->mutex);
+    lock_ = std::shared_lock(core_->mutex);
     if (core_->deviceLost) {
       result_ = core_->lost(fn);
       return;
@@ -59,7 +61,7 @@ class Recorder {
   }
   DeviceCore* core_;
   std::string_view fn_;
-  std::unique_lock<std::mutex> lock_;
+  std::shared_lock<std::shared_mutex> lock_;
   detail::CommandBufferObject* cb_ = nullptr;
   Result result_ = Result::Success;
 };
@@ -168,7 +170,7 @@ Result Device::freeCommandBuffer(CommandBuffer& commandBuffer) {
 
 CommandBufferState CommandBuffer::state() const {
   if (!core_) return CommandBufferState::Invalid;
-  std::lock_guard lock(core_->mutex);
+  std::shared_lock lock(core_->mutex);
   const detail::CommandBufferObject* cb = core_->commandBuffers.get(handle_);
   return cb == nullptr || core_->deviceLost ? CommandBufferState::Invalid : cb->state;
 }
@@ -177,7 +179,7 @@ CommandBufferState CommandBuffer::state() const {
 
 Result CommandBuffer::begin(bool oneTimeSubmit) {
   if (!core_) return Result::ErrorValidation;
-  std::lock_guard lock(core_->mutex);
+  std::shared_lock lock(core_->mutex);
   if (core_->deviceLost) return core_->lost("begin");
   detail::CommandBufferObject* cb = core_->commandBuffers.get(handle_);
   if (cb == nullptr) return core_->fail(ValidationId::InvalidHandle, "begin", "commandBuffer");
@@ -208,7 +210,7 @@ Result CommandBuffer::end() {
 
 Result CommandBuffer::reset() {
   if (!core_) return Result::ErrorValidation;
-  std::lock_guard lock(core_->mutex);
+  std::shared_lock lock(core_->mutex);
   if (core_->deviceLost) return core_->lost("reset");
   detail::CommandBufferObject* cb = core_->commandBuffers.get(handle_);
   if (cb == nullptr) return core_->fail(ValidationId::InvalidHandle, "reset", "commandBuffer");

@@ -10,6 +10,7 @@
 #include <list>
 #include <memory>
 #include <mutex>
+#include <shared_mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -200,9 +201,13 @@ struct DeviceCore {
   bool deviceLost = false;
   std::string lostReason;  // what lost() reports: destroyed, out of memory, over the submit timeout
 
-  mutable std::mutex mutex;  // guards everything below except the renderer
-  std::condition_variable queueWake;
-  std::condition_variable queueDone;  // a submission retired
+  // Guards everything below except the renderer. Recording calls hold it
+  // shared (they read the object tables and write only their own command
+  // buffer, which the application synchronizes, as Vulkan's external
+  // synchronization rules say); everything else holds it exclusively.
+  mutable std::shared_mutex mutex;
+  std::condition_variable_any queueWake;
+  std::condition_variable_any queueDone;  // a submission retired
   uint64_t memoryInUse = 0;
 
   // Every device's own identity, carried by its handles (from 1; never reused in a process).

@@ -79,7 +79,7 @@ class Executor {
   }
 
  private:
-  std::unique_lock<std::mutex> lock() { return std::unique_lock(core_.mutex); }
+  std::unique_lock<std::shared_mutex> lock() { return std::unique_lock(core_.mutex); }
 
   void exec(const CmdBeginRendering& c) {
     ExecutionState& s = *st_;

@@ -238,6 +238,47 @@ TEST(Load, CommandBuffersRecordedFromSeveralThreadsAtOnce) {
   EXPECT_EQ(leftovers.load(), 0);
 }
 
+// Recording calls on separate command buffers do not exclude each other:
+// thread A's recording error reaches the debug callback, which runs inside
+// A's recording call and waits there until thread B has recorded into its
+// own command buffer. Under a device-wide lock B would wait for A, and A's
+// wait would time out.
+thread_local bool tlsIsThreadA = false;
+
+TEST(Load, RecordingOnSeparateCommandBuffersRunsInParallel) {
+  std::atomic<bool> aInCallback{false}, bRecorded{false}, bSeenFromCallback{false};
+  DeviceCreateInfo info;
+  info.debugCallback = [&](const ValidationError&) {
+    if (!tlsIsThreadA) return;
+    aInCallback = true;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (!bRecorded && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+    bSeenFromCallback = bRecorded.load();
+  };
+  auto device = Device::create(info);
+  ASSERT_TRUE(device);
+  CommandPool poolA, poolB;
+  CommandBuffer a, b;
+  ASSERT_EQ(device->createCommandPool(&poolA), Result::Success);
+  ASSERT_EQ(device->createCommandPool(&poolB), Result::Success);
+  ASSERT_EQ(device->allocateCommandBuffer(poolA, &a), Result::Success);
+  ASSERT_EQ(device->allocateCommandBuffer(poolB, &b), Result::Success);
+  ASSERT_EQ(a.begin(), Result::Success);
+  ASSERT_EQ(b.begin(), Result::Success);
+  Result aResult = Result::Success;
+  std::thread ta([&] {
+    tlsIsThreadA = true;
+    aResult = a.bindPipeline(Pipeline{});  // a null pipeline: a validation error
+  });
+  while (!aInCallback) std::this_thread::yield();
+  EXPECT_EQ(b.setViewport(VkViewport{0, 0, 16, 16, 0, 1}), Result::Success);
+  bRecorded = true;
+  ta.join();
+  EXPECT_EQ(aResult, Result::ErrorValidation);
+  EXPECT_TRUE(bSeenFromCallback) << "thread B's recording call waited for thread A's";
+  EXPECT_EQ(b.end(), Result::Success);
+}
+
 // Destroying the device while another thread submits: the submit gets
 // ErrorDeviceLost, or runs to its end before anything is freed (ASan and
 // TSan watch the frames' buffers).

@@ -2,7 +2,8 @@
 //
 // Threading follows Vulkan's rules: object creation and destruction may be
 // called from any thread; a command buffer (and its pool) is recorded by one
-// thread at a time; submissions execute in order on the device's queue thread
+// thread at a time, and separate command buffers are recorded in parallel
+// (the debug callback may run on several threads at once); submissions execute in order on the device's queue thread
 // while the application goes on. A Device must outlive the use of its
 // handles; CommandBuffer and Queue objects that outlive it return
 // ErrorDeviceLost. Destroying the Device while another thread submits is
