@@ -60,6 +60,20 @@ softvk_add_test(icd_tests SOURCES
 target_link_libraries(icd_tests PRIVATE softvk_command_stream)
 target_compile_definitions(icd_tests PRIVATE SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
 
+# Compile-fail tests: what a shader's types get wrong is refused at compile
+# time with a diagnostic that names the rule, by GCC and by Clang if present.
+find_program(SOFTVK_CLANGXX NAMES clang++ clang++-14)
+set(compile_fail_compilers ${CMAKE_CXX_COMPILER})
+if(SOFTVK_CLANGXX AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  list(APPEND compile_fail_compilers ${SOFTVK_CLANGXX})
+endif()
+list(JOIN compile_fail_compilers "|" compile_fail_compilers)
+add_test(NAME compile_fail_varyings_hold_only_t
+         COMMAND ${CMAKE_COMMAND} "-DCOMPILERS=${compile_fail_compilers}"
+                 -DSOURCE=${CMAKE_CURRENT_SOURCE_DIR}/compile-fail/varyings_hold_only_t.cpp
+                 "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:icd_tests,INCLUDE_DIRECTORIES>,|>" -DEXPECT=VaryingsHoldOnlyT
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/compile-fail/check.cmake)
+
 # The examples run and write their PNGs.
 foreach(example triangle render_to_texture)
   add_test(NAME example_${example}

@@ -327,18 +327,34 @@ template <class V> constexpr uint32_t floatCount() {
   else return static_cast<uint32_t>(sizeof(V) / sizeof(float));
 }
 template <class V> concept HasInterpolation = requires { V::interpolation; };
+// A number type of 20 bytes used only to measure a varyings template: a
+// member that is not built from T keeps its size when T is this, so the
+// struct is no longer N values of T (padding can hide such a member for
+// float, double, Quad and QuadPair, whose sizes are powers of two).
+struct VaryingsProbe {
+  float bytes[5];
+  constexpr VaryingsProbe() : bytes{} {}
+  constexpr VaryingsProbe(float) : bytes{} {}
+};
 }  // namespace detail
 
-// A varyings template: a plain struct of T whose layout is N values of T for
-// every number type (so the pipeline can move it as an array).
+// Every member of V<T> is made of T (T, Vec3<T>, arrays of them, ...): an
+// int, a bool or a float that stays float whatever T is would not be
+// interpolated or moved as one value per lane.
 template <template <class> class V>
-concept VaryingsTemplate =
-    std::is_trivially_copyable_v<V<float>> && std::is_standard_layout_v<V<float>> &&
-    (std::is_empty_v<V<float>> ||
-     (sizeof(V<float>) % sizeof(float) == 0 && sizeof(V<double>) == detail::floatCount<V<float>>() * sizeof(double) &&
-      sizeof(V<Quad>) == detail::floatCount<V<float>>() * sizeof(Quad) &&
-      sizeof(V<QuadPair>) == detail::floatCount<V<float>>() * sizeof(QuadPair))) &&
-    detail::floatCount<V<float>>() <= kMaxVaryingFloats;
+concept VaryingsHoldOnlyT =
+    std::is_empty_v<V<float>> ||
+    (sizeof(V<float>) % sizeof(float) == 0 && sizeof(V<double>) == detail::floatCount<V<float>>() * sizeof(double) &&
+     sizeof(V<Quad>) == detail::floatCount<V<float>>() * sizeof(Quad) &&
+     sizeof(V<QuadPair>) == detail::floatCount<V<float>>() * sizeof(QuadPair) &&
+     sizeof(V<detail::VaryingsProbe>) == detail::floatCount<V<float>>() * sizeof(detail::VaryingsProbe));
+
+// A varyings template: a plain struct of T whose layout is N values of T for
+// every number type (so the pipeline can move it as an array), at most
+// kMaxVaryingFloats of them.
+template <template <class> class V>
+concept VaryingsTemplate = std::is_trivially_copyable_v<V<float>> && std::is_standard_layout_v<V<float>> &&
+                           VaryingsHoldOnlyT<V> && detail::floatCount<V<float>>() <= kMaxVaryingFloats;
 
 template <class VS>
 concept VertexShader = requires { typename VS::template Varyings<float>; } &&
