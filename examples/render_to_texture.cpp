@@ -74,7 +74,7 @@ int main(int argc, char** argv) {
   si.magFilter = si.minFilter = VK_FILTER_LINEAR;
   if (!ok(d, d.createSampler(si, &sampler), "createSampler") ||
       !ok(d, d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &setLayout), "setLayout") ||
-      !ok(d, d.allocateDescriptorSet(setLayout, &set), "allocateDescriptorSet") ||
+      !ok(d, d.allocateDescriptorSets({{setLayout}}, &set), "allocateDescriptorSets") ||
       !ok(d, d.createPipelineLayout({}, &emptyLayout), "pipelineLayout") ||
       !ok(d, d.createPipelineLayout({{setLayout}}, &texturedLayout), "pipelineLayout")) {
     return 1;
@@ -103,8 +103,8 @@ int main(int argc, char** argv) {
 
   CommandPool pool;
   CommandBuffer cb;
-  if (!ok(d, d.createCommandPool(&pool), "pool") || !ok(d, d.allocateCommandBuffer(pool, &cb), "commandBuffer")) return 1;
-  (void)cb.begin();
+  if (!ok(d, d.createCommandPool({}, &pool), "pool") || !ok(d, d.allocateCommandBuffers({pool, 1}, &cb), "commandBuffer")) return 1;
+  cb.begin();
   const VkImageSubresourceRange colorRange{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
   const VkDeviceSize zero = 0;
   auto pass = [&](ImageView view, uint32_t w, uint32_t h, VkClearColorValue clear) {
@@ -115,35 +115,35 @@ int main(int argc, char** argv) {
     a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
     a.clearValue.color = clear;
     ri.colorAttachments = {a};
-    (void)cb.beginRendering(ri);
-    (void)cb.setViewport({0, 0, float(w), float(h), 0, 1});
-    (void)cb.setScissor({{0, 0}, {w, h}});
+    cb.beginRendering(ri);
+    cb.setViewport({0, 0, float(w), float(h), 0, 1});
+    cb.setScissor({{0, 0}, {w, h}});
   };
   // Pass 1: the triangle into the texture.
   ImageMemoryBarrier b0{texture, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, colorRange};
-  (void)cb.pipelineBarrier({&b0, 1});
+  cb.pipelineBarrier({&b0, 1});
   pass(textureView, kTex, kTex, {{0.95f, 0.95f, 0.85f, 1}});
-  (void)cb.bindPipeline(colorPipeline);
-  (void)cb.bindVertexBuffers(0, {&triBuffer, 1}, {&zero, 1});
-  (void)cb.draw(3);
-  (void)cb.endRendering();
+  cb.bindPipeline(colorPipeline);
+  cb.bindVertexBuffers(0, {&triBuffer, 1}, {&zero, 1});
+  cb.draw(3);
+  cb.endRendering();
   // Pass 2: sample it on the quad.
   const ImageMemoryBarrier b1[] = {
       {texture, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, colorRange},
       {color, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, colorRange}};
-  (void)cb.pipelineBarrier(b1);
+  cb.pipelineBarrier(b1);
   pass(colorView, kW, kH, {{0.1f, 0.1f, 0.12f, 1}});
-  (void)cb.bindPipeline(texPipeline);
-  (void)cb.bindDescriptorSets(texturedLayout, 0, {&set, 1});
-  (void)cb.bindVertexBuffers(0, {&quadBuffer, 1}, {&zero, 1});
-  (void)cb.bindIndexBuffer(indexBuffer, 0, VK_INDEX_TYPE_UINT16);
-  (void)cb.drawIndexed(6);
-  (void)cb.endRendering();
+  cb.bindPipeline(texPipeline);
+  cb.bindDescriptorSets(texturedLayout, 0, {&set, 1});
+  cb.bindVertexBuffers(0, {&quadBuffer, 1}, {&zero, 1});
+  cb.bindIndexBuffer(indexBuffer, 0, VK_INDEX_TYPE_UINT16);
+  cb.drawIndexed(6);
+  cb.endRendering();
   if (!ok(d, cb.end(), "recording")) return 1;
   if (!ok(d, d.getQueue().submit(cb), "submit") || !ok(d, d.waitIdle(), "waitIdle")) return 1;
 
   std::vector<std::byte> texels;
-  if (!ok(d, readImage(d, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {kW, kH}, 4, texels), "readImage")) {
+  if (!ok(d, readImage(d, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, texels), "readImage")) {
     return 1;
   }
   std::string error;

@@ -74,14 +74,14 @@ int main(int argc, char** argv) {
 
   CommandPool pool;
   CommandBuffer cb;
-  if (device->createCommandPool(&pool) != Result::Success || device->allocateCommandBuffer(pool, &cb) != Result::Success) {
+  if (device->createCommandPool({}, &pool) != Result::Success || device->allocateCommandBuffers({pool, 1}, &cb) != Result::Success) {
     return fail(*device, "command buffer allocation");
   }
-  (void)cb.begin();
+  cb.begin();
   const ImageMemoryBarrier toAttachment[] = {
       {color, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}},
       {depth, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1}}};
-  (void)cb.pipelineBarrier(toAttachment);
+  cb.pipelineBarrier(toAttachment);
   RenderingInfo ri;
   ri.renderArea = {{0, 0}, {kW, kH}};
   RenderingAttachmentInfo ca;
@@ -93,25 +93,24 @@ int main(int argc, char** argv) {
   ri.depthAttachment.imageLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
   ri.depthAttachment.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   ri.depthAttachment.clearValue.depthStencil = {1.0f, 0};
-  (void)cb.beginRendering(ri);
-  (void)cb.setViewport({0, 0, float(kW), float(kH), 0, 1});
-  (void)cb.setScissor({{0, 0}, {kW, kH}});
-  (void)cb.bindPipeline(pipeline);
+  cb.beginRendering(ri);
+  cb.setViewport({0, 0, float(kW), float(kH), 0, 1});
+  cb.setScissor({{0, 0}, {kW, kH}});
+  cb.bindPipeline(pipeline);
   const VkDeviceSize offset = 0;
-  (void)cb.bindVertexBuffers(0, {&vb, 1}, {&offset, 1});
-  (void)cb.draw(6);
-  (void)cb.endRendering();
+  cb.bindVertexBuffers(0, {&vb, 1}, {&offset, 1});
+  cb.draw(6);
+  cb.endRendering();
   // end() reports the first recording error, if any call above failed.
   if (cb.end() != Result::Success) return fail(*device, "recording");
   Fence fence;
-  if (device->createFence(false, &fence) != Result::Success || device->getQueue().submit(cb, fence) != Result::Success ||
-      device->waitForFence(fence) != Result::Success) {
+  if (device->createFence({}, &fence) != Result::Success || device->getQueue().submit(cb, fence) != Result::Success ||
+      device->waitForFences(fence) != Result::Success) {
     return fail(*device, "submit");
   }
 
   std::vector<std::byte> texels;
-  if (readImage(*device, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {kW, kH}, 4,
-                texels) != Result::Success) {
+  if (readImage(*device, color, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, texels) != Result::Success) {
     return fail(*device, "readImage");
   }
   std::string error;
@@ -120,14 +119,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("triangle: wrote %s (%ux%u)\n", out.c_str(), kW, kH);
-  (void)device->destroyFence(fence);
-  (void)device->destroyCommandPool(pool);
-  (void)device->destroyPipeline(pipeline);
-  (void)device->destroyPipelineLayout(layout);
-  (void)device->destroyImageView(colorView);
-  (void)device->destroyImageView(depthView);
-  (void)device->destroyImage(color);
-  (void)device->destroyImage(depth);
-  (void)device->destroyBuffer(vb);
+  device->destroyFence(fence);
+  device->destroyCommandPool(pool);
+  device->destroyPipeline(pipeline);
+  device->destroyPipelineLayout(layout);
+  device->destroyImageView(colorView);
+  device->destroyImageView(depthView);
+  device->destroyImage(color);
+  device->destroyImage(depth);
+  device->destroyBuffer(vb);
   return 0;
 }

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <functional>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -271,10 +272,10 @@ class Interpreter {
       case 10: destroyFrom(setLayouts_, &Device::destroyDescriptorSetLayout, "destroyDescriptorSetLayout"); break;
       case 11: {
         DescriptorSet s;
-        if (check(d.allocateDescriptorSet(setLayouts_.pick(in_), &s), "allocateDescriptorSet") == Result::Success) sets_.add(s);
+        if (check(d.allocateDescriptorSets({{setLayouts_.pick(in_)}}, &s), "allocateDescriptorSets") == Result::Success) sets_.add(s);
         break;
       }
-      case 12: destroyFrom(sets_, &Device::freeDescriptorSet, "freeDescriptorSet"); break;
+      case 12: destroyFrom(sets_, &Device::freeDescriptorSets, "freeDescriptorSets"); break;
       case 13: {
         std::vector<WriteDescriptorSet> writes(in_.u8() % 3u);
         for (WriteDescriptorSet& w : writes) {
@@ -300,15 +301,16 @@ class Interpreter {
       case 17: destroyFrom(pipelines_, &Device::destroyPipeline, "destroyPipeline"); break;
       case 18: {
         CommandPool p;
-        if (check(d.createCommandPool(&p), "createCommandPool") == Result::Success) pools_.add(p);
+        if (check(d.createCommandPool({}, &p), "createCommandPool") == Result::Success) pools_.add(p);
         break;
       }
       case 19: destroyFrom(pools_, &Device::destroyCommandPool, "destroyCommandPool"); break;
       case 20: {
         CommandBuffer cb;
-        if (check(d.allocateCommandBuffer(pools_.pick(in_), &cb), "allocateCommandBuffer") == Result::Success &&
-            cbs_.size() < 8) {
+        const CommandPool pool = pools_.pick(in_);
+        if (check(d.allocateCommandBuffers({pool, 1}, &cb), "allocateCommandBuffers") == Result::Success && cbs_.size() < 8) {
           cbs_.push_back(cb);
+          cbPools_.push_back(pool);
         }
         break;
       }
@@ -316,8 +318,11 @@ class Interpreter {
         if (cbs_.empty()) break;
         const size_t i = in_.u8() % cbs_.size();
         const CommandBuffer copy = cbs_[i];
-        if (check(d.freeCommandBuffer(cbs_[i]), "freeCommandBuffer") == Result::Success) {
+        // Now and then from another pool than its own: refused, and nothing freed.
+        const CommandPool pool = in_.u8() < 32 ? pools_.pick(in_) : cbPools_[i];
+        if (check(d.freeCommandBuffers(pool, cbs_[i]), "freeCommandBuffers") == Result::Success) {
           cbs_.erase(cbs_.begin() + static_cast<std::ptrdiff_t>(i));
+          cbPools_.erase(cbPools_.begin() + static_cast<std::ptrdiff_t>(i));
           if (deadCbs_.size() < 8) deadCbs_.push_back(copy);
         }
         break;
@@ -481,17 +486,17 @@ class Interpreter {
       }
       case 44: {
         Fence f;
-        if (check(d.createFence(in_.flag(), &f), "createFence") == Result::Success) fences_.add(f);
+        if (check(d.createFence({in_.flag() ? VkFenceCreateFlags{VK_FENCE_CREATE_SIGNALED_BIT} : VkFenceCreateFlags{0}}, &f), "createFence") == Result::Success) fences_.add(f);
         break;
       }
       case 45: {
         const Fence f = fences_.pick(in_);
         switch (in_.u8() % 5) {
           case 0: if (check(d.destroyFence(f), "destroyFence") == Result::Success) fences_.destroyed(f); break;
-          case 1: check(d.resetFence(f), "resetFence"); break;
+          case 1: check(d.resetFences(f), "resetFences"); break;
           case 2: check(d.getFenceStatus(f), "getFenceStatus"); break;
-          case 3: check(d.waitForFence(f, 0), "waitForFence(0)"); break;
-          default: check(d.waitForFence(f), "waitForFence"); break;
+          case 3: check(d.waitForFences(f, true, 0), "waitForFences(0)"); break;
+          default: check(d.waitForFences(f), "waitForFences"); break;
         }
         break;
       }
@@ -501,10 +506,10 @@ class Interpreter {
   }
 
   // Destroys a handle picked from `pool` (live, destroyed, null or made up).
-  template <class H>
-  void destroyFrom(Pool<H>& pool, Result (Device::*destroy)(H), const char* name) {
+  template <class H, class Destroy>
+  void destroyFrom(Pool<H>& pool, Destroy destroy, const char* name) {
     const H h = pool.pick(in_);
-    if (check(((*device_).*destroy)(h), name) == Result::Success) pool.destroyed(h);
+    if (check(std::invoke(destroy, *device_, h), name) == Result::Success) pool.destroyed(h);
   }
 
   void writeBuffer() {
@@ -729,12 +734,15 @@ class Interpreter {
 
     if (pools_.live.empty()) {
       CommandPool p;
-      if (check(d.createCommandPool(&p), "createCommandPool(frame)") != Result::Success) return;
+      if (check(d.createCommandPool({}, &p), "createCommandPool(frame)") != Result::Success) return;
       pools_.add(p);
     }
     CommandBuffer cb;
-    if (check(d.allocateCommandBuffer(pools_.live.front(), &cb), "allocateCommandBuffer(frame)") != Result::Success) return;
-    if (cbs_.size() < 8) cbs_.push_back(cb);
+    if (check(d.allocateCommandBuffers({pools_.live.front(), 1}, &cb), "allocateCommandBuffers(frame)") != Result::Success) return;
+    if (cbs_.size() < 8) {
+      cbs_.push_back(cb);
+      cbPools_.push_back(pools_.live.front());
+    }
 
     std::vector<ImageMemoryBarrier> toAttachment = {
         {color, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}}};
@@ -798,20 +806,20 @@ class Interpreter {
   void finish() {
     Device& d = *device_;
     if (d.waitIdle() != Result::Success) return fail("waitIdle after the stream failed");
-    for (CommandBuffer& cb : cbs_) {  // those of destroyed pools are gone already
-      if (d.freeCommandBuffer(cb) != Result::Success && d.lastError().id != ValidationId::InvalidHandle) {
-        return fail("freeCommandBuffer after waitIdle: " + d.lastError().message);
+    for (size_t i = 0; i < cbs_.size(); ++i) {  // those of destroyed pools are gone already
+      if (d.freeCommandBuffers(cbPools_[i], cbs_[i]) != Result::Success && d.lastError().id != ValidationId::InvalidHandle) {
+        return fail("freeCommandBuffers after waitIdle: " + d.lastError().message);
       }
     }
     auto destroyAll = [&](auto& pool, auto destroy, const char* what) {
       for (const auto& h : pool.live) {
-        if ((d.*destroy)(h) != Result::Success) fail(std::string(what) + " after waitIdle: " + d.lastError().message);
+        if (std::invoke(destroy, d, h) != Result::Success) fail(std::string(what) + " after waitIdle: " + d.lastError().message);
       }
       pool.live.clear();
     };
     destroyAll(pipelines_, &Device::destroyPipeline, "destroyPipeline");
     destroyAll(pipelineLayouts_, &Device::destroyPipelineLayout, "destroyPipelineLayout");
-    destroyAll(sets_, &Device::freeDescriptorSet, "freeDescriptorSet");
+    destroyAll(sets_, &Device::freeDescriptorSets, "freeDescriptorSets");
     destroyAll(setLayouts_, &Device::destroyDescriptorSetLayout, "destroyDescriptorSetLayout");
     destroyAll(views_, &Device::destroyImageView, "destroyImageView");
     destroyAll(images_, &Device::destroyImage, "destroyImage");
@@ -830,7 +838,7 @@ class Interpreter {
     }
     CommandPool pool;
     CommandBuffer cb;
-    if (d.createCommandPool(&pool) != Result::Success || d.allocateCommandBuffer(pool, &cb) != Result::Success) {
+    if (d.createCommandPool({}, &pool) != Result::Success || d.allocateCommandBuffers({pool, 1}, &cb) != Result::Success) {
       return fail("command buffer after the stream: " + d.lastError().message);
     }
     VkClearColorValue c{};
@@ -845,7 +853,7 @@ class Interpreter {
       return fail("clear after the stream: " + d.lastError().message);
     }
     std::vector<std::byte> texels;
-    if (readImage(d, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {4, 4}, 4, texels) != Result::Success) {
+    if (readImage(d, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, texels) != Result::Success) {
       return fail("readImage after the stream: " + d.lastError().message);
     }
     for (size_t i = 0; i < texels.size(); i += 4) {
@@ -853,7 +861,7 @@ class Interpreter {
         return fail("the clear after the stream read back wrong texels");
       }
     }
-    if (d.freeCommandBuffer(cb) != Result::Success || d.destroyCommandPool(pool) != Result::Success ||
+    if (d.freeCommandBuffers(pool, cb) != Result::Success || d.destroyCommandPool(pool) != Result::Success ||
         d.destroyImage(im) != Result::Success || d.memoryInUse() != 0) {
       return fail("cleaning up after the final clear: " + d.lastError().message);
     }
@@ -876,6 +884,7 @@ class Interpreter {
   Pool<CommandPool> pools_;
   Pool<Fence> fences_;
   std::vector<CommandBuffer> cbs_;
+  std::vector<CommandPool> cbPools_;  // the pool each of cbs_ came from
   std::vector<CommandBuffer> deadCbs_;
   CommandBuffer nullCb_;
 };

@@ -56,7 +56,8 @@ softvk_add_test(icd_tests SOURCES
   icd/render_test.cpp
   icd/resources_test.cpp
   icd/command_stream_test.cpp
-  icd/load_test.cpp)
+  icd/load_test.cpp
+  icd/api_shape_test.cpp)
 target_link_libraries(icd_tests PRIVATE softvk_command_stream)
 target_compile_definitions(icd_tests PRIVATE SOFTVK_FUZZ_REGRESSIONS="${CMAKE_CURRENT_SOURCE_DIR}/fuzz-regressions")
 

@@ -119,7 +119,7 @@ uint32_t copyTexelBytes(const FormatInfo& f, VkImageAspectFlags aspect) {
 
 // -------------------------------------------------------- pools and buffers --
 
-Result Device::createCommandPool(CommandPool* pool) {
+Result Device::createCommandPool(const CommandPoolCreateInfo&, CommandPool* pool) {
   if (pool == nullptr) return core_->fail(ValidationId::NullPointer, "createCommandPool", "pool");
   std::lock_guard lock(core_->mutex);
   *pool = core_->commandPools.add(std::make_unique<detail::CommandPoolObject>());
@@ -142,29 +142,41 @@ Result Device::destroyCommandPool(CommandPool pool) {
   return Result::Success;
 }
 
-Result Device::allocateCommandBuffer(CommandPool pool, CommandBuffer* commandBuffer) {
-  if (commandBuffer == nullptr) return core_->fail(ValidationId::NullPointer, "allocateCommandBuffer", "commandBuffer");
+Result Device::allocateCommandBuffers(const CommandBufferAllocateInfo& info, CommandBuffer* commandBuffers) {
+  constexpr std::string_view fn = "allocateCommandBuffers";
+  if (commandBuffers == nullptr && info.commandBufferCount != 0) return core_->fail(ValidationId::NullPointer, fn, "commandBuffers");
   std::lock_guard lock(core_->mutex);
-  detail::CommandPoolObject* p = core_->commandPools.get(pool);
-  if (p == nullptr) return core_->fail(ValidationId::InvalidHandle, "allocateCommandBuffer", "pool");
-  auto obj = std::make_unique<detail::CommandBufferObject>();
-  obj->pool = pool;
-  const CommandBufferHandle h = core_->commandBuffers.add(std::move(obj));
-  p->buffers.push_back(h);
-  *commandBuffer = CommandBuffer(core_, h);
+  detail::CommandPoolObject* p = core_->commandPools.get(info.commandPool);
+  if (p == nullptr) return core_->fail(ValidationId::InvalidHandle, fn, "commandPool");
+  for (uint32_t i = 0; i < info.commandBufferCount; ++i) {
+    auto obj = std::make_unique<detail::CommandBufferObject>();
+    obj->pool = info.commandPool;
+    const CommandBufferHandle h = core_->commandBuffers.add(std::move(obj));
+    p->buffers.push_back(h);
+    commandBuffers[i] = CommandBuffer(core_, h);
+  }
   return Result::Success;
 }
 
-Result Device::freeCommandBuffer(CommandBuffer& commandBuffer) {
+Result Device::freeCommandBuffers(CommandPool pool, ArrayProxy<const CommandBuffer> commandBuffers) {
+  constexpr std::string_view fn = "freeCommandBuffers";
   std::lock_guard lock(core_->mutex);
-  detail::CommandBufferObject* cb = core_->commandBuffers.get(commandBuffer.handle());
-  if (cb == nullptr || commandBuffer.core_ != core_) {
-    return core_->fail(ValidationId::InvalidHandle, "freeCommandBuffer", "commandBuffer");
+  detail::CommandPoolObject* p = core_->commandPools.get(pool);
+  if (p == nullptr) return core_->fail(ValidationId::InvalidHandle, fn, "commandPool");
+  for (size_t i = 0; i < commandBuffers.size(); ++i) {
+    const CommandBuffer& c = commandBuffers[i];
+    if (!c) continue;
+    const std::string which = "commandBuffers[" + std::to_string(i) + "]";
+    const detail::CommandBufferObject* cb = c.core_ == core_ ? core_->commandBuffers.get(c.handle()) : nullptr;
+    if (cb == nullptr) return core_->fail(ValidationId::InvalidHandle, fn, which);
+    if (cb->pool != pool) return core_->fail(ValidationId::InvalidHandle, fn, which + ": allocated from another pool");
+    if (cb->state == CommandBufferState::Pending) return core_->fail(ValidationId::ObjectInUse, fn, which + " is pending");
   }
-  if (cb->state == CommandBufferState::Pending) return core_->fail(ValidationId::ObjectInUse, "freeCommandBuffer", "");
-  if (detail::CommandPoolObject* p = core_->commandPools.get(cb->pool)) std::erase(p->buffers, commandBuffer.handle());
-  core_->commandBuffers.remove(commandBuffer.handle());
-  commandBuffer = CommandBuffer();
+  for (const CommandBuffer& c : commandBuffers) {
+    if (!c || core_->commandBuffers.get(c.handle()) == nullptr) continue;  // listed twice
+    std::erase(p->buffers, c.handle());
+    core_->commandBuffers.remove(c.handle());
+  }
   return Result::Success;
 }
 

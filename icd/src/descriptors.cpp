@@ -35,24 +35,37 @@ Result Device::destroyDescriptorSetLayout(DescriptorSetLayout layout) {
   return Result::Success;
 }
 
-Result Device::allocateDescriptorSet(DescriptorSetLayout layout, DescriptorSet* set) {
-  if (set == nullptr) return core_->fail(ValidationId::NullPointer, "allocateDescriptorSet", "set");
+Result Device::allocateDescriptorSets(const DescriptorSetAllocateInfo& info, DescriptorSet* sets) {
+  constexpr std::string_view fn = "allocateDescriptorSets";
+  if (sets == nullptr && !info.setLayouts.empty()) return core_->fail(ValidationId::NullPointer, fn, "sets");
   std::lock_guard lock(core_->mutex);
-  const auto* l = core_->setLayouts.get(layout);
-  if (l == nullptr) return core_->fail(ValidationId::InvalidHandle, "allocateDescriptorSet", "layout");
-  auto obj = std::make_unique<detail::DescriptorSetObject>();
-  obj->layout = layout;
-  obj->layoutInfo = *l;
-  *set = core_->descriptorSets.add(std::move(obj));
+  for (size_t i = 0; i < info.setLayouts.size(); ++i) {
+    if (core_->setLayouts.get(info.setLayouts[i]) == nullptr) {
+      return core_->fail(ValidationId::InvalidHandle, fn, "setLayouts[" + std::to_string(i) + "]");
+    }
+  }
+  for (size_t i = 0; i < info.setLayouts.size(); ++i) {
+    auto obj = std::make_unique<detail::DescriptorSetObject>();
+    obj->layout = info.setLayouts[i];
+    obj->layoutInfo = *core_->setLayouts.get(info.setLayouts[i]);
+    sets[i] = core_->descriptorSets.add(std::move(obj));
+  }
   return Result::Success;
 }
 
-Result Device::freeDescriptorSet(DescriptorSet set) {
+Result Device::freeDescriptorSets(ArrayProxy<const DescriptorSet> sets) {
+  constexpr std::string_view fn = "freeDescriptorSets";
   std::lock_guard lock(core_->mutex);
-  const detail::DescriptorSetObject* s = core_->descriptorSets.get(set);
-  if (s == nullptr) return core_->fail(ValidationId::InvalidHandle, "freeDescriptorSet", "set");
-  if (s->pendingUses != 0) return core_->fail(ValidationId::ObjectInUse, "freeDescriptorSet", "set");
-  core_->descriptorSets.remove(set);
+  for (size_t i = 0; i < sets.size(); ++i) {
+    if (!sets[i]) continue;
+    const detail::DescriptorSetObject* s = core_->descriptorSets.get(sets[i]);
+    const std::string which = "sets[" + std::to_string(i) + "]";
+    if (s == nullptr) return core_->fail(ValidationId::InvalidHandle, fn, which);
+    if (s->pendingUses != 0) return core_->fail(ValidationId::ObjectInUse, fn, which);
+  }
+  for (DescriptorSet set : sets) {
+    if (set) core_->descriptorSets.remove(set);
+  }
   return Result::Success;
 }
 

@@ -217,10 +217,10 @@ bool Device::isFormatSupported(VkFormat format, VkFormatFeatureFlags features) c
 
 // ----------------------------------------------------------------- fences --
 
-Result Device::createFence(bool signaled, Fence* fence) {
+Result Device::createFence(const FenceCreateInfo& info, Fence* fence) {
   if (fence == nullptr) return core_->fail(ValidationId::NullPointer, "createFence", "fence");
   auto obj = std::make_unique<detail::FenceObject>();
-  obj->signaled = signaled;
+  obj->signaled = (info.flags & VK_FENCE_CREATE_SIGNALED_BIT) != 0;
   std::lock_guard lock(core_->mutex);
   *fence = core_->fences.add(std::move(obj));
   return Result::Success;
@@ -236,12 +236,15 @@ Result Device::destroyFence(Fence fence) {
   return Result::Success;
 }
 
-Result Device::resetFence(Fence fence) {
+Result Device::resetFences(ArrayProxy<const Fence> fences) {
   std::lock_guard lock(core_->mutex);
-  detail::FenceObject* f = core_->fences.get(fence);
-  if (f == nullptr) return core_->fail(ValidationId::InvalidHandle, "resetFence", "fence");
-  if (f->pendingSubmissions != 0) return core_->fail(ValidationId::FenceResetPending, "resetFence", "");
-  f->signaled = false;
+  for (size_t i = 0; i < fences.size(); ++i) {
+    const detail::FenceObject* f = core_->fences.get(fences[i]);
+    const std::string which = "fences[" + std::to_string(i) + "]";
+    if (f == nullptr) return core_->fail(ValidationId::InvalidHandle, "resetFences", which);
+    if (f->pendingSubmissions != 0) return core_->fail(ValidationId::FenceResetPending, "resetFences", which);
+  }
+  for (Fence fence : fences) core_->fences.get(fence)->signaled = false;
   return Result::Success;
 }
 
@@ -252,25 +255,40 @@ Result Device::getFenceStatus(Fence fence) const {
   return f->signaled ? Result::Success : Result::NotReady;
 }
 
-Result Device::waitForFence(Fence fence, uint64_t timeoutNs) {
+Result Device::waitForFences(ArrayProxy<const Fence> fences, bool waitAll, uint64_t timeoutNs) {
+  constexpr std::string_view fn = "waitForFences";
   std::unique_lock lock(core_->mutex);
-  const detail::FenceObject* f = core_->fences.get(fence);
-  if (f == nullptr) return core_->fail(ValidationId::InvalidHandle, "waitForFence", "fence");
-  auto ready = [&] {
-    const detail::FenceObject* g = core_->fences.get(fence);
-    return g == nullptr || g->signaled;
-  };
-  if (!f->signaled && f->pendingSubmissions == 0) {
-    // Nothing will ever signal it: waiting would hang. Report a timeout at once.
-    if (timeoutNs == 0) return Result::Timeout;
-    return core_->fail(ValidationId::FenceNeverSignaled, "waitForFence", "", Result::Timeout);
+  if (fences.empty()) return core_->fail(ValidationId::FenceNeverSignaled, fn, "no fences");
+  bool anyCanSignal = false, allCanSignal = true;
+  for (size_t i = 0; i < fences.size(); ++i) {
+    const detail::FenceObject* f = core_->fences.get(fences[i]);
+    if (f == nullptr) return core_->fail(ValidationId::InvalidHandle, fn, "fences[" + std::to_string(i) + "]");
+    const bool canSignal = f->signaled || f->pendingSubmissions != 0;
+    anyCanSignal = anyCanSignal || canSignal;
+    allCanSignal = allCanSignal && canSignal;
   }
+  // A fence nothing will ever signal would make the wait hang: report a
+  // timeout at once (an error unless the caller only polls).
+  if (waitAll ? !allCanSignal : !anyCanSignal) {
+    if (timeoutNs == 0) return Result::Timeout;
+    return core_->fail(ValidationId::FenceNeverSignaled, fn, "", Result::Timeout);
+  }
+  auto ready = [&] {
+    bool all = true, any = false;
+    for (Fence fence : fences) {
+      const detail::FenceObject* g = core_->fences.get(fence);
+      const bool done = g == nullptr || g->signaled;
+      all = all && done;
+      any = any || done;
+    }
+    return waitAll ? all : any;
+  };
   if (timeoutNs == UINT64_MAX) {
     core_->queueDone.wait(lock, ready);
   } else if (!core_->queueDone.wait_for(lock, std::chrono::nanoseconds(std::min<uint64_t>(timeoutNs, INT64_MAX)), ready)) {
     return Result::Timeout;
   }
-  return core_->deviceLost ? core_->lost("waitForFence") : Result::Success;
+  return core_->deviceLost ? core_->lost(fn) : Result::Success;
 }
 
 Result Device::waitIdle() { return core_->waitIdle(); }

@@ -1,6 +1,9 @@
 #include "softvk/readback.hpp"
 
+#include <algorithm>
 #include <cstring>
+
+#include "softvk/pipeline/format.hpp"
 
 namespace softvk {
 namespace {
@@ -9,19 +12,29 @@ namespace {
 template <class F>
 Result submitAndWait(Device& device, F record) {
   CommandPool pool;
-  if (Result r = device.createCommandPool(&pool); r != Result::Success) return r;
+  if (Result r = device.createCommandPool({}, &pool); r != Result::Success) return r;
   CommandBuffer cb;
-  Result r = device.allocateCommandBuffer(pool, &cb);
+  Result r = device.allocateCommandBuffers({pool, 1}, &cb);
   Fence fence;
-  if (r == Result::Success) r = device.createFence(false, &fence);
+  if (r == Result::Success) r = device.createFence({}, &fence);
   if (r == Result::Success) r = cb.begin(true);
   if (r == Result::Success) r = record(cb);
   if (r == Result::Success) r = cb.end();
   if (r == Result::Success) r = device.getQueue().submit(cb, fence);
-  if (r == Result::Success) r = device.waitForFence(fence);
-  if (fence) (void)device.destroyFence(fence);
-  (void)device.destroyCommandPool(pool);
+  if (r == Result::Success) r = device.waitForFences(fence);
+  device.destroyFence(fence);
+  device.destroyCommandPool(pool);
   return r;
+}
+
+// The extent of the subresource's level and the bytes per texel of its
+// aspect in a buffer (Vulkan's copy sizes: a stencil texel is one byte).
+Result levelOf(Device& device, Image image, const VkImageSubresource& sub, VkExtent2D& extent, uint32_t& texelBytes) {
+  ImageCreateInfo info;
+  if (Result r = device.getImageCreateInfo(image, &info); r != Result::Success) return r;
+  extent = {std::max(1u, info.extent.width >> std::min(sub.mipLevel, 31u)), std::max(1u, info.extent.height >> std::min(sub.mipLevel, 31u))};
+  texelBytes = sub.aspectMask == VK_IMAGE_ASPECT_STENCIL_BIT ? 1 : formatInfo(info.format).texelBytes;
+  return Result::Success;
 }
 
 }  // namespace
@@ -34,8 +47,12 @@ Result createBufferWithData(Device& device, std::span<const std::byte> data, VkB
   return device.unmapBuffer(*buffer);
 }
 
-Result readImage(Device& device, Image image, VkImageLayout layout, VkImageAspectFlags aspect, uint32_t level,
-                 uint32_t layer, VkExtent2D extent, uint32_t texelBytes, std::vector<std::byte>& out) {
+Result readImage(Device& device, Image image, VkImageLayout layout, const VkImageSubresource& subresource,
+                 std::vector<std::byte>& out) {
+  const auto [aspect, level, layer] = subresource;
+  VkExtent2D extent;
+  uint32_t texelBytes;
+  if (Result r = levelOf(device, image, subresource, extent, texelBytes); r != Result::Success) return r;
   const VkDeviceSize size = VkDeviceSize{extent.width} * extent.height * texelBytes;
   Buffer staging;
   if (Result r = device.createBuffer({size, VK_BUFFER_USAGE_TRANSFER_DST_BIT}, &staging); r != Result::Success) return r;
@@ -60,26 +77,31 @@ Result readImage(Device& device, Image image, VkImageLayout layout, VkImageAspec
       r = device.unmapBuffer(staging);
     }
   }
-  (void)device.destroyBuffer(staging);
+  device.destroyBuffer(staging);
   return r;
 }
 
-Result writeImage(Device& device, Image image, VkImageLayout oldLayout, VkImageLayout newLayout, uint32_t level,
-                  uint32_t layer, VkExtent2D extent, std::span<const std::byte> texels) {
+Result writeImage(Device& device, Image image, VkImageLayout oldLayout, VkImageLayout newLayout,
+                  const VkImageSubresource& subresource, std::span<const std::byte> texels) {
+  const uint32_t level = subresource.mipLevel, layer = subresource.arrayLayer;
+  VkExtent2D extent;
+  uint32_t texelBytes;
+  if (Result r = levelOf(device, image, subresource, extent, texelBytes); r != Result::Success) return r;
+  if (texels.size() != size_t{extent.width} * extent.height * texelBytes) return Result::ErrorValidation;
   Buffer staging;
   if (Result r = createBufferWithData(device, texels, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, &staging); r != Result::Success) return r;
-  const VkImageSubresourceRange range{VK_IMAGE_ASPECT_COLOR_BIT, level, 1, layer, 1};
+  const VkImageSubresourceRange range{subresource.aspectMask, level, 1, layer, 1};
   Result r = submitAndWait(device, [&](CommandBuffer& cb) {
     ImageMemoryBarrier toDst{image, oldLayout, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, range};
     if (Result e = cb.pipelineBarrier({&toDst, 1}); e != Result::Success) return e;
     VkBufferImageCopy copy{};
-    copy.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, level, layer, 1};
+    copy.imageSubresource = {subresource.aspectMask, level, layer, 1};
     copy.imageExtent = {extent.width, extent.height, 1};
     if (Result e = cb.copyBufferToImage(staging, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {&copy, 1}); e != Result::Success) return e;
     ImageMemoryBarrier toNew{image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, newLayout, range};
     return cb.pipelineBarrier({&toNew, 1});
   });
-  (void)device.destroyBuffer(staging);
+  device.destroyBuffer(staging);
   return r;
 }
 

@@ -148,6 +148,15 @@ Result Device::createImage(const ImageCreateInfo& info, Image* image) {
   return Result::Success;
 }
 
+Result Device::getImageCreateInfo(Image image, ImageCreateInfo* info) const {
+  if (info == nullptr) return core_->fail(ValidationId::NullPointer, "getImageCreateInfo", "info");
+  std::lock_guard lock(core_->mutex);
+  const detail::ImageObject* im = core_->images.get(image);
+  if (im == nullptr) return core_->fail(ValidationId::InvalidHandle, "getImageCreateInfo", "image");
+  *info = im->info;
+  return Result::Success;
+}
+
 Result Device::destroyImage(Image image) {
   if (!image) return Result::Success;  // destroying a null handle does nothing, as in Vulkan
   std::unique_ptr<detail::ImageObject> dead;

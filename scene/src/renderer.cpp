@@ -59,22 +59,22 @@ class Executor {
     createPipelines();
     record(options.timedFramesStoreDepth);
     Fence fence;
-    check(d, d.createFence(false, &fence), "createFence");
+    check(d, d.createFence({}, &fence), "createFence");
     out.frameMs.reserve(std::max(frames, 1u));
     const uint32_t total = warmupFrames + std::max(frames, 1u);
     for (uint32_t f = 0; f < total; ++f) {
       if (f == warmupFrames && options.timedFramesBegin) options.timedFramesBegin();
       const auto t0 = std::chrono::steady_clock::now();
       check(d, d.getQueue().submit(timedCb_, fence), "submit");
-      check(d, d.waitForFence(fence), "waitForFence");
+      check(d, d.waitForFences(fence), "waitForFences");
       out.renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
       if (f >= warmupFrames) out.frameMs.push_back(out.renderMs);
-      check(d, d.resetFence(fence), "resetFence");
+      check(d, d.resetFences(fence), "resetFences");
     }
     if (options.timedFramesEnd) options.timedFramesEnd();
     if (!options.timedFramesStoreDepth) {  // the frame once more, storing its depth and stencil for the output
       check(d, d.getQueue().submit(cb_, fence), "submit");
-      check(d, d.waitForFence(fence), "waitForFence");
+      check(d, d.waitForFences(fence), "waitForFences");
     }
     check(d, d.destroyFence(fence), "destroyFence");
     const ImageSettings& im = plan_.image;
@@ -82,16 +82,13 @@ class Executor {
     out.height = im.height;
     out.format = im.format;
     out.triangles = plan_.triangles;
-    check(d, readImage(d, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0,
-                       {im.width, im.height}, formatInfo(im.format).texelBytes, out.color), "readImage(colour)");
+    check(d, readImage(d, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, out.color), "readImage(colour)");
     std::vector<std::byte> depth;
-    check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0,
-                       {im.width, im.height}, 4, depth), "readImage(depth)");
+    check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0}, depth), "readImage(depth)");
     out.depth = depthAsFloat(plan_.depthFormat, depth);
     if (formatInfo(plan_.depthFormat).hasStencil) {
       std::vector<std::byte> stencil;
-      check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0,
-                         {im.width, im.height}, 1, stencil), "readImage(stencil)");
+      check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0}, stencil), "readImage(stencil)");
       out.stencil.resize(stencil.size());
       std::memcpy(out.stencil.data(), stencil.data(), stencil.size());
     }
@@ -134,8 +131,8 @@ class Executor {
     Device& d = *device_;
     CommandPool pool;
     CommandBuffer cb;
-    check(d, d.createCommandPool(&pool), "pool");
-    check(d, d.allocateCommandBuffer(pool, &cb), "command buffer");
+    check(d, d.createCommandPool({}, &pool), "pool");
+    check(d, d.allocateCommandBuffers({pool, 1}, &cb), "command buffer");
     check(d, cb.begin(true), "begin");
     const VkImageSubresourceRange range{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
     ImageMemoryBarrier b0{image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, range};
@@ -157,8 +154,7 @@ class Executor {
     check(d, d.createImage({img.format, {img.width, img.height}, levels, 1,
                             VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT}, &image), "texture image");
     for (uint32_t l = 0; l < levels; ++l) {
-      const uint32_t w = std::max(1u, img.width >> l), h = std::max(1u, img.height >> l);
-      check(d, writeImage(d, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, l, 0, {w, h}, img.levels[l]),
+      check(d, writeImage(d, image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, l, 0}, img.levels[l]),
             "texture upload");
     }
     ImageView view;
@@ -188,7 +184,7 @@ class Executor {
       }
       check(d, createBufferWithData(d, std::as_bytes(std::span(&o.uniforms, 1)), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &g.uniforms),
             "object uniforms");
-      check(d, d.allocateDescriptorSet(objectLayout_, &g.set), "object set");
+      check(d, d.allocateDescriptorSets({{objectLayout_}}, &g.set), "object set");
       std::vector<WriteDescriptorSet> writes(3);
       writes[0].dstSet = g.set;
       writes[0].bufferInfo = {g.uniforms, 0, VK_WHOLE_SIZE};
@@ -225,7 +221,7 @@ class Executor {
     check(d, createBufferWithData(d, std::as_bytes(std::span(&plan_.frame, 1)), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, &frameBuffer_),
           "frame uniforms");
     for (DescriptorSet* set : {&frameSet_, &shadowPassSet_}) {
-      check(d, d.allocateDescriptorSet(frameLayout_, set), "frame set");
+      check(d, d.allocateDescriptorSets({{frameLayout_}}, set), "frame set");
       std::vector<WriteDescriptorSet> writes(1 + shaders::kMaxLights);
       writes[0].dstSet = *set;
       writes[0].bufferInfo = {frameBuffer_, 0, VK_WHOLE_SIZE};
@@ -320,7 +316,7 @@ class Executor {
     check(d, d.createImageView({color_}, &colorView), "colour view");
     check(d, d.createImageView({depth_}, &depthView), "depth view");
     CommandPool pool;
-    check(d, d.createCommandPool(&pool), "pool");
+    check(d, d.createCommandPool({}, &pool), "pool");
     if (!timedStoreDepth) {
       recordFrame(pool, colorView, depthView, false);
       timedCb_ = cb_;
@@ -333,7 +329,7 @@ class Executor {
   void recordFrame(CommandPool pool, ImageView colorView, ImageView depthView, bool storeDepth) {
     Device& d = *device_;
     const bool stencil = formatInfo(plan_.depthFormat).hasStencil;
-    check(d, d.allocateCommandBuffer(pool, &cb_), "command buffer");
+    check(d, d.allocateCommandBuffers({pool, 1}, &cb_), "command buffer");
     check(d, cb_.begin(), "begin");
     const VkImageSubresourceRange depthRange{VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
     const VkImageSubresourceRange mainDepthRange{

@@ -24,8 +24,8 @@ class Misuse : public ::testing::Test {
     for (auto [x, y] : {std::pair{0.0f, 0.0f}, {0.0f, 16.0f}, {16.0f, 0.0f}}) v.push_back(pixelVertex(x, y, 16, 16));
     vb_ = h_.buffer(v);
     pipeline_ = h_.pipeline<ClipSpaceColorVS<>, ColorFS>(withColorVertexInput(h_.pipelineInfo(t_)));
-    h_.check(d().createCommandPool(&pool_), "pool");
-    h_.check(d().allocateCommandBuffer(pool_, &cb_), "cb");
+    h_.check(d().createCommandPool({}, &pool_), "pool");
+    h_.check(d().allocateCommandBuffers({pool_, 1}, &cb_), "cb");
   }
 
   Device& d() { return h_.device(); }
@@ -102,9 +102,9 @@ TEST_F(Misuse, LifecycleStates) {
   ASSERT_EQ(cb_.end(), Result::Success);
   EXPECT_EQ(cb_.state(), CommandBufferState::Executable);
   Fence f;
-  ASSERT_EQ(d().createFence(false, &f), Result::Success);
+  ASSERT_EQ(d().createFence({}, &f), Result::Success);
   ASSERT_EQ(d().getQueue().submit(cb_, f), Result::Success);
-  ASSERT_EQ(d().waitForFence(f), Result::Success);
+  ASSERT_EQ(d().waitForFences(f), Result::Success);
   EXPECT_EQ(cb_.state(), CommandBufferState::Executable);  // reusable
   EXPECT_EQ(d().getFenceStatus(f), Result::Success);
   ASSERT_EQ(cb_.reset(), Result::Success);
@@ -219,7 +219,7 @@ TEST_F(Misuse, UseAfterDestroyAndDoubleDestroy) {
   EXPECT_EQ(d().destroyFence({}), Result::Success);
   expectError(d().destroyBuffer(b), ValidationId::InvalidHandle, "destroyBuffer");
   Fence f;
-  ASSERT_EQ(d().createFence(false, &f), Result::Success);
+  ASSERT_EQ(d().createFence({}, &f), Result::Success);
   ASSERT_EQ(d().destroyFence(f), Result::Success);
   expectError(d().destroyFence(f), ValidationId::InvalidHandle, "destroyFence");
 }
@@ -254,28 +254,28 @@ TEST_F(Misuse, PendingWorkIsProtected) {
   ASSERT_EQ(cb_.endRendering(), Result::Success);
   ASSERT_EQ(cb_.end(), Result::Success);
   Fence f;
-  ASSERT_EQ(d().createFence(false, &f), Result::Success);
+  ASSERT_EQ(d().createFence({}, &f), Result::Success);
   ASSERT_EQ(d().getQueue().submit(cb_, f), Result::Success);
   EXPECT_EQ(cb_.state(), CommandBufferState::Pending);
-  EXPECT_EQ(d().waitForFence(f, 0), Result::Timeout);
+  EXPECT_EQ(d().waitForFences(f, true, 0), Result::Timeout);
   EXPECT_EQ(d().getFenceStatus(f), Result::NotReady);
   expectError(d().destroyBuffer(vb_), ValidationId::ObjectInUse, "destroyBuffer");
   expectError(d().destroyPipeline(blocking), ValidationId::ObjectInUse, "destroyPipeline");
   expectError(d().destroyImage(t_.color[0]), ValidationId::ObjectInUse, "destroyImage");
   expectError(d().destroyImageView(t_.colorViews[0]), ValidationId::ObjectInUse, "destroyImageView");
   expectError(d().destroyCommandPool(pool_), ValidationId::ObjectInUse, "destroyCommandPool");
-  expectError(d().freeCommandBuffer(cb_), ValidationId::ObjectInUse, "freeCommandBuffer");
+  expectError(d().freeCommandBuffers(pool_, cb_), ValidationId::ObjectInUse, "freeCommandBuffers");
   expectError(d().destroyFence(f), ValidationId::ObjectInUse, "destroyFence");
-  expectError(d().resetFence(f), ValidationId::FenceResetPending, "resetFence");
+  expectError(d().resetFences(f), ValidationId::FenceResetPending, "resetFences");
   expectError(cb_.reset(), ValidationId::CommandBufferPending, "reset");
   expectError(cb_.begin(), ValidationId::CommandBufferNotInitial, "begin");
   expectError(d().getQueue().submit(cb_), ValidationId::SubmitAlreadyPending, "submit");
   release = true;
-  ASSERT_EQ(d().waitForFence(f), Result::Success);
+  ASSERT_EQ(d().waitForFences(f), Result::Success);
   EXPECT_EQ(cb_.state(), CommandBufferState::Executable);
   EXPECT_EQ(d().destroyPipeline(blocking), Result::Success);
   // The recorded buffer now refers to a destroyed pipeline.
-  ASSERT_EQ(d().resetFence(f), Result::Success);
+  ASSERT_EQ(d().resetFences(f), Result::Success);
   expectError(d().getQueue().submit(cb_, f), ValidationId::SubmitStaleReference, "submit");
   EXPECT_NE(d().lastError().message.find("pipeline"), std::string::npos);
   EXPECT_EQ(d().destroyFence(f), Result::Success);
@@ -288,15 +288,15 @@ TEST_F(Misuse, SubmittingAPendingBufferTwiceAndFenceRules) {
   const CommandBuffer twice[2] = {cb_, cb_};
   expectError(d().getQueue().submit(twice), ValidationId::SubmitAlreadyPending, "submit");
   Fence f;
-  ASSERT_EQ(d().createFence(true, &f), Result::Success);
+  ASSERT_EQ(d().createFence({VK_FENCE_CREATE_SIGNALED_BIT}, &f), Result::Success);
   expectError(d().getQueue().submit(cb_, f), ValidationId::FenceNotUnsignaled, "submit");
-  ASSERT_EQ(d().resetFence(f), Result::Success);
+  ASSERT_EQ(d().resetFences(f), Result::Success);
   // Waiting on a fence nothing will signal returns at once instead of hanging.
-  EXPECT_EQ(d().waitForFence(f, 1000000000ull), Result::Timeout);
+  EXPECT_EQ(d().waitForFences(f, true, 1000000000ull), Result::Timeout);
   EXPECT_EQ(d().lastError().id, ValidationId::FenceNeverSignaled);
   EXPECT_EQ(d().getFenceStatus(f), Result::NotReady);
   ASSERT_EQ(d().getQueue().submit(cb_, f), Result::Success);
-  ASSERT_EQ(d().waitForFence(f), Result::Success);
+  ASSERT_EQ(d().waitForFences(f), Result::Success);
 }
 
 TEST_F(Misuse, WrongImageLayoutIsCaughtAtSubmit) {
@@ -367,7 +367,7 @@ TEST_F(Misuse, DescriptorsAndPushConstants) {
   expectError(d().createDescriptorSetLayout({{{99, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}}, &dup),
               ValidationId::DescriptorLayoutInvalid, "createDescriptorSetLayout");
   DescriptorSet set;
-  ASSERT_EQ(d().allocateDescriptorSet(sl, &set), Result::Success);
+  ASSERT_EQ(d().allocateDescriptorSets({{sl}}, &set), Result::Success);
   Buffer ub = h_.buffer(std::vector<float>(64, 0.0f), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   WriteDescriptorSet w;
   w.dstSet = set;
@@ -501,8 +501,8 @@ TEST_F(Misuse, HandlesOutliveTheDevice) {
   {
     auto dev = Device::create({});
     CommandPool pool;
-    ASSERT_EQ(dev->createCommandPool(&pool), Result::Success);
-    ASSERT_EQ(dev->allocateCommandBuffer(pool, &orphan), Result::Success);
+    ASSERT_EQ(dev->createCommandPool({}, &pool), Result::Success);
+    ASSERT_EQ(dev->allocateCommandBuffers({pool, 1}, &orphan), Result::Success);
     queue = dev->getQueue();
   }
   EXPECT_EQ(orphan.begin(), Result::ErrorDeviceLost);

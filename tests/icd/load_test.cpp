@@ -87,7 +87,7 @@ std::string recordFrame(Device& d, CommandPool pool, const FrameSpec& f, bool on
   if (d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}}, &r.setLayout) != Result::Success) {
     return failed("createDescriptorSetLayout");
   }
-  if (d.allocateDescriptorSet(r.setLayout, &r.set) != Result::Success) return failed("allocateDescriptorSet");
+  if (d.allocateDescriptorSets({{r.setLayout}}, &r.set) != Result::Success) return failed("allocateDescriptorSets");
   WriteDescriptorSet write;
   write.dstSet = r.set;
   write.bufferInfo = {r.ub, 0, VK_WHOLE_SIZE};
@@ -101,7 +101,7 @@ std::string recordFrame(Device& d, CommandPool pool, const FrameSpec& f, bool on
   if (d.createGraphicsPipeline(pi, shaders::ClipSpaceColorVS<>{}, shaders::ColorFS{}, &r.pipeline) != Result::Success) {
     return failed("createGraphicsPipeline");
   }
-  if (d.allocateCommandBuffer(pool, &r.cb) != Result::Success) return failed("allocateCommandBuffer");
+  if (d.allocateCommandBuffers({pool, 1}, &r.cb) != Result::Success) return failed("allocateCommandBuffers");
   const VkImageSubresourceRange all{VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
   const ImageMemoryBarrier toAttachment{r.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, all};
   RenderingInfo ri;
@@ -131,17 +131,16 @@ std::string renderFrame(Device& d, CommandPool pool, const FrameSpec& f, std::mu
   RecordedFrame r;
   if (std::string e = recordFrame(d, pool, f, true, r); !e.empty()) return e;
   Fence fence;
-  if (d.createFence(false, &fence) != Result::Success) return failed("createFence");
+  if (d.createFence({}, &fence) != Result::Success) return failed("createFence");
   Result submitted;
   {
     auto lock = queueLock();
     submitted = d.getQueue().submit(r.cb, fence);
   }
   if (submitted != Result::Success) return failed("submit");
-  if (d.waitForFence(fence) != Result::Success) return failed("waitForFence");
+  if (d.waitForFences(fence) != Result::Success) return failed("waitForFences");
   std::vector<std::byte> texels;
-  if (auto lock = queueLock(); readImage(d, r.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {f.width, f.height}, 4,
-                texels) != Result::Success) {
+  if (auto lock = queueLock(); readImage(d, r.image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, texels) != Result::Success) {
     return failed("readImage");
   }
   const size_t centre = (size_t{f.height / 2} * f.width + f.width / 2) * 4;
@@ -149,9 +148,9 @@ std::string renderFrame(Device& d, CommandPool pool, const FrameSpec& f, std::mu
     if (static_cast<uint8_t>(texels[centre + k]) != f.color[k]) return "the centre pixel has the wrong colour";
   }
   if (static_cast<uint8_t>(texels[2]) != 255 || static_cast<uint8_t>(texels[0]) != 0) return "the corner pixel is not the clear colour";
-  if (d.freeCommandBuffer(r.cb) != Result::Success || d.destroyFence(fence) != Result::Success ||
+  if (d.freeCommandBuffers(pool, r.cb) != Result::Success || d.destroyFence(fence) != Result::Success ||
       d.destroyPipeline(r.pipeline) != Result::Success || d.destroyPipelineLayout(r.layout) != Result::Success ||
-      d.freeDescriptorSet(r.set) != Result::Success || d.destroyDescriptorSetLayout(r.setLayout) != Result::Success ||
+      d.freeDescriptorSets(r.set) != Result::Success || d.destroyDescriptorSetLayout(r.setLayout) != Result::Success ||
       d.destroySampler(r.sampler) != Result::Success || d.destroyBuffer(r.vb) != Result::Success ||
       d.destroyBuffer(r.ub) != Result::Success || d.destroyImageView(r.view) != Result::Success ||
       d.destroyImage(r.image) != Result::Success) {
@@ -177,7 +176,7 @@ TEST(Load, SoakOfFramesCreatingAndDestroyingEverythingStaysFlat) {
     ASSERT_TRUE(device);
     Device& d = *device;
     CommandPool pool;
-    ASSERT_EQ(d.createCommandPool(&pool), Result::Success);
+    ASSERT_EQ(d.createCommandPool({}, &pool), Result::Success);
     uint64_t rssAfterWarmup = 0;
     for (int i = 0; i < frames; ++i) {
       FrameSpec f;
@@ -217,7 +216,7 @@ TEST(Load, CommandBuffersRecordedFromSeveralThreadsAtOnce) {
     for (int t = 0; t < kThreads; ++t) {
       threads.emplace_back([&, t] {
         CommandPool pool;  // one pool per thread: pools are externally synchronized too
-        if (d.createCommandPool(&pool) != Result::Success) {
+        if (d.createCommandPool({}, &pool) != Result::Success) {
           errors[t] = "createCommandPool";
           return;
         }
@@ -259,10 +258,10 @@ TEST(Load, RecordingOnSeparateCommandBuffersRunsInParallel) {
   ASSERT_TRUE(device);
   CommandPool poolA, poolB;
   CommandBuffer a, b;
-  ASSERT_EQ(device->createCommandPool(&poolA), Result::Success);
-  ASSERT_EQ(device->createCommandPool(&poolB), Result::Success);
-  ASSERT_EQ(device->allocateCommandBuffer(poolA, &a), Result::Success);
-  ASSERT_EQ(device->allocateCommandBuffer(poolB, &b), Result::Success);
+  ASSERT_EQ(device->createCommandPool({}, &poolA), Result::Success);
+  ASSERT_EQ(device->createCommandPool({}, &poolB), Result::Success);
+  ASSERT_EQ(device->allocateCommandBuffers({poolA, 1}, &a), Result::Success);
+  ASSERT_EQ(device->allocateCommandBuffers({poolB, 1}, &b), Result::Success);
   ASSERT_EQ(a.begin(), Result::Success);
   ASSERT_EQ(b.begin(), Result::Success);
   Result aResult = Result::Success;
@@ -290,7 +289,7 @@ TEST(Load, DestroyingTheDeviceWhileAnotherThreadSubmits) {
     auto device = Device::create(info);
     ASSERT_TRUE(device);
     CommandPool pool;
-    ASSERT_EQ(device->createCommandPool(&pool), Result::Success);
+    ASSERT_EQ(device->createCommandPool({}, &pool), Result::Success);
     std::array<RecordedFrame, 4> frames;  // one is always free to submit
     FrameSpec spec;
     spec.width = spec.height = 512;  // 1 MiB images: mapped pages, unmapped when freed
@@ -324,20 +323,20 @@ TEST(Load, ASubmissionOverTheTimeoutLosesTheDevice) {
   auto device = Device::create(info);
   ASSERT_TRUE(device);
   CommandPool pool;
-  ASSERT_EQ(device->createCommandPool(&pool), Result::Success);
+  ASSERT_EQ(device->createCommandPool({}, &pool), Result::Success);
   RecordedFrame frame;
   FrameSpec spec;
   spec.width = spec.height = 64;
   ASSERT_EQ(recordFrame(*device, pool, spec, false, frame, 1u << 24), "");
   Fence fence;
-  ASSERT_EQ(device->createFence(false, &fence), Result::Success);
+  ASSERT_EQ(device->createFence({}, &fence), Result::Success);
   const auto t0 = std::chrono::steady_clock::now();
   ASSERT_EQ(device->getQueue().submit(frame.cb, fence), Result::Success);
-  EXPECT_EQ(device->waitForFence(fence), Result::ErrorDeviceLost);
+  EXPECT_EQ(device->waitForFences(fence), Result::ErrorDeviceLost);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   EXPECT_LT(seconds, 30.0);  // not a timing assertion: without the timeout this runs for minutes
   EXPECT_EQ(device->lastError().message,
-            "waitForFence: the device is lost: a submission ran over DeviceCreateInfo::submitTimeoutMs (100 ms)");
+            "waitForFences: the device is lost: a submission ran over DeviceCreateInfo::submitTimeoutMs (100 ms)");
   EXPECT_EQ(device->getQueue().submit(frame.cb), Result::ErrorDeviceLost);
   EXPECT_EQ(device->waitIdle(), Result::ErrorDeviceLost);
 }

@@ -892,7 +892,7 @@ TEST(Render, UniformBuffersAndPushConstants) {
   PipelineLayout pl;
   h.check(d.createPipelineLayout({{sl}, 16}, &pl), "pipeline layout");
   DescriptorSet set;
-  h.check(d.allocateDescriptorSet(sl, &set), "allocate set");
+  h.check(d.allocateDescriptorSets({{sl}}, &set), "allocate set");
   const Tint tint{0.5f, {}, {1.0f, 0.5f, 0.25f, 1.0f}};
   Buffer ub = h.buffer(std::vector<Tint>{tint}, VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT);
   WriteDescriptorSet w;
@@ -1060,7 +1060,7 @@ TexturedDraw texturedDraw(Harness& h, const Harness::Target& t, ImageView view, 
   DescriptorSetLayout sl;
   h.check(d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &sl), "set layout");
   h.check(d.createPipelineLayout({{sl}}, &r.layout), "layout");
-  h.check(d.allocateDescriptorSet(sl, &r.set), "set");
+  h.check(d.allocateDescriptorSets({{sl}}, &r.set), "set");
   WriteDescriptorSet w;
   w.dstSet = r.set;
   w.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
@@ -1100,7 +1100,7 @@ TEST(Render, TextureLodComesFromQuadDerivatives) {
     const uint32_t n = 16u >> level;
     std::vector<std::byte> texels(size_t{n} * n * 4);
     for (size_t i = 0; i < texels.size(); ++i) texels[i] = std::byte(colors[level][i % 4]);
-    h.check(writeImage(d, tex, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, level, 0, {n, n}, texels),
+    h.check(writeImage(d, tex, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, level, 0}, texels),
             "writeImage");
   }
   ImageView view;
@@ -1174,7 +1174,7 @@ TEST(Render, TexturePrefetchGivesTheSameImage) {
     const uint32_t n = kSize >> level;
     std::vector<std::byte> texels(size_t{n} * n * 4);
     for (std::byte& b : texels) b = std::byte(byte(rng));
-    h.check(writeImage(d, tex, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, level, 0, {n, n}, texels), "writeImage");
+    h.check(writeImage(d, tex, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, level, 0}, texels), "writeImage");
   }
   ImageView view;
   h.check(d.createImageView({tex, VK_IMAGE_VIEW_TYPE_2D, VK_FORMAT_UNDEFINED, {VK_IMAGE_ASPECT_COLOR_BIT, 0, kLevels, 0, 1}}, &view), "view");
@@ -1252,8 +1252,8 @@ TEST(Render, SamplingSeesEveryWriteToTheImage) {
   auto oneShot = [&](const std::function<void(CommandBuffer&)>& record) {
     CommandPool pool;
     CommandBuffer cb;
-    h.check(d.createCommandPool(&pool), "pool");
-    h.check(d.allocateCommandBuffer(pool, &cb), "command buffer");
+    h.check(d.createCommandPool({}, &pool), "pool");
+    h.check(d.allocateCommandBuffers({pool, 1}, &cb), "command buffer");
     h.check(cb.begin(true), "begin");
     record(cb);
     h.check(cb.end(), "end");
@@ -1289,7 +1289,7 @@ TEST(Render, SamplingSeesEveryWriteToTheImage) {
   auto upload = [&](std::array<uint8_t, 3> b, VkImageLayout from) {
     std::vector<std::byte> texels(8 * 8 * 4);
     for (size_t i = 0; i < texels.size(); ++i) texels[i] = std::byte(i % 4 == 3 ? 255 : b[i % 4]);
-    h.check(writeImage(d, tex, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 0, 0, {8, 8}, texels), "writeImage");
+    h.check(writeImage(d, tex, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, texels), "writeImage");
   };
 
   upload({200, 40, 90}, VK_IMAGE_LAYOUT_UNDEFINED);

@@ -41,8 +41,8 @@ TEST(Device, AnotherDevicesHandleIsInvalid) {
   EXPECT_EQ(b->mapBuffer(inA, &p), Result::ErrorValidation);
   CommandPool pool;
   CommandBuffer cb;
-  ASSERT_EQ(b->createCommandPool(&pool), Result::Success);
-  ASSERT_EQ(b->allocateCommandBuffer(pool, &cb), Result::Success);
+  ASSERT_EQ(b->createCommandPool({}, &pool), Result::Success);
+  ASSERT_EQ(b->allocateCommandBuffers({pool, 1}, &cb), Result::Success);
   ASSERT_EQ(cb.begin(), Result::Success);
   const VkDeviceSize offset = 0;
   EXPECT_EQ(cb.bindVertexBuffers(0, {&inA, 1}, {&offset, 1}), Result::ErrorValidation);
@@ -143,10 +143,10 @@ TEST(Device, CopiesBetweenBuffersAndImagesRoundTrip) {
             Result::Success);
   std::vector<std::byte> level1(4 * 2 * 4);
   for (size_t i = 0; i < level1.size(); ++i) level1[i] = std::byte(i * 7 + 3);
-  ASSERT_EQ(writeImage(d, im, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, 1, 1, {4, 2}, level1), Result::Success)
+  ASSERT_EQ(writeImage(d, im, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 1, 1}, level1), Result::Success)
       << d.lastError().message;
   std::vector<std::byte> back;
-  ASSERT_EQ(readImage(d, im, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 1, 1, {4, 2}, 4, back), Result::Success)
+  ASSERT_EQ(readImage(d, im, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 1, 1}, back), Result::Success)
       << d.lastError().message;
   EXPECT_EQ(back, level1);
   // Depth and stencil aspects of D24S8 copy separately.
@@ -156,8 +156,8 @@ TEST(Device, CopiesBetweenBuffersAndImagesRoundTrip) {
             Result::Success);
   CommandPool pool;
   CommandBuffer cb;
-  ASSERT_EQ(d.createCommandPool(&pool), Result::Success);
-  ASSERT_EQ(d.allocateCommandBuffer(pool, &cb), Result::Success);
+  ASSERT_EQ(d.createCommandPool({}, &pool), Result::Success);
+  ASSERT_EQ(d.allocateCommandBuffers({pool, 1}, &cb), Result::Success);
   ASSERT_EQ(cb.begin(), Result::Success);
   ImageMemoryBarrier b{ds, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
                        {VK_IMAGE_ASPECT_DEPTH_BIT | VK_IMAGE_ASPECT_STENCIL_BIT, 0, 1, 0, 1}};
@@ -168,9 +168,9 @@ TEST(Device, CopiesBetweenBuffersAndImagesRoundTrip) {
   ASSERT_EQ(cb.end(), Result::Success);
   ASSERT_EQ(d.getQueue().submit(cb), Result::Success);
   ASSERT_EQ(d.waitIdle(), Result::Success);
-  ASSERT_EQ(readImage(d, ds, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0, {2, 2}, 1, back), Result::Success);
+  ASSERT_EQ(readImage(d, ds, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0}, back), Result::Success);
   EXPECT_EQ(back, std::vector<std::byte>(4, std::byte{42}));
-  ASSERT_EQ(readImage(d, ds, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, {2, 2}, 4, back), Result::Success);
+  ASSERT_EQ(readImage(d, ds, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0}, back), Result::Success);
   uint32_t depthBits;
   std::memcpy(&depthBits, back.data(), 4);
   EXPECT_EQ(depthBits, floatToUnorm(0.5f, 24));
@@ -187,8 +187,8 @@ TEST(Device, ClearColorImageAndFillBuffer) {
   ASSERT_EQ(d.createBuffer({64, VK_BUFFER_USAGE_TRANSFER_DST_BIT}, &buf), Result::Success);
   CommandPool pool;
   CommandBuffer cb;
-  ASSERT_EQ(d.createCommandPool(&pool), Result::Success);
-  ASSERT_EQ(d.allocateCommandBuffer(pool, &cb), Result::Success);
+  ASSERT_EQ(d.createCommandPool({}, &pool), Result::Success);
+  ASSERT_EQ(d.allocateCommandBuffers({pool, 1}, &cb), Result::Success);
   ASSERT_EQ(cb.begin(), Result::Success);
   ImageMemoryBarrier b{im, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}};
   ASSERT_EQ(cb.pipelineBarrier({&b, 1}), Result::Success);
@@ -200,7 +200,7 @@ TEST(Device, ClearColorImageAndFillBuffer) {
   ASSERT_EQ(d.getQueue().submit(cb), Result::Success);
   ASSERT_EQ(d.waitIdle(), Result::Success);
   std::vector<std::byte> back;
-  ASSERT_EQ(readImage(d, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {4, 4}, 8, back), Result::Success);
+  ASSERT_EQ(readImage(d, im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, back), Result::Success);
   const Vec4<float> c = loadColor(VK_FORMAT_R16G16B16A16_SFLOAT, back.data() + 5 * 8);
   EXPECT_EQ(c.x, 0.5f);
   EXPECT_EQ(c.y, -2.0f);

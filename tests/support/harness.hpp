@@ -115,9 +115,9 @@ class Harness {
   void render(Target& t, const std::function<void(CommandBuffer&)>& draws) { render(t, draws, Clear{}); }
   void render(Target& t, const std::function<void(CommandBuffer&)>& draws, const Clear& clear) {
     CommandPool pool;
-    check(device_->createCommandPool(&pool), "createCommandPool");
+    check(device_->createCommandPool({}, &pool), "createCommandPool");
     CommandBuffer cb;
-    check(device_->allocateCommandBuffer(pool, &cb), "allocateCommandBuffer");
+    check(device_->allocateCommandBuffers({pool, 1}, &cb), "allocateCommandBuffers");
     check(cb.begin(), "begin");
     std::vector<ImageMemoryBarrier> toAttachment;
     for (Image im : t.color) {
@@ -157,9 +157,9 @@ class Harness {
     check(cb.endRendering(), "endRendering");
     check(cb.end(), "end");
     Fence fence;
-    check(device_->createFence(false, &fence), "createFence");
+    check(device_->createFence({}, &fence), "createFence");
     check(device_->getQueue().submit(cb, fence), "submit");
-    check(device_->waitForFence(fence), "waitForFence");
+    check(device_->waitForFences(fence), "waitForFences");
     check(device_->destroyFence(fence), "destroyFence");
     check(device_->destroyCommandPool(pool), "destroyCommandPool");
     for (Image im : t.color) layouts_[im] = VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL;
@@ -169,8 +169,7 @@ class Harness {
   // Colour attachment `i` as raw texels.
   std::vector<std::byte> readColor(const Target& t, size_t i = 0) {
     std::vector<std::byte> out;
-    check(readImage(*device_, t.color[i], layoutOf(t.color[i]), VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {t.width, t.height},
-                    formatInfo(t.colorFormats[i]).texelBytes, out),
+    check(readImage(*device_, t.color[i], layoutOf(t.color[i]), {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, out),
           "readImage(colour)");
     return out;
   }
@@ -184,8 +183,7 @@ class Harness {
   // Depth values decoded to float.
   std::vector<float> readDepth(const Target& t) {
     std::vector<std::byte> raw;
-    check(readImage(*device_, t.depth, layoutOf(t.depth), VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0, {t.width, t.height},
-                    formatInfo(t.depthFormat).texelBytes, raw),
+    check(readImage(*device_, t.depth, layoutOf(t.depth), {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0}, raw),
           "readImage(depth)");
     std::vector<float> out(size_t{t.width} * t.height);
     for (size_t i = 0; i < out.size(); ++i) {
@@ -197,7 +195,7 @@ class Harness {
   }
   std::vector<uint8_t> readStencil(const Target& t) {
     std::vector<std::byte> raw;
-    check(readImage(*device_, t.depth, layoutOf(t.depth), VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0, {t.width, t.height}, 1, raw),
+    check(readImage(*device_, t.depth, layoutOf(t.depth), {VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0}, raw),
           "readImage(stencil)");
     std::vector<uint8_t> out(raw.size());
     std::memcpy(out.data(), raw.data(), raw.size());

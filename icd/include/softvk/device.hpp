@@ -16,6 +16,7 @@
 #include <span>
 #include <string>
 
+#include "softvk/array_proxy.hpp"
 #include "softvk/command_buffer.hpp"
 #include "softvk/handle.hpp"
 #include "softvk/pipeline/program.hpp"
@@ -73,25 +74,29 @@ class Device {
   uint64_t memoryInUse() const;
 
   [[nodiscard]] Result createBuffer(const BufferCreateInfo& info, Buffer* buffer);
-  [[nodiscard]] Result destroyBuffer(Buffer buffer);
+  Result destroyBuffer(Buffer buffer);
   // Buffers are host-visible and coherent; the pointer stays valid until unmapBuffer or destroy.
   [[nodiscard]] Result mapBuffer(Buffer buffer, void** data);
-  [[nodiscard]] Result unmapBuffer(Buffer buffer);
+  Result unmapBuffer(Buffer buffer);
 
   [[nodiscard]] Result createImage(const ImageCreateInfo& info, Image* image);
-  [[nodiscard]] Result destroyImage(Image image);
+  Result destroyImage(Image image);
+  // The create-info `image` was made with (its format, extent, levels, layers and usage).
+  [[nodiscard]] Result getImageCreateInfo(Image image, ImageCreateInfo* info) const;
   [[nodiscard]] Result createImageView(const ImageViewCreateInfo& info, ImageView* view);
-  [[nodiscard]] Result destroyImageView(ImageView view);
+  Result destroyImageView(ImageView view);
   [[nodiscard]] Result createSampler(const SamplerCreateInfo& info, Sampler* sampler);
-  [[nodiscard]] Result destroySampler(Sampler sampler);
+  Result destroySampler(Sampler sampler);
 
   [[nodiscard]] Result createDescriptorSetLayout(const DescriptorSetLayoutCreateInfo& info, DescriptorSetLayout* layout);
-  [[nodiscard]] Result destroyDescriptorSetLayout(DescriptorSetLayout layout);
-  [[nodiscard]] Result allocateDescriptorSet(DescriptorSetLayout layout, DescriptorSet* set);
-  [[nodiscard]] Result freeDescriptorSet(DescriptorSet set);
+  Result destroyDescriptorSetLayout(DescriptorSetLayout layout);
+  // Writes info.setLayouts.size() sets to `sets`; on failure, none is allocated.
+  [[nodiscard]] Result allocateDescriptorSets(const DescriptorSetAllocateInfo& info, DescriptorSet* sets);
+  // Null handles are skipped; on failure, none is freed.
+  Result freeDescriptorSets(ArrayProxy<const DescriptorSet> sets);
   [[nodiscard]] Result updateDescriptorSets(std::span<const WriteDescriptorSet> writes);
   [[nodiscard]] Result createPipelineLayout(const PipelineLayoutCreateInfo& info, PipelineLayout* layout);
-  [[nodiscard]] Result destroyPipelineLayout(PipelineLayout layout);
+  Result destroyPipelineLayout(PipelineLayout layout);
 
   // Creates a graphics pipeline whose stages are the functors `vs` and `fs`
   // (see softvk/pipeline/shader.hpp for what they must provide).
@@ -102,21 +107,28 @@ class Device {
   }
   [[nodiscard]] Result createGraphicsPipeline(const GraphicsPipelineCreateInfo& info, ShaderProgram program,
                                               Pipeline* pipeline);
-  [[nodiscard]] Result destroyPipeline(Pipeline pipeline);
+  Result destroyPipeline(Pipeline pipeline);
 
-  [[nodiscard]] Result createCommandPool(CommandPool* pool);
+  [[nodiscard]] Result createCommandPool(const CommandPoolCreateInfo& info, CommandPool* pool);
   // Destroys the pool and frees its command buffers (none may be pending).
-  [[nodiscard]] Result destroyCommandPool(CommandPool pool);
-  [[nodiscard]] Result allocateCommandBuffer(CommandPool pool, CommandBuffer* commandBuffer);
-  [[nodiscard]] Result freeCommandBuffer(CommandBuffer& commandBuffer);
+  Result destroyCommandPool(CommandPool pool);
+  // Writes info.commandBufferCount command buffers to `commandBuffers`; on
+  // failure, none is allocated.
+  [[nodiscard]] Result allocateCommandBuffers(const CommandBufferAllocateInfo& info, CommandBuffer* commandBuffers);
+  // Frees command buffers allocated from `pool` (none may be pending; null
+  // ones are skipped); on failure, none is freed. A freed CommandBuffer's
+  // calls then fail with InvalidHandle.
+  Result freeCommandBuffers(CommandPool pool, ArrayProxy<const CommandBuffer> commandBuffers);
 
-  [[nodiscard]] Result createFence(bool signaled, Fence* fence);
-  [[nodiscard]] Result destroyFence(Fence fence);
-  [[nodiscard]] Result resetFence(Fence fence);
+  [[nodiscard]] Result createFence(const FenceCreateInfo& info, Fence* fence);
+  Result destroyFence(Fence fence);
+  // Unsignals the fences (none may be pending); on failure, none is reset.
+  Result resetFences(ArrayProxy<const Fence> fences);
   // Success when signaled, NotReady when not yet.
   [[nodiscard]] Result getFenceStatus(Fence fence) const;
-  // Waits for the fence; Timeout when `timeoutNs` passes first.
-  [[nodiscard]] Result waitForFence(Fence fence, uint64_t timeoutNs = UINT64_MAX);
+  // Waits until all the fences (waitAll) or one of them is signaled; Timeout
+  // when `timeoutNs` passes first.
+  [[nodiscard]] Result waitForFences(ArrayProxy<const Fence> fences, bool waitAll = true, uint64_t timeoutNs = UINT64_MAX);
   [[nodiscard]] Result waitIdle();
 
  private:

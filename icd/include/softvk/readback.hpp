@@ -17,16 +17,18 @@ namespace softvk {
 [[nodiscard]] Result createBufferWithData(Device& device, std::span<const std::byte> data, VkBufferUsageFlags usage,
                                           Buffer* buffer);
 
-// Copies one level/layer of `image` (of one aspect) into `out`, tightly
-// packed rows, top row first. `layout` is the image's current layout; the
-// image is returned to it afterwards. Needs TRANSFER_SRC usage.
-[[nodiscard]] Result readImage(Device& device, Image image, VkImageLayout layout, VkImageAspectFlags aspect,
-                               uint32_t level, uint32_t layer, VkExtent2D extent, uint32_t texelBytes,
+// Copies one level and layer of one aspect of `image` into `out`, tightly
+// packed rows, top row first (the level's extent and the aspect's texel size
+// come from the image). `layout` is the image's current layout; the image is
+// returned to it afterwards. Needs TRANSFER_SRC usage.
+[[nodiscard]] Result readImage(Device& device, Image image, VkImageLayout layout, const VkImageSubresource& subresource,
                                std::vector<std::byte>& out);
 
-// Uploads tightly packed texels into one level/layer; the image goes from
-// `oldLayout` to `newLayout`. Needs TRANSFER_DST usage.
+// Uploads tightly packed texels into one level and layer of one aspect of
+// `image`; the image goes from `oldLayout` to `newLayout`. `texels` must be
+// exactly the level's size (else ErrorValidation, with lastError() left as
+// it was). Needs TRANSFER_DST usage.
 [[nodiscard]] Result writeImage(Device& device, Image image, VkImageLayout oldLayout, VkImageLayout newLayout,
-                                uint32_t level, uint32_t layer, VkExtent2D extent, std::span<const std::byte> texels);
+                                const VkImageSubresource& subresource, std::span<const std::byte> texels);
 
 }  // namespace softvk

@@ -22,7 +22,7 @@ enum class Result : int32_t {
   ErrorInitializationFailed = -3,
   ErrorDeviceLost = -4,
   ErrorFormatNotSupported = -11,
-  ErrorValidation = -1000,
+  ErrorValidation = -1000011001,  // VK_ERROR_VALIDATION_FAILED_EXT
 };
 
 std::string_view resultName(Result r);

@@ -2,6 +2,7 @@
 // the whole public API.
 #pragma once
 
+#include "softvk/array_proxy.hpp"
 #include "softvk/command_buffer.hpp"
 #include "softvk/device.hpp"
 #include "softvk/handle.hpp"
@@ -11,3 +12,4 @@
 #include "softvk/pipeline/shader.hpp"
 #include "softvk/result.hpp"
 #include "softvk/types.hpp"
+#include "softvk/unique.hpp"

@@ -77,7 +77,7 @@ struct DeviceCreateInfo {
   // default). The images are the same bit for bit.
   bool avx512 = true;
   // A submission that runs longer than this many milliseconds is abandoned
-  // and the device is lost (as a GPU's watchdog does): waitForFence, submit
+  // and the device is lost (as a GPU's watchdog does): waitForFences, submit
   // and waitIdle then return ErrorDeviceLost, and lastError() says why. 0:
   // no limit.
   uint64_t submitTimeoutMs = 0;
@@ -138,6 +138,12 @@ struct DescriptorSetLayoutCreateInfo {
   std::vector<DescriptorSetLayoutBinding> bindings;
 };
 
+// vkAllocateDescriptorSets: one set per layout (softvk has no descriptor
+// pools; sets come from the device).
+struct DescriptorSetAllocateInfo {
+  std::vector<DescriptorSetLayout> setLayouts;
+};
+
 struct PipelineLayoutCreateInfo {
   std::vector<DescriptorSetLayout> setLayouts;
   uint32_t pushConstantSize = 0;  // one range [0, size) visible to all stages
@@ -187,6 +193,21 @@ struct GraphicsPipelineCreateInfo {
   std::vector<VkDynamicState> dynamicStates = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
   PipelineRenderingInfo rendering;
   PipelineLayout layout;
+};
+
+// ------------------------------------------------ commands and fences --
+
+struct CommandPoolCreateInfo {
+  VkCommandPoolCreateFlags flags = 0;  // accepted; softvk's pools behave the same with any
+};
+
+struct CommandBufferAllocateInfo {
+  CommandPool commandPool;
+  uint32_t commandBufferCount = 1;
+};
+
+struct FenceCreateInfo {
+  VkFenceCreateFlags flags = 0;  // VK_FENCE_CREATE_SIGNALED_BIT: created signaled
 };
 
 // ---------------------------------------------------------------- rendering -

@@ -35,31 +35,31 @@ int main(int argc, char** argv) {
   info.rendering.colorAttachmentFormats = {VK_FORMAT_R8G8B8A8_UNORM};
   info.layout = layout;
   ok = ok && device->createGraphicsPipeline(info, shaders::ClipSpaceColorVS<>{}, shaders::ColorFS{}, &pipeline) == Result::Success &&
-       device->createCommandPool(&pool) == Result::Success && device->allocateCommandBuffer(pool, &cb) == Result::Success &&
+       device->createCommandPool({}, &pool) == Result::Success && device->allocateCommandBuffers({pool, 1}, &cb) == Result::Success &&
        cb.begin() == Result::Success;
   if (!ok) {
     std::fprintf(stderr, "consumer: %s\n", device->lastError().message.c_str());
     return 1;
   }
   ImageMemoryBarrier b{image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}};
-  (void)cb.pipelineBarrier({&b, 1});
+  cb.pipelineBarrier({&b, 1});
   RenderingInfo ri;
   ri.renderArea = {{0, 0}, {8, 8}};
   RenderingAttachmentInfo a;
   a.imageView = view;
   a.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   ri.colorAttachments = {a};
-  (void)cb.beginRendering(ri);
-  (void)cb.setViewport({0, 0, 8, 8, 0, 1});
-  (void)cb.setScissor({{0, 0}, {8, 8}});
-  (void)cb.bindPipeline(pipeline);
+  cb.beginRendering(ri);
+  cb.setViewport({0, 0, 8, 8, 0, 1});
+  cb.setScissor({{0, 0}, {8, 8}});
+  cb.bindPipeline(pipeline);
   const VkDeviceSize off = 0;
-  (void)cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1});
-  (void)cb.draw(3);
-  (void)cb.endRendering();
+  cb.bindVertexBuffers(0, {&vb, 1}, {&off, 1});
+  cb.draw(3);
+  cb.endRendering();
   std::vector<std::byte> texels;
   if (cb.end() != Result::Success || device->getQueue().submit(cb) != Result::Success || device->waitIdle() != Result::Success ||
-      readImage(*device, image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, {8, 8}, 4, texels) !=
+      readImage(*device, image, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, texels) !=
           Result::Success) {
     std::fprintf(stderr, "consumer: %s\n", device->lastError().message.c_str());
     return 1;
