@@ -48,7 +48,8 @@ endif()
 
 softvk_add_test(shaders_tests SOURCES
   shaders/basic_test.cpp
-  shaders/shading_test.cpp)
+  shaders/shading_test.cpp
+  shaders/testing_kit_test.cpp)
 
 softvk_add_test(icd_tests SOURCES
   icd/command_buffer_test.cpp

@@ -7,6 +7,7 @@
 #include <softvk/readback.hpp>
 #include <softvk/shaders/basic.hpp>
 #include <softvk/softvk.hpp>
+#include <softvk/testing.hpp>
 
 int renderDemo(const std::string& prefix);
 
@@ -67,5 +68,13 @@ int main(int argc, char** argv) {
   const int green = std::to_integer<int>(texels[(3 * 8 + 3) * 4 + 1]);
   std::printf("consumer: pixel (3,3) green = %d\n", green);
   if (green != 255) return 1;
+  // The shader testing kit from the installed headers: the same pair
+  // without a device gives the same green.
+  const std::vector<VertexInput<float>> tri = {testing::vertex({{-1, -1, 0.5f, 1}, {0, 1, 0, 1}}),
+                                               testing::vertex({{-1, 3, 0.5f, 1}, {0, 1, 0, 1}}),
+                                               testing::vertex({{3, -1, 0.5f, 1}, {0, 1, 0, 1}})};
+  const testing::Image kit = testing::shadeTriangles(shaders::ClipSpaceColorVS<>{}, shaders::ColorFS{}, tri, 8, 8);
+  std::printf("consumer: testing kit pixel (3,3) green = %g, %zu covered\n", kit.at(3, 3).y, kit.coveredCount());
+  if (kit.at(3, 3).y != 1.0f || kit.coveredCount() != 64) return 1;
   return argc > 1 ? renderDemo(argv[1]) : 0;
 }
