@@ -349,7 +349,7 @@ Result CommandBuffer::bindIndexBuffer(Buffer buffer, VkDeviceSize offset, VkInde
   const detail::BufferObject* b = r.core().buffers.get(buffer);
   if (b == nullptr) return r.fail(ValidationId::InvalidHandle, "buffer");
   if (!(b->info.usage & VK_BUFFER_USAGE_INDEX_BUFFER_BIT)) return r.fail(ValidationId::BufferUsageMissing, "INDEX_BUFFER usage");
-  if (indexType != VK_INDEX_TYPE_UINT16 && indexType != VK_INDEX_TYPE_UINT32) return r.fail(ValidationId::IndexTypeInvalid, std::to_string(indexType));
+  if (indexType != VK_INDEX_TYPE_UINT16 && indexType != VK_INDEX_TYPE_UINT32) return r.fail(ValidationId::IndexTypeInvalid, detail::describe(indexType));
   const VkDeviceSize size = indexType == VK_INDEX_TYPE_UINT16 ? 2 : 4;
   if (offset >= b->info.size || offset % size != 0) {
     return r.fail(ValidationId::BufferRangeOutOfBounds, "offset " + std::to_string(offset) + " must be inside and a multiple of the index size");
@@ -657,7 +657,7 @@ Result CommandBuffer::pipelineBarrier(std::span<const ImageMemoryBarrier> barrie
     const detail::ImageObject* im = r.core().images.get(b.image);
     if (im == nullptr) return r.fail(ValidationId::InvalidHandle, what + ": image");
     if (!knownLayout(b.oldLayout) || !knownLayout(b.newLayout) || b.newLayout == VK_IMAGE_LAYOUT_UNDEFINED) {
-      return r.fail(ValidationId::BarrierInvalid, what + ": layouts " + std::to_string(b.oldLayout) + " -> " + std::to_string(b.newLayout));
+      return r.fail(ValidationId::BarrierInvalid, what + ": layouts " + detail::describe(b.oldLayout) + " -> " + detail::describe(b.newLayout));
     }
     if (Result res = checkRange(r, *im, b.subresourceRange, what + ": subresourceRange"); res != Result::Success) return res;
   }

@@ -15,7 +15,7 @@ Result Device::createDescriptorSetLayout(const DescriptorSetLayoutCreateInfo& in
         (b.descriptorType != VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER &&
          b.descriptorType != VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER)) {
       return core_->fail(ValidationId::DescriptorLayoutInvalid, fn,
-                         "binding " + std::to_string(b.binding) + " of type " + std::to_string(b.descriptorType));
+                         "binding " + std::to_string(b.binding) + " of type " + detail::describe(b.descriptorType));
     }
     obj->present[b.binding] = true;
     obj->type[b.binding] = b.descriptorType;

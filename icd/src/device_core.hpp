@@ -249,6 +249,7 @@ std::string describe(VkPrimitiveTopology v);
 std::string describe(VkPolygonMode v);
 std::string describe(VkDynamicState v);
 std::string describe(VkDescriptorType v);
+std::string describe(VkIndexType v);
 std::string describe(CommandBufferState s);
 std::string describeCullMode(VkCullModeFlags v);
 std::string describeAspects(VkImageAspectFlags v);

@@ -27,6 +27,7 @@ std::string describe(VkImageLayout v) { return withValue(vk::to_string(static_ca
 std::string describe(VkPrimitiveTopology v) { return withValue(vk::to_string(static_cast<vk::PrimitiveTopology>(v)), v); }
 std::string describe(VkPolygonMode v) { return withValue(vk::to_string(static_cast<vk::PolygonMode>(v)), v); }
 std::string describe(VkDynamicState v) { return withValue(vk::to_string(static_cast<vk::DynamicState>(v)), v); }
+std::string describe(VkIndexType v) { return withValue(vk::to_string(static_cast<vk::IndexType>(v)), v); }
 std::string describe(VkDescriptorType v) { return withValue(vk::to_string(static_cast<vk::DescriptorType>(v)), v); }
 std::string describeCullMode(VkCullModeFlags v) { return withValue(vk::to_string(vk::CullModeFlags(v)), v); }
 std::string describeAspects(VkImageAspectFlags v) { return withValue(vk::to_string(vk::ImageAspectFlags(v)), v); }

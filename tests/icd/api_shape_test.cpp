@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <string>
 #include <vector>
 
 #include "softvk/readback.hpp"
@@ -131,6 +132,51 @@ TEST(ApiShape, UniqueHandlesDestroyWhatTheyOwn) {
   UniqueFence again(*d, kept);
   EXPECT_EQ(again.reset(), Result::Success);
   EXPECT_EQ(d->getFenceStatus(kept), Result::ErrorValidation);
+}
+
+// Messages name enums by name (with the value) and carry the rule's VUID
+// where Vulkan has one.
+TEST(ApiShape, MessagesNameEnumsAndVuids) {
+  std::vector<std::string> seen;
+  DeviceCreateInfo info;
+  info.debugCallback = [&](const ValidationError& e) { seen.push_back(e.message); };
+  auto d = Device::create(info);
+  Buffer b;
+  ASSERT_EQ(d->createBuffer({64, VK_BUFFER_USAGE_VERTEX_BUFFER_BIT}, &b), Result::Success);
+  EXPECT_EQ(d->unmapBuffer(b), Result::ErrorValidation);
+  EXPECT_NE(d->lastError().message.find("VUID-vkUnmapMemory-memory-00689"), std::string::npos) << d->lastError().message;
+  DescriptorSetLayout layout;
+  EXPECT_EQ(d->createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}, {0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}}, &layout),
+            Result::ErrorValidation);
+  EXPECT_NE(d->lastError().message.find("VUID-VkDescriptorSetLayoutCreateInfo-binding-00279"), std::string::npos) << d->lastError().message;
+  EXPECT_NE(d->lastError().message.find("of type UniformBuffer (6)"), std::string::npos) << d->lastError().message;
+  ASSERT_EQ(d->createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER}}}, &layout), Result::Success);
+  DescriptorSet set;
+  ASSERT_EQ(d->allocateDescriptorSets({{layout}}, &set), Result::Success);
+  WriteDescriptorSet w;
+  w.dstSet = set;
+  w.dstBinding = 3;
+  EXPECT_EQ(d->updateDescriptorSets({&w, 1}), Result::ErrorValidation);
+  EXPECT_NE(d->lastError().message.find("VUID-VkWriteDescriptorSet-dstBinding-00315"), std::string::npos) << d->lastError().message;
+
+  CommandPool pool;
+  CommandBuffer cb;
+  ASSERT_EQ(d->createCommandPool({}, &pool), Result::Success);
+  ASSERT_EQ(d->allocateCommandBuffers({pool, 1}, &cb), Result::Success);
+  ASSERT_EQ(cb.begin(), Result::Success);
+  Buffer ib;
+  ASSERT_EQ(d->createBuffer({64, VK_BUFFER_USAGE_INDEX_BUFFER_BIT}, &ib), Result::Success);
+  EXPECT_EQ(cb.bindIndexBuffer(ib, 0, VK_INDEX_TYPE_UINT8_EXT), Result::ErrorValidation);
+  EXPECT_NE(d->lastError().message.find("Uint8EXT (1000265000)"), std::string::npos) << d->lastError().message;
+  Image im;
+  ASSERT_EQ(d->createImage({VK_FORMAT_R8G8B8A8_UNORM, {4, 4}, 1, 1, VK_IMAGE_USAGE_TRANSFER_DST_BIT}, &im), Result::Success);
+  const ImageMemoryBarrier toUndefined{im, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_UNDEFINED, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1}};
+  EXPECT_EQ(cb.pipelineBarrier({&toUndefined, 1}), Result::ErrorValidation);
+  EXPECT_NE(d->lastError().message.find("layouts TransferDstOptimal (7) -> Undefined (0)"), std::string::npos) << d->lastError().message;
+  // Left alive on purpose: the device reports them when destroyed.
+  d.reset();
+  ASSERT_FALSE(seen.empty());
+  EXPECT_NE(seen.back().find("VUID-vkDestroyDevice-device-05137"), std::string::npos) << seen.back();
 }
 
 }  // namespace

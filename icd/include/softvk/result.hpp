@@ -38,7 +38,7 @@ inline bool succeeded(Result r) { return static_cast<int32_t>(r) >= 0; }
   X(BufferSizeZero, "VUID-VkBufferCreateInfo-size-00912: buffer size must be greater than 0")                  \
   X(BufferUsageMissing, "the buffer was not created with the usage this operation requires")                  \
   X(BufferRangeOutOfBounds, "offset and size must lie within the buffer")                                      \
-  X(BufferNotMapped, "the buffer is not mapped")                                                               \
+  X(BufferNotMapped, "VUID-vkUnmapMemory-memory-00689: the buffer is not mapped")                                                               \
   X(ImageFormatUnsupported, "the format is not supported for this use")                                       \
   X(ImageExtentInvalid, "VUID-VkImageCreateInfo-extent-00944: image extent must be non-zero and within limits")\
   X(ImageMipLevelsInvalid, "VUID-VkImageCreateInfo-mipLevels-00958: mipLevels must be 1..floor(log2(max(w,h)))+1") \
@@ -51,12 +51,12 @@ inline bool succeeded(Result r) { return static_cast<int32_t>(r) >= 0; }
   X(ImageLayoutMismatch, "the image subresource is not in the layout the operation requires or states")       \
   X(ImageLayoutInvalid, "the layout is not valid for this operation")                                          \
   X(SamplerInvalid, "sampler parameters are out of range (LOD clamps, bias, enums)")                           \
-  X(DescriptorLayoutInvalid, "descriptor set layout bindings must be unique, below the binding limit, and of a supported type") \
-  X(DescriptorBindingOutOfRange, "the binding does not exist in the descriptor set's layout")                 \
-  X(DescriptorTypeMismatch, "the descriptor type does not match the layout's binding")                        \
+  X(DescriptorLayoutInvalid, "VUID-VkDescriptorSetLayoutCreateInfo-binding-00279: descriptor set layout bindings must be unique, below the binding limit, and of a supported type") \
+  X(DescriptorBindingOutOfRange, "VUID-VkWriteDescriptorSet-dstBinding-00315: the binding does not exist in the descriptor set's layout")                 \
+  X(DescriptorTypeMismatch, "VUID-VkWriteDescriptorSet-descriptorType-00319: the descriptor type does not match the layout's binding")                        \
   X(DescriptorOffsetAlignment, "VUID-VkDescriptorBufferInfo-offset: offset must be a multiple of minUniformBufferOffsetAlignment") \
-  X(DescriptorNotWritten, "a descriptor the pipeline layout declares was never written")                      \
-  X(PipelineLayoutInvalid, "pipeline layout: too many sets, or push constant range over the limit")           \
+  X(DescriptorNotWritten, "VUID-vkCmdDraw-None-08114: a descriptor the pipeline layout declares was never written")                      \
+  X(PipelineLayoutInvalid, "VUID-VkPipelineLayoutCreateInfo-setLayoutCount-00286: pipeline layout: too many sets, or push constant range over the limit")           \
   X(PipelineTopologyUnsupported, "the primitive topology is not supported")                                    \
   X(PipelinePrimitiveRestartList, "VUID-VkPipelineInputAssemblyStateCreateInfo-topology-06252: primitive restart is not allowed for list topologies") \
   X(PipelineVertexInputInvalid, "vertex input: bindings and locations must be unique, formats supported, every attribute's binding described, strides within limits") \
@@ -69,9 +69,9 @@ inline bool succeeded(Result r) { return static_cast<int32_t>(r) >= 0; }
   X(CommandBufferNotInitial, "VUID-vkBeginCommandBuffer-commandBuffer-00049: begin requires the initial or executable state (or a reset)") \
   X(CommandBufferRecordingFailed, "a command recorded earlier was invalid; the command buffer must be reset")  \
   X(CommandBufferPending, "VUID-vkResetCommandBuffer-commandBuffer-00045: the command buffer is pending execution") \
-  X(RenderingActive, "VUID-vkCmdBeginRendering: rendering is already active / vkEndCommandBuffer inside rendering") \
+  X(RenderingActive, "VUID-vkCmdBeginRendering-renderpass, VUID-vkEndCommandBuffer-commandBuffer-00060: rendering is already active (begin) or still active (end)") \
   X(RenderingNotActive, "VUID-vkCmdDraw-renderpass: the command must be recorded inside vkCmdBeginRendering/vkCmdEndRendering") \
-  X(RenderingCommandInside, "transfer and barrier commands must be recorded outside rendering")               \
+  X(RenderingCommandInside, "VUID-vkCmdCopyBuffer-renderpass (and each transfer command's): transfer and barrier commands must be recorded outside rendering")               \
   X(RenderingAttachmentInvalid, "rendering attachments: views must be colour/depth as used, one mip level and layer, same size, render area inside") \
   X(NoPipelineBound, "VUID-vkCmdDraw-None-08606: a graphics pipeline must be bound")                           \
   X(PipelineFormatMismatch, "VUID-vkCmdDraw-colorAttachmentCount-06179: the pipeline's rendering formats must match the current attachments") \
@@ -86,7 +86,7 @@ inline bool succeeded(Result r) { return static_cast<int32_t>(r) >= 0; }
   X(PushConstantRangeInvalid, "VUID-vkCmdPushConstants-offset-01795: offset and size must be multiples of 4 within the layout's range") \
   X(DrawCountTooLarge, "the draw's vertex, index or instance count, or their product, exceeds the device's limit")              \
   X(CopyRegionInvalid, "VUID-vkCmdCopyBufferToImage-pRegions-06218: the copy region must lie inside both resources") \
-  X(CopyAspectInvalid, "the copy must name exactly one aspect that the image has")                             \
+  X(CopyAspectInvalid, "VUID-VkBufferImageCopy-aspectMask-00212: the copy must name exactly one aspect that the image has")                             \
   X(BarrierInvalid, "the barrier's image, subresource range or layouts are invalid")                           \
   X(SubmitNotExecutable, "VUID-vkQueueSubmit-pCommandBuffers-00070: submitted command buffers must be executable (ended, not invalid)") \
   X(SubmitAlreadyPending, "VUID-vkQueueSubmit-pCommandBuffers-00071: the command buffer is already pending (no simultaneous use)") \
@@ -94,7 +94,7 @@ inline bool succeeded(Result r) { return static_cast<int32_t>(r) >= 0; }
   X(FenceNotUnsignaled, "VUID-vkQueueSubmit-fence-00063: the fence must be unsignaled and not pending")       \
   X(FenceNeverSignaled, "the fence is unsignaled and no pending submission will signal it: waiting would never return") \
   X(FenceResetPending, "VUID-vkResetFences-pFences-01123: a fence in use by a pending submission cannot be reset") \
-  X(DeviceHasLiveObjects, "objects were still alive when the device was destroyed (they were freed)")
+  X(DeviceHasLiveObjects, "VUID-vkDestroyDevice-device-05137: objects were still alive when the device was destroyed (they were freed)")
 
 enum class ValidationId : uint16_t {
   None = 0,
