@@ -39,7 +39,17 @@ add_custom_command(OUTPUT ${spirv_cpp}
   DEPENDS ${spirv_files} ${PROJECT_SOURCE_DIR}/cmake/EmbedSpirv.cmake
   COMMENT "Embedding SPIR-V modules" VERBATIM)
 
+# The docs the report cites, shipped inside it.
+set(shipped_docs ${PROJECT_SOURCE_DIR}/docs/lavapipe-rules.md ${PROJECT_SOURCE_DIR}/docs/shading.md
+                 ${PROJECT_SOURCE_DIR}/docs/accuracy.md)
+set(docs_cpp ${CMAKE_CURRENT_BINARY_DIR}/shipped_docs.cpp)
+add_custom_command(OUTPUT ${docs_cpp}
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${docs_cpp} "-DINPUTS=${shipped_docs}" -P ${PROJECT_SOURCE_DIR}/cmake/EmbedDocs.cmake
+  DEPENDS ${shipped_docs} ${PROJECT_SOURCE_DIR}/cmake/EmbedDocs.cmake
+  COMMENT "Embedding the docs the report ships" VERBATIM)
+
 add_library(softvk_conformance
+  ${docs_cpp}
   src/compare.cpp
   src/lavapipe.cpp
   src/reference.cpp

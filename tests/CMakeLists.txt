@@ -152,6 +152,10 @@ endif()
 if(SOFTVK_SANITIZE STREQUAL "")
   set(alpha ${PROJECT_SOURCE_DIR}/conformance/scenes/alpha_stack.json)
   set(report ${CMAKE_CURRENT_BINARY_DIR}/compare-exit)
+  add_test(NAME conformance_report_in_browser
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/report_in_browser.sh ${cli} ${PROJECT_SOURCE_DIR}/conformance/scenes
+                   ${CMAKE_CURRENT_BINARY_DIR}/report-in-browser)
+  set_tests_properties(conformance_report_in_browser PROPERTIES TIMEOUT 300)
   add_test(NAME cli_compare_own_tolerance COMMAND ${cli} compare ${alpha} --report ${report}-own)
   set_tests_properties(cli_compare_own_tolerance PROPERTIES PASS_REGULAR_EXPRESSION "limit 99%\\).*the scene's own tolerance: lavapipe blends in 8 bits")
   add_test(NAME cli_compare_exit_status

@@ -262,6 +262,7 @@ int compare(const CompareArgs& a) {
       r.softvkMs = std::chrono::duration<double, std::milli>(t1 - t0).count();
       r.lavapipeMs = std::chrono::duration<double, std::milli>(t2 - t1).count();
       r.lavapipeDevice = theirs.deviceName + " / " + theirs.driverInfo;
+      r.validationRan = a.validation;
       r.validationErrors = theirs.validationErrors;
       if (!ours.ok) r.error = "softvk: " + ours.error;
       else if (!theirs.image.ok) r.error = theirs.image.error;

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "softvk/scene/files.hpp"
+#include "softvk/version.hpp"
 
 namespace softvk::conformance {
 namespace {
@@ -325,7 +326,7 @@ namespace {
 template <class Out>
 void accuracyHtml(Out& h, const std::vector<SceneReport>& scenes) {
   if (!std::any_of(scenes.begin(), scenes.end(), [](const SceneReport& r) { return r.hasAccuracy(); })) return;
-  h << "<h2>Error against the oracle</h2><p>Absolute error per channel against docs/shading.md computed in double "
+  h << "<h2>Error against the oracle</h2><p>Absolute error per channel against <a href=\"shading.md\">shading.md</a> computed in double "
        "(mean / p99 / max / share within 0.5/255 / pixels whose coverage differs from the oracle's).</p>"
        "<table><tr><th>scene</th><th>target</th><th>softvk</th><th>lavapipe</th></tr>";
   for (const SceneReport& r : scenes) {
@@ -339,6 +340,109 @@ void accuracyHtml(Out& h, const std::vector<SceneReport>& scenes) {
     h << "<tr><td>" << r.name << "</td><td>RGBA32F</td><td>" << cell(o.softvkFloat) << "</td><td>" << cell(o.lavapipeFloat) << "</td></tr>";
   }
   h << "</table>";
+}
+// What was compared with what: the drivers' versions and whether the
+// validation layer watched lavapipe.
+template <class Out>
+void runInfoHtml(Out& h, const std::vector<SceneReport>& scenes) {
+  std::string device = "not run";
+  bool validation = !scenes.empty();
+  uint64_t errors = 0;
+  for (const SceneReport& r : scenes) {
+    if (!r.lavapipeDevice.empty() && device == "not run") device = r.lavapipeDevice;
+    validation = validation && r.validationRan;
+    errors += r.validationErrors;
+  }
+  h << "<p>softvk " << kVersion << " against lavapipe: " << device << ". Validation: "
+    << (validation ? "VK_LAYER_KHRONOS_validation on for every scene, " + std::to_string(errors) + " error(s)"
+                   : std::string("off (softvk compare --validation turns it on)"))
+    << ".</p><p>Coverage from the depth buffers; colours compared as 8-bit RGBA. Heatmap: black equal, blue 1 LSB to red 16+ "
+       "LSB, magenta covered by only one driver. The rules that explain differences cite sections of "
+       "<a href=\"lavapipe-rules.md\">lavapipe-rules.md</a>; the shading formulas are in <a href=\"shading.md\">shading.md</a> "
+       "and the accuracy figures in <a href=\"accuracy.md\">accuracy.md</a> (all beside this report).</p>";
+}
+
+struct Column {
+  const char* name;
+  const char* help;
+};
+constexpr Column kColumns[] = {
+    {"scene", "the scene file or built-in scene compared"},
+    {"result", "pass: within the tolerance and every mismatch beyond 1 LSB explained by a rule"},
+    {"coverage mismatches", "pixels one driver covers and the other does not (from the depth buffers)"},
+    {"identical", "share of all pixels whose RGBA8 colours are equal"},
+    {"within 1 LSB (covered)", "share of the pixels both drivers cover whose channels differ by at most 1 in 255"},
+    {"max diff", "largest channel difference in 8-bit steps"},
+    {"mean diff", "mean channel difference in 8-bit steps over all pixels"},
+    {"PSNR dB", "peak signal-to-noise ratio of lavapipe's image against softvk's"},
+    {"max depth diff", "largest depth difference where both cover"},
+    {"softvk ms", "wall time of softvk rendering the scene once, from its plan to the read-back images, set-up included (not a "
+                  "benchmark: softvk bench measures speed)"},
+    {"lavapipe ms", "the same for lavapipe, including creating its Vulkan instance and device and compiling the scene's "
+                    "shaders, which dominate (not a benchmark)"},
+};
+
+template <class Out>
+void summaryHtml(Out& h, const std::vector<SceneReport>& scenes) {
+  h << "<table id=\"summary\"><tr>";
+  for (const Column& c : kColumns) h << "<th title=\"" << c.help << "\">" << c.name << "</th>";
+  h << "</tr>";
+  for (const SceneReport& r : scenes) {
+    const Comparison& c = r.comparison;
+    h << "<tr><td>" << r.name << "</td><td class=\"" << (r.passed ? "pass\">pass" : "fail\">FAIL") << "</td><td>" << c.coverageMismatches
+      << "</td><td>" << fmt(c.identicalShare() * 100, 5) << "%</td><td>" << fmt(c.withinOneLsbShareOfCovered() * 100, 5)
+      << "%</td><td>" << c.maxDifference << "</td><td>" << fmt(c.meanDifference) << "</td><td>" << fmt(c.psnr) << "</td><td>"
+      << fmt(c.maxDepthDifference) << "</td><td>" << fmt(r.softvkMs) << "</td><td>" << fmt(r.lavapipeMs) << "</td></tr>";
+  }
+  h << "</table><dl>";
+  for (const Column& c : kColumns) h << "<dt>" << c.name << "</dt><dd>" << c.help << "</dd>";
+  h << "</dl>";
+}
+
+// The rules that explained pixels of this scene, with their counts and
+// reasons; the rules that could apply but explained none are only counted.
+template <class Out>
+void firedRulesHtml(Out& h, const SceneReport& r) {
+  const Attribution& a = r.attribution;
+  auto reasonOf = [&](const std::string& rule) {
+    for (const std::string& entry : r.acceptedRules) {
+      if (entry.rfind(rule + ": ", 0) == 0) return entry.substr(rule.size() + 2);
+    }
+    return std::string();
+  };
+  size_t idle = 0;
+  h << "<p>Mismatching pixels by rule (each pixel counted under the first listed rule that explains its kind and size):</p>"
+       "<table class=\"rules\"><tr><th>rule</th><th>coverage</th><th>colour</th><th>depth &gt;1 ULP</th><th>stencil</th>"
+       "<th>share of the image</th><th>why</th></tr>";
+  for (const RuleCount& rc : a.rules) {
+    if (rc.total() == 0) {
+      ++idle;
+      continue;
+    }
+    h << "<tr><td>" << rc.rule << "</td><td>" << rc.coverage << "</td><td>" << rc.colour;
+    if (rc.colour) h << " (max " << rc.maxColour << " LSB)";
+    h << "</td><td>" << rc.depth << "</td><td>" << rc.stencil << "</td><td>"
+      << (a.pixels ? fmt(100.0 * double(rc.total()) / double(a.pixels), 3) + "%" : std::string("-")) << "</td><td>"
+      << reasonOf(rc.rule) << "</td></tr>";
+  }
+  h << "<tr><td><b>unexplained</b></td><td>" << a.unexplainedCoverage << "</td><td>" << a.unexplainedColourOneLsb << " at 1 LSB, "
+    << a.unexplainedColourOverOneLsb << " over</td><td>" << a.unexplainedDepth << "</td><td>" << a.unexplainedStencil
+    << "</td><td></td><td></td></tr></table>";
+  if (idle > 0) h << "<p>" << idle << " other rule(s) could apply to this scene and explained no pixel.</p>";
+}
+
+template <class Out>
+void sceneHtml(Out& h, const std::string& dir, const SceneReport& r) {
+  h << "<h2>" << r.name << "</h2><p>" << r.verdict << "</p>";
+  if (!r.error.empty()) return;
+  firedRulesHtml(h, r);
+  h << "<table><tr><th>softvk</th><th>lavapipe</th><th>difference</th></tr><tr>";
+  for (const std::string& f : {r.softvkPng, r.lavapipePng, r.heatmapPng}) {
+    h << "<td><img alt=\"" << f << "\" src=\"data:image/png;base64," << base64(readFile(dir + "/" + f)) << "\"></td>";
+  }
+  h << "</tr></table><p>Histogram of the per-pixel max channel difference (0..16 LSB): ";
+  for (int k = 0; k <= 16; ++k) h << r.comparison.histogram[size_t(k)] << (k < 16 ? " " : "");
+  h << "</p>";
 }
 }  // namespace
 
@@ -381,52 +485,29 @@ bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes,
   std::ostringstream h;
   h << "<!doctype html><html><head><meta charset=\"utf-8\"><title>softvk conformance report</title><style>"
        "body{font-family:sans-serif;margin:1em}table{border-collapse:collapse}td,th{border:1px solid #ccc;padding:3px 6px;"
-       "font-size:13px}img{max-width:320px;image-rendering:pixelated}.pass{color:#080}.fail{color:#c00}</style></head><body>"
-       "<h1>softvk vs lavapipe</h1><p>Coverage from the depth buffers; colours compared as 8-bit RGBA. Heatmap: black equal, "
-       "blue 1 LSB to red 16+ LSB, magenta covered by only one driver.</p><table><tr><th>scene</th><th>result</th>"
-       "<th>coverage mismatches</th><th>identical</th><th>within 1 LSB (covered)</th><th>max diff</th><th>mean diff</th>"
-       "<th>PSNR dB</th><th>max depth diff</th><th>softvk ms</th><th>lavapipe ms</th></tr>";
-  for (const SceneReport& r : scenes) {
-    const Comparison& c = r.comparison;
-    h << "<tr><td>" << r.name << "</td><td class=\"" << (r.passed ? "pass\">pass" : "fail\">FAIL") << "</td><td>" << c.coverageMismatches
-      << "</td><td>" << fmt(c.identicalShare() * 100, 5) << "%</td><td>" << fmt(c.withinOneLsbShareOfCovered() * 100, 5)
-      << "%</td><td>" << c.maxDifference << "</td><td>" << fmt(c.meanDifference) << "</td><td>" << fmt(c.psnr) << "</td><td>"
-      << fmt(c.maxDepthDifference) << "</td><td>" << fmt(r.softvkMs) << "</td><td>" << fmt(r.lavapipeMs) << "</td></tr>";
-  }
-  h << "</table>";
+       "font-size:13px}th[title]{text-decoration:underline dotted}img{max-width:320px;image-rendering:pixelated}"
+       ".pass{color:#080}.fail{color:#c00}dt{font-weight:bold}#broken{color:#c00}</style></head><body>"
+       "<h1>softvk vs lavapipe</h1>";
+  runInfoHtml(h, scenes);
+  summaryHtml(h, scenes);
   accuracyHtml(h, scenes);
-  for (const SceneReport& r : scenes) {
-    h << "<h2>" << r.name << "</h2><p>" << r.verdict << "</p>";
-    if (!r.acceptedRules.empty()) {
-      h << "<p>Accepted differences that can apply:</p><ul>";
-      for (const std::string& rule : r.acceptedRules) h << "<li>" << rule << "</li>";
-      h << "</ul>";
-    }
-    if (r.error.empty()) {
-      const Attribution& a = r.attribution;
-      h << "<p>Mismatching pixels by rule (each pixel counted under the first listed rule that explains its kind and size):"
-           "</p><table><tr><th>rule</th><th>coverage</th><th>colour</th><th>depth &gt;1 ULP</th><th>stencil</th></tr>";
-      for (const RuleCount& rc : a.rules) {
-        h << "<tr><td>" << rc.rule << "</td><td>" << rc.coverage << "</td><td>" << rc.colour << "</td><td>" << rc.depth << "</td><td>"
-          << rc.stencil << "</td></tr>";
-      }
-      h << "<tr><td><b>unexplained</b></td><td>" << a.unexplainedCoverage << "</td><td>" << a.unexplainedColourOneLsb
-        << " at 1 LSB, " << a.unexplainedColourOverOneLsb << " over</td><td>" << a.unexplainedDepth << "</td><td>"
-        << a.unexplainedStencil << "</td></tr></table>";
-    }
-    if (!r.error.empty()) continue;
-    h << "<table><tr><th>softvk</th><th>lavapipe</th><th>difference</th></tr><tr>";
-    for (const std::string& f : {r.softvkPng, r.lavapipePng, r.heatmapPng}) {
-      h << "<td><img src=\"data:image/png;base64," << base64(readFile(dir + "/" + f)) << "\"></td>";
-    }
-    h << "</tr></table><p>Histogram of the per-pixel max channel difference (0..16 LSB): ";
-    for (int k = 0; k <= 16; ++k) h << r.comparison.histogram[size_t(k)] << (k < 16 ? " " : "");
-    h << "</p>";
-  }
+  for (const SceneReport& r : scenes) sceneHtml(h, dir, r);
+  // Says so on the page when an image fails to load, and records the count
+  // (what the browser test reads).
+  h << "<script>window.addEventListener('load',function(){var im=document.images,ok=0;for(var i=0;i<im.length;i++)"
+       "if(im[i].complete&&im[i].naturalWidth>0)ok++;document.body.setAttribute('data-images-loaded',ok+' of '+im.length);"
+       "if(ok<im.length){var p=document.createElement('p');p.id='broken';p.textContent=(im.length-ok)+' image(s) failed to load';"
+       "document.body.insertBefore(p,document.body.firstChild);}});</script>";
   h << "</body></html>\n";
   if (std::string failed = scene::writeTextFile(dir + "/report.html", h.str()); !failed.empty()) {
     error = "cannot write the report: " + failed;
     return false;
+  }
+  for (const ShippedDoc& d : shippedDocs()) {
+    if (std::string failed = scene::writeTextFile(dir + "/" + std::string(d.name), std::string(d.text)); !failed.empty()) {
+      error = "cannot write the report: " + failed;
+      return false;
+    }
   }
   return true;
 }

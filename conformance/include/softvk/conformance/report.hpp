@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "softvk/conformance/compare.hpp"
@@ -89,7 +90,8 @@ struct SceneReport {
   Comparison comparison;
   std::string softvkPng, lavapipePng, heatmapPng;  // file names inside the report folder
   double softvkMs = 0, lavapipeMs = 0;
-  std::string lavapipeDevice;
+  std::string lavapipeDevice;  // "device name / driver info" (the Mesa version)
+  bool validationRan = false;  // lavapipe ran under VK_LAYER_KHRONOS_validation
   uint32_t validationErrors = 0;
   std::string error;      // set when a driver failed
   bool passed = false;
@@ -114,7 +116,15 @@ std::string accuracyMarkdown(const std::vector<SceneReport>& scenes);
 // Applies the tolerance and fills passed/verdict.
 void judge(SceneReport& r, const Tolerance& t);
 
-// Writes report.json and report.html into `dir` (the PNGs are already there).
+// The docs the report cites (docs/lavapipe-rules.md, shading.md, accuracy.md),
+// embedded at build time: writeReport puts them beside report.html.
+struct ShippedDoc {
+  std::string_view name, text;
+};
+std::vector<ShippedDoc> shippedDocs();
+
+// Writes report.json and report.html into `dir` (the PNGs are already
+// there), and the docs the report links to.
 bool writeReport(const std::string& dir, const std::vector<SceneReport>& scenes, std::string& error);
 
 }  // namespace softvk::conformance
