@@ -95,9 +95,15 @@ constexpr float kPi = std::numbers::pi_v<float>;
 // A (u, v) grid of (rows+1)·(cols+1) vertices from f(u, v) -> (position, normal),
 // triangulated counter-clockwise when f's u×v tangent points outward.
 template <class F>
-Mesh grid(uint32_t cols, uint32_t rows, F f) {
+Mesh grid(uint32_t cols, uint32_t rows, F f, const StopRequested& stop) {
   Mesh m;
+  const size_t vertices = (size_t{rows} + 1) * (size_t{cols} + 1);
+  m.positions.reserve(vertices);
+  m.normals.reserve(vertices);
+  m.texcoords.reserve(vertices);
+  m.indices.reserve(size_t{rows} * cols * 6);
   for (uint32_t j = 0; j <= rows; ++j) {
+    if (stop && stop()) return {};
     for (uint32_t i = 0; i <= cols; ++i) {
       const float u = static_cast<float>(i) / static_cast<float>(cols), v = static_cast<float>(j) / static_cast<float>(rows);
       const auto [p, n] = f(u, v);
@@ -107,6 +113,7 @@ Mesh grid(uint32_t cols, uint32_t rows, F f) {
     }
   }
   for (uint32_t j = 0; j < rows; ++j) {
+    if (stop && stop()) return {};
     for (uint32_t i = 0; i < cols; ++i) {
       const uint32_t a = j * (cols + 1) + i, b = a + 1, c = a + cols + 1, d = c + 1;
       m.indices.insert(m.indices.end(), {a, b, d, a, d, c});
@@ -116,9 +123,14 @@ Mesh grid(uint32_t cols, uint32_t rows, F f) {
 }
 
 // Drops triangles with a repeated vertex position (sphere poles).
-void dropDegenerate(Mesh& m) {
+void dropDegenerate(Mesh& m, const StopRequested& stop) {
   std::vector<uint32_t> kept;
+  kept.reserve(m.indices.size());
   for (size_t t = 0; t + 2 < m.indices.size(); t += 3) {
+    if ((t & 0x3ffff) == 0 && stop && stop()) {
+      m = {};
+      return;
+    }
     const Vec3<float>& a = m.positions[m.indices[t]];
     const Vec3<float>& b = m.positions[m.indices[t + 1]];
     const Vec3<float>& c = m.positions[m.indices[t + 2]];
@@ -129,7 +141,7 @@ void dropDegenerate(Mesh& m) {
 }
 }  // namespace
 
-Mesh makeSphere(float r, uint32_t slices, uint32_t stacks) {
+Mesh makeSphere(float r, uint32_t slices, uint32_t stacks, const StopRequested& stop) {
   slices = std::max(slices, 3u);
   stacks = std::max(stacks, 2u);
   // u runs around (longitude), v from the north pole to the south pole.
@@ -139,12 +151,12 @@ Mesh makeSphere(float r, uint32_t slices, uint32_t stacks) {
     const float sp = (v <= 0.0f || v >= 1.0f) ? 0.0f : std::sin(phi), cp = v <= 0.0f ? 1.0f : v >= 1.0f ? -1.0f : std::cos(phi);
     const Vec3<float> n{sp * std::cos(theta), cp, sp * std::sin(theta)};
     return std::pair{n * r, n};
-  });
-  dropDegenerate(m);
+  }, stop);
+  dropDegenerate(m, stop);
   return m;
 }
 
-Mesh makeTorus(float R, float r, uint32_t majorSegments, uint32_t minorSegments) {
+Mesh makeTorus(float R, float r, uint32_t majorSegments, uint32_t minorSegments, const StopRequested& stop) {
   majorSegments = std::max(majorSegments, 3u);
   minorSegments = std::max(minorSegments, 3u);
   return grid(majorSegments, minorSegments, [&](float u, float v) {
@@ -152,14 +164,14 @@ Mesh makeTorus(float R, float r, uint32_t majorSegments, uint32_t minorSegments)
     const Vec3<float> ring{std::cos(a), 0.0f, -std::sin(a)};
     const Vec3<float> n = ring * std::cos(b) + Vec3<float>(0.0f, std::sin(b), 0.0f);
     return std::pair{ring * R + n * r, n};
-  });
+  }, stop);
 }
 
-Mesh makePlane(float width, float depth, uint32_t divisions) {
+Mesh makePlane(float width, float depth, uint32_t divisions, const StopRequested& stop) {
   divisions = std::max(divisions, 1u);
   return grid(divisions, divisions, [&](float u, float v) {
     return std::pair{Vec3<float>{(u - 0.5f) * width, 0.0f, (0.5f - v) * depth}, Vec3<float>{0.0f, 1.0f, 0.0f}};
-  });
+  }, stop);
 }
 
 Mesh makeCube(float size) {
@@ -182,13 +194,14 @@ Mesh makeCube(float size) {
   return m;
 }
 
-Mesh makeCylinder(float r, float height, uint32_t slices) {
+Mesh makeCylinder(float r, float height, uint32_t slices, const StopRequested& stop) {
   slices = std::max(slices, 3u);
   Mesh m = grid(slices, 1, [&](float u, float v) {
     const float a = u * 2.0f * kPi;
     const Vec3<float> n{std::cos(a), 0.0f, -std::sin(a)};
     return std::pair{n * r + Vec3<float>(0.0f, (v - 0.5f) * height, 0.0f), n};
-  });
+  }, stop);
+  if (m.positions.empty()) return m;
   for (int cap = 0; cap < 2; ++cap) {  // top (+y) and bottom (-y)
     const float y = cap == 0 ? height * 0.5f : -height * 0.5f;
     const Vec3<float> n{0.0f, cap == 0 ? 1.0f : -1.0f, 0.0f};

@@ -91,19 +91,21 @@ void checkGeneratedSize(const MeshSource& src, const std::string& field) {
   }
 }
 
-Mesh generateMesh(const Object& o) {
+Mesh generateMesh(const Object& o, const StopRequested& stop) {
   const MeshSource& src = o.mesh;
-  if (src.generator == "sphere") return makeSphere(src.radius, src.segments, src.rings);
-  if (src.generator == "torus") return makeTorus(src.radius, src.minorRadius, src.segments, src.rings);
+  if (src.generator == "sphere") return makeSphere(src.radius, src.segments, src.rings, stop);
+  if (src.generator == "torus") return makeTorus(src.radius, src.minorRadius, src.segments, src.rings, stop);
   if (src.generator == "cube") return makeCube(src.size);
-  if (src.generator == "plane") return makePlane(src.size, src.size, std::max(1u, src.segments / 4));
-  if (src.generator == "cylinder") return makeCylinder(src.radius, src.height, src.segments);
+  if (src.generator == "plane") return makePlane(src.size, src.size, std::max(1u, src.segments / 4), stop);
+  if (src.generator == "cylinder") return makeCylinder(src.radius, src.height, src.segments, stop);
   throw Failed("object '" + o.name + "': unknown mesh generator '" + src.generator + "'");
 }
 
 // `field`: the object's path in a scene file, for errors and warnings.
+// `timeUp` says when loading has run over the time limit: a generator stops
+// within a row of its grid, and the object is refused.
 Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings, Budget& budget,
-               bool sandbox) {
+               bool sandbox, const StopRequested& timeUp) {
   Mesh m;
   const MeshSource& src = o.mesh;
   if (!src.file.empty()) {
@@ -115,8 +117,9 @@ Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::v
   } else {
     checkGeneratedSize(src, field);
     budget.reserve(generatedBytes(src), field + ".mesh");
-    m = generateMesh(o);
+    m = generateMesh(o, timeUp);
     budget.release(generatedBytes(src));
+    if (timeUp && timeUp()) throw Failed(field + ".mesh: generating the mesh ran over the time limit (--timeout)");
   }
   budget.reserve(meshBytes(m) + m.positions.size() * 20, field + ".mesh");  // with room for normals and texcoords
   if (src.unitFit) unitFit(m);
@@ -255,7 +258,7 @@ class Planner {
     const ShadingMode mode = opt_.modeOverride.value_or(o.mode);
     modes_.push_back(mode);
     const std::string field = "objects[" + std::to_string(plan_.objects.size()) + "]";
-    Mesh m = buildMesh(scene_, o, field, warnings_, budget_, opt_.sandbox);
+    Mesh m = buildMesh(scene_, o, field, warnings_, budget_, opt_.sandbox, [this] { return timeUp(); });
     const uint64_t meshHeld = meshBytes(m) + m.positions.size() * 20;
     const bool flatMode = mode == ShadingMode::Flat || mode == ShadingMode::Constant;
     budget_.reserve(m.vertexCount() * sizeof(PlanVertex) +
@@ -343,11 +346,13 @@ class Planner {
     }
   }
 
-  // Loading is bounded by the time limit too, object by object.
+  // Loading is bounded by the time limit too: object by object, and row by
+  // row within a generated mesh.
+  bool timeUp() const {
+    return opt_.timeoutMs != 0 && std::chrono::steady_clock::now() - start_ > std::chrono::milliseconds(opt_.timeoutMs);
+  }
   void checkTime(const std::string& where) const {
-    if (opt_.timeoutMs == 0) return;
-    const auto spent = std::chrono::steady_clock::now() - start_;
-    if (spent > std::chrono::milliseconds(opt_.timeoutMs)) {
+    if (timeUp()) {
       throw Failed(where + ": loading the scene ran over the time limit of " + std::to_string(opt_.timeoutMs) + " ms (--timeout)");
     }
   }

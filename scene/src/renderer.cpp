@@ -21,13 +21,16 @@ class Failed : public std::runtime_error {
 
 // Throws with the device's message when a call fails (caught in executePlan).
 void check(Device& d, Result r, const char* what) {
+  if (r == Result::Success) return;
+  // The device's message starts with its call's name: not repeated when `what` is that name.
+  const std::string& m = d.lastError().message;
+  const std::string label = std::string(what) + ": ";
+  const std::string message = m.rfind(label, 0) == 0 ? m : label + m;
   if (r == Result::ErrorOutOfDeviceMemory) {
-    throw Failed(std::string(what) + ": " + d.lastError().message + ", within the memory limit (RenderOptions::memoryLimit, --memory-limit)");
+    throw Failed(message + ", within the memory limit (RenderOptions::memoryLimit, --memory-limit)");
   }
-  if (r == Result::ErrorDeviceLost) {
-    throw Failed(std::string(what) + ": " + d.lastError().message + " (the frame's time limit: RenderOptions::timeoutMs, --timeout)");
-  }
-  if (r != Result::Success) throw Failed(std::string(what) + ": " + d.lastError().message);
+  if (r == Result::ErrorDeviceLost) throw Failed(message + " (the frame's time limit: RenderOptions::timeoutMs, --timeout)");
+  throw Failed(message);
 }
 
 struct GpuObject {

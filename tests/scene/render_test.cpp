@@ -545,7 +545,7 @@ TEST(ScenePlan, TheDeviceStaysWithinTheMemoryLimit) {
   EXPECT_TRUE(renderScene(demoScene(), options).ok);
 }
 
-// The time limit covers loading: checked before each object.
+// The time limit covers loading: checked before each object (and while one is generated).
 TEST(ScenePlan, LoadingIsWithinTheTimeLimit) {
   Scene s;
   for (int k = 0; k < 400; ++k) {
@@ -558,8 +558,34 @@ TEST(ScenePlan, LoadingIsWithinTheTimeLimit) {
   options.timeoutMs = 1;  // 400 spheres of 65,000 vertices take far longer
   const PlanResult r = buildPlan(s, options);
   EXPECT_FALSE(r.ok);
-  EXPECT_NE(r.error.find(": loading the scene ran over the time limit of 1 ms (--timeout)"), std::string::npos) << r.error;
+  // Between objects, or inside the one being generated when time runs out.
+  EXPECT_TRUE(r.error.find(": loading the scene ran over the time limit of 1 ms (--timeout)") != std::string::npos ||
+              r.error.find(".mesh: generating the mesh ran over the time limit (--timeout)") != std::string::npos)
+      << r.error;
   EXPECT_EQ(r.error.rfind("objects[", 0), 0u) << r.error;
+}
+
+// ... and within one generated mesh, row by row: a sphere of 1.9 million
+// vertices is refused while it is generated (the render fuzzer found one
+// that ran for seconds past its limit, the check being only between objects).
+TEST(ScenePlan, OneLargeGeneratedMeshStopsAtTheTimeLimit) {
+  Scene s;
+  Object o;
+  o.mesh.generator = "sphere";
+  o.mesh.segments = 3257;
+  o.mesh.rings = 586;
+  s.objects.push_back(o);
+  RenderOptions options;
+  options.timeoutMs = 1;
+  const PlanResult r = buildPlan(s, options);
+  EXPECT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "objects[0].mesh: generating the mesh ran over the time limit (--timeout)");
+  // The generator's own stop: it returns an empty mesh when asked to.
+  int rows = 0;
+  const Mesh m = makeSphere(1.0f, 64, 64, [&] { return ++rows > 3; });
+  EXPECT_TRUE(m.positions.empty());
+  EXPECT_TRUE(m.indices.empty());
+  EXPECT_EQ(rows, 4);
 }
 
 // Stages reading one file decode it once; with the same sampler they share

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -52,11 +53,14 @@ void generateTexcoords(Mesh& mesh, TexGen gen, int axis = 1);
 void unitFit(Mesh& mesh);
 
 // Procedural meshes, centred at the origin, outward counter-clockwise
-// winding, with normals and texture coordinates.
-Mesh makeSphere(float radius, uint32_t slices, uint32_t stacks);
-Mesh makeTorus(float majorRadius, float minorRadius, uint32_t majorSegments, uint32_t minorSegments);
+// winding, with normals and texture coordinates. `stop`, if given, is asked
+// once per row of the grid (and every 64k triangles after it): when it
+// returns true, generation ends and the mesh returned is empty.
+using StopRequested = std::function<bool()>;
+Mesh makeSphere(float radius, uint32_t slices, uint32_t stacks, const StopRequested& stop = {});
+Mesh makeTorus(float majorRadius, float minorRadius, uint32_t majorSegments, uint32_t minorSegments, const StopRequested& stop = {});
 Mesh makeCube(float size);
-Mesh makePlane(float width, float depth, uint32_t divisions);  // in y = 0, facing +y
-Mesh makeCylinder(float radius, float height, uint32_t slices);
+Mesh makePlane(float width, float depth, uint32_t divisions, const StopRequested& stop = {});  // in y = 0, facing +y
+Mesh makeCylinder(float radius, float height, uint32_t slices, const StopRequested& stop = {});
 
 }  // namespace softvk::scene
