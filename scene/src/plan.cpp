@@ -383,7 +383,6 @@ class Planner {
 
   void computeFrame() {
     const Camera& c = scene_.camera;
-    const ImageSettings& im = scene_.image;
     Vec3<float> eye = c.eye;
     const Vec3<float> centre = world_.valid ? world_.center() : Vec3<float>(0.0f);
     const float radius = world_.valid ? 0.5f * length(world_.hi - world_.lo) : 1.0f;
@@ -391,13 +390,14 @@ class Planner {
       const float dist = radius / std::sin(c.fovyDegrees * std::numbers::pi_v<float> / 360.0f);
       eye = centre + normalize_or(c.eye - c.target, Vec3<float>(0, 0, 1)) * dist;
     }
-    const Vec3<float> target = c.autoFit ? centre : c.target;
-    const Mat4<float> view = lookAt(eye, target, c.up);
-    const Mat4<float> proj = perspective(c.fovyDegrees * std::numbers::pi_v<float> / 180.0f,
-                                         static_cast<float>(im.width) / static_cast<float>(im.height), c.nearPlane, c.farPlane);
+    Camera placed = c;
+    placed.eye = eye;
+    placed.target = c.autoFit ? centre : c.target;
+    placed.autoFit = false;
+    setPlanCamera(plan_, placed);
+    plan_.boundsCentre = centre;
+    plan_.boundsRadius = radius;
     shaders::FrameUniforms& f = plan_.frame;
-    f.viewProj = proj * view;
-    f.eye = {eye, 1.0f};
     f.ambient = {scene_.ambient, 0.0f};
     f.params = {static_cast<float>(scene_.lights.size()), scene_.pcf ? 1.0f : 0.0f, 0.0f, 0.0f};
     eye_ = eye;
@@ -503,6 +503,16 @@ class Planner {
 };
 
 }  // namespace
+
+void setPlanCamera(FramePlan& plan, const Camera& c) {
+  const ImageSettings& im = plan.image;
+  const Mat4<float> view = lookAt(c.eye, c.target, c.up);
+  const Mat4<float> proj = perspective(c.fovyDegrees * std::numbers::pi_v<float> / 180.0f,
+                                       static_cast<float>(im.width) / static_cast<float>(im.height), c.nearPlane, c.farPlane);
+  plan.frame.viewProj = proj * view;
+  plan.frame.eye = {c.eye, 1.0f};
+  plan.camera = c;
+}
 
 PlanResult buildPlan(const Scene& scene, const RenderOptions& options) {
   PlanResult r;

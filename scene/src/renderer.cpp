@@ -50,56 +50,86 @@ class Executor {
     if (!device_) throw Failed("cannot create the device");
   }
 
-  RenderOutput run(const ExecuteOptions& options) {
-    const uint32_t warmupFrames = options.warmupFrames, frames = options.frames;
-    RenderOutput out;
-    Device& d = *device_;
+  // Creates every object and records the frame's command buffers.
+  void setUp(bool timedFramesStoreDepth) {
     createLayouts();
     createTextures();
     createObjects();
     createShadowMaps();
     writeFrameSets();
     createPipelines();
-    record(options.timedFramesStoreDepth);
-    Fence fence;
-    check(d, d.createFence({}, &fence), "createFence");
+    record(timedFramesStoreDepth);
+    check(*device_, device_->createFence({}, &fence_), "createFence");
+  }
+
+  RenderOutput run(const ExecuteOptions& options) {
+    const uint32_t warmupFrames = options.warmupFrames, frames = options.frames;
+    RenderOutput out;
+    setUp(options.timedFramesStoreDepth);
     out.frameMs.reserve(std::max(frames, 1u));
     const uint32_t total = warmupFrames + std::max(frames, 1u);
     for (uint32_t f = 0; f < total; ++f) {
       if (f == warmupFrames && options.timedFramesBegin) options.timedFramesBegin();
-      const auto t0 = std::chrono::steady_clock::now();
-      check(d, d.getQueue().submit(timedCb_, fence), "submit");
-      check(d, d.waitForFences(fence), "waitForFences");
-      out.renderMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+      out.renderMs = submit(timedCb_);
       if (f >= warmupFrames) out.frameMs.push_back(out.renderMs);
-      check(d, d.resetFences(fence), "resetFences");
     }
     if (options.timedFramesEnd) options.timedFramesEnd();
-    if (!options.timedFramesStoreDepth) {  // the frame once more, storing its depth and stencil for the output
-      check(d, d.getQueue().submit(cb_, fence), "submit");
-      check(d, d.waitForFences(fence), "waitForFences");
-    }
-    check(d, d.destroyFence(fence), "destroyFence");
+    if (!options.timedFramesStoreDepth) submit(cb_);  // the frame once more, storing its depth and stencil for the output
+    readBack(out, true);
+    return out;
+  }
+
+  // One frame (the stored-depth command buffer), read back.
+  RenderOutput renderOnce(bool withDepth) {
+    RenderOutput out;
+    out.renderMs = submit(cb_);
+    readBack(out, withDepth);
+    return out;
+  }
+
+  // The frame uniforms rewritten (no submission is pending between frames).
+  void writeFrame(const shaders::FrameUniforms& frame) {
+    void* p = nullptr;
+    check(*device_, device_->mapBuffer(frameBuffer_, &p), "mapBuffer(frame uniforms)");
+    std::memcpy(p, &frame, sizeof frame);
+    device_->unmapBuffer(frameBuffer_);
+  }
+
+ private:
+  // Submits `cb` and waits: milliseconds from submit to fence.
+  double submit(const CommandBuffer& cb) {
+    Device& d = *device_;
+    const auto t0 = std::chrono::steady_clock::now();
+    check(d, d.getQueue().submit(cb, fence_), "submit");
+    check(d, d.waitForFences(fence_), "waitForFences");
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    check(d, d.resetFences(fence_), "resetFences");
+    return ms;
+  }
+
+  void readBack(RenderOutput& out, bool withDepth) {
+    Device& d = *device_;
     const ImageSettings& im = plan_.image;
     out.width = im.width;
     out.height = im.height;
     out.format = im.format;
     out.triangles = plan_.triangles;
     check(d, readImage(d, color_, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, out.color), "readImage(colour)");
-    std::vector<std::byte> depth;
-    check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0}, depth), "readImage(depth)");
-    out.depth = depthAsFloat(plan_.depthFormat, depth);
-    if (formatInfo(plan_.depthFormat).hasStencil) {
-      std::vector<std::byte> stencil;
-      check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0}, stencil), "readImage(stencil)");
-      out.stencil.resize(stencil.size());
-      std::memcpy(out.stencil.data(), stencil.data(), stencil.size());
+    if (withDepth) {
+      std::vector<std::byte> depth;
+      check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 0}, depth), "readImage(depth)");
+      out.depth = depthAsFloat(plan_.depthFormat, depth);
+      if (formatInfo(plan_.depthFormat).hasStencil) {
+        std::vector<std::byte> stencil;
+        check(d, readImage(d, depth_, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_STENCIL_BIT, 0, 0}, stencil),
+              "readImage(stencil)");
+        out.stencil.resize(stencil.size());
+        std::memcpy(out.stencil.data(), stencil.data(), stencil.size());
+      }
     }
     out.ok = true;
-    return out;
   }
 
- private:
   void createLayouts() {
     Device& d = *device_;
     DescriptorSetLayoutCreateInfo frame;
@@ -379,6 +409,7 @@ class Executor {
   std::vector<Pipeline> pipelines_;
   Image color_, depth_;
   CommandBuffer cb_, timedCb_;
+  Fence fence_;
 };
 
 }  // namespace
@@ -397,6 +428,53 @@ RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options) {
   }
   try {
     return Executor(plan, options).run(options);
+  } catch (const std::exception& e) {
+    RenderOutput out;
+    out.error = e.what();
+    return out;
+  }
+}
+
+struct PlanRenderer::Impl {
+  FramePlan plan;
+  std::unique_ptr<Executor> executor;  // refers to `plan`
+};
+
+PlanRenderer::PlanRenderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+PlanRenderer::~PlanRenderer() = default;
+
+std::unique_ptr<PlanRenderer> PlanRenderer::create(FramePlan plan, const ExecuteOptions& options, std::string& error) {
+  if (std::string why = checkPlanDepthFormat(plan); !why.empty()) {
+    error = why;
+    return nullptr;
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->plan = std::move(plan);
+  try {
+    impl->executor = std::make_unique<Executor>(impl->plan, options);
+    impl->executor->setUp(true);
+  } catch (const std::exception& e) {
+    error = e.what();
+    return nullptr;
+  }
+  return std::unique_ptr<PlanRenderer>(new PlanRenderer(std::move(impl)));
+}
+
+const FramePlan& PlanRenderer::plan() const { return impl_->plan; }
+
+std::string PlanRenderer::setCamera(const Camera& camera) {
+  setPlanCamera(impl_->plan, camera);
+  try {
+    impl_->executor->writeFrame(impl_->plan.frame);
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+  return {};
+}
+
+RenderOutput PlanRenderer::render(bool withDepth) {
+  try {
+    return impl_->executor->renderOnce(withDepth);
   } catch (const std::exception& e) {
     RenderOutput out;
     out.error = e.what();

@@ -588,6 +588,40 @@ TEST(ScenePlan, OneLargeGeneratedMeshStopsAtTheTimeLimit) {
   EXPECT_EQ(rows, 4);
 }
 
+// A PlanRenderer renders frame after frame what executePlan renders, also
+// after its camera moves: bit for bit the plan built with that camera.
+TEST(PlanRenderer, FramesEqualExecutePlanAsTheCameraMoves) {
+  Scene s = demoScene();
+  s.image.width = 160;
+  s.image.height = 120;
+  PlanResult p = buildPlan(s);
+  ASSERT_TRUE(p.ok) << p.error;
+  const RenderOutput once = executePlan(p.plan, 2);
+  ASSERT_TRUE(once.ok) << once.error;
+  std::string error;
+  auto r = PlanRenderer::create(p.plan, {}, error);
+  ASSERT_TRUE(r) << error;
+  for (int frame = 0; frame < 2; ++frame) {
+    const RenderOutput out = r->render(true);
+    ASSERT_TRUE(out.ok) << out.error;
+    EXPECT_TRUE(out.color == once.color) << "frame " << frame;
+    EXPECT_TRUE(out.depth == once.depth) << "frame " << frame;
+  }
+  Camera moved = p.plan.camera;
+  moved.eye = moved.eye + Vec3<float>(0.7f, 0.3f, -0.2f);
+  ASSERT_EQ(r->setCamera(moved), "");
+  Scene there = s;
+  there.camera = moved;
+  const PlanResult q = buildPlan(there);
+  ASSERT_TRUE(q.ok) << q.error;
+  const RenderOutput want = executePlan(q.plan, 2);
+  const RenderOutput got = r->render(true);
+  ASSERT_TRUE(got.ok) << got.error;
+  EXPECT_FALSE(got.color == once.color);  // the camera moved
+  EXPECT_TRUE(got.color == want.color);
+  EXPECT_TRUE(got.depth == want.depth);
+}
+
 // Stages reading one file decode it once; with the same sampler they share
 // the plan texture.
 TEST(ScenePlan, ATextureFileIsDecodedOncePerColourSpace) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <span>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -92,6 +93,12 @@ struct FramePlan {
   std::vector<PlanPass> passes;  // shadow passes first, then the main pass
   uint64_t triangles = 0;
   uint64_t bytes = 0;  // what buildPlan counted against RenderOptions::memoryLimit
+  // The camera the frame uniforms were computed from (a scene's autoFit
+  // already applied: eye and target placed), and the scene's bounding
+  // sphere in world space (a viewer frames it).
+  Camera camera;
+  Vec3<float> boundsCentre{0.0f, 0.0f, 0.0f};
+  float boundsRadius = 1.0f;
 };
 
 struct PlanResult {
@@ -102,6 +109,12 @@ struct PlanResult {
 };
 
 PlanResult buildPlan(const Scene& scene, const RenderOptions& options = {});
+
+// Points the plan's frame at `camera` (its eye and target as given, no
+// autoFit): the view-projection and eye of the frame uniforms, computed as
+// buildPlan computes them, and plan.camera. Shadow maps do not depend on
+// the camera, so the rest of the plan stays valid.
+void setPlanCamera(FramePlan& plan, const Camera& camera);
 
 // Descriptor layout every executor builds (see shaders/lighting.hpp): set 0 =
 // frame UBO + 8 shadow maps, set 1 = object UBO + 2 textures, and 64 bytes of
@@ -142,5 +155,30 @@ struct ExecuteOptions {
   std::function<void()> timedFramesBegin, timedFramesEnd;
 };
 RenderOutput executePlan(const FramePlan& plan, const ExecuteOptions& options);
+
+// A plan set up on a device once and rendered again and again: what a
+// viewer needs. Between frames, the camera may change (setCamera: the frame
+// uniforms are rewritten; the command buffer is the same). A frame's image
+// is the one executePlan gives for the plan with that camera, bit for bit.
+// Anything else (modes, size, thread count) needs a new PlanRenderer.
+class PlanRenderer {
+ public:
+  // Null, with `error` set, when the plan cannot be set up.
+  static std::unique_ptr<PlanRenderer> create(FramePlan plan, const ExecuteOptions& options, std::string& error);
+  ~PlanRenderer();
+  PlanRenderer(const PlanRenderer&) = delete;
+  PlanRenderer& operator=(const PlanRenderer&) = delete;
+
+  const FramePlan& plan() const;
+  // Empty, or what went wrong.
+  std::string setCamera(const Camera& camera);
+  // Renders one frame and reads back the colour, and the depth when asked.
+  RenderOutput render(bool withDepth = false);
+
+ private:
+  struct Impl;
+  explicit PlanRenderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace softvk::scene
