@@ -24,6 +24,7 @@ add_subdirectory(shaders)
 add_subdirectory(scene)
 add_subdirectory(conformance)
 add_subdirectory(bench)
+add_subdirectory(viewer)
 add_subdirectory(tools)
 
 add_subdirectory(fuzz)   # the command-stream library always; the fuzz targets with SOFTVK_BUILD_FUZZERS

@@ -76,6 +76,16 @@ add_test(NAME compile_fail_varyings_hold_only_t
                  "-DINCLUDES=$<JOIN:$<TARGET_PROPERTY:icd_tests,INCLUDE_DIRECTORIES>,|>" -DEXPECT=VaryingsHoldOnlyT
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/compile-fail/check.cmake)
 
+# softvk view without a display: its camera, and the window driven by a script.
+softvk_add_test(viewer_tests SOURCES viewer/orbit_camera_test.cpp LIBS softvk_viewer_camera)
+# Release builds only: SDL's own allocations at exit would be reported by
+# LeakSanitizer in the sanitizer builds.
+if(SOFTVK_HAVE_VIEWER AND SOFTVK_SANITIZE STREQUAL "")
+  add_test(NAME view_scripted_input COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/tools/view_script.sh $<TARGET_FILE:softvk>
+                                            ${CMAKE_CURRENT_BINARY_DIR}/view-script)
+  set_tests_properties(view_scripted_input PROPERTIES TIMEOUT 300)
+endif()
+
 # The examples run and write their PNGs.
 foreach(example triangle render_to_texture)
   add_test(NAME example_${example}

@@ -30,6 +30,9 @@
 #include "softvk/scene/scene_file.hpp"
 #include "softvk/softvk.hpp"
 #include "softvk/version.hpp"
+#if defined(SOFTVK_HAVE_VIEWER)
+#include "softvk/viewer/view.hpp"
+#endif
 
 namespace {
 
@@ -355,8 +358,8 @@ int info() {
 bool unknownCommand(int argc, char** argv) {
   if (argc < 2 || argv[1][0] == '-') return false;
   const std::string a = argv[1];
-  if (a == "render" || a == "info" || a == "compare" || a == "bench") return false;
-  std::fprintf(stderr, "softvk: unknown command '%s' (commands: render, info, compare, bench; softvk --help)\n", a.c_str());
+  if (a == "render" || a == "info" || a == "compare" || a == "bench" || a == "view") return false;
+  std::fprintf(stderr, "softvk: unknown command '%s' (commands: render, info, compare, bench, view; softvk --help)\n", a.c_str());
   return true;
 }
 
@@ -381,6 +384,55 @@ CLI::App* addRenderCommand(CLI::App& app, RenderArgs& ra) {
   return r;
 }
 
+// softvk view: the window (built with SDL2; see docs/viewer.md).
+struct ViewArgs {
+  std::string input = "demo", size, script, prefix = "softvk-view";
+  uint32_t threads = 2;
+};
+
+CLI::App* addViewCommand(CLI::App& app, ViewArgs& va) {
+  CLI::App* v = app.add_subcommand("view", "Open a window onto a scene file, a PLY mesh or the demo: orbit, switch modes, see the frame time");
+  v->add_option("input", va.input, "scene.json, mesh.ply, or 'demo' (the default)");
+  v->add_option("--size", va.size, "window size WxH at the start (default 1024x768)");
+  v->add_option("--threads", va.threads, "worker threads")->capture_default_str()->check(CLI::Range(1u, 64u));
+  v->add_option("--script", va.script, "scripted input, one command per line (tests; docs/viewer.md)");
+  v->add_option("--screenshot-prefix", va.prefix, "S writes PREFIX-N.png, D PREFIX-N-depth.pfm")->capture_default_str();
+#if defined(SOFTVK_HAVE_VIEWER)
+  v->footer(viewer::controlsText());
+#endif
+  return v;
+}
+
+int view(const ViewArgs& va) {
+#if defined(SOFTVK_HAVE_VIEWER)
+  scene::Scene s;
+  std::string error;
+  if (!sceneFromArgument(va.input, s, error)) {
+    std::fprintf(stderr, "softvk view: %s\n", error.c_str());
+    return 2;
+  }
+  viewer::ViewOptions o;
+  o.width = 1024;
+  o.height = 768;
+  if (!va.size.empty() && std::sscanf(va.size.c_str(), "%ux%u", &o.width, &o.height) != 2) {
+    std::fprintf(stderr, "softvk view: --size wants WxH, not '%s'\n", va.size.c_str());
+    return 2;
+  }
+  if (o.width == 0 || o.height == 0 || o.width > 16384 || o.height > 16384) {
+    std::fprintf(stderr, "softvk view: --size %ux%u is outside 1..16384\n", o.width, o.height);
+    return 2;
+  }
+  o.threads = va.threads;
+  o.script = va.script;
+  o.screenshotPrefix = va.prefix;
+  return viewer::runViewer(s, o);
+#else
+  (void)va;
+  std::fprintf(stderr, "softvk view: this build has no viewer (SDL2 was not found; scripts/install-deps installs libsdl2-dev)\n");
+  return 2;
+#endif
+}
+
 int main(int argc, char** argv) {
   if (unknownCommand(argc, argv)) return 2;
   CLI::App app{"softvk: a software GPU with a Vulkan-like API"};
@@ -388,6 +440,8 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   RenderArgs ra;
   CLI::App* r = addRenderCommand(app, ra);
+  ViewArgs va;
+  CLI::App* v = addViewCommand(app, va);
   app.add_subcommand("info", "Print the device's properties and limits");
   CompareArgs ca;
   std::string compareLod = "exact";
@@ -431,6 +485,7 @@ int main(int argc, char** argv) {
   b->add_option("--lod", benchLod)->group("")->check(CLI::IsMember({"exact", "fast"}));
   CLI11_PARSE(app, argc, argv);
   if (r->parsed()) return render(ra);
+  if (v->parsed()) return view(va);
   if (c->parsed()) {
     ca.minWithinGiven = minWithin->count() > 0;
     ca.maxMismatchGiven = maxMismatch->count() > 0;

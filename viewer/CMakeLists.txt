@@ -1,0 +1,17 @@
+# softvk view: the window onto the renderer (SDL2). Built when Debian's
+# libsdl2-dev is there (scripts/install-deps installs it).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SDL2 IMPORTED_TARGET sdl2)
+add_library(softvk_viewer_camera src/orbit_camera.cpp)
+target_include_directories(softvk_viewer_camera PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(softvk_viewer_camera PUBLIC softvk_scene)
+softvk_configure_target(softvk_viewer_camera)
+if(SDL2_FOUND)
+  add_library(softvk_viewer src/view.cpp src/render_thread.cpp)
+  target_include_directories(softvk_viewer PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  target_link_libraries(softvk_viewer PUBLIC softvk_viewer_camera softvk_scene PRIVATE PkgConfig::SDL2)
+  softvk_configure_target(softvk_viewer)
+  set(SOFTVK_HAVE_VIEWER ON PARENT_SCOPE)
+else()
+  message(STATUS "softvk view: SDL2 not found (libsdl2-dev); the view command is not built")
+endif()
