@@ -49,7 +49,8 @@ Result createBufferWithData(Device& device, std::span<const std::byte> data, VkB
 
 Result readImage(Device& device, Image image, VkImageLayout layout, const VkImageSubresource& subresource,
                  std::vector<std::byte>& out) {
-  const auto [aspect, level, layer] = subresource;
+  const VkImageAspectFlags aspect = subresource.aspectMask;
+  const uint32_t level = subresource.mipLevel, layer = subresource.arrayLayer;
   VkExtent2D extent;
   uint32_t texelBytes;
   if (Result r = levelOf(device, image, subresource, extent, texelBytes); r != Result::Success) return r;
