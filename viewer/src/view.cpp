@@ -3,6 +3,8 @@
 #include "softvk/viewer/view.hpp"
 
 #include <SDL.h>
+#include <backends/imgui_impl_sdl.h>
+#include <imgui.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -10,6 +12,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "imgui_backend.hpp"
 #include "render_thread.hpp"
 #include "softvk/scene/image_file.hpp"
 #include "softvk/viewer/orbit_camera.hpp"
@@ -69,11 +72,14 @@ class Viewer {
   }
   bool open();
   void handle(const SDL_Event& e, bool& quit);
+  void input(const SDL_Event& e, bool& quit);
+  void present();
+  void drawHud();
   void key(SDL_Keycode k, bool& quit);
   void show(Frame f);
-  void saveScreenshot(const std::string& path);
+  void saveScreenshot(const std::string& path, uint32_t fromRow = 0);
   void saveDepth(const std::string& path);
-  void saveWindowPixels(const std::string& path);
+  void saveWindowPixels(const std::string& path, uint32_t fromRow = 0);
   bool scriptStep(bool& quit);
 
   ViewOptions options_;
@@ -88,6 +94,10 @@ class Viewer {
   bool wantDepthShot_ = false;
   std::string depthPath_;  // where the depth shot goes (empty: the next numbered name)
   std::deque<std::string> script_;
+  std::unique_ptr<ImGuiRenderer> hud_;
+  bool hudOn_ = true;
+  std::vector<uint8_t> composed_;          // the frame with the display over it
+  std::deque<std::pair<double, double>> times_;  // (when, ms) of the frames of the last second
 };
 
 bool Viewer::open() {
@@ -96,7 +106,16 @@ bool Viewer::open() {
   if (!w_.window) return false;
   // No GPU API: SDL's software renderer copies the frame to the window.
   w_.renderer = SDL_CreateRenderer(w_.window, -1, SDL_RENDERER_SOFTWARE);
-  return w_.renderer != nullptr;
+  if (!w_.renderer) return false;
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGui::GetIO().IniFilename = nullptr;  // no imgui.ini beside the user's files
+  ImGui::StyleColorsDark();
+  ImGui_ImplSDL2_InitForSDLRenderer(w_.window);
+  std::string error;
+  hud_ = ImGuiRenderer::create(1, error);
+  if (!hud_) std::fprintf(stderr, "softvk view: no display: %s\n", error.c_str());
+  return true;
 }
 
 void Viewer::show(Frame f) {
@@ -106,22 +125,15 @@ void Viewer::show(Frame f) {
     shown_ = std::move(f);
     return;
   }
-  if (!w_.texture || w_.textureWidth != f.width || w_.textureHeight != f.height) {
-    if (w_.texture) SDL_DestroyTexture(w_.texture);
-    w_.texture = SDL_CreateTexture(w_.renderer, SDL_PIXELFORMAT_ABGR8888, SDL_TEXTUREACCESS_STREAMING, static_cast<int>(f.width),
-                                   static_cast<int>(f.height));
-    w_.textureWidth = f.width;
-    w_.textureHeight = f.height;
-  }
-  SDL_UpdateTexture(w_.texture, nullptr, f.rgba.data(), static_cast<int>(f.width * 4));
-  SDL_RenderClear(w_.renderer);
-  SDL_RenderCopy(w_.renderer, w_.texture, nullptr, nullptr);
-  SDL_RenderPresent(w_.renderer);
+  const double now = static_cast<double>(SDL_GetTicks64()) / 1000.0;
+  times_.emplace_back(now, f.renderMs);
+  while (!times_.empty() && times_.front().first < now - 1.0) times_.pop_front();
   char title[160];
   std::snprintf(title, sizeof title, "softvk view: %.2f ms, %llu triangles, %u thread(s), %ux%u (H: help)", f.renderMs,
                 static_cast<unsigned long long>(f.triangles), request_.threads, f.width, f.height);
   SDL_SetWindowTitle(w_.window, title);
   shown_ = std::move(f);
+  present();
   if (wantDepthShot_ && !shown_->depth.empty()) {
     wantDepthShot_ = false;
     saveDepth(depthPath_.empty() ? options_.screenshotPrefix + "-" + std::to_string(shots_++) + "-depth.pfm" : depthPath_);
@@ -130,9 +142,81 @@ void Viewer::show(Frame f) {
   }
 }
 
-void Viewer::saveScreenshot(const std::string& path) {
+// The frame on screen with the display drawn over it by softvk.
+void Viewer::present() {
+  if (!shown_ || shown_->rgba.empty()) return;
+  const Frame& f = *shown_;
+  if (!w_.texture || w_.textureWidth != f.width || w_.textureHeight != f.height) {
+    if (w_.texture) SDL_DestroyTexture(w_.texture);
+    w_.texture = SDL_CreateTexture(w_.renderer, SDL_PIXELFORMAT_ABGR8888, SDL_TEXTUREACCESS_STREAMING, static_cast<int>(f.width),
+                                   static_cast<int>(f.height));
+    w_.textureWidth = f.width;
+    w_.textureHeight = f.height;
+  }
+  composed_ = f.rgba;
+  if (hud_ && hudOn_) {
+    // An auto-sized window is measured in its first frame and drawn from the second.
+    for (int pass = ImGui::GetFrameCount() < 2 ? 0 : 1; pass < 2; ++pass) {
+      ImGui_ImplSDL2_NewFrame();
+      ImGui::GetIO().DisplaySize = ImVec2(float(f.width), float(f.height));
+      ImGui::NewFrame();
+      drawHud();
+      ImGui::Render();
+    }
+    if (std::string e = hud_->render(*ImGui::GetDrawData(), composed_, f.width, f.height); !e.empty()) {
+      std::fprintf(stderr, "softvk view: display: %s\n", e.c_str());
+      hudOn_ = false;
+    }
+  }
+  SDL_UpdateTexture(w_.texture, nullptr, composed_.data(), static_cast<int>(f.width * 4));
+  SDL_RenderClear(w_.renderer);
+  SDL_RenderCopy(w_.renderer, w_.texture, nullptr, nullptr);
+  SDL_RenderPresent(w_.renderer);
+}
+
+void Viewer::drawHud() {
+  ImGui::SetNextWindowPos(ImVec2(8, 8), ImGuiCond_Always);
+  ImGui::SetNextWindowBgAlpha(0.75f);
+  ImGui::Begin("softvk", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
+  std::vector<double> ms;
+  for (const auto& t : times_) ms.push_back(t.second);
+  std::sort(ms.begin(), ms.end());
+  const double median = ms.empty() ? 0.0 : ms[ms.size() / 2];
+  ImGui::Text("%.2f ms per frame (median of the last second), %zu fps", median, ms.size());
+  ImGui::Text("%llu triangles, %u thread(s), %ux%u", static_cast<unsigned long long>(shown_->triangles), request_.threads,
+              shown_->width, shown_->height);
+  const scene::Camera c = request_.camera;
+  ImGui::Text("eye %.2f %.2f %.2f  target %.2f %.2f %.2f", double(c.eye.x), double(c.eye.y), double(c.eye.z), double(c.target.x),
+              double(c.target.y), double(c.target.z));
+  int mode = 0;
+  for (size_t i = 0; i < std::size(kModeKeys); ++i) {
+    if (kModeKeys[i].mode == request_.mode) mode = int(i);
+  }
+  bool again = false;
+  for (size_t i = 0; i < std::size(kModeKeys); ++i) {
+    if (i % 4 != 0) ImGui::SameLine();
+    again |= ImGui::RadioButton(kModeKeys[i].name, &mode, int(i));
+  }
+  request_.mode = kModeKeys[size_t(mode)].mode;
+  again |= ImGui::Checkbox("shadows (L)", &request_.shadows);
+  ImGui::SameLine();
+  again |= ImGui::Checkbox("PCF (P)", &request_.pcf);
+  ImGui::TextUnformatted("drag: orbit, right drag: pan, wheel: zoom, F frame, R reset, S/D save, F1 display");
+  ImGui::End();
+  if (again) changed();
+}
+
+// Rows fromRow.. of an RGBA8 image (all of it for 0).
+std::span<const uint8_t> rowsFrom(const std::vector<uint8_t>& rgba, uint32_t width, uint32_t height, uint32_t& fromRow) {
+  fromRow = std::min(fromRow, height);
+  return std::span(rgba).subspan(size_t(fromRow) * width * 4);
+}
+
+void Viewer::saveScreenshot(const std::string& path, uint32_t fromRow) {
   std::string error;
-  if (!shown_ || shown_->rgba.empty() || !scene::writePng(path, shown_->width, shown_->height, shown_->rgba, &error)) {
+  if (!shown_ || shown_->rgba.empty() ||
+      !scene::writePng(path, shown_->width, shown_->height - std::min(fromRow, shown_->height),
+                       rowsFrom(shown_->rgba, shown_->width, shown_->height, fromRow), &error)) {
     std::fprintf(stderr, "softvk view: screenshot %s: %s\n", path.c_str(), shown_ ? error.c_str() : "no frame yet");
     return;
   }
@@ -152,12 +236,12 @@ void Viewer::saveDepth(const std::string& path) {
   std::fflush(stdout);
 }
 
-void Viewer::saveWindowPixels(const std::string& path) {
+void Viewer::saveWindowPixels(const std::string& path, uint32_t fromRow) {
   int ww = 0, wh = 0;
   SDL_GetRendererOutputSize(w_.renderer, &ww, &wh);
   std::vector<uint8_t> rgba(size_t(ww) * size_t(wh) * 4);
   if (SDL_RenderReadPixels(w_.renderer, nullptr, SDL_PIXELFORMAT_ABGR8888, rgba.data(), ww * 4) != 0 ||
-      !scene::writePng(path, uint32_t(ww), uint32_t(wh), rgba)) {
+      !scene::writePng(path, uint32_t(ww), uint32_t(wh) - std::min(fromRow, uint32_t(wh)), rowsFrom(rgba, uint32_t(ww), uint32_t(wh), fromRow))) {
     std::fprintf(stderr, "softvk view: window pixels %s: %s\n", path.c_str(), SDL_GetError());
     return;
   }
@@ -177,6 +261,7 @@ void Viewer::key(SDL_Keycode k, bool& quit) {
     case SDLK_q: quit = true; return;
     case SDLK_f: camera_.frame(thread_.boundsCentre(), thread_.boundsRadius()); return changed();
     case SDLK_r: camera_ = OrbitCamera(thread_.initialCamera()); return changed();
+    case SDLK_F1: hudOn_ = !hudOn_; return present();
     case SDLK_h: std::printf("%s", controlsText().c_str()); std::fflush(stdout); return;
     case SDLK_l: request_.shadows = !request_.shadows; return changed();
     case SDLK_p: request_.pcf = !request_.pcf; return changed();
@@ -201,6 +286,21 @@ void Viewer::handle(const SDL_Event& e, bool& quit) {
     if (std::optional<Frame> f = thread_.take()) show(std::move(*f));
     return;
   }
+  if (hud_ && hudOn_) {
+    ImGui_ImplSDL2_ProcessEvent(&e);
+    const ImGuiIO& io = ImGui::GetIO();
+    const bool mouse = e.type == SDL_MOUSEMOTION || e.type == SDL_MOUSEBUTTONDOWN || e.type == SDL_MOUSEWHEEL;
+    const bool keys = e.type == SDL_KEYDOWN;
+    if ((mouse && io.WantCaptureMouse && !dragging_[0] && !dragging_[1] && !dragging_[2]) || (keys && io.WantCaptureKeyboard)) {
+      present();  // the display reacts (hover, clicks)
+      return;
+    }
+  }
+  input(e, quit);
+  if (e.type == SDL_MOUSEMOTION || e.type == SDL_MOUSEBUTTONDOWN || e.type == SDL_MOUSEBUTTONUP) present();
+}
+
+void Viewer::input(const SDL_Event& e, bool& quit) {
   switch (e.type) {
     case SDL_QUIT: quit = true; return;
     case SDL_KEYDOWN: return key(e.key.keysym.sym, quit);
@@ -277,13 +377,17 @@ bool Viewer::scriptStep(bool& quit) {
     e.window.data2 = height;
     handle(e, quit);
   } else if (cmd == "screenshot" && line >> arg) {
-    saveScreenshot(arg);
+    uint32_t fromRow = 0;
+    line >> fromRow;
+    saveScreenshot(arg, fromRow);
   } else if (cmd == "depth" && line >> arg) {
     depthPath_ = arg;
     wantDepthShot_ = request_.wantDepth = true;
     changed();
   } else if (cmd == "window" && line >> arg) {
-    saveWindowPixels(arg);
+    uint32_t fromRow = 0;
+    line >> fromRow;
+    saveWindowPixels(arg, fromRow);
   } else if (cmd == "quit") {
     e.type = SDL_QUIT;
     handle(e, quit);
@@ -343,6 +447,7 @@ std::string controlsText() {
          "  O                  LOD precision: exact / fast (lavapipe's)\n"
          "  N                  threads: 1, 2, all\n"
          "  S / D              screenshot (PNG) / depth buffer (PFM)\n"
+         "  F1                 the display (heads-up, drawn by softvk) on/off\n"
          "  H                  print these controls\n"
          "  Q, Esc             quit\n";
 }
@@ -356,6 +461,10 @@ int runViewer(const scene::Scene& scene, const ViewOptions& options) {
   {
     Viewer v(scene, options);
     status = v.run();
+  }
+  if (ImGui::GetCurrentContext() != nullptr) {
+    ImGui_ImplSDL2_Shutdown();
+    ImGui::DestroyContext();
   }
   SDL_Quit();
   return status;
