@@ -3,6 +3,7 @@
 #include <imgui.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "softvk/readback.hpp"
@@ -76,7 +77,7 @@ struct ImGuiRenderer::Impl {
   void createPipeline();
   void ensureTarget(uint32_t w, uint32_t h);
   void upload(const ImDrawData& data);
-  void record(const ImDrawData& data);
+  void record(const ImDrawData& data, int32_t originX, int32_t originY);
 };
 
 void ImGuiRenderer::Impl::createFont() {
@@ -176,7 +177,8 @@ void ImGuiRenderer::Impl::upload(const ImDrawData& data) {
   d.unmapBuffer(indices);
 }
 
-void ImGuiRenderer::Impl::record(const ImDrawData& data) {
+// Draws into a target that holds the frame's pixels from (originX, originY) on.
+void ImGuiRenderer::Impl::record(const ImDrawData& data, int32_t originX, int32_t originY) {
   Device& d = *device;
   check(d, cb.reset(), "reset");
   check(d, cb.begin(), "begin");
@@ -193,18 +195,18 @@ void ImGuiRenderer::Impl::record(const ImDrawData& data) {
   cb.bindVertexBuffers(0, {&vertices, 1}, {&zero, 1});
   cb.bindIndexBuffer(indices, 0, sizeof(ImDrawIdx) == 2 ? VK_INDEX_TYPE_UINT16 : VK_INDEX_TYPE_UINT32);
   cb.setViewport({0, 0, float(width), float(height), 0, 1});
-  const ImGuiPush push{{2.0f / data.DisplaySize.x, 2.0f / data.DisplaySize.y},
-                       {-1.0f - data.DisplayPos.x * 2.0f / data.DisplaySize.x, -1.0f - data.DisplayPos.y * 2.0f / data.DisplaySize.y}};
+  const float left = data.DisplayPos.x + float(originX), top = data.DisplayPos.y + float(originY);
+  const ImGuiPush push{{2.0f / float(width), 2.0f / float(height)}, {-1.0f - left * 2.0f / float(width), -1.0f - top * 2.0f / float(height)}};
   cb.pushConstants(layout, 0, std::as_bytes(std::span(&push, 1)));
   uint32_t firstIndex = 0;
   int32_t firstVertex = 0;
   for (int n = 0; n < data.CmdListsCount; ++n) {
     const ImDrawList* list = data.CmdLists[n];
     for (const ImDrawCmd& c : list->CmdBuffer) {
-      const float x0 = std::clamp(c.ClipRect.x - data.DisplayPos.x, 0.0f, float(width));
-      const float y0 = std::clamp(c.ClipRect.y - data.DisplayPos.y, 0.0f, float(height));
-      const float x1 = std::clamp(c.ClipRect.z - data.DisplayPos.x, 0.0f, float(width));
-      const float y1 = std::clamp(c.ClipRect.w - data.DisplayPos.y, 0.0f, float(height));
+      const float x0 = std::clamp(c.ClipRect.x - left, 0.0f, float(width));
+      const float y0 = std::clamp(c.ClipRect.y - top, 0.0f, float(height));
+      const float x1 = std::clamp(c.ClipRect.z - left, 0.0f, float(width));
+      const float y1 = std::clamp(c.ClipRect.w - top, 0.0f, float(height));
       if (c.UserCallback != nullptr || x1 <= x0 || y1 <= y0) continue;
       cb.setScissor({{int32_t(x0), int32_t(y0)}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}});
       cb.drawIndexed(c.ElemCount, 1, firstIndex + c.IdxOffset, firstVertex + int32_t(c.VtxOffset));
@@ -240,20 +242,35 @@ std::unique_ptr<ImGuiRenderer> ImGuiRenderer::create(uint32_t threads, std::stri
 
 std::string ImGuiRenderer::render(const ImDrawData& data, std::vector<uint8_t>& rgba, uint32_t width, uint32_t height) {
   if (data.TotalIdxCount == 0) return {};
+  // Only the rectangle the draw commands can touch goes to the device and back.
+  float bx0 = float(width), by0 = float(height), bx1 = 0.0f, by1 = 0.0f;
+  for (int n = 0; n < data.CmdListsCount; ++n) {
+    for (const ImDrawCmd& c : data.CmdLists[n]->CmdBuffer) {
+      bx0 = std::min(bx0, c.ClipRect.x - data.DisplayPos.x);
+      by0 = std::min(by0, c.ClipRect.y - data.DisplayPos.y);
+      bx1 = std::max(bx1, c.ClipRect.z - data.DisplayPos.x);
+      by1 = std::max(by1, c.ClipRect.w - data.DisplayPos.y);
+    }
+  }
+  const auto x0 = uint32_t(std::clamp(std::floor(bx0), 0.0f, float(width))), y0 = uint32_t(std::clamp(std::floor(by0), 0.0f, float(height)));
+  const auto x1 = uint32_t(std::clamp(std::ceil(bx1), 0.0f, float(width))), y1 = uint32_t(std::clamp(std::ceil(by1), 0.0f, float(height)));
+  if (x1 <= x0 || y1 <= y0) return {};
+  const uint32_t w = x1 - x0, h = y1 - y0;
   Impl& m = *impl_;
   Device& d = *m.device;
   try {
-    m.ensureTarget(width, height);
+    m.ensureTarget(w, h);
+    std::vector<std::byte> region(size_t(w) * h * 4);
+    for (uint32_t y = 0; y < h; ++y) std::memcpy(&region[size_t(y) * w * 4], &rgba[(size_t(y0 + y) * width + x0) * 4], size_t(w) * 4);
     check(d, writeImage(d, m.target, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0},
-                        std::as_bytes(std::span(rgba))), "frame upload");
+                        region), "frame upload");
     m.upload(data);
-    m.record(data);
+    m.record(data, int32_t(x0), int32_t(y0));
     check(d, d.getQueue().submit(m.cb, m.fence), "submit");
     check(d, d.waitForFences(m.fence), "waitForFences");
     check(d, d.resetFences(m.fence), "resetFences");
-    std::vector<std::byte> out;
-    check(d, readImage(d, m.target, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, out), "readback");
-    std::memcpy(rgba.data(), out.data(), std::min(out.size(), rgba.size()));
+    check(d, readImage(d, m.target, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0}, region), "readback");
+    for (uint32_t y = 0; y < h; ++y) std::memcpy(&rgba[(size_t(y0 + y) * width + x0) * 4], &region[size_t(y) * w * 4], size_t(w) * 4);
   } catch (const std::exception& e) {
     return e.what();
   }

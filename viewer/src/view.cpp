@@ -98,6 +98,8 @@ class Viewer {
   bool hudOn_ = true;
   std::vector<uint8_t> composed_;          // the frame with the display over it
   std::deque<std::pair<double, double>> times_;  // (when, ms) of the frames of the last second
+  int benchLeft_ = 0, benchFrames_ = 0;  // the script's bench: frames still to come, and in all
+  Uint64 benchStart_ = 0;
 };
 
 bool Viewer::open() {
@@ -133,7 +135,18 @@ void Viewer::show(Frame f) {
                 static_cast<unsigned long long>(f.triangles), request_.threads, f.width, f.height);
   SDL_SetWindowTitle(w_.window, title);
   shown_ = std::move(f);
+  if (benchLeft_ > 0 && shown_->serial == request_.serial && --benchLeft_ > 0) {
+    camera_.orbit(1.0f, 0.0f);
+    changed();
+  }
   present();
+  if (benchFrames_ > 0 && benchLeft_ == 0) {
+    const double seconds = double(SDL_GetPerformanceCounter() - benchStart_) / double(SDL_GetPerformanceFrequency());
+    std::printf("softvk view: %d frames in %.3f s: %.1f fps (%ux%u, %u thread(s), display %s)\n", benchFrames_, seconds,
+                benchFrames_ / seconds, request_.width, request_.height, request_.threads, hud_ && hudOn_ ? "on" : "off");
+    std::fflush(stdout);
+    benchFrames_ = 0;
+  }
   if (wantDepthShot_ && !shown_->depth.empty()) {
     wantDepthShot_ = false;
     saveDepth(depthPath_.empty() ? options_.screenshotPrefix + "-" + std::to_string(shots_++) + "-depth.pfm" : depthPath_);
@@ -388,6 +401,16 @@ bool Viewer::scriptStep(bool& quit) {
     uint32_t fromRow = 0;
     line >> fromRow;
     saveWindowPixels(arg, fromRow);
+  } else if (cmd == "bench") {
+    // N frames while the camera orbits a pixel per frame, the next frame
+    // requested as soon as one arrives (the render thread renders it while
+    // the window shows the last), then the frame rate.
+    line >> benchLeft_;
+    benchLeft_ = std::clamp(benchLeft_, 1, 100000);
+    benchFrames_ = benchLeft_;
+    benchStart_ = SDL_GetPerformanceCounter();
+    camera_.orbit(1.0f, 0.0f);
+    changed();
   } else if (cmd == "quit") {
     e.type = SDL_QUIT;
     handle(e, quit);
@@ -422,7 +445,7 @@ int Viewer::run() {
   while (!quit) {
     SDL_Event e;
     // Idle until something happens; a script goes on when the last request's frame is shown.
-    if (!script_.empty() && shown_ && shown_->serial == request_.serial) {
+    if (!script_.empty() && shown_ && shown_->serial == request_.serial && benchLeft_ == 0) {
       if (!scriptStep(quit)) return 1;
       while (!quit && SDL_PollEvent(&e)) handle(e, quit);
       continue;
