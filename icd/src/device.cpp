@@ -197,6 +197,11 @@ ValidationError Device::lastError() const {
   return tl.core == core_.get() ? tl.error : ValidationError{};
 }
 
+SubmissionStatistics Device::lastSubmissionStatistics() const {
+  std::lock_guard lock(core_->mutex);
+  return core_->lastStatistics;
+}
+
 void Device::clearLastError() {
   auto& tl = detail::tlsLastError;
   if (tl.core == core_.get()) tl.error = {};

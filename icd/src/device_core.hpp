@@ -209,6 +209,7 @@ struct DeviceCore {
   std::condition_variable_any queueWake;
   std::condition_variable_any queueDone;  // a submission retired
   uint64_t memoryInUse = 0;
+  SubmissionStatistics lastStatistics;  // the last retired submission's
 
   // Every device's own identity, carried by its handles (from 1; never reused in a process).
   const uint32_t deviceId = nextDeviceId();

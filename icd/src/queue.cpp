@@ -8,6 +8,7 @@
 // validation layers do). Objects a pending submission uses cannot be
 // destroyed, so execution holds plain pointers to them.
 #include <algorithm>
+#include <chrono>
 #include <cstring>
 
 #include "device_core.hpp"
@@ -339,11 +340,17 @@ void DeviceCore::queueLoop() {
     if (createInfo.submitTimeoutMs != 0) {
       renderer.deadline().set(Deadline::Clock::now() + std::chrono::milliseconds(createInfo.submitTimeoutMs));
     }
+    renderer.resetTotals();
+    const auto start = std::chrono::steady_clock::now();
     try {
       execute(s);
     } catch (const std::exception&) {
       failed = "out of host memory while rendering";
     }
+    const RenderTotals& t = renderer.totals();
+    const SubmissionStatistics statistics{t.counts.verticesShaded, t.counts.primitivesAssembled, t.counts.primitivesSetUp,
+                                          t.counts.quadsShaded, t.frontEndMs, t.backEndMs,
+                                          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count()};
     if (renderer.deadline().expired()) {
       failed = "a submission ran over DeviceCreateInfo::submitTimeoutMs (" + std::to_string(createInfo.submitTimeoutMs) + " ms)";
     }
@@ -353,6 +360,7 @@ void DeviceCore::queueLoop() {
       deviceLost = true;
       lostReason = failed;
     }
+    lastStatistics = statistics;
     retire(s);
     s.clear();
     spareSubmissions.splice(spareSubmissions.begin(), queue, queue.begin());

@@ -6,6 +6,7 @@
 #include "softvk/pipeline/draw.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <span>
 #include <utility>
 
@@ -108,15 +109,30 @@ void Renderer::flush(bool discardDepthStencil) {
     work.avx512 = avx512_;
     work.depthInTile = discardDepthStencil && ds.data != nullptr && ds.texelBytes <= kMaxTileTexelBytes;
     work.deadline = &deadline_;
+    const uint64_t quadsBefore = stats_.quadsShaded;
+    const auto t0 = std::chrono::steady_clock::now();
     runBackEnd(pool_, work, sc.quadCounts, sc.tiles, stats_);
+    totals_.backEndMs += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    totals_.counts.quadsShaded += stats_.quadsShaded - quadsBefore;
   }
   stats_.primitivesSetUp += sc.bufferedPrimitives;
+  totals_.counts.primitivesSetUp += sc.bufferedPrimitives;
   sc.pendingCount = 0;
   sc.chunksUsed = 0;
   sc.bufferedPrimitives = 0;
 }
 
 void Renderer::draw(const DrawCall& drawCall, const Framebuffer& fb) {
+  // The front end's time, whichever way the draw returns (a flush it makes counts as back end).
+  struct FrontEndTimer {
+    RenderTotals& totals;
+    const std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+    const double backEndBefore = totals.backEndMs;
+    ~FrontEndTimer() {
+      const double all = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      totals.frontEndMs += all - (totals.backEndMs - backEndBefore);
+    }
+  } timer{totals_};
   Scratch& sc = *scratch_;
   if (sc.pendingCount > 0 && (!sameTargets(sc.framebuffer, fb) || sc.bufferedPrimitives >= kFlushPrimitives)) flush();
   if (sc.pendingCount == 0) stats_ = {};
@@ -160,6 +176,7 @@ void Renderer::drawInstance(DrawJob& job, uint32_t instance) {
   auto shade = [&](uint32_t begin, uint32_t end, uint32_t recordBase) {
     shadeVertices(pool_, stage, begin, end, recordBase);
     stats_.verticesShaded += end - begin;
+    totals_.counts.verticesShaded += end - begin;
   };
   VertexSchedule schedule = job.schedule;
   if (call.state->rasterization.rasterizerDiscardEnable || job.primitiveCount == 0) {
@@ -168,6 +185,7 @@ void Renderer::drawInstance(DrawJob& job, uint32_t instance) {
   }
   schedule.start(shade);
   stats_.primitivesAssembled += job.primitiveCount;
+  totals_.counts.primitivesAssembled += job.primitiveCount;
   // At most kFlushPrimitives at a time, so that the binned set-ups and
   // planes of a huge draw stay bounded.
   for (uint32_t batchBegin = 0; batchBegin < job.primitiveCount; batchBegin += static_cast<uint32_t>(kFlushPrimitives)) {

@@ -75,6 +75,7 @@ class Executor {
     }
     if (options.timedFramesEnd) options.timedFramesEnd();
     if (!options.timedFramesStoreDepth) submit(cb_);  // the frame once more, storing its depth and stencil for the output
+    out.statistics = device_->lastSubmissionStatistics();
     readBack(out, true);
     return out;
   }
@@ -83,6 +84,7 @@ class Executor {
   RenderOutput renderOnce(bool withDepth) {
     RenderOutput out;
     out.renderMs = submit(cb_);
+    out.statistics = device_->lastSubmissionStatistics();
     readBack(out, withDepth);
     return out;
   }

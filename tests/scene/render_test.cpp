@@ -622,6 +622,26 @@ TEST(PlanRenderer, FramesEqualExecutePlanAsTheCameraMoves) {
   EXPECT_TRUE(got.depth == want.depth);
 }
 
+// A frame's statistics (Device::lastSubmissionStatistics): every stage
+// counted, the set-up primitives at most those assembled (some are culled),
+// and the stages' times within the submission's.
+TEST(PlanRenderer, FramesReportTheirStatistics) {
+  Scene s = demoScene();
+  s.image.width = 160;
+  s.image.height = 120;
+  const RenderOutput out = renderScene(s);
+  ASSERT_TRUE(out.ok) << out.error;
+  const SubmissionStatistics& st = out.statistics;
+  EXPECT_GT(st.verticesShaded, 0u);
+  EXPECT_GT(st.primitivesAssembled, out.triangles);  // the shadow passes draw the scene too
+  EXPECT_LT(st.primitivesSetUp, st.primitivesAssembled);  // back faces culled
+  EXPECT_GT(st.primitivesSetUp, 0u);
+  EXPECT_GT(st.quadsShaded, 160u * 120u / 4 / 2);  // the floor and the sky cover the target
+  EXPECT_GT(st.frontEndMs, 0.0);
+  EXPECT_GT(st.backEndMs, 0.0);
+  EXPECT_LE(st.frontEndMs + st.backEndMs, st.totalMs);
+}
+
 // Stages reading one file decode it once; with the same sampler they share
 // the plan texture.
 TEST(ScenePlan, ATextureFileIsDecodedOncePerColourSpace) {

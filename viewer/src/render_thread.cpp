@@ -130,6 +130,7 @@ Frame RenderThread::render(const Request& r) {
   f.depth = std::move(out.depth);
   f.renderMs = out.renderMs;
   f.triangles = out.triangles;
+  f.statistics = out.statistics;
   return f;
 }
 

@@ -39,6 +39,7 @@ struct Frame {
   std::vector<float> depth;  // when the request wanted it
   double renderMs = 0, planMs = 0;  // planMs: rebuilding the plan and the device, when this frame did
   uint64_t triangles = 0;
+  SubmissionStatistics statistics;  // the device's, for the frame
   std::string error;
 };
 

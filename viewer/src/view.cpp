@@ -196,8 +196,12 @@ void Viewer::drawHud() {
   std::sort(ms.begin(), ms.end());
   const double median = ms.empty() ? 0.0 : ms[ms.size() / 2];
   ImGui::Text("%.2f ms per frame (median of the last second), %zu fps", median, ms.size());
-  ImGui::Text("%llu triangles, %u thread(s), %ux%u", static_cast<unsigned long long>(shown_->triangles), request_.threads,
-              shown_->width, shown_->height);
+  const SubmissionStatistics& st = shown_->statistics;
+  ImGui::Text("front end %.2f ms, back end %.2f ms, of %.2f; %u thread(s), %ux%u", st.frontEndMs, st.backEndMs, st.totalMs,
+              request_.threads, shown_->width, shown_->height);
+  ImGui::Text("%llu triangles; all passes: %llu drawn, %llu set up, %llu quads shaded",
+              static_cast<unsigned long long>(shown_->triangles), static_cast<unsigned long long>(st.primitivesAssembled),
+              static_cast<unsigned long long>(st.primitivesSetUp), static_cast<unsigned long long>(st.quadsShaded));
   const scene::Camera c = request_.camera;
   ImGui::Text("eye %.2f %.2f %.2f  target %.2f %.2f %.2f", double(c.eye.x), double(c.eye.y), double(c.eye.z), double(c.target.x),
               double(c.target.y), double(c.target.z));

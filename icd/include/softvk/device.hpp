@@ -72,6 +72,8 @@ class Device {
 
   // Device memory in use by buffers and images, in bytes.
   uint64_t memoryInUse() const;
+  // The last completed submission's statistics (all zero before the first).
+  SubmissionStatistics lastSubmissionStatistics() const;
 
   [[nodiscard]] Result createBuffer(const BufferCreateInfo& info, Buffer* buffer);
   Result destroyBuffer(Buffer buffer);

@@ -83,6 +83,17 @@ struct DeviceCreateInfo {
   uint64_t submitTimeoutMs = 0;
 };
 
+// What the last completed submission did, a softvk extension (as Vulkan's
+// pipeline-statistics and timestamp queries, without the query pool):
+// vertices shaded, primitives assembled and set up (after clipping and
+// culling), 2x2 fragment quads shaded, and the milliseconds spent in the
+// front end (vertex stage, clipping, set-up, binning), in the back end
+// (rasterization, fragment stage, blending) and in all.
+struct SubmissionStatistics {
+  uint64_t verticesShaded = 0, primitivesAssembled = 0, primitivesSetUp = 0, quadsShaded = 0;
+  double frontEndMs = 0, backEndMs = 0, totalMs = 0;
+};
+
 // ---------------------------------------------------------------- resources -
 
 struct BufferCreateInfo {

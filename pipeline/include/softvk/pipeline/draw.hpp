@@ -96,6 +96,14 @@ struct DrawStats {
   uint64_t quadsShaded = 0;
 };
 
+// The same summed over draws and flushes since resetTotals(), with the time
+// spent in the front end (draw(): vertex stage, clipping, set-up, binning)
+// and in the back end (flush(): rasterization, fragment stage, output).
+struct RenderTotals {
+  DrawStats counts;
+  double frontEndMs = 0, backEndMs = 0;
+};
+
 // A clear queued with the draws: the back end applies it to each tile's
 // part of `rect`, in order with the draws, while the tile is in cache (one
 // pass over the targets' memory instead of a clear pass and a shading pass).
@@ -192,6 +200,8 @@ class Renderer {
   bool usesAvx512() const { return avx512_; }
   // Statistics since the last flush (quads: of the last flush).
   const DrawStats& lastStats() const { return stats_; }
+  const RenderTotals& totals() const { return totals_; }
+  void resetTotals() { totals_ = {}; }
   // When to abandon the work of draw() and flush() (disarmed: never).
   Deadline& deadline() { return deadline_; }
 
@@ -205,6 +215,7 @@ class Renderer {
   WorkerPool pool_;
   std::unique_ptr<Scratch> scratch_;  // reused between draws: no allocation in steady state
   DrawStats stats_;
+  RenderTotals totals_;
   bool avx512_ = false;
   Deadline deadline_;
 };

@@ -13,6 +13,7 @@
 #include "softvk/pipeline/math.hpp"
 #include "softvk/pipeline/state.hpp"
 #include "softvk/scene/mesh.hpp"
+#include "softvk/types.hpp"
 
 namespace softvk::scene {
 
@@ -158,6 +159,7 @@ struct RenderOutput {
   std::vector<double> frameMs;      // every timed frame (executePlan with frames > 1)
   uint64_t triangles = 0;
   std::vector<std::string> warnings;  // renderScene: the plan's (PlanResult::warnings)
+  softvk::SubmissionStatistics statistics;  // the last frame's (Device::lastSubmissionStatistics)
 };
 
 RenderOutput renderScene(const Scene& scene, const RenderOptions& options = {});
