@@ -55,13 +55,19 @@ void check(Device& d, Result r, const char* what) {
 
 }  // namespace
 
+// A texture ImGui can draw: the font (slot 0) or an image (ImGui::Image).
+struct Texture {
+  Image image;
+  ImageView view;
+  DescriptorSet set;
+};
+constexpr uint32_t kTextureSlots = 8;
+
 struct ImGuiRenderer::Impl {
   std::unique_ptr<Device> device;
-  Image font;
-  ImageView fontView;
   Sampler sampler;
   DescriptorSetLayout setLayout;
-  DescriptorSet set;
+  Texture textures[kTextureSlots];
   PipelineLayout layout;
   Pipeline pipeline;
   CommandPool pool;
@@ -74,35 +80,44 @@ struct ImGuiRenderer::Impl {
   uint32_t width = 0, height = 0;
 
   void createFont();
+  void setTexture(uint32_t slot, const std::byte* rgba, uint32_t w, uint32_t h);
   void createPipeline();
   void ensureTarget(uint32_t w, uint32_t h);
   void upload(const ImDrawData& data);
   void record(const ImDrawData& data, int32_t originX, int32_t originY);
 };
 
+void ImGuiRenderer::Impl::setTexture(uint32_t slot, const std::byte* rgba, uint32_t w, uint32_t h) {
+  Device& d = *device;
+  Texture& t = textures[slot];
+  d.freeDescriptorSets(t.set);
+  d.destroyImageView(t.view);
+  d.destroyImage(t.image);
+  check(d, d.createImage({VK_FORMAT_R8G8B8A8_UNORM, {w, h}, 1, 1, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT}, &t.image),
+        "texture image");
+  check(d, writeImage(d, t.image, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0},
+                      {rgba, size_t(w) * h * 4}), "texture upload");
+  check(d, d.createImageView({t.image}, &t.view), "texture view");
+  check(d, d.allocateDescriptorSets({{setLayout}}, &t.set), "texture set");
+  WriteDescriptorSet write;
+  write.dstSet = t.set;
+  write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  write.imageInfo = {sampler, t.view, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  check(d, d.updateDescriptorSets({&write, 1}), "texture descriptor");
+}
+
 void ImGuiRenderer::Impl::createFont() {
   Device& d = *device;
   unsigned char* pixels = nullptr;
   int w = 0, h = 0;
   ImGui::GetIO().Fonts->GetTexDataAsRGBA32(&pixels, &w, &h);
-  check(d, d.createImage({VK_FORMAT_R8G8B8A8_UNORM, {uint32_t(w), uint32_t(h)}, 1, 1, VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT},
-                         &font), "font image");
-  const auto* bytes = reinterpret_cast<const std::byte*>(pixels);
-  check(d, writeImage(d, font, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0},
-                      {bytes, size_t(w) * size_t(h) * 4}), "font upload");
-  check(d, d.createImageView({font}, &fontView), "font view");
   SamplerCreateInfo s;
   s.magFilter = s.minFilter = VK_FILTER_LINEAR;
   s.addressModeU = s.addressModeV = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
-  check(d, d.createSampler(s, &sampler), "font sampler");
+  check(d, d.createSampler(s, &sampler), "sampler");
   check(d, d.createDescriptorSetLayout({{{0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER}}}, &setLayout), "set layout");
-  check(d, d.allocateDescriptorSets({{setLayout}}, &set), "set");
-  WriteDescriptorSet write;
-  write.dstSet = set;
-  write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  write.imageInfo = {sampler, fontView, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  check(d, d.updateDescriptorSets({&write, 1}), "font descriptor");
-  ImGui::GetIO().Fonts->SetTexID(reinterpret_cast<ImTextureID>(uintptr_t{1}));
+  setTexture(0, reinterpret_cast<const std::byte*>(pixels), uint32_t(w), uint32_t(h));
+  ImGui::GetIO().Fonts->SetTexID(reinterpret_cast<ImTextureID>(uintptr_t{1}));  // slot + 1: never null
 }
 
 void ImGuiRenderer::Impl::createPipeline() {
@@ -190,7 +205,7 @@ void ImGuiRenderer::Impl::record(const ImDrawData& data, int32_t originX, int32_
   ri.colorAttachments = {a};
   cb.beginRendering(ri);
   cb.bindPipeline(pipeline);
-  cb.bindDescriptorSets(layout, 0, {&set, 1});
+  uintptr_t bound = 0;
   const VkDeviceSize zero = 0;
   cb.bindVertexBuffers(0, {&vertices, 1}, {&zero, 1});
   cb.bindIndexBuffer(indices, 0, sizeof(ImDrawIdx) == 2 ? VK_INDEX_TYPE_UINT16 : VK_INDEX_TYPE_UINT32);
@@ -208,6 +223,12 @@ void ImGuiRenderer::Impl::record(const ImDrawData& data, int32_t originX, int32_
       const float x1 = std::clamp(c.ClipRect.z - left, 0.0f, float(width));
       const float y1 = std::clamp(c.ClipRect.w - top, 0.0f, float(height));
       if (c.UserCallback != nullptr || x1 <= x0 || y1 <= y0) continue;
+      const auto id = reinterpret_cast<uintptr_t>(c.TextureId);
+      if (id == 0 || id > kTextureSlots || !textures[id - 1].set) continue;
+      if (id != bound) {
+        cb.bindDescriptorSets(layout, 0, {&textures[id - 1].set, 1});
+        bound = id;
+      }
       cb.setScissor({{int32_t(x0), int32_t(y0)}, {uint32_t(x1 - x0), uint32_t(y1 - y0)}});
       cb.drawIndexed(c.ElemCount, 1, firstIndex + c.IdxOffset, firstVertex + int32_t(c.VtxOffset));
     }
@@ -238,6 +259,20 @@ std::unique_ptr<ImGuiRenderer> ImGuiRenderer::create(uint32_t threads, std::stri
     return nullptr;
   }
   return std::unique_ptr<ImGuiRenderer>(new ImGuiRenderer(std::move(impl)));
+}
+
+void* ImGuiRenderer::setImage(uint32_t slot, const std::vector<uint8_t>& rgba, uint32_t width, uint32_t height, std::string& error) {
+  if (slot == 0 || slot >= kTextureSlots || rgba.size() != size_t(width) * height * 4 || width == 0 || height == 0) {
+    error = "setImage: slot 1..7 and width·height·4 bytes";
+    return nullptr;
+  }
+  try {
+    impl_->setTexture(slot, reinterpret_cast<const std::byte*>(rgba.data()), width, height);
+  } catch (const std::exception& e) {
+    error = e.what();
+    return nullptr;
+  }
+  return reinterpret_cast<void*>(uintptr_t{slot} + 1);
 }
 
 std::string ImGuiRenderer::render(const ImDrawData& data, std::vector<uint8_t>& rgba, uint32_t width, uint32_t height) {

@@ -24,6 +24,10 @@ class ImGuiRenderer {
   ImGuiRenderer(const ImGuiRenderer&) = delete;
   ImGuiRenderer& operator=(const ImGuiRenderer&) = delete;
 
+  // An RGBA8 image (top row first) for ImGui::Image: `slot` 1..7 (each
+  // call replaces that slot's image; the font is slot 0).
+  void* setImage(uint32_t slot, const std::vector<uint8_t>& rgba, uint32_t width, uint32_t height, std::string& error);
+
   // Draws `data` over `rgba` (width·height·4 bytes, top row first) in place.
   // Empty, or what went wrong.
   std::string render(const ImDrawData& data, std::vector<uint8_t>& rgba, uint32_t width, uint32_t height);

@@ -2,6 +2,8 @@
 
 #include <chrono>
 
+#include "softvk/conformance/compare.hpp"
+#include "softvk/conformance/lavapipe.hpp"
 #include "softvk/scene/image_file.hpp"
 
 namespace softvk::viewer {
@@ -119,7 +121,7 @@ Frame RenderThread::render(const Request& r) {
     f.error = e;
     return f;
   }
-  scene::RenderOutput out = renderer_->render(r.wantDepth);
+  scene::RenderOutput out = renderer_->render(r.wantDepth || r.compare);
   if (!out.ok) {
     f.error = out.error;
     return f;
@@ -127,11 +129,35 @@ Frame RenderThread::render(const Request& r) {
   f.width = out.width;
   f.height = out.height;
   f.rgba = scene::toRgba8(out.format, out.color, out.width, out.height);
-  f.depth = std::move(out.depth);
   f.renderMs = out.renderMs;
   f.triangles = out.triangles;
   f.statistics = out.statistics;
+  if (r.compare) f.comparison = compare(out);
+  f.depth = std::move(out.depth);
   return f;
+}
+
+// The plan as it stands (camera included) on lavapipe, compared with
+// softvk's frame as softvk compare compares them.
+Comparison RenderThread::compare(const scene::RenderOutput& ours) {
+  Comparison c;
+  conformance::LavapipeOptions lo;
+  lo.threads = built_.threads;
+  const scene::FramePlan& plan = renderer_->plan();
+  const conformance::LavapipeOutput theirs = conformance::renderOnLavapipe(plan, lo);
+  if (!theirs.image.ok) {
+    c.error = theirs.image.error;
+    return c;
+  }
+  const conformance::CoverageImages coverage = conformance::renderCoverage(plan, lo);
+  const conformance::Comparison cmp = conformance::compareRenders(ours, theirs.image, coverage.error.empty() ? &coverage : nullptr);
+  c.device = theirs.deviceName + " / " + theirs.driverInfo;
+  c.lavapipe = scene::toRgba8(theirs.image.format, theirs.image.color, theirs.image.width, theirs.image.height);
+  c.heatmap = cmp.heatmap;
+  c.coverageMismatches = cmp.coverageMismatches;
+  c.withinOneLsb = cmp.withinOneLsbShareOfCovered();
+  c.maxDifference = cmp.maxDifference;
+  return c;
 }
 
 }  // namespace softvk::viewer

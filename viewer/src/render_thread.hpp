@@ -30,6 +30,17 @@ struct Request {
   LodPrecision lod = LodPrecision::Exact;
   uint32_t threads = 2, width = 0, height = 0;
   bool wantDepth = false;
+  bool compare = false;  // also render the frame on lavapipe and compare (softvk compare's figures)
+};
+
+// The frame on lavapipe beside softvk's, as softvk compare gives it.
+struct Comparison {
+  std::string error;  // lavapipe could not render it
+  std::string device;  // lavapipe's device and Mesa version
+  std::vector<uint8_t> lavapipe, heatmap;  // RGBA8, the frame's size
+  uint64_t coverageMismatches = 0;
+  double withinOneLsb = 0;  // share of the pixels both cover
+  double maxDifference = 0;  // in 8-bit steps
 };
 
 struct Frame {
@@ -40,6 +51,7 @@ struct Frame {
   double renderMs = 0, planMs = 0;  // planMs: rebuilding the plan and the device, when this frame did
   uint64_t triangles = 0;
   SubmissionStatistics statistics;  // the device's, for the frame
+  std::optional<Comparison> comparison;  // when the request asked
   std::string error;
 };
 
@@ -66,6 +78,7 @@ class RenderThread {
   void loop();
   Frame render(const Request& r);
   bool rebuild(const Request& r, std::string& error);
+  Comparison compare(const scene::RenderOutput& ours);
 
   scene::Scene scene_;
   std::function<void()> ready_;

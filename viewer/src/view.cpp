@@ -98,6 +98,10 @@ class Viewer {
   bool hudOn_ = true;
   std::vector<uint8_t> composed_;          // the frame with the display over it
   std::deque<std::pair<double, double>> times_;  // (when, ms) of the frames of the last second
+  std::optional<Comparison> comparison_;  // the last compare, shown until the view changes
+  void* comparisonImages_[3] = {nullptr, nullptr, nullptr};  // softvk, lavapipe, heatmap
+  void drawComparison();
+  void compare();
   int benchLeft_ = 0, benchFrames_ = 0;  // the script's bench: frames still to come, and in all
   Uint64 benchStart_ = 0;
 };
@@ -134,6 +138,27 @@ void Viewer::show(Frame f) {
   std::snprintf(title, sizeof title, "softvk view: %.2f ms, %llu triangles, %u thread(s), %ux%u (H: help)", f.renderMs,
                 static_cast<unsigned long long>(f.triangles), request_.threads, f.width, f.height);
   SDL_SetWindowTitle(w_.window, title);
+  if (f.comparison) {
+    comparison_ = std::move(f.comparison);
+    f.comparison.reset();
+    request_.compare = false;
+    std::string error;
+    if (hud_ && comparison_->error.empty()) {
+      comparisonImages_[0] = hud_->setImage(1, f.rgba, f.width, f.height, error);
+      comparisonImages_[1] = hud_->setImage(2, comparison_->lavapipe, f.width, f.height, error);
+      comparisonImages_[2] = hud_->setImage(3, comparison_->heatmap, f.width, f.height, error);
+    }
+    if (!comparison_->error.empty()) {
+      std::fprintf(stderr, "softvk view: lavapipe: %s\n", comparison_->error.c_str());
+    } else {
+      std::printf("softvk view: compared with lavapipe: coverage mismatches %llu, within 1 LSB %.3f%%, max %.0f LSB\n",
+                  static_cast<unsigned long long>(comparison_->coverageMismatches), comparison_->withinOneLsb * 100,
+                  comparison_->maxDifference);
+      std::fflush(stdout);
+    }
+  } else if (comparison_ && shown_ && f.serial != shown_->serial) {
+    comparison_.reset();  // the view changed
+  }
   shown_ = std::move(f);
   if (benchLeft_ > 0 && shown_->serial == request_.serial && --benchLeft_ > 0) {
     camera_.orbit(1.0f, 0.0f);
@@ -168,8 +193,10 @@ void Viewer::present() {
   }
   composed_ = f.rgba;
   if (hud_ && hudOn_) {
-    // An auto-sized window is measured in its first frame and drawn from the second.
-    for (int pass = ImGui::GetFrameCount() < 2 ? 0 : 1; pass < 2; ++pass) {
+    // An auto-sized window is measured in its first frame and drawn from
+    // the second: two ImGui frames per shown frame, so that a window that
+    // just appeared is drawn at once (its draw lists are cheap).
+    for (int pass = 0; pass < 2; ++pass) {
       ImGui_ImplSDL2_NewFrame();
       ImGui::GetIO().DisplaySize = ImVec2(float(f.width), float(f.height));
       ImGui::NewFrame();
@@ -219,8 +246,41 @@ void Viewer::drawHud() {
   ImGui::SameLine();
   again |= ImGui::Checkbox("PCF (P)", &request_.pcf);
   ImGui::TextUnformatted("drag: orbit, right drag: pan, wheel: zoom, F frame, R reset, S/D save, F1 display");
+  const bool compareNow = ImGui::Button("Compare with lavapipe (C)");
   ImGui::End();
+  if (comparison_) drawComparison();
+  if (compareNow) compare();
   if (again) changed();
+}
+
+void Viewer::compare() {
+  request_.compare = true;
+  changed();
+}
+
+// softvk's frame, lavapipe's and the difference side by side, with softvk compare's figures.
+void Viewer::drawComparison() {
+  const Comparison& c = *comparison_;
+  ImGui::SetNextWindowPos(ImVec2(8, float(shown_->height) - 8), ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowBgAlpha(0.85f);
+  ImGui::Begin("compared with lavapipe", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove);
+  if (!c.error.empty()) {
+    ImGui::Text("lavapipe: %s", c.error.c_str());
+  } else {
+    ImGui::Text("%s", c.device.c_str());
+    ImGui::Text("coverage mismatches %llu, within 1 LSB %.3f%% of covered, max %.0f LSB", static_cast<unsigned long long>(c.coverageMismatches),
+                c.withinOneLsb * 100, c.maxDifference);
+    const float w = float(shown_->width) / 4, h = float(shown_->height) / 4;
+    const char* names[3] = {"softvk", "lavapipe", "difference"};
+    for (int i = 0; i < 3; ++i) {
+      if (i > 0) ImGui::SameLine();
+      ImGui::BeginGroup();
+      ImGui::TextUnformatted(names[i]);
+      if (comparisonImages_[i] != nullptr) ImGui::Image(comparisonImages_[i], ImVec2(w, h));
+      ImGui::EndGroup();
+    }
+  }
+  ImGui::End();
 }
 
 // Rows fromRow.. of an RGBA8 image (all of it for 0).
@@ -289,6 +349,7 @@ void Viewer::key(SDL_Keycode k, bool& quit) {
       request_.threads = request_.threads == 1 ? std::min(2u, n) : request_.threads == 2 && n > 2 ? n : 1;
       return changed();
     }
+    case SDLK_c: return compare();
     case SDLK_s: return saveScreenshot(options_.screenshotPrefix + "-" + std::to_string(shots_++) + ".png");
     case SDLK_d:
       wantDepthShot_ = true;
@@ -474,6 +535,7 @@ std::string controlsText() {
          "  O                  LOD precision: exact / fast (lavapipe's)\n"
          "  N                  threads: 1, 2, all\n"
          "  S / D              screenshot (PNG) / depth buffer (PFM)\n"
+         "  C                  compare the view with lavapipe (figures and images on the display)\n"
          "  F1                 the display (heads-up, drawn by softvk) on/off\n"
          "  H                  print these controls\n"
          "  Q, Esc             quit\n";
