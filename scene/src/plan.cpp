@@ -105,7 +105,7 @@ Mesh generateMesh(const Object& o, const StopRequested& stop) {
 // `timeUp` says when loading has run over the time limit: a generator stops
 // within a row of its grid, and the object is refused.
 Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::vector<std::string>& warnings, Budget& budget,
-               bool sandbox, const StopRequested& timeUp) {
+               bool sandbox, const StopRequested& timeUp, uint64_t timeoutMs) {
   Mesh m;
   const MeshSource& src = o.mesh;
   if (!src.file.empty()) {
@@ -119,7 +119,9 @@ Mesh buildMesh(const Scene& s, const Object& o, const std::string& field, std::v
     budget.reserve(generatedBytes(src), field + ".mesh");
     m = generateMesh(o, timeUp);
     budget.release(generatedBytes(src));
-    if (timeUp && timeUp()) throw Failed(field + ".mesh: generating the mesh ran over the time limit (--timeout)");
+    if (timeUp && timeUp()) {
+      throw Failed(field + ".mesh: generating the mesh ran over the time limit of " + std::to_string(timeoutMs) + " ms (--timeout)");
+    }
   }
   budget.reserve(meshBytes(m) + m.positions.size() * 20, field + ".mesh");  // with room for normals and texcoords
   if (src.unitFit) unitFit(m);
@@ -258,7 +260,7 @@ class Planner {
     const ShadingMode mode = opt_.modeOverride.value_or(o.mode);
     modes_.push_back(mode);
     const std::string field = "objects[" + std::to_string(plan_.objects.size()) + "]";
-    Mesh m = buildMesh(scene_, o, field, warnings_, budget_, opt_.sandbox, [this] { return timeUp(); });
+    Mesh m = buildMesh(scene_, o, field, warnings_, budget_, opt_.sandbox, [this] { return timeUp(); }, opt_.timeoutMs);
     const uint64_t meshHeld = meshBytes(m) + m.positions.size() * 20;
     const bool flatMode = mode == ShadingMode::Flat || mode == ShadingMode::Constant;
     budget_.reserve(m.vertexCount() * sizeof(PlanVertex) +

@@ -560,7 +560,7 @@ TEST(ScenePlan, LoadingIsWithinTheTimeLimit) {
   EXPECT_FALSE(r.ok);
   // Between objects, or inside the one being generated when time runs out.
   EXPECT_TRUE(r.error.find(": loading the scene ran over the time limit of 1 ms (--timeout)") != std::string::npos ||
-              r.error.find(".mesh: generating the mesh ran over the time limit (--timeout)") != std::string::npos)
+              r.error.find(".mesh: generating the mesh ran over the time limit of 1 ms (--timeout)") != std::string::npos)
       << r.error;
   EXPECT_EQ(r.error.rfind("objects[", 0), 0u) << r.error;
 }
@@ -579,7 +579,7 @@ TEST(ScenePlan, OneLargeGeneratedMeshStopsAtTheTimeLimit) {
   options.timeoutMs = 1;
   const PlanResult r = buildPlan(s, options);
   EXPECT_FALSE(r.ok);
-  EXPECT_EQ(r.error, "objects[0].mesh: generating the mesh ran over the time limit (--timeout)");
+  EXPECT_EQ(r.error, "objects[0].mesh: generating the mesh ran over the time limit of 1 ms (--timeout)");
   // The generator's own stop: it returns an empty mesh when asked to.
   int rows = 0;
   const Mesh m = makeSphere(1.0f, 64, 64, [&] { return ++rows > 3; });
