@@ -36,6 +36,16 @@
 
 namespace {
 
+// --size WxH, each 1..16384.
+bool parseSize(const std::string& size, uint32_t& width, uint32_t& height) {
+  unsigned w = 0, h = 0;
+  char extra = 0;
+  if (std::sscanf(size.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384) return false;
+  width = w;
+  height = h;
+  return true;
+}
+
 using namespace softvk;
 
 bool endsWith(const std::string& s, const std::string& suffix) {
@@ -90,15 +100,9 @@ int render(const RenderArgs& a) {
     }
     s = std::move(r.scene);
   }
-  if (!size.empty()) {
-    unsigned w = 0, h = 0;
-    char extra = 0;
-    if (std::sscanf(size.c_str(), "%ux%u%c", &w, &h, &extra) != 2 || w == 0 || h == 0 || w > 16384 || h > 16384) {
-      std::fprintf(stderr, "softvk render: --size must be WxH with 1..16384 each, got '%s'\n", size.c_str());
-      return 2;
-    }
-    s.image.width = w;
-    s.image.height = h;
+  if (!size.empty() && !parseSize(size, s.image.width, s.image.height)) {
+    std::fprintf(stderr, "softvk render: --size must be WxH with 1..16384 each, got '%s'\n", size.c_str());
+    return 2;
   }
   scene::RenderOptions options;
   options.workers = threads;
@@ -414,12 +418,8 @@ int view(const ViewArgs& va) {
   viewer::ViewOptions o;
   o.width = 1024;
   o.height = 768;
-  if (!va.size.empty() && std::sscanf(va.size.c_str(), "%ux%u", &o.width, &o.height) != 2) {
-    std::fprintf(stderr, "softvk view: --size wants WxH, not '%s'\n", va.size.c_str());
-    return 2;
-  }
-  if (o.width == 0 || o.height == 0 || o.width > 16384 || o.height > 16384) {
-    std::fprintf(stderr, "softvk view: --size %ux%u is outside 1..16384\n", o.width, o.height);
+  if (!va.size.empty() && !parseSize(va.size, o.width, o.height)) {
+    std::fprintf(stderr, "softvk view: --size must be WxH with 1..16384 each, got '%s'\n", va.size.c_str());
     return 2;
   }
   o.threads = va.threads;

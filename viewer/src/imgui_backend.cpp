@@ -290,7 +290,9 @@ std::string ImGuiRenderer::render(const ImDrawData& data, std::vector<uint8_t>& 
   const auto x0 = uint32_t(std::clamp(std::floor(bx0), 0.0f, float(width))), y0 = uint32_t(std::clamp(std::floor(by0), 0.0f, float(height)));
   const auto x1 = uint32_t(std::clamp(std::ceil(bx1), 0.0f, float(width))), y1 = uint32_t(std::clamp(std::ceil(by1), 0.0f, float(height)));
   if (x1 <= x0 || y1 <= y0) return {};
-  const uint32_t w = x1 - x0, h = y1 - y0;
+  // Rounded up to 64 pixels (within the frame), so that the target keeps
+  // its size while the display's text changes width from frame to frame.
+  const uint32_t w = std::min(width - x0, (x1 - x0 + 63) / 64 * 64), h = std::min(height - y0, (y1 - y0 + 63) / 64 * 64);
   Impl& m = *impl_;
   Device& d = *m.device;
   try {

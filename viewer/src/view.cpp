@@ -100,6 +100,7 @@ class Viewer {
   std::deque<std::pair<double, double>> times_;  // (when, ms) of the frames of the last second
   std::optional<Comparison> comparison_;  // the last compare, shown until the view changes
   void* comparisonImages_[3] = {nullptr, nullptr, nullptr};  // softvk, lavapipe, heatmap
+  bool comparisonOnHud_ = false;  // the comparison window was in the last display frame
   void drawComparison();
   void compare();
   int benchLeft_ = 0, benchFrames_ = 0;  // the script's bench: frames still to come, and in all
@@ -194,9 +195,11 @@ void Viewer::present() {
   composed_ = f.rgba;
   if (hud_ && hudOn_) {
     // An auto-sized window is measured in its first frame and drawn from
-    // the second: two ImGui frames per shown frame, so that a window that
-    // just appeared is drawn at once (its draw lists are cheap).
-    for (int pass = 0; pass < 2; ++pass) {
+    // the second: when one may just have appeared (the first frame, the
+    // comparison window), two ImGui frames, so that it is drawn at once.
+    const bool appearing = ImGui::GetFrameCount() < 2 || comparison_.has_value() != comparisonOnHud_;
+    comparisonOnHud_ = comparison_.has_value();
+    for (int pass = appearing ? 0 : 1; pass < 2; ++pass) {
       ImGui_ImplSDL2_NewFrame();
       ImGui::GetIO().DisplaySize = ImVec2(float(f.width), float(f.height));
       ImGui::NewFrame();
